@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.20)
+# FindHDF5 needs the C language enabled.
+project(quadmc VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(QUADMC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(QUADMC_BUILD_BENCHMARKS "Build the Google Benchmark programs (not run by ctest)" ON)
+
+# Determinism and NaN detection need IEEE semantics: never -ffast-math.
+add_compile_options(-Wall -Wextra -fno-fast-math)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# Provenance: version and git commit baked into the binary.
+execute_process(
+  COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE QUADMC_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT QUADMC_GIT_COMMIT)
+  set(QUADMC_GIT_COMMIT "unknown")
+endif()
+configure_file(cmake/build_info.hpp.in
+               ${CMAKE_BINARY_DIR}/generated/quadmc/build_info.hpp @ONLY)
+
+file(GLOB_RECURSE QUADMC_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/src/math/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/model/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/control/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/sim/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/study/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/io/*.cpp)
+
+add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES})
+target_include_directories(quadmc_core PUBLIC
+  ${CMAKE_SOURCE_DIR}/include
+  ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
+target_link_libraries(quadmc_core PUBLIC
+  Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost
+  OpenMP::OpenMP_CXX)
+
+file(GLOB QUADMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(quadmc ${QUADMC_CLI_SOURCES})
+target_link_libraries(quadmc PRIVATE quadmc_core Boost::program_options)
+
+if(QUADMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

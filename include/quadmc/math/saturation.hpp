@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// Saturation functions of Teel's nested-saturation law, dissertation (5.7)-(5.8).
+///
+/// A saturation function sigma with constants 0 < L <= M is continuous, non-decreasing,
+/// s sigma(s) > 0 for s != 0, sigma(s) = s for |s| <= L and |sigma(s)| <= M.
+
+#include <cmath>
+
+namespace quadmc {
+
+/// Shape of the saturation function.
+enum class SaturationKind {
+  kExp,   ///< (5.8): linear to L, then L + (M-L)(1 - exp(-(|s|-L)/tau)), tau = M - L
+          ///< (C^1).
+  kHard,  ///< (5.7): sign(s) min(|s|, M); the linear region is |s| <= M.
+};
+
+/// One saturation level: linear bound L and saturation level M (same units as s).
+struct SaturationLevel {
+  double L{1.0};  ///< Linear-region bound (exp form); ignored by the hard form.
+  double M{1.0};  ///< Saturation level, |sigma(s)| <= M.
+};
+
+/// Evaluates sigma(s). Inline because it sits in the time-step loop.
+inline double saturate(double s, const SaturationLevel& lv, SaturationKind kind) {
+  const double a = std::fabs(s);
+  if (kind == SaturationKind::kHard) {
+    return a <= lv.M ? s : std::copysign(lv.M, s);
+  }
+  if (a <= lv.L) return s;
+  const double tau = lv.M - lv.L;
+  if (tau <= 0.0) return std::copysign(lv.M, s);
+  return std::copysign(lv.L + tau * (1.0 - std::exp(-(a - lv.L) / tau)), s);
+}
+
+/// True when |s| lies beyond the linear region of the level (L for exp, M for hard).
+inline bool beyond_linear(double s, const SaturationLevel& lv, SaturationKind kind) {
+  return std::fabs(s) > (kind == SaturationKind::kHard ? lv.M : lv.L);
+}
+
+}  // namespace quadmc

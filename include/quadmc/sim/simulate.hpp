@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// Entry point of one simulation: dispatches once on (plant, variant) to the monomorphic
+/// closed loop of that combination, and turns exceptions into status `error`.
+
+#include "quadmc/sim/scenario.hpp"
+#include "quadmc/sim/simulation_result.hpp"
+#include "quadmc/sim/trace.hpp"
+#include "quadmc/sim/variant.hpp"
+
+namespace quadmc {
+
+/// Runs one closed-loop simulation. Never throws: internal errors give Status::kError
+/// with the message. `trace` may be null. Thread safe (all state is local). Precondition:
+/// sc.validate() passed and v.plant == sc.plant.
+SimulationResult simulate(const Scenario& sc, const Variant& v, Trace* trace = nullptr);
+
+/// Whether metric m is defined on plant p (others are not written to result files).
+bool metric_applies(PlantKind p, Metric m);
+
+}  // namespace quadmc

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// Simulation outcome codes (contract, stored as uint8 in HDF5; DESIGN section 7).
+
+#include <cstdint>
+#include <string>
+
+namespace quadmc {
+
+/// Outcome of one closed-loop simulation.
+enum class Status : std::uint8_t {
+  kOk = 0,          ///< ran to the end
+  kDiverged = 1,    ///< |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s
+  kOverturned = 2,  ///< R33 <= 0
+  kSingular = 3,    ///< controller's G(Theta) or b3d undefined
+  kNonfinite = 4,   ///< NaN or Inf in the state or the command
+  kError = 5,       ///< an exception inside the simulation (message kept)
+  kNotRun = 255,    ///< not simulated (yet)
+};
+
+/// Lower-case name of a status (`ok`, `diverged`, ...).
+const char* status_name(Status s);
+/// All statuses in code order, for tables and attributes.
+inline constexpr Status kAllStatuses[] = {
+    Status::kOk,        Status::kDiverged, Status::kOverturned, Status::kSingular,
+    Status::kNonfinite, Status::kError,    Status::kNotRun};
+
+}  // namespace quadmc

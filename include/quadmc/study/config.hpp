@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Builds a validated configuration (scenario + study settings + sampled parameters) from
+/// key/value entries read from an INI file and `--set` overrides.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadmc/sim/scenario.hpp"
+#include "quadmc/study/parameters.hpp"
+
+namespace quadmc {
+
+/// One `section.key = value` entry and where it came from (for messages).
+struct ConfigEntry {
+  std::string key;
+  std::string value;
+  std::string origin;  ///< e.g. "study.ini:12" or "--set"
+};
+
+/// `[study]` settings (contract; DESIGN section 8).
+struct StudySettings {
+  std::string name{"study"};          ///< study name (default output results/<name>.h5)
+  long samples{100};                  ///< number of sampled cases N
+  std::uint64_t seed{1};              ///< master seed
+  std::string sampler{"random"};      ///< random | lhs | sobol
+  std::vector<std::string> variants;  ///< variants run on every sample
+  std::string reference;              ///< baseline of paired comparisons (default: first)
+  long traces{0};                     ///< samples whose full time series are stored
+};
+
+/// A `[sample]` entry: parameter (or one element) and its distribution text.
+struct SampleEntry {
+  ParamRef param;
+  std::string distribution;
+  std::string origin;
+};
+
+/// A `[sweep]` entry: parameter (or one element) and its value list text.
+struct SweepEntry {
+  ParamRef param;
+  std::string values;
+  std::string origin;
+};
+
+/// The resolved configuration.
+struct Config {
+  Scenario scenario;         ///< nominal scenario (validated)
+  StudySettings study;       ///< study settings (defaults if no [study] section)
+  bool has_variants{false};  ///< study.variants was given
+  std::vector<SampleEntry> samples;
+  std::vector<SweepEntry> sweep;
+  std::string sweep_mode{"grid"};
+  /// Full resolved INI text: [study], every scenario key, [sample], [sweep].
+  std::string resolved_ini() const;
+};
+
+/// Builds the configuration. Later entries override earlier ones (so `--set` overrides
+/// the file). Throws ConfigError naming the key and value on any invalid entry.
+Config build_config(const std::vector<ConfigEntry>& entries);
+
+/// Parses `key=value` of a `--set` argument; throws ConfigError.
+ConfigEntry parse_set_argument(const std::string& arg);
+
+/// Known `[study]` keys (for suggestions and `quadmc list`).
+const std::vector<std::string>& study_keys();
+
+}  // namespace quadmc

@@ -1,0 +1,135 @@
+#include "cli_common.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <boost/program_options.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace po = boost::program_options;
+
+namespace quadmc::cli {
+
+namespace {
+
+// Strips `;`/`#` comments (at line start or after whitespace) so that inline comments as
+// in DESIGN's examples work; Boost's parser only knows '#' comments.
+std::string strip_comments(const std::string& line) {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if ((line[i] == ';' || line[i] == '#') &&
+        (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+      return line.substr(0, i);
+    }
+  }
+  return line;
+}
+
+}  // namespace
+
+std::vector<ConfigEntry> read_ini_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError("cannot read config file '" + path + "': " + std::strerror(errno));
+  }
+  std::ostringstream cleaned;
+  std::string line;
+  while (std::getline(in, line)) cleaned << strip_comments(line) << "\n";
+  std::istringstream stream(cleaned.str());
+  po::options_description none;
+  po::parsed_options parsed(&none);
+  try {
+    parsed = po::parse_config_file(stream, none, /*allow_unregistered=*/true);
+  } catch (const po::error& e) {
+    throw ConfigError("config file '" + path + "': " + e.what());
+  }
+  // Line numbers for messages: find "key" lines again (first occurrence per key).
+  std::map<std::string, int> line_of;
+  {
+    std::istringstream again(cleaned.str());
+    std::string sec;
+    int n = 0;
+    while (std::getline(again, line)) {
+      ++n;
+      const std::string t = trim(line);
+      if (t.size() > 2 && t.front() == '[' && t.back() == ']') {
+        sec = trim(t.substr(1, t.size() - 2));
+        continue;
+      }
+      const auto eq = t.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string k = (sec.empty() ? "" : sec + ".") + trim(t.substr(0, eq));
+      if (!line_of.count(k)) line_of[k] = n;
+    }
+  }
+  std::vector<ConfigEntry> out;
+  std::map<std::string, int> seen;
+  for (const auto& opt : parsed.options) {
+    const std::string key = opt.string_key;
+    const std::string value = opt.value.empty() ? std::string() : opt.value.front();
+    const int ln = line_of.count(key) ? line_of[key] : 0;
+    const std::string origin = path + ":" + std::to_string(ln);
+    if (key.find('.') == std::string::npos) {
+      throw ConfigError("config file '" + origin + "': key '" + key +
+                        "' is outside any [section]");
+    }
+    if (seen.count(key)) {
+      throw ConfigError("config file '" + path + "': key '" + key + "' is given twice");
+    }
+    seen[key] = ln;
+    out.push_back({key, value, origin});
+  }
+  return out;
+}
+
+Config load_config(const std::string& path, const std::vector<std::string>& sets) {
+  std::vector<ConfigEntry> entries;
+  if (!path.empty()) entries = read_ini_file(path);
+  for (const auto& s : sets) entries.push_back(parse_set_argument(s));
+  return build_config(entries);
+}
+
+std::string joined_command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    if (i) s += ' ';
+    const std::string a = argv[i];
+    const bool quote = a.find_first_of(" \t\"'") != std::string::npos || a.empty();
+    s += quote ? "'" + a + "'" : a;
+  }
+  return s;
+}
+
+bool file_exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+void check_writable(const std::string& path) {
+  std::string dir = ".";
+  const auto slash = path.rfind('/');
+  if (slash != std::string::npos) dir = slash == 0 ? "/" : path.substr(0, slash);
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    throw CliError{kExitOutput,
+                   "cannot write '" + path + "': directory '" + dir + "' does not exist"};
+  }
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw CliError{kExitOutput, "cannot write '" + path + "': directory '" + dir +
+                                    "' is not writable"};
+  }
+  if (file_exists(path) && ::access(path.c_str(), W_OK) != 0) {
+    throw CliError{kExitOutput, "cannot write '" + path + "': file is not writable"};
+  }
+}
+
+void print_error(const std::string& cmd, const std::string& msg) {
+  std::cerr << "quadmc " << cmd << ": error: " << msg << std::endl;
+}
+
+}  // namespace quadmc::cli

@@ -1,0 +1,134 @@
+// quadmc simulate: one closed-loop simulation written to HDF5.
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "quadmc/io/simulation_writer.hpp"
+#include "quadmc/sim/simulate.hpp"
+
+namespace po = boost::program_options;
+
+namespace quadmc::cli {
+
+namespace {
+
+std::string default_variant(PlantKind p) {
+  switch (p) {
+    case PlantKind::kQuadrotor:
+      return "teel+bs";
+    case PlantKind::kIntegrator3:
+      return "teel";
+    case PlantKind::kAttitude:
+      return "bs";
+    case PlantKind::kSmc2:
+      return "smc";
+  }
+  return "";
+}
+
+}  // namespace
+
+int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
+  po::options_description desc(
+      "usage: quadmc simulate [CONFIG.ini] --variant V [--set section.key=value]... "
+      "--out FILE\n"
+      "\nRuns one closed-loop simulation with the nominal values of CONFIG (defaults "
+      "without\n"
+      "CONFIG) and writes /trace/*, /metrics/*, /status to FILE (overwritten if "
+      "present).\n"
+      "\noptions");
+  std::string config, variant, out;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  desc.add_options()                                                          //
+      ("help,h", "show this help")                                            //
+      ("variant,v", po::value(&variant), "controller variant, e.g. teel+bs")  //
+      ("set", po::value(&sets)->composing(),
+       "override a config key: section.key=value")               //
+      ("out,o", po::value(&out), "output HDF5 file (required)")  //
+      ("quiet,q", po::bool_switch(&quiet), "no result line on stdout");
+  po::options_description hidden;
+  hidden.add_options()("config", po::value(&config));
+  po::options_description all;
+  all.add(desc).add(hidden);
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw CliError{kExitInvalid, std::string(e.what()) + " (see quadmc simulate --help)"};
+  }
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return kExitOk;
+  }
+  if (out.empty()) throw CliError{kExitInvalid, "--out FILE is required"};
+
+  Config cfg;
+  try {
+    cfg = load_config(config, sets);
+  } catch (const ConfigError& e) {
+    throw CliError{kExitInvalid, e.what()};
+  }
+  if (cfg.scenario.plant != PlantKind::kQuadrotor) {
+    throw CliError{kExitInvalid,
+                   "scenario.plant = " + plant_name(cfg.scenario.plant) +
+                       ": only the quadrotor plant is available in this build"};
+  }
+  if (variant.empty()) {
+    variant = cfg.study.variants.empty() ? default_variant(cfg.scenario.plant)
+                                         : cfg.study.variants.front();
+  }
+  Variant v;
+  try {
+    v = parse_variant(cfg.scenario.plant, variant);
+  } catch (const std::invalid_argument& e) {
+    throw CliError{kExitInvalid, std::string("--variant: ") + e.what()};
+  }
+  check_writable(out);
+
+  Trace trace;
+  trace.stride = cfg.scenario.sim.trace_stride;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulationResult r = simulate(cfg.scenario, v, &trace);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  Provenance prov{joined_command_line(argc0, argv0), cfg.resolved_ini()};
+  try {
+    write_simulation(out, prov, cfg.scenario.plant, v.name, r, trace);
+  } catch (const std::exception& e) {
+    throw CliError{kExitOutput, e.what()};
+  }
+  if (!quiet) {
+    const MetricValues& m = r.metrics;
+    double final_err = NAN;
+    if (const TraceColumn* p = trace.find("position"); p && !p->data.empty()) {
+      const TraceColumn* pr = trace.find("position_ref");
+      const std::size_t n = p->data.size();
+      double s2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        const double d = p->data[n - 3 + i] - pr->data[n - 3 + i];
+        s2 += d * d;
+      }
+      final_err = std::sqrt(s2);
+    }
+    std::printf(
+        "%s on %s: status %s%s%s, pos_rms %.4g, pos_tail_max %.4g, final error %.3g; "
+        "%llu steps in %.3f s -> %s\n",
+        v.name.c_str(), plant_name(cfg.scenario.plant).c_str(), status_name(r.status),
+        r.message.empty() ? "" : " (", r.message.empty() ? "" : (r.message + ")").c_str(),
+        m[metric_offset(Metric::kPosRms)], m[metric_offset(Metric::kPosTailMax)],
+        final_err, static_cast<unsigned long long>(r.steps), wall, out.c_str());
+  }
+  return r.status == Status::kError ? kExitSimError : kExitOk;
+}
+
+}  // namespace quadmc::cli

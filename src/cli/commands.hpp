@@ -1,0 +1,9 @@
+#pragma once
+// Subcommand entry points (one file each). Each returns the process exit code.
+
+namespace quadmc::cli {
+
+int cmd_simulate(int argc, char** argv, int argc0, char** argv0);
+int cmd_list(int argc, char** argv);
+
+}  // namespace quadmc::cli

@@ -1,0 +1,61 @@
+// quadmc: Monte Carlo robustness studies of quadrotor trajectory-tracking controllers.
+
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "quadmc/build_info.hpp"
+#include "quadmc/io/h5.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: quadmc <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  simulate [CONFIG.ini] --variant V [--set k=v]... --out FILE   one simulation\n"
+    "  list                                                       plants, variants, "
+    "keys\n"
+    "\n"
+    "  quadmc <command> --help   shows the options of a command\n"
+    "  quadmc --version          prints the version\n"
+    "\n"
+    "exit codes: 0 done, 2 invalid input, 3 output not writable, 4 internal simulation\n"
+    "error, 130 interrupted\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace quadmc::cli;
+  quadmc::h5::silence_errors();
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return kExitInvalid;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (cmd == "--version" || cmd == "-V") {
+    std::cout << "quadmc " << quadmc::kVersion << " (" << quadmc::kGitCommit << ")\n";
+    return kExitOk;
+  }
+  // Sub-command argv: argv[1..] so the command name is argv[0] for Boost.
+  const int sub_argc = argc - 1;
+  char** sub_argv = argv + 1;
+  try {
+    if (cmd == "simulate") return cmd_simulate(sub_argc, sub_argv, argc, argv);
+    if (cmd == "list") return cmd_list(sub_argc, sub_argv);
+  } catch (const CliError& e) {
+    print_error(cmd, e.message);
+    return e.code;
+  } catch (const std::exception& e) {
+    print_error(cmd, e.what());
+    return kExitInvalid;
+  }
+  std::cerr << "quadmc: unknown command '" << cmd << "'\n\n" << kUsage;
+  return kExitInvalid;
+}

@@ -1,0 +1,41 @@
+#include "quadmc/control/smc.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace quadmc {
+
+std::string smc_law_name(SmcLaw l) {
+  switch (l) {
+    case SmcLaw::kSmc:
+      return "smc";
+    case SmcLaw::kAsmc1:
+      return "asmc1";
+    case SmcLaw::kAsmc2:
+      return "asmc2";
+    case SmcLaw::kSbs1:
+      return "sbs1";
+    case SmcLaw::kSbs2:
+      return "sbs2";
+  }
+  return "?";
+}
+
+void SmcGains::validate() const {
+  auto fail = [](const char* key, double v, const char* what) {
+    std::ostringstream os;
+    os << "gains.smc." << key << " = " << v << " violates " << what;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(std::isfinite(lambda) && lambda > 0.0)) fail("lambda", lambda, "lambda > 0");
+  if (!(std::isfinite(lambda2) && lambda2 >= 0.0))
+    fail("lambda2", lambda2, "lambda2 >= 0");
+  if (!(std::isfinite(K) && K >= 0.0)) fail("K", K, "K >= 0");
+  if (!(std::isfinite(gamma) && gamma >= 0.0)) fail("gamma", gamma, "gamma >= 0");
+  if (!(std::isfinite(mu) && mu > 0.0)) fail("mu", mu, "mu > 0");
+  if (!(std::isfinite(epsilon) && epsilon > 0.0)) fail("epsilon", epsilon, "epsilon > 0");
+  if (!(std::isfinite(switching.width) && switching.width > 0.0))
+    fail("width", switching.width, "width > 0");
+}
+
+}  // namespace quadmc

@@ -1,0 +1,345 @@
+#include "quadmc/io/h5.hpp"
+
+#include <algorithm>
+
+namespace quadmc::h5 {
+
+namespace {
+
+[[noreturn]] void rethrow(const H5::Exception& e, const std::string& what) {
+  throw Error(what + ": " + e.getDetailMsg());
+}
+
+H5::DSetCreatPropList chunked(int rank, const hsize_t* chunk) {
+  H5::DSetCreatPropList p;
+  p.setChunk(rank, chunk);
+  p.setShuffle();
+  p.setDeflate(4);
+  return p;
+}
+
+template <class T>
+H5::DataSet write_1d(const H5::Group& g, const std::string& name,
+                     const H5::PredType& type, const T* data, std::size_t n) {
+  try {
+    const hsize_t dims[1] = {static_cast<hsize_t>(n)};
+    H5::DataSpace space(1, dims);
+    H5::DataSet ds;
+    if (n >= 64) {
+      const hsize_t chunk[1] = {std::min<hsize_t>(dims[0], 65536)};
+      ds = g.createDataSet(name, type, space, chunked(1, chunk));
+    } else {
+      ds = g.createDataSet(name, type, space);
+    }
+    if (n > 0) ds.write(data, type);
+    return ds;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset '" + name + "'");
+  }
+}
+
+}  // namespace
+
+void silence_errors() { H5::Exception::dontPrint(); }
+
+File File::create(const std::string& path) {
+  try {
+    return File(H5::H5File(path, H5F_ACC_TRUNC));
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot create HDF5 file '" + path + "'");
+  }
+}
+
+File File::open(const std::string& path, bool writable) {
+  try {
+    return File(H5::H5File(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY));
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot open HDF5 file '" + path + "'");
+  }
+}
+
+bool exists(const H5::Group& parent, const std::string& name) {
+  try {
+    return parent.nameExists(name);
+  } catch (const H5::Exception&) {
+    return false;
+  }
+}
+
+H5::Group ensure_group(const H5::Group& parent, const std::string& path) {
+  try {
+    H5::Group g = parent;
+    std::size_t start = 0;
+    while (start < path.size()) {
+      std::size_t end = path.find('/', start);
+      if (end == std::string::npos) end = path.size();
+      const std::string part = path.substr(start, end - start);
+      if (!part.empty()) g = g.nameExists(part) ? g.openGroup(part) : g.createGroup(part);
+      start = end + 1;
+    }
+    return g;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot create group '" + path + "'");
+  }
+}
+
+bool has_attr(const H5::H5Object& obj, const std::string& name) {
+  try {
+    return obj.attrExists(name);
+  } catch (const H5::Exception&) {
+    return false;
+  }
+}
+
+namespace {
+
+H5::Attribute fresh_attr(const H5::H5Object& obj, const std::string& name,
+                         const H5::DataType& type) {
+  if (obj.attrExists(name)) obj.removeAttr(name);
+  return obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+}
+
+}  // namespace
+
+void set_attr(const H5::H5Object& obj, const std::string& name,
+              const std::string& value) {
+  try {
+    const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    fresh_attr(obj, name, type).write(type, value);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write attribute '" + name + "'");
+  }
+}
+
+void set_attr(const H5::H5Object& obj, const std::string& name, double value) {
+  try {
+    fresh_attr(obj, name, H5::PredType::NATIVE_DOUBLE)
+        .write(H5::PredType::NATIVE_DOUBLE, &value);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write attribute '" + name + "'");
+  }
+}
+
+void set_attr(const H5::H5Object& obj, const std::string& name, std::uint64_t value) {
+  try {
+    fresh_attr(obj, name, H5::PredType::NATIVE_UINT64)
+        .write(H5::PredType::NATIVE_UINT64, &value);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write attribute '" + name + "'");
+  }
+}
+
+void set_attr(const H5::H5Object& obj, const std::string& name, std::int64_t value) {
+  try {
+    fresh_attr(obj, name, H5::PredType::NATIVE_INT64)
+        .write(H5::PredType::NATIVE_INT64, &value);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write attribute '" + name + "'");
+  }
+}
+
+std::string get_attr_string(const H5::H5Object& obj, const std::string& name) {
+  try {
+    H5::Attribute a = obj.openAttribute(name);
+    std::string s;
+    a.read(a.getStrType(), s);
+    return s;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot read attribute '" + name + "'");
+  }
+}
+
+double get_attr_double(const H5::H5Object& obj, const std::string& name) {
+  try {
+    double v = 0.0;
+    obj.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot read attribute '" + name + "'");
+  }
+}
+
+std::uint64_t get_attr_uint64(const H5::H5Object& obj, const std::string& name) {
+  try {
+    std::uint64_t v = 0;
+    obj.openAttribute(name).read(H5::PredType::NATIVE_UINT64, &v);
+    return v;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot read attribute '" + name + "'");
+  }
+}
+
+H5::DataSet write_doubles(const H5::Group& g, const std::string& name, const double* data,
+                          std::size_t rows, std::size_t cols) {
+  if (cols == 0) return write_1d(g, name, H5::PredType::NATIVE_DOUBLE, data, rows);
+  try {
+    const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
+    H5::DataSpace space(2, dims);
+    H5::DataSet ds;
+    if (rows * cols >= 64) {
+      const hsize_t chunk[2] = {
+          std::max<hsize_t>(1, std::min<hsize_t>(rows, 65536 / cols)), dims[1]};
+      ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space, chunked(2, chunk));
+    } else {
+      ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space);
+    }
+    if (rows > 0) ds.write(data, H5::PredType::NATIVE_DOUBLE);
+    return ds;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset '" + name + "'");
+  }
+}
+
+H5::DataSet write_doubles(const H5::Group& g, const std::string& name,
+                          const std::vector<double>& v) {
+  return write_doubles(g, name, v.data(), v.size(), 0);
+}
+
+H5::DataSet write_uint8(const H5::Group& g, const std::string& name,
+                        const std::vector<std::uint8_t>& v) {
+  return write_1d(g, name, H5::PredType::NATIVE_UINT8, v.data(), v.size());
+}
+
+H5::DataSet write_uint64(const H5::Group& g, const std::string& name,
+                         const std::vector<std::uint64_t>& v) {
+  return write_1d(g, name, H5::PredType::NATIVE_UINT64, v.data(), v.size());
+}
+
+H5::DataSet write_scalar(const H5::Group& g, const std::string& name, double v) {
+  try {
+    H5::DataSet ds =
+        g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+    ds.write(&v, H5::PredType::NATIVE_DOUBLE);
+    return ds;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset '" + name + "'");
+  }
+}
+
+H5::DataSet write_scalar_uint8(const H5::Group& g, const std::string& name,
+                               std::uint8_t v) {
+  try {
+    H5::DataSet ds =
+        g.createDataSet(name, H5::PredType::NATIVE_UINT8, H5::DataSpace(H5S_SCALAR));
+    ds.write(&v, H5::PredType::NATIVE_UINT8);
+    return ds;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset '" + name + "'");
+  }
+}
+
+namespace {
+
+template <class T>
+std::vector<T> read_all(const H5::Group& g, const std::string& name,
+                        const H5::PredType& type, std::vector<hsize_t>* dims_out) {
+  try {
+    H5::DataSet ds = g.openDataSet(name);
+    H5::DataSpace sp = ds.getSpace();
+    const int rank = sp.getSimpleExtentNdims();
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+    if (rank > 0) sp.getSimpleExtentDims(dims.data());
+    std::size_t n = 1;
+    for (hsize_t d : dims) n *= static_cast<std::size_t>(d);
+    std::vector<T> v(n);
+    if (n > 0) ds.read(v.data(), type);
+    if (dims_out) *dims_out = dims;
+    return v;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot read dataset '" + name + "'");
+  }
+}
+
+}  // namespace
+
+std::vector<double> read_doubles(const H5::Group& g, const std::string& name,
+                                 std::vector<hsize_t>* dims) {
+  return read_all<double>(g, name, H5::PredType::NATIVE_DOUBLE, dims);
+}
+
+std::vector<std::uint8_t> read_uint8(const H5::Group& g, const std::string& name) {
+  return read_all<std::uint8_t>(g, name, H5::PredType::NATIVE_UINT8, nullptr);
+}
+
+std::vector<std::uint64_t> read_uint64(const H5::Group& g, const std::string& name) {
+  return read_all<std::uint64_t>(g, name, H5::PredType::NATIVE_UINT64, nullptr);
+}
+
+std::vector<std::string> members(const H5::Group& g) {
+  std::vector<std::string> out;
+  try {
+    const hsize_t n = g.getNumObjs();
+    for (hsize_t i = 0; i < n; ++i) out.push_back(g.getObjnameByIdx(i));
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot list group");
+  }
+  return out;
+}
+
+ExtendibleDataset ExtendibleDataset::create(const H5::Group& g, const std::string& name,
+                                            const H5::PredType& type, std::size_t cols,
+                                            std::size_t chunk_rows) {
+  try {
+    ExtendibleDataset d;
+    d.type_ = type;
+    d.cols_ = cols;
+    const int rank = cols == 0 ? 1 : 2;
+    const hsize_t dims[2] = {0, static_cast<hsize_t>(cols)};
+    const hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(cols)};
+    const hsize_t chunk[2] = {static_cast<hsize_t>(std::max<std::size_t>(1, chunk_rows)),
+                              static_cast<hsize_t>(cols)};
+    H5::DataSpace space(rank, dims, maxdims);
+    d.ds_ = g.createDataSet(name, type, space, chunked(rank, chunk));
+    return d;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot create dataset '" + name + "'");
+  }
+}
+
+ExtendibleDataset ExtendibleDataset::open(const H5::Group& g, const std::string& name,
+                                          const H5::PredType& type) {
+  try {
+    ExtendibleDataset d;
+    d.type_ = type;
+    d.ds_ = g.openDataSet(name);
+    H5::DataSpace sp = d.ds_.getSpace();
+    hsize_t dims[2] = {0, 0};
+    const int rank = sp.getSimpleExtentDims(dims);
+    d.cols_ = rank == 2 ? static_cast<std::size_t>(dims[1]) : 0;
+    return d;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot open dataset '" + name + "'");
+  }
+}
+
+std::size_t ExtendibleDataset::rows() const {
+  try {
+    hsize_t dims[2] = {0, 0};
+    ds_.getSpace().getSimpleExtentDims(dims);
+    return static_cast<std::size_t>(dims[0]);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot query dataset");
+  }
+}
+
+void ExtendibleDataset::write(std::size_t row0, std::size_t rows, const void* data) {
+  if (rows == 0) return;
+  try {
+    const int rank = cols_ == 0 ? 1 : 2;
+    const std::size_t need = row0 + rows;
+    if (need > this->rows()) {
+      const hsize_t size[2] = {static_cast<hsize_t>(need), static_cast<hsize_t>(cols_)};
+      ds_.extend(size);
+    }
+    H5::DataSpace file_space = ds_.getSpace();
+    const hsize_t start[2] = {static_cast<hsize_t>(row0), 0};
+    const hsize_t count[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols_)};
+    file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+    H5::DataSpace mem_space(rank, count);
+    ds_.write(data, type_, mem_space, file_space);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset rows");
+  }
+}
+
+}  // namespace quadmc::h5

@@ -1,0 +1,26 @@
+#include "quadmc/io/provenance.hpp"
+
+#include <ctime>
+
+#include "quadmc/build_info.hpp"
+
+namespace quadmc {
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+void write_provenance(const H5::H5Object& obj, const Provenance& p) {
+  h5::set_attr(obj, "quadmc_version", std::string(kVersion));
+  h5::set_attr(obj, "git_commit", std::string(kGitCommit));
+  h5::set_attr(obj, "created_utc", utc_now_iso8601());
+  h5::set_attr(obj, "command_line", p.command_line);
+  h5::set_attr(obj, "config", p.config);
+}
+
+}  // namespace quadmc

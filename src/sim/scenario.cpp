@@ -1,0 +1,96 @@
+#include "quadmc/sim/scenario.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace quadmc {
+
+const std::vector<std::string>& plant_names() {
+  static const std::vector<std::string> n{"quadrotor", "integrator3", "attitude", "smc2"};
+  return n;
+}
+
+PlantKind parse_plant(const std::string& name) {
+  const auto& n = plant_names();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (n[i] == name) return static_cast<PlantKind>(i);
+  }
+  throw std::invalid_argument("unknown plant '" + name +
+                              "' (known: quadrotor, integrator3, attitude, smc2)");
+}
+
+std::string plant_name(PlantKind p) { return plant_names()[static_cast<int>(p)]; }
+
+void NominalModel::validate() const {
+  auto fail = [](const char* key, double v, const char* what) {
+    std::ostringstream os;
+    os << "nominal." << key << " = " << v << " violates " << what;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) fail("mass", mass_kg, "mass > 0");
+  const char* k[3] = {"inertia_xx", "inertia_yy", "inertia_zz"};
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::isfinite(inertia_kgm2[i]) && inertia_kgm2[i] > 0.0))
+      fail(k[i], inertia_kgm2[i], "inertia > 0");
+  }
+}
+
+namespace {
+
+void check(bool ok, const std::string& key, double v, const char* what) {
+  if (ok) return;
+  std::ostringstream os;
+  os << key << " = " << v << " violates " << what;
+  throw std::invalid_argument(os.str());
+}
+
+}  // namespace
+
+void Scenario::validate() const {
+  check(std::isfinite(sim.duration_s) && sim.duration_s > 0.0, "scenario.duration_s",
+        sim.duration_s, "duration_s > 0");
+  check(std::isfinite(sim.controller_rate_hz) && sim.controller_rate_hz > 0.0,
+        "scenario.controller_rate_hz", sim.controller_rate_hz, "controller_rate_hz > 0");
+  check(sim.substeps >= 1 && sim.substeps <= 1000, "scenario.substeps", sim.substeps,
+        "1 <= substeps <= 1000");
+  check(sim.duration_s * sim.controller_rate_hz <= 1e9, "scenario.duration_s",
+        sim.duration_s, "duration_s * controller_rate_hz <= 1e9 steps");
+  check(std::isfinite(sim.smc2_I), "scenario.smc2_I", sim.smc2_I, "finite");
+  check(sim.trace_stride >= 1, "output.trace_stride", sim.trace_stride,
+        "trace_stride >= 1");
+  trajectory.validate();
+  for (int i = 0; i < 3; ++i) {
+    check(std::isfinite(attitude_reference.amplitude_rad[i]),
+          "reference.attitude_amplitude", attitude_reference.amplitude_rad[i], "finite");
+    check(std::isfinite(attitude_reference.frequency_rad_s[i]),
+          "reference.attitude_frequency", attitude_reference.frequency_rad_s[i],
+          "finite");
+    check(initial.position_m.allFinite(), "initial.position", initial.position_m[i],
+          "finite");
+    check(initial.velocity_m_s.allFinite(), "initial.velocity", initial.velocity_m_s[i],
+          "finite");
+    check(initial.euler_rad.allFinite(), "initial.euler", initial.euler_rad[i], "finite");
+    check(initial.omega_rad_s.allFinite(), "initial.omega", initial.omega_rad_s[i],
+          "finite");
+    check(initial.x.allFinite(), "initial.x", initial.x[i], "finite");
+  }
+  check(std::fabs(initial.euler_rad.y()) < 1.5707963267948966, "initial.euler_2",
+        initial.euler_rad.y(), "|theta| < pi/2");
+  vehicle.validate();
+  nominal.validate();
+  disturbance.validate();
+  translational.validate();
+  attitude.validate();
+  filter.validate();
+  smc.validate();
+  check(fail.position_m > 0.0, "fail.position_m", fail.position_m, "position_m > 0");
+  check(fail.rate_rad_s > 0.0, "fail.rate_rad_s", fail.rate_rad_s, "rate_rad_s > 0");
+  metrics.validate();
+}
+
+long Scenario::steps() const {
+  return std::lround(sim.duration_s * sim.controller_rate_hz);
+}
+
+}  // namespace quadmc

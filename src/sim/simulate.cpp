@@ -1,0 +1,87 @@
+#include "quadmc/sim/simulate.hpp"
+
+#include <exception>
+
+#include "quadmc/sim/quadrotor_loop.hpp"
+
+namespace quadmc {
+
+namespace {
+
+template <TranslationalLaw TL>
+SimulationResult dispatch_quadrotor(const Scenario& sc, AttitudeLaw a, Trace* trace) {
+  switch (a) {
+    case AttitudeLaw::kBs:
+      return run_quadrotor<TL, AttitudeLaw::kBs>(sc, trace);
+    case AttitudeLaw::kAbs:
+      return run_quadrotor<TL, AttitudeLaw::kAbs>(sc, trace);
+    case AttitudeLaw::kSbs:
+      return run_quadrotor<TL, AttitudeLaw::kSbs>(sc, trace);
+    case AttitudeLaw::kAsbs1:
+      return run_quadrotor<TL, AttitudeLaw::kAsbs1>(sc, trace);
+    case AttitudeLaw::kAsbs2:
+      return run_quadrotor<TL, AttitudeLaw::kAsbs2>(sc, trace);
+  }
+  throw std::logic_error("unhandled attitude law");
+}
+
+SimulationResult dispatch(const Scenario& sc, const Variant& v, Trace* trace) {
+  if (v.plant != sc.plant)
+    throw std::logic_error("variant plant differs from scenario plant");
+  switch (sc.plant) {
+    case PlantKind::kQuadrotor:
+      return v.translational == TranslationalLaw::kTeel
+                 ? dispatch_quadrotor<TranslationalLaw::kTeel>(sc, v.attitude, trace)
+                 : dispatch_quadrotor<TranslationalLaw::kRobustTeel>(sc, v.attitude,
+                                                                     trace);
+    default:
+      throw std::logic_error("plant " + plant_name(sc.plant) + " is not implemented yet");
+  }
+}
+
+}  // namespace
+
+SimulationResult simulate(const Scenario& sc, const Variant& v, Trace* trace) {
+  try {
+    return dispatch(sc, v, trace);
+  } catch (const std::exception& e) {
+    SimulationResult r;
+    r.status = Status::kError;
+    r.message = e.what();
+    r.metrics.fill(NAN);
+    return r;
+  } catch (...) {
+    SimulationResult r;
+    r.status = Status::kError;
+    r.message = "unknown exception";
+    r.metrics.fill(NAN);
+    return r;
+  }
+}
+
+bool metric_applies(PlantKind p, Metric m) {
+  switch (p) {
+    case PlantKind::kQuadrotor:
+      return true;
+    case PlantKind::kIntegrator3:
+      return m == Metric::kPosRms || m == Metric::kPosMax || m == Metric::kPosTailMax ||
+             m == Metric::kSettleTime || m == Metric::kTorqueMax ||
+             m == Metric::kEffortL2 || m == Metric::kTorqueTv ||
+             m == Metric::kNuSatFraction || m == Metric::kFailTime;
+    case PlantKind::kSmc2:
+      return m == Metric::kPosRms || m == Metric::kPosMax || m == Metric::kPosTailMax ||
+             m == Metric::kSettleTime || m == Metric::kTorqueMax ||
+             m == Metric::kEffortL2 || m == Metric::kTorqueTv ||
+             m == Metric::kGainFinal || m == Metric::kGainMax || m == Metric::kGainMean ||
+             m == Metric::kFailTime;
+    case PlantKind::kAttitude:
+      return m == Metric::kPosRms || m == Metric::kPosMax || m == Metric::kPosTailMax ||
+             m == Metric::kSettleTime || m == Metric::kYawRms || m == Metric::kAttRms ||
+             m == Metric::kTorqueMax || m == Metric::kEffortL2 ||
+             m == Metric::kTorqueTv || m == Metric::kGainFinal || m == Metric::kGainMax ||
+             m == Metric::kGainMean || m == Metric::kR33Min || m == Metric::kFailTime;
+  }
+  return false;
+}
+
+}  // namespace quadmc

@@ -1,0 +1,225 @@
+#include "quadmc/study/config.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+namespace quadmc {
+
+const std::vector<std::string>& study_keys() {
+  static const std::vector<std::string> k{
+      "study.name",     "study.samples",   "study.seed",  "study.sampler",
+      "study.variants", "study.reference", "study.traces"};
+  return k;
+}
+
+namespace {
+
+long parse_count(const ConfigEntry& e, long lo, long hi) {
+  const std::string t = trim(e.value);
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(t.c_str(), &end, 10);
+  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE || v < lo || v > hi) {
+    std::ostringstream os;
+    os << "config key '" << e.key << "' = '" << t << "' must be an integer in [" << lo
+       << ", " << hi << "] (" << e.origin << ")";
+    throw ConfigError(os.str());
+  }
+  return v;
+}
+
+void apply_study(StudySettings& st, bool& has_variants, const ConfigEntry& e) {
+  const std::string k = e.key.substr(6);
+  if (k == "name") {
+    const std::string t = trim(e.value);
+    const bool ok = !t.empty() && std::all_of(t.begin(), t.end(), [](unsigned char c) {
+      return std::isalnum(c) || c == '-' || c == '_' || c == '.';
+    });
+    if (!ok) {
+      throw ConfigError(
+          "config key 'study.name' = '" + t +
+          "' must be non-empty and use only letters, digits, '-', '_', '.'");
+    }
+    st.name = t;
+  } else if (k == "samples") {
+    st.samples = parse_count(e, 1, 100000000);
+  } else if (k == "seed") {
+    const std::string t = trim(e.value);
+    errno = 0;
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
+    if (t.empty() || t[0] == '-' || end != t.c_str() + t.size() || errno == ERANGE) {
+      throw ConfigError("config key 'study.seed' = '" + t +
+                        "' must be a non-negative integer");
+    }
+    st.seed = v;
+  } else if (k == "sampler") {
+    const std::string t = trim(e.value);
+    if (t != "random" && t != "lhs" && t != "sobol") {
+      throw ConfigError("config key 'study.sampler': unknown sampler '" + t +
+                        "' (valid: random, lhs, sobol)");
+    }
+    st.sampler = t;
+  } else if (k == "variants") {
+    st.variants.clear();
+    has_variants = false;
+    if (trim(e.value).empty()) return;
+    for (const auto& v : split_list(e.value)) {
+      if (v.empty()) {
+        throw ConfigError("config key 'study.variants' = '" + trim(e.value) +
+                          "': empty entry in the list");
+      }
+      if (std::find(st.variants.begin(), st.variants.end(), v) != st.variants.end()) {
+        throw ConfigError("config key 'study.variants': variant '" + v +
+                          "' listed twice");
+      }
+      st.variants.push_back(v);
+    }
+    has_variants = true;
+  } else if (k == "reference") {
+    st.reference = trim(e.value);
+  } else if (k == "traces") {
+    st.traces = parse_count(e, 0, 1000);
+  }
+}
+
+std::string unknown_key_message(const std::string& key, const std::string& origin) {
+  std::vector<std::string> cands = all_param_spellings();
+  cands.insert(cands.end(), study_keys().begin(), study_keys().end());
+  std::string msg = "unknown config key '" + key + "'";
+  if (!origin.empty()) msg += " (" + origin + ")";
+  const std::string s = nearest(key, cands);
+  if (!s.empty()) msg += "; did you mean '" + s + "'?";
+  return msg;
+}
+
+ParamRef resolve_numeric(const std::string& section, const ConfigEntry& e) {
+  const std::string pkey = e.key.substr(section.size() + 1);
+  const auto ref = find_param(pkey);
+  if (!ref) {
+    std::string msg = "config key '" + e.key + "': '" + pkey + "' is not a parameter";
+    const std::string s = nearest(pkey, all_param_spellings());
+    if (!s.empty()) msg += "; did you mean '" + section + "." + s + "'?";
+    throw ConfigError(msg + " (" + e.origin + ")");
+  }
+  const bool numeric = ref->def->numeric() || (ref->def->kind == ParamKind::kOmega);
+  if (!numeric) {
+    throw ConfigError("config key '" + e.key + "': '" + pkey +
+                      "' is not numeric and cannot be " +
+                      (section == "sample" ? "sampled" : "swept"));
+  }
+  return *ref;
+}
+
+}  // namespace
+
+ConfigEntry parse_set_argument(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + arg + "': expected section.key=value");
+  }
+  ConfigEntry e{trim(arg.substr(0, eq)), trim(arg.substr(eq + 1)), "--set"};
+  if (e.key.find('.') == std::string::npos) {
+    throw ConfigError("--set '" + arg + "': key '" + e.key + "' must be section.key");
+  }
+  return e;
+}
+
+Config build_config(const std::vector<ConfigEntry>& entries) {
+  Config cfg;
+  // Last entry of a key wins (a --set overrides the file).
+  std::map<std::string, const ConfigEntry*> last;
+  std::vector<std::string> order;
+  for (const auto& e : entries) {
+    if (!last.count(e.key)) order.push_back(e.key);
+    last[e.key] = &e;
+  }
+  struct Pending {
+    std::size_t def_index;
+    int element;
+    const ConfigEntry* entry;
+    ParamRef ref;
+  };
+  std::vector<Pending> scenario_entries;
+  const auto& defs = scenario_params();
+  for (const auto& key : order) {
+    const ConfigEntry& e = *last[key];
+    if (key.rfind("study.", 0) == 0) {
+      if (std::find(study_keys().begin(), study_keys().end(), key) ==
+          study_keys().end()) {
+        throw ConfigError(unknown_key_message(key, e.origin));
+      }
+      apply_study(cfg.study, cfg.has_variants, e);
+      continue;
+    }
+    if (key.rfind("sample.", 0) == 0) {
+      cfg.samples.push_back({resolve_numeric("sample", e), trim(e.value), e.origin});
+      continue;
+    }
+    if (key == "sweep.mode") {
+      const std::string m = trim(e.value);
+      if (m != "grid" && m != "zip") {
+        throw ConfigError("config key 'sweep.mode': unknown mode '" + m +
+                          "' (valid: grid, zip)");
+      }
+      cfg.sweep_mode = m;
+      continue;
+    }
+    if (key.rfind("sweep.", 0) == 0) {
+      cfg.sweep.push_back({resolve_numeric("sweep", e), trim(e.value), e.origin});
+      continue;
+    }
+    const auto ref = find_param(key);
+    if (!ref) throw ConfigError(unknown_key_message(key, e.origin));
+    const std::size_t idx = static_cast<std::size_t>(ref->def - defs.data());
+    scenario_entries.push_back({idx, ref->element, &e, *ref});
+  }
+  // Registry order: presets before explicit values, whole keys before their elements.
+  std::stable_sort(scenario_entries.begin(), scenario_entries.end(),
+                   [](const Pending& a, const Pending& b) {
+                     const bool pa = a.ref.def->key() == "vehicle.preset";
+                     const bool pb = b.ref.def->key() == "vehicle.preset";
+                     if (pa != pb) return pa;
+                     return a.def_index != b.def_index ? a.def_index < b.def_index
+                                                       : a.element < b.element;
+                   });
+  for (const auto& p : scenario_entries) {
+    try {
+      set_param(cfg.scenario, p.ref, p.entry->value);
+    } catch (const ConfigError& err) {
+      throw ConfigError(std::string(err.what()) + " (" + p.entry->origin + ")");
+    }
+  }
+  try {
+    cfg.scenario.validate();
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument& err) {
+    throw ConfigError(err.what());
+  }
+  return cfg;
+}
+
+std::string Config::resolved_ini() const {
+  std::ostringstream os;
+  os << "[study]\nname = " << study.name << "\nsamples = " << study.samples
+     << "\nseed = " << study.seed << "\nsampler = " << study.sampler << "\nvariants = ";
+  for (std::size_t i = 0; i < study.variants.size(); ++i)
+    os << (i ? ", " : "") << study.variants[i];
+  os << "\nreference = " << study.reference << "\ntraces = " << study.traces << "\n\n";
+  os << scenario_to_ini(scenario);
+  if (!samples.empty()) {
+    os << "\n[sample]\n";
+    for (const auto& s : samples) os << s.param.name() << " = " << s.distribution << "\n";
+  }
+  if (!sweep.empty()) {
+    os << "\n[sweep]\nmode = " << sweep_mode << "\n";
+    for (const auto& s : sweep) os << s.param.name() << " = " << s.values << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace quadmc

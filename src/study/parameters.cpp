@@ -1,0 +1,639 @@
+#include "quadmc/study/parameters.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+namespace quadmc {
+
+std::string trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text) {
+    if (c == ',') {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  return out;
+}
+
+std::string format_real(double v) {
+  // Shortest representation that parses back to the same double.
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+double parse_real(const std::string& key, const std::string& text) {
+  const std::string t = trim(text);
+  if (t.empty())
+    throw ConfigError("config key '" + key + "': empty value, expected a number");
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || errno == ERANGE) {
+    throw ConfigError("config key '" + key + "': '" + t + "' is not a number");
+  }
+  if (!std::isfinite(v)) {
+    throw ConfigError("config key '" + key + "': '" + t + "' is not a finite number");
+  }
+  return v;
+}
+
+namespace {
+
+long parse_int(const std::string& key, const std::string& text) {
+  const std::string t = trim(text);
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(t.c_str(), &end, 10);
+  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE) {
+    throw ConfigError("config key '" + key + "': '" + t + "' is not an integer");
+  }
+  return v;
+}
+
+bool parse_bool(const std::string& key, const std::string& text) {
+  std::string t = trim(text);
+  std::transform(t.begin(), t.end(), t.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (t == "true" || t == "1" || t == "yes" || t == "on") return true;
+  if (t == "false" || t == "0" || t == "no" || t == "off") return false;
+  throw ConfigError("config key '" + key + "': '" + trim(text) +
+                    "' is not a boolean (true/false)");
+}
+
+std::string suffix_of(char family, int i) {
+  const char* xs = "xyz";
+  return family == 'x' ? std::string(1, xs[i]) : std::to_string(i + 1);
+}
+
+// ---- builders
+// --------------------------------------------------------------------------
+
+using ElemFn = std::function<double*(Scenario&, int)>;
+
+ParamDef real(const char* section, const char* name, const char* unit, const char* doc,
+              std::function<double&(Scenario&)> ref) {
+  ParamDef d;
+  d.section = section;
+  d.name = name;
+  d.kind = ParamKind::kReal;
+  d.unit = unit;
+  d.doc = doc;
+  d.element = [ref](Scenario& s, int) { return &ref(s); };
+  return d;
+}
+
+ParamDef vec(const char* section, const char* name, char suffix, const char* unit,
+             const char* doc, ElemFn elem) {
+  ParamDef d;
+  d.section = section;
+  d.name = name;
+  d.kind = ParamKind::kVector;
+  d.suffix = suffix;
+  d.unit = unit;
+  d.doc = doc;
+  d.element = std::move(elem);
+  return d;
+}
+
+ParamDef vec3(const char* section, const char* name, char suffix, const char* unit,
+              const char* doc, std::function<Eigen::Vector3d&(Scenario&)> ref) {
+  return vec(section, name, suffix, unit, doc,
+             [ref](Scenario& s, int i) { return &ref(s)[i]; });
+}
+
+ParamDef integer(const char* section, const char* name, const char* doc,
+                 std::function<int&(Scenario&)> ref) {
+  ParamDef d;
+  d.section = section;
+  d.name = name;
+  d.kind = ParamKind::kInt;
+  d.doc = doc;
+  const std::string key = d.key();
+  d.set_text = [ref, key](Scenario& s, const std::string& v) {
+    const long x = parse_int(key, v);
+    if (x < 1 || x > 1000000) {
+      throw ConfigError("config key '" + key + "' = " + trim(v) +
+                        " must be in [1, 1000000]");
+    }
+    ref(s) = static_cast<int>(x);
+  };
+  d.get_text = [ref](const Scenario& s) {
+    return std::to_string(ref(const_cast<Scenario&>(s)));
+  };
+  return d;
+}
+
+ParamDef boolean(const char* section, const char* name, const char* doc,
+                 std::function<bool&(Scenario&)> ref) {
+  ParamDef d;
+  d.section = section;
+  d.name = name;
+  d.kind = ParamKind::kBool;
+  d.doc = doc;
+  const std::string key = d.key();
+  d.set_text = [ref, key](Scenario& s, const std::string& v) {
+    ref(s) = parse_bool(key, v);
+  };
+  d.get_text = [ref](const Scenario& s) {
+    return ref(const_cast<Scenario&>(s)) ? std::string("true") : std::string("false");
+  };
+  return d;
+}
+
+template <class E>
+ParamDef choice(const char* section, const char* name, const char* doc,
+                std::vector<std::string> names, std::function<E&(Scenario&)> ref) {
+  ParamDef d;
+  d.section = section;
+  d.name = name;
+  d.kind = ParamKind::kChoice;
+  d.doc = doc;
+  d.choices = names;
+  const std::string key = d.key();
+  d.set_text = [ref, key, names](Scenario& s, const std::string& v) {
+    const std::string t = trim(v);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == t) {
+        ref(s) = static_cast<E>(i);
+        return;
+      }
+    }
+    std::string all;
+    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+    throw ConfigError("config key '" + key + "': unknown value '" + t +
+                      "' (valid: " + all + ")");
+  };
+  d.get_text = [ref, names](const Scenario& s) {
+    return names[static_cast<std::size_t>(ref(const_cast<Scenario&>(s)))];
+  };
+  return d;
+}
+
+const std::vector<std::string> kSwitchingNames{"tanh", "sign", "sat"};
+
+// Per-axis translational gain accessor: field 0 = M, 1 = L, 2 = K.
+double& trans_gain(Scenario& s, int axis, int field, int level) {
+  NestedSaturationAxis& a = s.translational.axis[static_cast<std::size_t>(axis)];
+  if (field == 0) return a.level[static_cast<std::size_t>(level)].M;
+  if (field == 1) return a.level[static_cast<std::size_t>(level)].L;
+  return a.k[static_cast<std::size_t>(level)];
+}
+
+bool axes_equal(const Scenario& s, int field) {
+  Scenario& m = const_cast<Scenario&>(s);
+  for (int a = 1; a < 3; ++a)
+    for (int l = 0; l < 3; ++l)
+      if (trans_gain(m, a, field, l) != trans_gain(m, 0, field, l)) return false;
+  return true;
+}
+
+std::vector<ParamDef> build() {
+  std::vector<ParamDef> P;
+  // [scenario]
+  P.push_back(choice<PlantKind>("scenario", "plant", "simulated plant", plant_names(),
+                                [](Scenario& s) -> PlantKind& { return s.plant; }));
+  P.push_back(choice<TrajectoryKind>(
+      "scenario", "trajectory", "reference trajectory (quadrotor)", trajectory_names(),
+      [](Scenario& s) -> TrajectoryKind& { return s.trajectory.kind; }));
+  P.push_back(real("scenario", "duration_s", "s", "simulated time",
+                   [](Scenario& s) -> double& { return s.sim.duration_s; }));
+  P.push_back(real("scenario", "controller_rate_hz", "Hz",
+                   "controller (zero-order hold) rate",
+                   [](Scenario& s) -> double& { return s.sim.controller_rate_hz; }));
+  P.push_back(integer("scenario", "substeps", "RK4 plant steps per control period",
+                      [](Scenario& s) -> int& { return s.sim.substeps; }));
+  P.push_back(real("scenario", "smc2_I", "1", "smc2 plant coefficient I (true value)",
+                   [](Scenario& s) -> double& { return s.sim.smc2_I; }));
+  P.push_back(integer("output", "trace_stride",
+                      "record every n-th control sample in traces",
+                      [](Scenario& s) -> int& { return s.sim.trace_stride; }));
+  // vehicle.preset is applied before any other key (see build_config).
+  {
+    ParamDef d;
+    d.section = "vehicle";
+    d.name = "preset";
+    d.kind = ParamKind::kChoice;
+    d.doc = "vehicle preset; sets the true plant and the nominal model";
+    d.choices = vehicle_preset_names();
+    d.set_text = [](Scenario& s, const std::string& v) {
+      const std::string t = trim(v);
+      VehicleParams p;
+      try {
+        p = vehicle_preset(t);
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(std::string("config key 'vehicle.preset': ") + e.what());
+      }
+      p.mixer = s.vehicle.mixer;
+      s.vehicle = p;
+      s.nominal.mass_kg = p.mass_kg;
+      s.nominal.inertia_kgm2 = p.inertia_kgm2;
+      s.vehicle_preset = t;
+    };
+    d.get_text = [](const Scenario& s) { return s.vehicle_preset; };
+    P.push_back(d);
+  }
+  // [vehicle] (true plant)
+  P.push_back(real("vehicle", "mass", "kg", "true mass",
+                   [](Scenario& s) -> double& { return s.vehicle.mass_kg; }));
+  const char* in[3] = {"inertia_xx", "inertia_yy", "inertia_zz"};
+  for (int i = 0; i < 3; ++i) {
+    P.push_back(real("vehicle", in[i], "kg m^2", "true principal inertia",
+                     [i](Scenario& s) -> double& { return s.vehicle.inertia_kgm2[i]; }));
+  }
+  const char* pr[3] = {"inertia_xy", "inertia_xz", "inertia_yz"};
+  for (int i = 0; i < 3; ++i) {
+    P.push_back(real("vehicle", pr[i], "kg m^2", "true product of inertia (3.22)",
+                     [i](Scenario& s) -> double& { return s.vehicle.products_kgm2[i]; }));
+  }
+  P.push_back(real("vehicle", "arm", "m", "rotor arm length l",
+                   [](Scenario& s) -> double& { return s.vehicle.arm_m; }));
+  P.push_back(real("vehicle", "yaw_moment_ratio", "m", "c_Q / c_T of the mixer",
+                   [](Scenario& s) -> double& { return s.vehicle.yaw_moment_ratio_m; }));
+  P.push_back(real("vehicle", "thrust_to_weight", "1",
+                   "rotor limit T_max = ratio m g / 4 (mixer)",
+                   [](Scenario& s) -> double& { return s.vehicle.thrust_to_weight; }));
+  P.push_back(boolean("vehicle", "mixer", "map the wrench through clipped rotor thrusts",
+                      [](Scenario& s) -> bool& { return s.vehicle.mixer; }));
+  // [nominal] (controller model)
+  P.push_back(real("nominal", "mass", "kg", "controller's nominal mass m0",
+                   [](Scenario& s) -> double& { return s.nominal.mass_kg; }));
+  for (int i = 0; i < 3; ++i) {
+    P.push_back(real("nominal", in[i], "kg m^2", "controller's nominal inertia J0",
+                     [i](Scenario& s) -> double& { return s.nominal.inertia_kgm2[i]; }));
+  }
+  // [initial]
+  P.push_back(vec3("initial", "position", 'x', "m", "initial position (NED)",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.initial.position_m; }));
+  P.push_back(
+      vec3("initial", "velocity", 'x', "m/s", "initial velocity (NED)",
+           [](Scenario& s) -> Eigen::Vector3d& { return s.initial.velocity_m_s; }));
+  P.push_back(vec3("initial", "euler", '1', "rad", "initial (phi, theta, psi)",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.initial.euler_rad; }));
+  {
+    ParamDef d =
+        vec3("initial", "omega", 'x', "rad/s",
+             "initial body rate: zero, reference or three numbers",
+             [](Scenario& s) -> Eigen::Vector3d& { return s.initial.omega_rad_s; });
+    d.kind = ParamKind::kOmega;
+    d.set_text = [](Scenario& s, const std::string& v) {
+      const std::string t = trim(v);
+      if (t == "zero") {
+        s.initial.omega_mode = OmegaInit::kZero;
+        s.initial.omega_rad_s.setZero();
+        return;
+      }
+      if (t == "reference") {
+        s.initial.omega_mode = OmegaInit::kReference;
+        return;
+      }
+      const auto items = split_list(t);
+      if (items.size() != 1 && items.size() != 3) {
+        throw ConfigError("config key 'initial.omega': '" + t +
+                          "' must be zero, reference, or 1 or 3 numbers");
+      }
+      for (int i = 0; i < 3; ++i) {
+        s.initial.omega_rad_s[i] =
+            parse_real("initial.omega", items[items.size() == 1 ? 0 : i]);
+      }
+      s.initial.omega_mode = OmegaInit::kValue;
+    };
+    d.get_text = [](const Scenario& s) -> std::string {
+      if (s.initial.omega_mode == OmegaInit::kZero) return "zero";
+      if (s.initial.omega_mode == OmegaInit::kReference) return "reference";
+      const auto& w = s.initial.omega_rad_s;
+      return format_real(w[0]) + ", " + format_real(w[1]) + ", " + format_real(w[2]);
+    };
+    P.push_back(d);
+  }
+  {
+    ParamDef d = vec3("initial", "x", '1', "1",
+                      "small-plant state: integrator3 (x1, x2, x3), smc2 (x, x')",
+                      [](Scenario& s) -> Eigen::Vector3d& { return s.initial.x; });
+    d.pad = true;
+    P.push_back(d);
+  }
+  // [reference]
+  P.push_back(vec3("reference", "attitude_amplitude", '1', "rad",
+                   "attitude plant: amplitudes a of a sin(w t) for (phi, theta, psi)",
+                   [](Scenario& s) -> Eigen::Vector3d& {
+                     return s.attitude_reference.amplitude_rad;
+                   }));
+  P.push_back(vec3("reference", "attitude_frequency", '1', "rad/s",
+                   "attitude plant: frequencies w of a sin(w t) for (phi, theta, psi)",
+                   [](Scenario& s) -> Eigen::Vector3d& {
+                     return s.attitude_reference.frequency_rad_s;
+                   }));
+  P.push_back(real("reference", "climb", "m",
+                   "climb height h of z_d = -h (1 - exp(-t/tau))",
+                   [](Scenario& s) -> double& { return s.trajectory.climb_m; }));
+  P.push_back(real("reference", "climb_tau", "s", "climb time constant tau",
+                   [](Scenario& s) -> double& { return s.trajectory.climb_tau_s; }));
+  P.push_back(real("reference", "ax", "m", "figure8 x amplitude / circle radius",
+                   [](Scenario& s) -> double& { return s.trajectory.ax_m; }));
+  P.push_back(real("reference", "ay", "m", "figure8 y amplitude",
+                   [](Scenario& s) -> double& { return s.trajectory.ay_m; }));
+  P.push_back(real("reference", "px", "s", "figure8 x period / circle period",
+                   [](Scenario& s) -> double& { return s.trajectory.px_s; }));
+  P.push_back(real("reference", "py", "s", "figure8 y period",
+                   [](Scenario& s) -> double& { return s.trajectory.py_s; }));
+  P.push_back(real("reference", "t0", "s",
+                   "start of the horizontal motion (figure8, circle)",
+                   [](Scenario& s) -> double& { return s.trajectory.t0_s; }));
+  P.push_back(real("reference", "yaw", "rad", "constant yaw reference psi_d",
+                   [](Scenario& s) -> double& { return s.trajectory.yaw_rad; }));
+  // [disturbance]
+  struct DistField {
+    const char* name;
+    const char* unit;
+    Eigen::Vector3d SinusoidalDisturbance::*member;
+  };
+  const DistField fields[4] = {
+      {"amplitude", "accel", &SinusoidalDisturbance::amplitude},
+      {"frequency", "rad/s", &SinusoidalDisturbance::frequency_rad_s},
+      {"phase", "rad", &SinusoidalDisturbance::phase_rad},
+      {"bias", "accel", &SinusoidalDisturbance::bias}};
+  static const std::string dnames[2][4] = {
+      {"force.amplitude", "force.frequency", "force.phase", "force.bias"},
+      {"torque.amplitude", "torque.frequency", "torque.phase", "torque.bias"}};
+  for (int ch = 0; ch < 2; ++ch) {
+    for (int f = 0; f < 4; ++f) {
+      auto member = fields[f].member;
+      P.push_back(
+          vec3("disturbance", dnames[ch][f].c_str(), 'x',
+               ch == 0 ? (f == 0 || f == 3 ? "m/s^2" : fields[f].unit)
+                       : (f == 0 || f == 3 ? "rad/s^2" : fields[f].unit),
+               ch == 0 ? "force disturbance a sin(w t + phi) + b per axis (inertial; "
+                         "small plants: input channel)"
+                       : "torque disturbance a sin(w t + phi) + b per body axis",
+               [ch, member](Scenario& s) -> Eigen::Vector3d& {
+                 return (ch == 0 ? s.disturbance.force : s.disturbance.torque).*member;
+               }));
+    }
+  }
+  // [gains.translational]
+  const char* tf[3] = {"M", "L", "K"};
+  const char* tdoc[3] = {"saturation levels M_i by level (all axes)",
+                         "linear-region bounds L_i by level (all axes)",
+                         "sliding-term magnitudes k_i by level (all axes; rteel)"};
+  for (int f = 0; f < 3; ++f) {
+    // Reads axis x; set_param_value() mirrors a write to every axis.
+    ParamDef d = vec("gains.translational", tf[f], '1', "m/s^2", tdoc[f],
+                     [f](Scenario& s, int l) { return &trans_gain(s, 0, f, l); });
+    d.print_if = [f](const Scenario& s) { return axes_equal(s, f); };
+    P.push_back(d);
+  }
+  static const std::string axkeys[3][3] = {
+      {"M_x", "M_y", "M_z"}, {"L_x", "L_y", "L_z"}, {"K_x", "K_y", "K_z"}};
+  for (int f = 0; f < 3; ++f) {
+    for (int a = 0; a < 3; ++a) {
+      ParamDef d = vec("gains.translational", axkeys[f][a].c_str(), '1', "m/s^2",
+                       "per-axis override of the level gains",
+                       [f, a](Scenario& s, int l) { return &trans_gain(s, a, f, l); });
+      d.print_if = [f](const Scenario& s) { return !axes_equal(s, f); };
+      P.push_back(d);
+    }
+  }
+  P.push_back(choice<SaturationKind>(
+      "gains.translational", "saturation", "saturation function: exp (5.8) or hard (5.7)",
+      {"exp", "hard"},
+      [](Scenario& s) -> SaturationKind& { return s.translational.saturation; }));
+  P.push_back(choice<SwitchingKind>(
+      "gains.translational", "switching", "switching function of the sliding terms",
+      kSwitchingNames,
+      [](Scenario& s) -> SwitchingKind& { return s.translational.switching.kind; }));
+  P.push_back(
+      real("gains.translational", "width", "m/s", "boundary-layer width of tanh/sat",
+           [](Scenario& s) -> double& { return s.translational.switching.width; }));
+  P.push_back(choice<InnerSign>(
+      "gains.translational", "inner_sign",
+      "sign of the inner sliding terms: theorem (correct) or as_printed (erratum 2)",
+      {"theorem", "as_printed"},
+      [](Scenario& s) -> InnerSign& { return s.translational.inner_sign; }));
+  // [gains.attitude]
+  P.push_back(vec3("gains.attitude", "lambda1", '1', "1/s",
+                   "integral gains Lambda1 by channel",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.attitude.lambda1; }));
+  P.push_back(vec3("gains.attitude", "lambda2", '1', "1/s", "gains Lambda2 by channel",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.attitude.lambda2; }));
+  P.push_back(vec3("gains.attitude", "lambda3", '1', "1/s", "gains Lambda3 by body axis",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.attitude.lambda3; }));
+  P.push_back(vec3("gains.attitude", "K", '1', "rad/s^2",
+                   "damping (abs), switching gain (sbs), initial K-hat (asbs1/2)",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.attitude.K; }));
+  P.push_back(real("gains.attitude", "gamma", "1", "adaptation rate",
+                   [](Scenario& s) -> double& { return s.attitude.gamma; }));
+  P.push_back(real("gains.attitude", "mu", "rad/s^2", "asbs2 lower bound of K-hat",
+                   [](Scenario& s) -> double& { return s.attitude.mu; }));
+  P.push_back(real("gains.attitude", "epsilon", "rad/s", "asbs2 boundary |z2| = epsilon",
+                   [](Scenario& s) -> double& { return s.attitude.epsilon; }));
+  P.push_back(choice<SwitchingKind>(
+      "gains.attitude", "switching", "switching function of the sliding terms",
+      kSwitchingNames,
+      [](Scenario& s) -> SwitchingKind& { return s.attitude.switching.kind; }));
+  P.push_back(real("gains.attitude", "width", "rad/s", "boundary-layer width of tanh/sat",
+                   [](Scenario& s) -> double& { return s.attitude.switching.width; }));
+  P.push_back(
+      boolean("gains.attitude", "model_compensation",
+              "sliding variants also subtract the nominal Coriolis term",
+              [](Scenario& s) -> bool& { return s.attitude.model_compensation; }));
+  P.push_back(real("gains.attitude", "filter_wn", "rad/s",
+                   "command filter natural frequency",
+                   [](Scenario& s) -> double& { return s.filter.wn_rad_s; }));
+  P.push_back(real("gains.attitude", "filter_zeta", "1", "command filter damping ratio",
+                   [](Scenario& s) -> double& { return s.filter.zeta; }));
+  // [gains.smc]
+  P.push_back(real("gains.smc", "lambda", "1/s", "sliding surface slope (lambda1 of sbs)",
+                   [](Scenario& s) -> double& { return s.smc.lambda; }));
+  P.push_back(real("gains.smc", "lambda2", "1/s", "lambda2 of sbs1",
+                   [](Scenario& s) -> double& { return s.smc.lambda2; }));
+  P.push_back(real("gains.smc", "K", "1",
+                   "switching gain (smc, sbs), initial K-hat (asmc)",
+                   [](Scenario& s) -> double& { return s.smc.K; }));
+  P.push_back(real("gains.smc", "gamma", "1", "adaptation rate",
+                   [](Scenario& s) -> double& { return s.smc.gamma; }));
+  P.push_back(real("gains.smc", "mu", "1", "asmc2 lower bound of K-hat",
+                   [](Scenario& s) -> double& { return s.smc.mu; }));
+  P.push_back(real("gains.smc", "epsilon", "1", "asmc2 boundary |s| = epsilon",
+                   [](Scenario& s) -> double& { return s.smc.epsilon; }));
+  P.push_back(choice<SwitchingKind>(
+      "gains.smc", "switching", "switching function", kSwitchingNames,
+      [](Scenario& s) -> SwitchingKind& { return s.smc.switching.kind; }));
+  P.push_back(real("gains.smc", "width", "1", "boundary-layer width (tanh(s/width))",
+                   [](Scenario& s) -> double& { return s.smc.switching.width; }));
+  // [fail], [metrics]
+  P.push_back(real("fail", "position_m", "m",
+                   "diverged when the tracking error exceeds this",
+                   [](Scenario& s) -> double& { return s.fail.position_m; }));
+  P.push_back(real("fail", "rate_rad_s", "rad/s", "diverged when |w|_inf exceeds this",
+                   [](Scenario& s) -> double& { return s.fail.rate_rad_s; }));
+  P.push_back(real("metrics", "tail_fraction", "1", "tail window of pos_tail_max",
+                   [](Scenario& s) -> double& { return s.metrics.tail_fraction; }));
+  P.push_back(real("metrics", "settle_tol_m", "m", "tolerance of settle_time_s",
+                   [](Scenario& s) -> double& { return s.metrics.settle_tol_m; }));
+  return P;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+}  // namespace
+
+const std::vector<ParamDef>& scenario_params() {
+  static const std::vector<ParamDef> p = build();
+  return p;
+}
+
+std::string ParamRef::name() const {
+  if (element < 0) return def->key();
+  return def->key() + "_" + suffix_of(def->suffix, element);
+}
+
+std::optional<ParamRef> find_param(const std::string& key) {
+  const auto& P = scenario_params();
+  for (const auto& d : P) {
+    if (d.key() == key) return ParamRef{&d, -1};
+  }
+  const auto us = key.rfind('_');
+  if (us == std::string::npos || us + 2 != key.size()) return std::nullopt;
+  const std::string base = key.substr(0, us);
+  const char sfx = key.back();
+  for (const auto& d : P) {
+    if (d.key() != base || !(d.kind == ParamKind::kVector || d.kind == ParamKind::kOmega))
+      continue;
+    for (int i = 0; i < 3; ++i) {
+      if (suffix_of(d.suffix, i)[0] == sfx) return ParamRef{&d, i};
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> all_param_spellings() {
+  std::vector<std::string> out;
+  for (const auto& d : scenario_params()) {
+    out.push_back(d.key());
+    if (d.kind == ParamKind::kVector || d.kind == ParamKind::kOmega) {
+      for (int i = 0; i < 3; ++i) out.push_back(d.key() + "_" + suffix_of(d.suffix, i));
+    }
+  }
+  return out;
+}
+
+std::string nearest(const std::string& key, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t bd = static_cast<std::size_t>(-1);
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(key, c);
+    if (d < bd) {
+      bd = d;
+      best = c;
+    }
+  }
+  // Accept suggestions within roughly a third of the key's length.
+  if (bd > std::max<std::size_t>(3, key.size() / 3)) return "";
+  return best;
+}
+
+void set_param(Scenario& sc, const ParamRef& ref, const std::string& value) {
+  const ParamDef& d = *ref.def;
+  if (!d.numeric() && !(d.kind == ParamKind::kOmega && ref.element >= 0)) {
+    d.set_text(sc, value);
+    return;
+  }
+  const std::string key = ref.name();
+  const auto items = split_list(value);
+  if (ref.element >= 0 || d.kind == ParamKind::kReal) {
+    if (items.size() != 1) {
+      throw ConfigError("config key '" + key + "': '" + trim(value) +
+                        "' must be a single number");
+    }
+    set_param_value(sc, ref, std::max(ref.element, 0), parse_real(key, items[0]));
+    return;
+  }
+  const bool ok = items.size() == 1 || items.size() == 3 || (d.pad && items.size() == 2);
+  if (!ok) {
+    throw ConfigError("config key '" + key + "': '" + trim(value) + "' has " +
+                      std::to_string(items.size()) +
+                      " values; expected 1 (fills every entry) or 3");
+  }
+  for (int i = 0; i < 3; ++i) {
+    double v = 0.0;
+    if (items.size() == 1) {
+      v = parse_real(key, items[0]);
+    } else if (i < static_cast<int>(items.size())) {
+      v = parse_real(key, items[static_cast<std::size_t>(i)]);
+    }
+    set_param_value(sc, ref, i, v);
+  }
+}
+
+double get_param(const Scenario& sc, const ParamRef& ref, int element) {
+  return *ref.def->element(const_cast<Scenario&>(sc), element);
+}
+
+void set_param_value(Scenario& sc, const ParamRef& ref, int element, double v) {
+  const ParamDef& d = *ref.def;
+  *d.element(sc, element) = v;
+  if (d.section == "gains.translational" &&
+      (d.name == "M" || d.name == "L" || d.name == "K")) {
+    const int f = d.name == "M" ? 0 : (d.name == "L" ? 1 : 2);
+    for (int a = 1; a < 3; ++a) trans_gain(sc, a, f, element) = v;
+  }
+  if (d.kind == ParamKind::kOmega) sc.initial.omega_mode = OmegaInit::kValue;
+}
+
+std::string scenario_to_ini(const Scenario& sc) {
+  std::ostringstream os;
+  std::string section;
+  for (const auto& d : scenario_params()) {
+    if (d.print_if && !d.print_if(sc)) continue;
+    if (d.section != section) {
+      section = d.section;
+      os << (os.tellp() > 0 ? "\n" : "") << "[" << section << "]\n";
+    }
+    os << d.name << " = ";
+    if (d.kind == ParamKind::kReal) {
+      os << format_real(*d.element(const_cast<Scenario&>(sc), 0));
+    } else if (d.kind == ParamKind::kVector) {
+      for (int i = 0; i < 3; ++i) {
+        os << (i ? ", " : "") << format_real(*d.element(const_cast<Scenario&>(sc), i));
+      }
+    } else {
+      os << d.get_text(sc);
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace quadmc

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest binary per layer: tests/<layer>/*_test.cpp.
+set(QUADMC_TEST_LAYERS math model control sim study io cli)
+foreach(layer ${QUADMC_TEST_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(NOT layer_sources)
+    continue()
+  endif()
+  add_executable(${layer}_tests ${layer_sources})
+  target_link_libraries(${layer}_tests PRIVATE quadmc_core GTest::gtest GTest::gtest_main)
+  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${layer}_tests PRIVATE
+    QUADMC_EXE="$<TARGET_FILE:quadmc>"
+    QUADMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(layer STREQUAL "cli")
+    add_dependencies(${layer}_tests quadmc)
+  endif()
+  gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endforeach()

@@ -1,0 +1,57 @@
+#pragma once
+// Test helper: runs a shell command, capturing exit code, stdout and stderr.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace quadmc::test {
+
+struct CommandResult {
+  int code{-1};
+  std::string out, err;
+};
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs `cmd` through /bin/sh in `dir`.
+inline CommandResult run_command(const std::string& cmd, const std::string& dir) {
+  const std::string o = dir + "/.stdout", e = dir + "/.stderr";
+  const std::string full = "cd '" + dir + "' && " + cmd + " >'" + o + "' 2>'" + e + "'";
+  const int st = std::system(full.c_str());
+  CommandResult r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = slurp(o);
+  r.err = slurp(e);
+  std::filesystem::remove(o);
+  std::filesystem::remove(e);
+  return r;
+}
+
+/// A fresh temporary directory removed at scope exit.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    char tmpl[] = "/tmp/quadmc_test_XXXXXX";
+    path = ::mkdtemp(tmpl);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  std::string file(const std::string& name) const { return path + "/" + name; }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(file(name)) << text;
+  }
+};
+
+inline std::string exe() { return std::string("'") + QUADMC_EXE + "'"; }
+
+}  // namespace quadmc::test
