@@ -20,15 +20,36 @@ namespace {
 std::string default_variant(PlantKind p) {
   switch (p) {
     case PlantKind::kQuadrotor:
-      return "teel+bs";
+      return "rteel+bs";
     case PlantKind::kIntegrator3:
-      return "teel";
+      return "rteel";
     case PlantKind::kAttitude:
       return "bs";
     case PlantKind::kSmc2:
       return "smc";
   }
   return "";
+}
+
+// Tracking error at the last trace row: |p - p_d| (quadrotor), |x1| (small plants),
+// |euler - euler_ref| (attitude plant).
+double final_error(const Trace& tr) {
+  auto last = [&](const char* name) -> const double* {
+    const TraceColumn* c = tr.find(name);
+    return c && !c->data.empty() ? c->data.data() + c->data.size() - c->width : nullptr;
+  };
+  if (const double* p = last("position")) {
+    const double* r = last("position_ref");
+    return std::sqrt(std::pow(p[0] - r[0], 2) + std::pow(p[1] - r[1], 2) +
+                     std::pow(p[2] - r[2], 2));
+  }
+  if (const double* x = last("x")) return std::fabs(x[0]);
+  if (const double* e = last("euler")) {
+    const double* r = last("euler_ref");
+    return std::sqrt(std::pow(e[0] - r[0], 2) + std::pow(e[1] - r[1], 2) +
+                     std::pow(e[2] - r[2], 2));
+  }
+  return NAN;
 }
 
 }  // namespace
@@ -77,10 +98,10 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
   } catch (const ConfigError& e) {
     throw CliError{kExitInvalid, e.what()};
   }
-  if (cfg.scenario.plant != PlantKind::kQuadrotor) {
-    throw CliError{kExitInvalid,
-                   "scenario.plant = " + plant_name(cfg.scenario.plant) +
-                       ": only the quadrotor plant is available in this build"};
+  if (cfg.scenario.plant == PlantKind::kAttitude ||
+      cfg.scenario.plant == PlantKind::kSmc2) {
+    throw CliError{kExitInvalid, "scenario.plant = " + plant_name(cfg.scenario.plant) +
+                                     ": not available in this build yet"};
   }
   if (variant.empty()) {
     variant = cfg.study.variants.empty() ? default_variant(cfg.scenario.plant)
@@ -109,17 +130,7 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
   }
   if (!quiet) {
     const MetricValues& m = r.metrics;
-    double final_err = NAN;
-    if (const TraceColumn* p = trace.find("position"); p && !p->data.empty()) {
-      const TraceColumn* pr = trace.find("position_ref");
-      const std::size_t n = p->data.size();
-      double s2 = 0;
-      for (int i = 0; i < 3; ++i) {
-        const double d = p->data[n - 3 + i] - pr->data[n - 3 + i];
-        s2 += d * d;
-      }
-      final_err = std::sqrt(s2);
-    }
+    const double final_err = final_error(trace);
     std::printf(
         "%s on %s: status %s%s%s, pos_rms %.4g, pos_tail_max %.4g, final error %.3g; "
         "%llu steps in %.3f s -> %s\n",

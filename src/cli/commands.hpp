@@ -5,5 +5,6 @@ namespace quadmc::cli {
 
 int cmd_simulate(int argc, char** argv, int argc0, char** argv0);
 int cmd_list(int argc, char** argv);
+int cmd_check(int argc, char** argv);
 
 }  // namespace quadmc::cli

@@ -16,6 +16,10 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  simulate [CONFIG.ini] --variant V [--set k=v]... --out FILE   one simulation\n"
+    "  check CONFIG.ini [--set k=v]...                             validate, report "
+    "theory\n"
+    "                                                             conditions on the "
+    "gains\n"
     "  list                                                       plants, variants, "
     "keys\n"
     "\n"
@@ -49,6 +53,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "simulate") return cmd_simulate(sub_argc, sub_argv, argc, argv);
     if (cmd == "list") return cmd_list(sub_argc, sub_argv);
+    if (cmd == "check") return cmd_check(sub_argc, sub_argv);
   } catch (const CliError& e) {
     print_error(cmd, e.message);
     return e.code;

@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include "quadmc/sim/integrator3_loop.hpp"
 #include "quadmc/sim/quadrotor_loop.hpp"
 
 namespace quadmc {
@@ -34,6 +35,10 @@ SimulationResult dispatch(const Scenario& sc, const Variant& v, Trace* trace) {
                  ? dispatch_quadrotor<TranslationalLaw::kTeel>(sc, v.attitude, trace)
                  : dispatch_quadrotor<TranslationalLaw::kRobustTeel>(sc, v.attitude,
                                                                      trace);
+    case PlantKind::kIntegrator3:
+      return v.translational == TranslationalLaw::kTeel
+                 ? run_integrator3<TranslationalLaw::kTeel>(sc, trace)
+                 : run_integrator3<TranslationalLaw::kRobustTeel>(sc, trace);
     default:
       throw std::logic_error("plant " + plant_name(sc.plant) + " is not implemented yet");
   }
