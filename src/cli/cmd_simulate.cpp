@@ -20,11 +20,11 @@ namespace {
 std::string default_variant(PlantKind p) {
   switch (p) {
     case PlantKind::kQuadrotor:
-      return "rteel+bs";
+      return "rteel+asbs2";
     case PlantKind::kIntegrator3:
       return "rteel";
     case PlantKind::kAttitude:
-      return "bs";
+      return "asbs2";
     case PlantKind::kSmc2:
       return "smc";
   }
@@ -97,11 +97,6 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
     cfg = load_config(config, sets);
   } catch (const ConfigError& e) {
     throw CliError{kExitInvalid, e.what()};
-  }
-  if (cfg.scenario.plant == PlantKind::kAttitude ||
-      cfg.scenario.plant == PlantKind::kSmc2) {
-    throw CliError{kExitInvalid, "scenario.plant = " + plant_name(cfg.scenario.plant) +
-                                     ": not available in this build yet"};
   }
   if (variant.empty()) {
     variant = cfg.study.variants.empty() ? default_variant(cfg.scenario.plant)

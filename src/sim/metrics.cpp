@@ -111,7 +111,7 @@ void MetricAccumulator::observe(const StepObservation& o) {
   n_nu_sat_ += o.nu_saturated ? 1 : 0;
   if (!std::isnan(o.gain.x())) {
     gain_last_ = o.gain;
-    gain_max_ = gain_max_.cwiseMax(o.gain);
+    for (int i = 0; i < 3; ++i) gain_max_[i] = std::fmax(gain_max_[i], o.gain[i]);
     gain_sum_ += o.gain;
     ++n_gain_;
   }
@@ -155,7 +155,9 @@ MetricValues MetricAccumulator::finish(Status status, double fail_time_s) const 
   set(Metric::kNuSatFraction, n_nu_sat_ / n);
   if (n_gain_ > 0) {
     set3(Metric::kGainFinal, gain_last_);
-    set3(Metric::kGainMax, gain_max_);
+    Eigen::Vector3d gmax = gain_max_;
+    for (int i = 0; i < 3; ++i) gmax[i] = std::isnan(gain_last_[i]) ? NAN : gmax[i];
+    set3(Metric::kGainMax, gmax);
     set3(Metric::kGainMean, gain_sum_ / static_cast<double>(n_gain_));
   }
   if (std::isfinite(r33_min_)) set(Metric::kR33Min, r33_min_);

@@ -2,8 +2,10 @@
 
 #include <exception>
 
+#include "quadmc/sim/attitude_loop.hpp"
 #include "quadmc/sim/integrator3_loop.hpp"
 #include "quadmc/sim/quadrotor_loop.hpp"
+#include "quadmc/sim/smc2_loop.hpp"
 
 namespace quadmc {
 
@@ -26,6 +28,38 @@ SimulationResult dispatch_quadrotor(const Scenario& sc, AttitudeLaw a, Trace* tr
   throw std::logic_error("unhandled attitude law");
 }
 
+SimulationResult dispatch_attitude(const Scenario& sc, AttitudeLaw a, Trace* trace) {
+  switch (a) {
+    case AttitudeLaw::kBs:
+      return run_attitude<AttitudeLaw::kBs>(sc, trace);
+    case AttitudeLaw::kAbs:
+      return run_attitude<AttitudeLaw::kAbs>(sc, trace);
+    case AttitudeLaw::kSbs:
+      return run_attitude<AttitudeLaw::kSbs>(sc, trace);
+    case AttitudeLaw::kAsbs1:
+      return run_attitude<AttitudeLaw::kAsbs1>(sc, trace);
+    case AttitudeLaw::kAsbs2:
+      return run_attitude<AttitudeLaw::kAsbs2>(sc, trace);
+  }
+  throw std::logic_error("unhandled attitude law");
+}
+
+SimulationResult dispatch_smc2(const Scenario& sc, SmcLaw l, Trace* trace) {
+  switch (l) {
+    case SmcLaw::kSmc:
+      return run_smc2<SmcLaw::kSmc>(sc, trace);
+    case SmcLaw::kAsmc1:
+      return run_smc2<SmcLaw::kAsmc1>(sc, trace);
+    case SmcLaw::kAsmc2:
+      return run_smc2<SmcLaw::kAsmc2>(sc, trace);
+    case SmcLaw::kSbs1:
+      return run_smc2<SmcLaw::kSbs1>(sc, trace);
+    case SmcLaw::kSbs2:
+      return run_smc2<SmcLaw::kSbs2>(sc, trace);
+  }
+  throw std::logic_error("unhandled smc law");
+}
+
 SimulationResult dispatch(const Scenario& sc, const Variant& v, Trace* trace) {
   if (v.plant != sc.plant)
     throw std::logic_error("variant plant differs from scenario plant");
@@ -39,9 +73,12 @@ SimulationResult dispatch(const Scenario& sc, const Variant& v, Trace* trace) {
       return v.translational == TranslationalLaw::kTeel
                  ? run_integrator3<TranslationalLaw::kTeel>(sc, trace)
                  : run_integrator3<TranslationalLaw::kRobustTeel>(sc, trace);
-    default:
-      throw std::logic_error("plant " + plant_name(sc.plant) + " is not implemented yet");
+    case PlantKind::kAttitude:
+      return dispatch_attitude(sc, v.attitude, trace);
+    case PlantKind::kSmc2:
+      return dispatch_smc2(sc, v.smc, trace);
   }
+  throw std::logic_error("unhandled plant");
 }
 
 }  // namespace

@@ -31,28 +31,57 @@ struct QuadrotorInput {
   Eigen::Vector3d torque_dist{0.0, 0.0, 0.0};  ///< Delta_tau [rad/s^2], body.
 };
 
+/// Quaternion rate q' = 1/2 q (x) (0, w) for coefficients (x, y, z, w) at `q` [1/s],
+/// written to `out` (4 values, same order). Allocation free.
+inline void quaternion_rate(const double* q, const Eigen::Vector3d& w, double* out) {
+  const Eigen::Vector3d qv(q[0], q[1], q[2]);
+  const double qw = q[3];
+  const Eigen::Vector3d dqv = 0.5 * (qw * w + qv.cross(w));
+  out[0] = dqv.x();
+  out[1] = dqv.y();
+  out[2] = dqv.z();
+  out[3] = -0.5 * qv.dot(w);
+}
+
+/// Body angular acceleration w' = J^-1 (tau - w x J w) + Delta_tau [rad/s^2].
+inline Eigen::Vector3d angular_acceleration(const QuadrotorModel& m,
+                                            const Eigen::Vector3d& w,
+                                            const Eigen::Vector3d& tau,
+                                            const Eigen::Vector3d& torque_dist) {
+  return m.J_inv * (tau - w.cross(m.J * w)) + torque_dist;
+}
+
 /// Time derivative of the plant state. Allocation free; inline for the integrator.
 inline QuadrotorState::Vector quadrotor_derivative(const QuadrotorModel& m,
                                                    const QuadrotorState::Vector& x,
                                                    const QuadrotorInput& u) {
-  const Eigen::Map<const Eigen::Quaterniond> q(x.data() + 6);
+  const double qx = x[6], qy = x[7], qz = x[8], qw = x[9];
   const Eigen::Vector3d w = x.segment<3>(10);
   // Third column of R(q) (unit quaternion): b3 = R e3.
-  const double qx = q.x(), qy = q.y(), qz = q.z(), qw = q.w();
   const Eigen::Vector3d b3(2.0 * (qx * qz + qw * qy), 2.0 * (qy * qz - qw * qx),
                            1.0 - 2.0 * (qx * qx + qy * qy));
   QuadrotorState::Vector xd;
   xd.segment<3>(0) = x.segment<3>(3);
   xd.segment<3>(3) = -(u.thrust_n / m.mass_kg) * b3 + u.force_dist;
   xd[5] += kGravity;
-  // q_dot = 1/2 q (x) (0, w): vector part 1/2 (qw w + qv x w), scalar -1/2 qv . w.
-  const Eigen::Vector3d qv(qx, qy, qz);
-  const Eigen::Vector3d dqv = 0.5 * (qw * w + qv.cross(w));
-  xd[6] = dqv.x();
-  xd[7] = dqv.y();
-  xd[8] = dqv.z();
-  xd[9] = -0.5 * qv.dot(w);
-  xd.segment<3>(10) = m.J_inv * (u.torque_nm - w.cross(m.J * w)) + u.torque_dist;
+  quaternion_rate(x.data() + 6, w, xd.data() + 6);
+  xd.segment<3>(10) = angular_acceleration(m, w, u.torque_nm, u.torque_dist);
+  return xd;
+}
+
+/// State of the rotational dynamics alone (`attitude` plant): quaternion coefficients
+/// (x, y, z, w) (0..3) and w_B [rad/s] (4..6).
+using RotationalState = Eigen::Matrix<double, 7, 1>;
+
+/// Time derivative of the rotational dynamics alone.
+inline RotationalState rotational_derivative(const QuadrotorModel& m,
+                                             const RotationalState& x,
+                                             const Eigen::Vector3d& tau,
+                                             const Eigen::Vector3d& torque_dist) {
+  const Eigen::Vector3d w = x.segment<3>(4);
+  RotationalState xd;
+  quaternion_rate(x.data(), w, xd.data());
+  xd.segment<3>(4) = angular_acceleration(m, w, tau, torque_dist);
   return xd;
 }
 
