@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "quadmc/io/simulation_writer.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/runner.hpp"
 
 namespace po = boost::program_options;
 
@@ -64,6 +65,7 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
       "present).\n"
       "\noptions");
   std::string config, variant, out;
+  long sample = -1;
   std::vector<std::string> sets;
   bool quiet = false;
   desc.add_options()                                                          //
@@ -72,6 +74,8 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
       ("set", po::value(&sets)->composing(),
        "override a config key: section.key=value")               //
       ("out,o", po::value(&out), "output HDF5 file (required)")  //
+      ("sample,s", po::value(&sample),
+       "replay sample i of the study CONFIG exactly (same sampled values as in run)")  //
       ("quiet,q", po::bool_switch(&quiet), "no result line on stdout");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&config));
@@ -113,7 +117,26 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
   Trace trace;
   trace.stride = cfg.scenario.sim.trace_stride;
   const auto t0 = std::chrono::steady_clock::now();
-  const SimulationResult r = simulate(cfg.scenario, v, &trace);
+  SimulationResult r;
+  if (vm.count("sample")) {
+    // Replay: the scenario of sample i is a pure function of (config, seed, i, sampler).
+    StudyPlan plan;
+    try {
+      if (cfg.study.variants.empty()) cfg.study.variants = {v.name};
+      plan = make_plan(cfg);
+    } catch (const std::invalid_argument& e) {
+      throw CliError{kExitInvalid, e.what()};
+    }
+    if (sample < 0 || static_cast<std::uint64_t>(sample) >= plan.n_samples) {
+      throw CliError{kExitInvalid,
+                     "--sample " + std::to_string(sample) + " is outside [0, " +
+                         std::to_string(plan.n_samples) + ") (study.samples)"};
+    }
+    const SampleGenerator gen(plan);
+    r = run_sample(gen, static_cast<std::uint64_t>(sample), v, &trace);
+  } else {
+    r = simulate(cfg.scenario, v, &trace);
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

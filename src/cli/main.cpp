@@ -15,6 +15,9 @@ const char* kUsage =
     "usage: quadmc <command> [options]\n"
     "\n"
     "commands:\n"
+    "  run STUDY.ini [--samples N] [--threads T] [--out FILE] [--resume]   Monte Carlo "
+    "study\n"
+    "  summarize FILE.h5 [--metric M]... [--csv]                  per-variant table\n"
     "  simulate [CONFIG.ini] --variant V [--set k=v]... --out FILE   one simulation\n"
     "  check CONFIG.ini [--set k=v]...                             validate, report "
     "theory\n"
@@ -54,6 +57,8 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return cmd_simulate(sub_argc, sub_argv, argc, argv);
     if (cmd == "list") return cmd_list(sub_argc, sub_argv);
     if (cmd == "check") return cmd_check(sub_argc, sub_argv);
+    if (cmd == "run") return cmd_run(sub_argc, sub_argv, argc, argv);
+    if (cmd == "summarize") return cmd_summarize(sub_argc, sub_argv);
   } catch (const CliError& e) {
     print_error(cmd, e.message);
     return e.code;

@@ -276,6 +276,111 @@ std::vector<std::string> members(const H5::Group& g) {
   return out;
 }
 
+H5::DataSet create_filled(const H5::Group& g, const std::string& name,
+                          const H5::DataType& type, std::size_t rows, std::size_t cols,
+                          const void* fill, std::size_t chunk_rows) {
+  try {
+    const int rank = cols == 0 ? 1 : 2;
+    const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
+    const hsize_t chunk[2] = {
+        static_cast<hsize_t>(std::max<std::size_t>(1, std::min(rows, chunk_rows))),
+        dims[1]};
+    H5::DSetCreatPropList p;
+    if (rows > 0) {
+      p.setChunk(rank, chunk);
+      p.setShuffle();
+      p.setDeflate(4);
+    }
+    p.setFillValue(type, fill);
+    p.setFillTime(H5D_FILL_TIME_ALLOC);
+    return g.createDataSet(name, type, H5::DataSpace(rank, dims), p);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot create dataset '" + name + "'");
+  }
+}
+
+void write_rows(const H5::DataSet& ds, const H5::DataType& type, std::size_t row0,
+                std::size_t n, std::size_t cols, const void* data) {
+  if (n == 0) return;
+  try {
+    const int rank = cols == 0 ? 1 : 2;
+    H5::DataSpace fs = ds.getSpace();
+    const hsize_t start[2] = {static_cast<hsize_t>(row0), 0};
+    const hsize_t count[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(cols)};
+    fs.selectHyperslab(H5S_SELECT_SET, count, start);
+    H5::DataSpace ms(rank, count);
+    ds.write(data, type, ms, fs);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset rows");
+  }
+}
+
+H5::DataSet create_strings(const H5::Group& g, const std::string& name, std::size_t rows,
+                           std::size_t chunk_rows) {
+  try {
+    const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    const hsize_t dims[1] = {static_cast<hsize_t>(rows)};
+    H5::DSetCreatPropList p;
+    if (rows > 0) {
+      const hsize_t chunk[1] = {
+          static_cast<hsize_t>(std::max<std::size_t>(1, std::min(rows, chunk_rows)))};
+      p.setChunk(1, chunk);
+      p.setDeflate(4);
+    }
+    return g.createDataSet(name, type, H5::DataSpace(1, dims), p);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot create dataset '" + name + "'");
+  }
+}
+
+void write_strings(const H5::DataSet& ds, std::size_t row0,
+                   const std::vector<std::string>& v, std::size_t first, std::size_t n) {
+  if (n == 0) return;
+  try {
+    std::vector<const char*> ptr(n);
+    for (std::size_t k = 0; k < n; ++k) ptr[k] = v[first + k].c_str();
+    const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    H5::DataSpace fs = ds.getSpace();
+    const hsize_t start[1] = {static_cast<hsize_t>(row0)};
+    const hsize_t count[1] = {static_cast<hsize_t>(n)};
+    fs.selectHyperslab(H5S_SELECT_SET, count, start);
+    H5::DataSpace ms(1, count);
+    ds.write(ptr.data(), type, ms, fs);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write strings");
+  }
+}
+
+std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
+  try {
+    H5::DataSet ds = g.openDataSet(name);
+    hsize_t n = 0;
+    ds.getSpace().getSimpleExtentDims(&n);
+    std::vector<char*> ptr(static_cast<std::size_t>(n), nullptr);
+    const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    if (n > 0) ds.read(ptr.data(), type);
+    std::vector<std::string> out(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (ptr[k]) out[k] = ptr[k];
+    }
+    if (n > 0) {
+      H5::DataSpace ms(1, &n);
+      H5Dvlen_reclaim(type.getId(), ms.getId(), H5P_DEFAULT, ptr.data());
+    }
+    return out;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot read dataset '" + name + "'");
+  }
+}
+
+void remove_if_exists(const H5::Group& g, const std::string& name) {
+  try {
+    if (g.nameExists(name)) g.unlink(name);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot remove '" + name + "'");
+  }
+}
+
 ExtendibleDataset ExtendibleDataset::create(const H5::Group& g, const std::string& name,
                                             const H5::PredType& type, std::size_t cols,
                                             std::size_t chunk_rows) {

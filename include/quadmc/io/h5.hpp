@@ -70,6 +70,23 @@ H5::DataSet write_scalar(const H5::Group& g, const std::string& name, double v);
 H5::DataSet write_scalar_uint8(const H5::Group& g, const std::string& name,
                                std::uint8_t v);
 
+/// Creates a chunked, compressed dataset of rows x cols (cols = 0: 1-D) elements of
+/// `type`, every element initialised to `*fill` (so unwritten rows read as the fill).
+H5::DataSet create_filled(const H5::Group& g, const std::string& name,
+                          const H5::DataType& type, std::size_t rows, std::size_t cols,
+                          const void* fill, std::size_t chunk_rows);
+/// Writes rows [row0, row0 + n) of a dataset created by create_filled.
+void write_rows(const H5::DataSet& ds, const H5::DataType& type, std::size_t row0,
+                std::size_t n, std::size_t cols, const void* data);
+/// Variable-length string datasets (1-D).
+H5::DataSet create_strings(const H5::Group& g, const std::string& name, std::size_t rows,
+                           std::size_t chunk_rows);
+void write_strings(const H5::DataSet& ds, std::size_t row0,
+                   const std::vector<std::string>& v, std::size_t first, std::size_t n);
+std::vector<std::string> read_strings(const H5::Group& g, const std::string& name);
+/// Deletes a link if present.
+void remove_if_exists(const H5::Group& g, const std::string& name);
+
 /// Reads a dataset of doubles (any rank); dims receives its shape.
 std::vector<double> read_doubles(const H5::Group& g, const std::string& name,
                                  std::vector<hsize_t>* dims = nullptr);

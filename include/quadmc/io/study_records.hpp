@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// HDF5 compound records of a study file's summary table and paired comparisons, shared
+/// by the writer and the reader so the layout is defined once.
+
+#include <H5Cpp.h>
+
+#include <cstdint>
+#include <string>
+
+#include "quadmc/study/statistics.hpp"
+
+namespace quadmc {
+
+/// One row of /variants/<v>/summary.
+struct SummaryRecord {
+  char metric[40];
+  std::uint64_t n_ok;
+  double mean, std, min, p05, p25, p50, p75, p95, p99, max, mean_ci_lo, mean_ci_hi;
+};
+
+/// The scalar /comparison/<v>/<m>.
+struct ComparisonRecord {
+  std::uint64_t n;
+  double median_diff, ci_lo, ci_hi, win_rate, wilcoxon_p;
+};
+
+/// HDF5 types of the records.
+H5::CompType summary_record_type();
+H5::CompType comparison_record_type();
+
+/// Conversions.
+SummaryRecord to_record(const std::string& metric, const Summary& s);
+Summary from_record(const SummaryRecord& r);
+ComparisonRecord to_record(const PairedComparison& c);
+PairedComparison from_record(const ComparisonRecord& r);
+
+}  // namespace quadmc

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// HDF5 file of a `quadmc run` study (contract: DESIGN section 10):
+///   /                               provenance + seed, sampler, n_samples, throughput,
+///                                   plant, study_name, variants, reference, complete
+///   /samples/index, /samples/seed   uint64 (N)
+///   /samples/<parameter>            float64 (N), every sampled parameter by config name
+///   /variants/<v>/status            uint8 (N), 255 = not run (yet)
+///   /variants/<v>/metrics/<m>       float64 (N) or (N x 3)
+///   /variants/<v>/messages          string (N), failure detail
+///   /variants/<v>/summary           compound table (metric, n_ok, mean, ..., mean_ci_hi)
+///   /variants/<v>/failures          attrs: counts per status, failure_rate, Wilson CI;
+///                                   datasets sample, status, message of failed samples
+///   /comparison/<v>/<m>             paired vs reference: n, median_diff, ci_lo, ci_hi,
+///                                   win_rate, wilcoxon_p
+///   /traces/<v>/<sample>/...        time series of the first study.traces samples
+/// Result rows are written block by block in sample order and flushed, so a crash loses
+/// at most the block in flight; `complete` is 1 only after the summaries are written.
+/// Single-threaded use only.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadmc/io/h5.hpp"
+#include "quadmc/io/provenance.hpp"
+#include "quadmc/sim/trace.hpp"
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/study_plan.hpp"
+
+namespace quadmc {
+
+/// Work and time spent by one `run` invocation.
+struct Throughput {
+  double wall_time_s{0.0};
+  double cpu_time_s{0.0};
+  std::uint64_t sim_steps{0};
+  std::uint64_t simulations{0};
+  double simulated_s{0.0};
+};
+
+/// Writer of one study file.
+class StudyWriter {
+ public:
+  /// Creates `path` (truncating): provenance, /samples, and all-not-run result datasets.
+  static StudyWriter create(const std::string& path, const StudyPlan& plan,
+                            const SampleGenerator& gen, const Provenance& prov);
+  /// Opens `path` to finish an interrupted study: checks that it was written by the same
+  /// resolved config (throws ConfigError naming the difference otherwise) and loads the
+  /// results done so far into `results`.
+  static StudyWriter resume(const std::string& path, const StudyPlan& plan,
+                            StudyResults& results);
+
+  /// Writes result rows [i0, i1) of every variant and flushes.
+  void write_block(const StudyResults& r, std::uint64_t i0, std::uint64_t i1);
+  /// Writes the traces of sample i (one per variant; empty traces are skipped).
+  void write_traces(std::uint64_t i, const std::vector<Trace>& per_variant);
+  /// Adds this invocation's throughput to the file's totals; when `complete`, writes
+  /// summaries, failures and comparisons and sets complete = 1. Flushes.
+  void finish(const StudyResults& r, const Throughput& t, bool complete);
+
+ private:
+  StudyWriter(h5::File f, const StudyPlan& plan) : file_(std::move(f)), plan_(&plan) {}
+  void open_datasets();
+  h5::File file_;
+  const StudyPlan* plan_;
+  struct VariantSets {
+    H5::DataSet status, messages;
+    std::vector<std::pair<H5::DataSet, int>> metrics;  // dataset, metric id
+  };
+  std::vector<VariantSets> sets_;
+};
+
+}  // namespace quadmc

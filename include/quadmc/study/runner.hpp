@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Parallel execution of a study: every variant on every sample (paired, common random
+/// numbers), OpenMP over (sample, variant) work items with dynamic scheduling, in blocks
+/// of samples so that results are handed to the writer in sample order regardless of
+/// scheduling. No exception escapes the parallel region: a failure becomes a status.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "quadmc/sim/simulation_result.hpp"
+#include "quadmc/sim/trace.hpp"
+#include "quadmc/study/study_plan.hpp"
+
+namespace quadmc {
+
+/// Results of one variant over all samples (row i = sample i).
+struct VariantResults {
+  std::vector<std::uint8_t> status;   ///< N, Status codes (255 = not run yet)
+  std::vector<double> metrics;        ///< N x kMetricSlots, row-major
+  std::vector<std::string> messages;  ///< N, failure detail (empty when none)
+  const double* row(std::uint64_t i) const { return metrics.data() + i * kMetricSlots; }
+};
+
+/// Results of a study, plus the work done in this process.
+struct StudyResults {
+  std::vector<VariantResults> variants;  ///< by plan variant index
+  std::uint64_t sim_steps{0};            ///< closed-loop steps simulated (this process)
+  std::uint64_t simulations{0};          ///< simulations run (this process)
+  double simulated_s{0.0};               ///< simulated seconds (this process)
+  /// Allocates N rows per variant, all `not_run`.
+  void reset(std::size_t n_variants, std::uint64_t n_samples);
+};
+
+/// Execution options.
+struct RunnerOptions {
+  int threads{1};                    ///< OpenMP threads (>= 1)
+  std::uint64_t block_samples{256};  ///< samples per block (results flushed per block)
+  const std::atomic<bool>* cancel{nullptr};  ///< set (e.g. by SIGINT) to stop early
+  /// Called from the calling thread, at most every ~0.2 s: (done, total) simulations.
+  std::function<void(std::uint64_t, std::uint64_t)> progress;
+  /// Testing aid: behave as if interrupted once this many simulations are done (0:
+  /// never).
+  std::uint64_t stop_after{0};
+  /// Called after each block [i0, i1) with its traces (sample -> per-variant trace).
+  std::function<void(std::uint64_t, std::uint64_t,
+                     std::map<std::uint64_t, std::vector<Trace>>&)>
+      on_block;
+};
+
+/// Runs every (sample, variant) whose status is `not_run`, in blocks of samples.
+/// Samples i < plan.config.study.traces are traced. Returns true when all work is done,
+/// false when cancelled (unfinished items stay `not_run`).
+bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
+               const RunnerOptions& opt);
+
+/// Runs sample i with variant v exactly as run_study does (used by `simulate --sample`).
+SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, const Variant& v,
+                            Trace* trace);
+
+}  // namespace quadmc

@@ -1,0 +1,144 @@
+#pragma once
+/// @file
+/// Statistics of a Monte Carlo study (DESIGN section 10: `/variants/<v>/summary`,
+/// `/variants/<v>/failures`, `/comparison/<v>/<m>`): descriptive summaries, binomial
+/// confidence intervals, paired comparisons against the reference variant and rank
+/// correlation.
+///
+/// Every function here is pure: it reads only its arguments, keeps no state and is safe
+/// to call concurrently from any number of threads. Results are deterministic; the
+/// bootstrap of compare_paired() uses its own generator (not `<random>` distributions),
+/// so it is bit-identical across standard libraries and platforms. Functions throw
+/// `std::invalid_argument` when a stated precondition is violated.
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace quadmc {
+
+/// Quantile with linear interpolation between order statistics (numpy's default
+/// `linear` method, Hyndman-Fan type 7): with `h = (n - 1) p`, `j = floor(h)` and
+/// `g = h - j`, the result is `x[j] + g (x[j+1] - x[j])`, evaluated like numpy's
+/// monotone two-sided lerp (finite inputs give numpy's value bit for bit; `g == 0`
+/// returns `x[j]` exactly).
+///
+/// @param sorted values sorted ascending; non-empty, no NaN (sortedness is not checked).
+/// @param p probability in [0, 1] (dimensionless).
+/// @return the p-quantile, in the units of `sorted`.
+/// @throws std::invalid_argument if `sorted` is empty or `p` is NaN or outside [0, 1].
+/// Thread safety: pure, reentrant.
+double quantile_sorted(const std::vector<double>& sorted, double p);
+
+/// Descriptive summary of one metric over the successful samples of a variant (one row
+/// of the `/variants/<v>/summary` table). All fields except `n` are in the metric's
+/// units. With `n == 0` every floating field is NaN; `mean_ci_*` bound the Student-t
+/// 95 % confidence interval of the mean (NaN if n < 2).
+struct Summary {
+  std::size_t n{0};        ///< number of values summarized
+  double mean{NAN};        ///< arithmetic mean (compensated sum, in sorted order)
+  double std{NAN};         ///< sample standard deviation (divisor n - 1); NaN if n < 2
+  double min{NAN};         ///< smallest value
+  double p05{NAN};         ///< 5 % quantile (type 7, see quantile_sorted())
+  double p25{NAN};         ///< 25 % quantile
+  double p50{NAN};         ///< median
+  double p75{NAN};         ///< 75 % quantile
+  double p95{NAN};         ///< 95 % quantile
+  double p99{NAN};         ///< 99 % quantile
+  double max{NAN};         ///< largest value
+  double mean_ci_lo{NAN};  ///< lower bound of the 95 % CI of the mean
+  double mean_ci_hi{NAN};  ///< upper bound of the 95 % CI of the mean
+};
+
+/// Summarizes `values`: mean, sample standard deviation, min/max, quantiles 5, 25, 50,
+/// 75, 95, 99 % (type 7) and the Student-t 95 % confidence interval of the mean,
+/// `mean ± t(0.975, n-1) std / sqrt(n)` (Boost.Math `students_t` quantile).
+///
+/// The values are sorted first, so the result does not depend on their order, bit for
+/// bit.
+///
+/// @param values the metric over the successful samples; the caller removes NaNs
+///        (±infinity is accepted and propagates). May be empty.
+/// @return the summary; `n == 0` gives all-NaN fields, `n == 1` NaN `std` and CI.
+/// @throws std::invalid_argument if any value is NaN.
+/// Thread safety: pure, reentrant.
+Summary summarize(std::vector<double> values);
+
+/// A closed interval `[lo, hi]`; NaN bounds when undefined.
+struct Interval {
+  double lo{NAN};  ///< lower bound
+  double hi{NAN};  ///< upper bound
+};
+
+/// Two-sided Wilson score interval for a binomial proportion `k / n` (e.g. a failure
+/// rate): `(k + z²/2 ± z sqrt(k (n - k) / n + z²/4)) / (n + z²)`, clamped to [0, 1];
+/// `lo` is exactly 0 when `k == 0` and `hi` exactly 1 when `k == n`.
+///
+/// @param k number of successes (e.g. failed samples), `k <= n`.
+/// @param n number of trials; `n == 0` gives `{0, 1}`.
+/// @param z standard-normal quantile of the confidence level (finite, >= 0); the
+///        default is the 97.5 % quantile, i.e. a 95 % interval.
+/// @return the interval (proportions, dimensionless).
+/// @throws std::invalid_argument if `k > n` or `z` is negative or not finite.
+/// Thread safety: pure, reentrant.
+Interval wilson_interval(std::size_t k, std::size_t n, double z = 1.959963984540054);
+
+/// Paired comparison of a variant against the reference variant on the same samples
+/// (one `/comparison/<v>/<m>` entry). Differences are `d_i = a_i - ref_i`, in the
+/// metric's units; a lower metric is better. `[ci_lo, ci_hi]` is the percentile
+/// bootstrap 95 % CI of median(d).
+struct PairedComparison {
+  std::size_t n{0};         ///< number of complete pairs
+  double median_diff{NAN};  ///< median of d (as quantile_sorted() at p = 0.5)
+  double ci_lo{NAN};        ///< lower bound of the bootstrap CI of median(d)
+  double ci_hi{NAN};        ///< upper bound of the bootstrap CI of median(d)
+  double win_rate{NAN};     ///< fraction of pairs with a_i < ref_i, ties counting 1/2
+  double wilcoxon_p{NAN};   ///< two-sided Wilcoxon signed-rank p-value
+};
+
+/// Compares `a` (a variant's metric) with `ref` (the reference's metric) per sample.
+///
+/// - Pairs where `a_i`, `ref_i` or `d_i` is NaN (the last only for `inf - inf`) are
+///   dropped first; `n` counts the remaining, complete pairs.
+/// - `median_diff = median(d)`.
+/// - `[ci_lo, ci_hi]`: percentile bootstrap: `n_boot` resamples of d with
+///   replacement, the median of each, and the type-7 2.5 % and 97.5 % quantiles of
+///   those medians. The generator is xoshiro256** seeded through splitmix64 from
+///   `seed`, with Lemire's unbiased bounded-integer method; resampling draws from d
+///   sorted ascending, so the result depends only on the multiset of pairs and `seed`
+///   and is bit-identical across compilers, standard libraries and platforms.
+/// - `win_rate = (#{a_i < ref_i} + #{a_i == ref_i} / 2) / n`.
+/// - `wilcoxon_p`: two-sided Wilcoxon signed-rank test of median(d) = 0. Zero
+///   differences are dropped (Wilcoxon's method) and |d| ranked with average ranks for
+///   ties. With m <= 50 nonzero differences and no ties among |d|, the exact null
+///   distribution of W+ (dynamic programming over rank sums) gives
+///   `p = min(1, 2 min(P(W+ <= w), P(W+ >= w)))`. Otherwise the normal approximation
+///   with tie-corrected variance `m(m+1)(2m+1)/24 - Σ(t³ - t)/48` and continuity
+///   correction: `z = max(0, |w - m(m+1)/4| - 0.5) / sd`, `p = min(1, 2 (1 - Φ(z)))`.
+///   If every d is zero, `p = 1`.
+///
+/// With `n == 0` every floating field is NaN.
+///
+/// @param a the variant's metric per sample.
+/// @param ref the reference's metric per sample; same length as `a`.
+/// @param seed bootstrap seed (any value).
+/// @param n_boot number of bootstrap resamples, >= 1. Cost is O(n_boot · n).
+/// @throws std::invalid_argument if the lengths differ or `n_boot < 1`.
+/// Thread safety: pure, reentrant.
+PairedComparison compare_paired(const std::vector<double>& a,
+                                const std::vector<double>& ref, std::uint64_t seed,
+                                int n_boot = 2000);
+
+/// Spearman rank correlation of `x` and `y`: the Pearson correlation of their ranks,
+/// with average ranks for ties. Pairs with a NaN on either side are dropped first.
+///
+/// @param x first variable (any units).
+/// @param y second variable; same length as `x`.
+/// @return the correlation in [-1, 1]; NaN if fewer than 3 complete pairs remain or
+///         either variable is constant over them.
+/// @throws std::invalid_argument if the lengths differ.
+/// Thread safety: pure, reentrant.
+double spearman(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace quadmc

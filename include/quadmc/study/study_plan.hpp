@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// A study plan: the resolved config, the parsed variants, the sampled parameters with
+/// their distributions, and the sampler. Sample i's scenario is a pure function of
+/// (config, seed, i, sampler): independent of threads, shards and scheduling.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadmc/sim/scenario.hpp"
+#include "quadmc/sim/variant.hpp"
+#include "quadmc/study/config.hpp"
+#include "quadmc/study/distribution.hpp"
+#include "quadmc/study/sampler.hpp"
+
+namespace quadmc {
+
+/// One scalar sampled dimension (a vector key contributes three).
+struct SampledParam {
+  ParamRef ref;       ///< the key
+  int element{0};     ///< element of a vector key (0 for scalars)
+  std::string name;   ///< dataset name under /samples, e.g. "vehicle.mass"
+  Distribution dist;  ///< its distribution
+};
+
+/// Everything needed to generate and run the samples of a study.
+struct StudyPlan {
+  Config config;                     ///< resolved configuration (nominal scenario)
+  std::vector<Variant> variants;     ///< in config order
+  std::size_t reference{0};          ///< index of the reference variant
+  std::vector<SampledParam> params;  ///< sampled dimensions, in config order
+  SamplerKind sampler_kind{SamplerKind::kRandom};
+  std::uint64_t n_samples{0};
+  std::uint64_t seed{1};
+};
+
+/// Builds the plan; throws ConfigError for unknown variants, a bad reference, a bad
+/// distribution (message names the key) or a parameter sampled twice.
+StudyPlan make_plan(const Config& cfg);
+
+/// Generates sample values of a plan. Holds the sampler (O(N dims) for lhs/sobol).
+class SampleGenerator {
+ public:
+  explicit SampleGenerator(const StudyPlan& plan);
+  /// Sampled values of sample i (one per plan.params entry). Thread safe.
+  std::vector<double> values(std::uint64_t i) const;
+  /// Scenario of sample i with the given values applied (not validated).
+  Scenario scenario(const std::vector<double>& values) const;
+  /// Convenience: scenario of sample i.
+  Scenario scenario(std::uint64_t i) const { return scenario(values(i)); }
+  /// Per-sample generator seed (replayable), stored in /samples/seed.
+  std::uint64_t seed_of(std::uint64_t i) const { return sample_seed(plan_->seed, i); }
+
+ private:
+  const StudyPlan* plan_;
+  Sampler sampler_;
+};
+
+}  // namespace quadmc

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Per-variant statistics of a study: failure counts with the Wilson interval, summary
+/// rows of every applicable metric over the successful samples (NaNs and failed samples
+/// excluded, so a NaN never reaches a summary row), and paired comparisons against the
+/// reference variant on the samples where both succeeded.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadmc/sim/metrics.hpp"
+#include "quadmc/sim/scenario.hpp"
+#include "quadmc/study/statistics.hpp"
+
+namespace quadmc {
+
+/// One scalar metric column (a width-3 metric gives three: name_x, name_y, name_z).
+struct MetricColumn {
+  std::string name;  ///< e.g. "pos_rms", "gain_final_y"
+  Metric metric;     ///< the metric
+  int slot;          ///< index into MetricValues
+};
+
+/// Applicable metric columns of a plant (all metrics incl. fail_time_s).
+std::vector<MetricColumn> metric_columns(PlantKind p);
+/// Columns that get summary rows and comparisons (fail_time_s excluded).
+std::vector<MetricColumn> summary_columns(PlantKind p);
+
+/// Failure statistics of one variant.
+struct FailureStats {
+  std::array<std::uint64_t, 7> counts{};  ///< by kAllStatuses order (ok ... not_run)
+  std::uint64_t n_run{0};                 ///< samples simulated (status != not_run)
+  double failure_rate{NAN};               ///< (n_run - ok) / n_run
+  Interval ci;                            ///< Wilson 95 % interval of failure_rate
+};
+
+/// A summary row of one metric column.
+struct SummaryRow {
+  std::string metric;
+  Summary s;
+};
+
+/// A paired comparison row of one metric column.
+struct ComparisonRow {
+  std::string metric;
+  PairedComparison c;
+};
+
+/// Failure statistics from statuses.
+FailureStats failure_stats(const std::uint8_t* status, std::uint64_t n);
+
+/// Summary rows over successful samples; columns with fewer than 2 finite values are
+/// omitted (their names are appended to `omitted`).
+std::vector<SummaryRow> summary_rows(PlantKind p, const std::uint8_t* status,
+                                     const double* metrics, std::uint64_t n,
+                                     std::vector<std::string>* omitted);
+
+/// Paired comparisons of a variant against the reference (both ok, both finite).
+/// The bootstrap seed derives from `seed` and the column, so results are reproducible.
+std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* status,
+                                           const double* metrics,
+                                           const std::uint8_t* ref_status,
+                                           const double* ref_metrics, std::uint64_t n,
+                                           std::uint64_t seed);
+
+}  // namespace quadmc

@@ -1,0 +1,175 @@
+// quadmc summarize: the per-variant table of a study file, paired against the reference.
+
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "quadmc/io/study_reader.hpp"
+
+namespace po = boost::program_options;
+
+namespace quadmc::cli {
+
+namespace {
+
+std::string fmt(double v, const char* f = "%.4g") {
+  if (std::isnan(v)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+const SummaryRow* find_row(const StudyFileSummary::Variant& v, const std::string& m) {
+  for (const auto& r : v.summary)
+    if (r.metric == m) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+int cmd_summarize(int argc, char** argv) {
+  po::options_description desc(
+      "usage: quadmc summarize FILE.h5 [--metric M]... [--csv]\n"
+      "\nPer-variant table of a `quadmc run` file: samples ok, failure rate with its "
+      "Wilson\n"
+      "95% interval, median and p95 of the chosen metrics, and the paired difference to "
+      "the\n"
+      "reference variant (median with bootstrap 95% CI, win rate, Wilcoxon "
+      "p).\n\noptions");
+  std::string file;
+  std::vector<std::string> metrics;
+  bool csv = false;
+  desc.add_options()("help,h", "show this help")(
+      "metric,m", po::value(&metrics)->composing(),
+      "metric to show (repeatable; default pos_rms and pos_tail_max; gain_final etc. "
+      "expand to their _x/_y/_z columns)")("csv", po::bool_switch(&csv),
+                                           "comma-separated output for spreadsheets");
+  po::options_description hidden;
+  hidden.add_options()("file", po::value(&file));
+  po::options_description all;
+  all.add(desc).add(hidden);
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw CliError{kExitInvalid,
+                   std::string(e.what()) + " (see quadmc summarize --help)"};
+  }
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return kExitOk;
+  }
+  if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
+  if (!file_exists(file)) throw CliError{kExitInvalid, "'" + file + "' does not exist"};
+  StudyFileSummary s;
+  try {
+    s = read_study_summary(file);
+  } catch (const std::exception& e) {
+    throw CliError{kExitInvalid, e.what()};
+  }
+  if (!s.complete) {
+    throw CliError{kExitInvalid,
+                   "'" + file +
+                       "' is an incomplete study (interrupted or still running); "
+                       "finish it with quadmc run STUDY.ini --resume --out " +
+                       file};
+  }
+  // Resolve the metric columns.
+  if (metrics.empty()) metrics = {"pos_rms", "pos_tail_max"};
+  const std::vector<MetricColumn> known = summary_columns(parse_plant(s.plant));
+  std::vector<std::string> cols;
+  for (const auto& m : metrics) {
+    bool found = false;
+    for (const auto& c : known) {
+      if (c.name == m ||
+          (c.name.rfind(m + "_", 0) == 0 && c.name.size() == m.size() + 2)) {
+        cols.push_back(c.name);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string all_names;
+      for (const auto& c : known) all_names += (all_names.empty() ? "" : ", ") + c.name;
+      throw CliError{kExitInvalid, "--metric '" + m + "' is not a metric of plant " +
+                                       s.plant + " (known: " + all_names + ")"};
+    }
+  }
+
+  if (csv) {
+    std::printf(
+        "variant,metric,n_ok,failure_rate,failure_ci_lo,failure_ci_hi,median,p95,mean,"
+        "diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p\n");
+    for (std::size_t k = 0; k < s.variants.size(); ++k) {
+      const auto& v = s.v[k];
+      for (const auto& c : cols) {
+        const SummaryRow* r = find_row(v, c);
+        const auto it = v.comparison.find(c);
+        const PairedComparison pc =
+            it == v.comparison.end() ? PairedComparison{} : it->second;
+        std::printf(
+            "%s,%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
+            "17g\n",
+            s.variants[k].c_str(), c.c_str(), r ? r->s.n : 0, v.failures.failure_rate,
+            v.failures.ci.lo, v.failures.ci.hi, r ? r->s.p50 : NAN, r ? r->s.p95 : NAN,
+            r ? r->s.mean : NAN, pc.median_diff, pc.ci_lo, pc.ci_hi, pc.win_rate,
+            pc.wilcoxon_p);
+      }
+    }
+    return kExitOk;
+  }
+
+  std::printf("study %s: %llu samples (%s sampler, seed %llu), plant %s, reference %s\n",
+              s.name.c_str(), static_cast<unsigned long long>(s.n_samples),
+              s.sampler.c_str(), static_cast<unsigned long long>(s.seed), s.plant.c_str(),
+              s.reference.c_str());
+  std::printf("%llu simulations, %.3g closed-loop steps, wall %.1f s, CPU %.1f s\n\n",
+              static_cast<unsigned long long>(s.simulations),
+              static_cast<double>(s.sim_steps), s.wall_time_s, s.cpu_time_s);
+  std::printf("%-14s %6s %6s %8s %10s %8s %9s %6s  %-22s\n", "variant", "runs", "ok",
+              "diverged", "overturned", "singular", "nonfinite", "error",
+              "failure rate [95% CI]");
+  for (std::size_t k = 0; k < s.variants.size(); ++k) {
+    const FailureStats& f = s.v[k].failures;
+    std::printf("%-14s %6llu %6llu %8llu %10llu %8llu %9llu %6llu  %s [%s, %s]\n",
+                s.variants[k].c_str(), static_cast<unsigned long long>(f.n_run),
+                static_cast<unsigned long long>(f.counts[0]),
+                static_cast<unsigned long long>(f.counts[1]),
+                static_cast<unsigned long long>(f.counts[2]),
+                static_cast<unsigned long long>(f.counts[3]),
+                static_cast<unsigned long long>(f.counts[4]),
+                static_cast<unsigned long long>(f.counts[5]),
+                fmt(f.failure_rate, "%.3f").c_str(), fmt(f.ci.lo, "%.3f").c_str(),
+                fmt(f.ci.hi, "%.3f").c_str());
+  }
+  for (const auto& c : cols) {
+    std::printf("\n%s (successful samples; difference = variant - %s, paired)\n",
+                c.c_str(), s.reference.c_str());
+    std::printf("%-14s %6s %11s %11s %11s   %-32s %6s %9s\n", "variant", "n_ok", "median",
+                "p95", "mean", "median difference [95% CI]", "win", "Wilcoxon p");
+    for (std::size_t k = 0; k < s.variants.size(); ++k) {
+      const auto& v = s.v[k];
+      const SummaryRow* r = find_row(v, c);
+      std::string diff = s.variants[k] == s.reference ? "(reference)" : "-";
+      std::string win = "", p = "";
+      if (const auto it = v.comparison.find(c); it != v.comparison.end()) {
+        const PairedComparison& pc = it->second;
+        diff = fmt(pc.median_diff) + " [" + fmt(pc.ci_lo) + ", " + fmt(pc.ci_hi) + "]";
+        win = fmt(pc.win_rate, "%.2f");
+        p = fmt(pc.wilcoxon_p, "%.2g");
+      }
+      std::printf("%-14s %6zu %11s %11s %11s   %-32s %6s %9s\n", s.variants[k].c_str(),
+                  r ? r->s.n : 0, r ? fmt(r->s.p50).c_str() : "-",
+                  r ? fmt(r->s.p95).c_str() : "-", r ? fmt(r->s.mean).c_str() : "-",
+                  diff.c_str(), win.c_str(), p.c_str());
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace quadmc::cli

@@ -1,0 +1,94 @@
+#include "quadmc/io/study_records.hpp"
+
+#include <cstring>
+
+namespace quadmc {
+
+H5::CompType summary_record_type() {
+  H5::CompType t(sizeof(SummaryRecord));
+  t.insertMember("metric", HOFFSET(SummaryRecord, metric),
+                 H5::StrType(H5::PredType::C_S1, 40));
+  t.insertMember("n_ok", HOFFSET(SummaryRecord, n_ok), H5::PredType::NATIVE_UINT64);
+#define QUADMC_FIELD(f) \
+  t.insertMember(#f, HOFFSET(SummaryRecord, f), H5::PredType::NATIVE_DOUBLE)
+  QUADMC_FIELD(mean);
+  QUADMC_FIELD(std);
+  QUADMC_FIELD(min);
+  QUADMC_FIELD(p05);
+  QUADMC_FIELD(p25);
+  QUADMC_FIELD(p50);
+  QUADMC_FIELD(p75);
+  QUADMC_FIELD(p95);
+  QUADMC_FIELD(p99);
+  QUADMC_FIELD(max);
+  QUADMC_FIELD(mean_ci_lo);
+  QUADMC_FIELD(mean_ci_hi);
+#undef QUADMC_FIELD
+  return t;
+}
+
+H5::CompType comparison_record_type() {
+  H5::CompType t(sizeof(ComparisonRecord));
+  t.insertMember("n", HOFFSET(ComparisonRecord, n), H5::PredType::NATIVE_UINT64);
+#define QUADMC_FIELD(f) \
+  t.insertMember(#f, HOFFSET(ComparisonRecord, f), H5::PredType::NATIVE_DOUBLE)
+  QUADMC_FIELD(median_diff);
+  QUADMC_FIELD(ci_lo);
+  QUADMC_FIELD(ci_hi);
+  QUADMC_FIELD(win_rate);
+  QUADMC_FIELD(wilcoxon_p);
+#undef QUADMC_FIELD
+  return t;
+}
+
+SummaryRecord to_record(const std::string& metric, const Summary& s) {
+  SummaryRecord x{};
+  std::strncpy(x.metric, metric.c_str(), sizeof x.metric - 1);
+  x.n_ok = s.n;
+  x.mean = s.mean;
+  x.std = s.std;
+  x.min = s.min;
+  x.p05 = s.p05;
+  x.p25 = s.p25;
+  x.p50 = s.p50;
+  x.p75 = s.p75;
+  x.p95 = s.p95;
+  x.p99 = s.p99;
+  x.max = s.max;
+  x.mean_ci_lo = s.mean_ci_lo;
+  x.mean_ci_hi = s.mean_ci_hi;
+  return x;
+}
+
+Summary from_record(const SummaryRecord& r) {
+  Summary x;
+  x.n = static_cast<std::size_t>(r.n_ok);
+  x.mean = r.mean;
+  x.std = r.std;
+  x.min = r.min;
+  x.p05 = r.p05;
+  x.p25 = r.p25;
+  x.p50 = r.p50;
+  x.p75 = r.p75;
+  x.p95 = r.p95;
+  x.p99 = r.p99;
+  x.max = r.max;
+  x.mean_ci_lo = r.mean_ci_lo;
+  x.mean_ci_hi = r.mean_ci_hi;
+  return x;
+}
+
+ComparisonRecord to_record(const PairedComparison& c) {
+  return {c.n, c.median_diff, c.ci_lo, c.ci_hi, c.win_rate, c.wilcoxon_p};
+}
+
+PairedComparison from_record(const ComparisonRecord& r) {
+  return {static_cast<std::size_t>(r.n),
+          r.median_diff,
+          r.ci_lo,
+          r.ci_hi,
+          r.win_rate,
+          r.wilcoxon_p};
+}
+
+}  // namespace quadmc

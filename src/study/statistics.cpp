@@ -1,0 +1,349 @@
+#include "quadmc/study/statistics.hpp"
+
+#include <algorithm>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+#include <boost/math/policies/policy.hpp>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace quadmc {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Evaluate Boost.Math in double precision only, so the results do not depend on the width
+// of long double on the platform.
+using DoublePolicy =
+    boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+
+// numpy's `_lerp`: a + t (b - a), evaluated from the nearer end so that it is monotone
+// and exact at t = 0 and t = 1. The early returns keep infinite but equal or zero-weight
+// neighbours from producing inf * 0 = NaN.
+double lerp(double a, double b, double t) {
+  if (t == 0.0 || a == b) return a;
+  const double diff = b - a;
+  return t >= 0.5 ? b - diff * (1.0 - t) : a + diff * t;
+}
+
+// Median of `buf` (reorders it); equal to quantile_sorted(sorted(buf), 0.5) bit for bit.
+double median_inplace(std::vector<double>& buf) {
+  const std::size_t n = buf.size();
+  const std::size_t upper = n / 2;
+  std::nth_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(upper),
+                   buf.end());
+  const double hi = buf[upper];
+  if (n % 2 == 1) return hi;
+  const double lo =
+      *std::max_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(upper));
+  return lerp(lo, hi, 0.5);
+}
+
+// Neumaier's compensated sum.
+double compensated_sum(const std::vector<double>& v) {
+  double sum = 0.0, c = 0.0;
+  for (double x : v) {
+    const double t = sum + x;
+    if (std::fabs(sum) >= std::fabs(x)) {
+      c += (sum - t) + x;
+    } else {
+      c += (x - t) + sum;
+    }
+    sum = t;
+  }
+  return sum + c;
+}
+
+// Average ranks (1-based) of `v` (no NaN); `tie_sizes` receives the size of every group
+// of equal values that has more than one member.
+std::vector<double> average_ranks(const std::vector<double>& v,
+                                  std::vector<std::size_t>* tie_sizes = nullptr) {
+  const std::size_t n = v.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&v](std::size_t i, std::size_t j) { return v[i] < v[j]; });
+  std::vector<double> ranks(n);
+  std::size_t i = 0;
+  while (i < n) {
+    std::size_t j = i + 1;
+    while (j < n && v[order[j]] == v[order[i]]) ++j;
+    // Positions i+1 .. j (1-based) share their average rank.
+    const double r = 0.5 * static_cast<double>(i + 1 + j);
+    for (std::size_t k = i; k < j; ++k) ranks[order[k]] = r;
+    if (tie_sizes != nullptr && j - i > 1) tie_sizes->push_back(j - i);
+    i = j;
+  }
+  return ranks;
+}
+
+// Bootstrap generator: xoshiro256** (Blackman & Vigna), state filled by splitmix64.
+class Xoshiro256StarStar {
+ public:
+  explicit Xoshiro256StarStar(std::uint64_t seed) {
+    std::uint64_t x = seed;
+    for (auto& s : s_) s = splitmix64(x);
+  }
+
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+
+  // Uniform integer in [0, range), range >= 1 (Lemire 2019, "Fast random integer
+  // generation in an interval"; unbiased, with rejection).
+  std::uint64_t bounded(std::uint64_t range) {
+    std::uint64_t hi, lo;
+    mul128(next(), range, hi, lo);
+    if (lo < range) {
+      const std::uint64_t threshold = (0 - range) % range;
+      while (lo < threshold) mul128(next(), range, hi, lo);
+    }
+    return hi;
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+  static std::uint64_t splitmix64(std::uint64_t& x) {
+    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+
+  // Full 64 x 64 -> 128-bit product without compiler extensions.
+  static void mul128(std::uint64_t a, std::uint64_t b, std::uint64_t& hi,
+                     std::uint64_t& lo) {
+    constexpr std::uint64_t kMask = 0xffffffffULL;
+    const std::uint64_t a0 = a & kMask, a1 = a >> 32;
+    const std::uint64_t b0 = b & kMask, b1 = b >> 32;
+    const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const std::uint64_t mid = (p00 >> 32) + (p01 & kMask) + (p10 & kMask);
+    hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    lo = (mid << 32) | (p00 & kMask);
+  }
+
+  std::uint64_t s_[4];
+};
+
+// Two-sided Wilcoxon signed-rank p-value of the differences `d` (no NaN).
+double wilcoxon_signed_rank_p(const std::vector<double>& d) {
+  std::vector<double> mag;
+  std::vector<bool> positive;
+  for (double x : d) {
+    if (x == 0.0) continue;  // Wilcoxon's method: zero differences are dropped
+    mag.push_back(std::fabs(x));
+    positive.push_back(x > 0.0);
+  }
+  const std::size_t m = mag.size();
+  if (m == 0) return 1.0;
+
+  std::vector<std::size_t> ties;
+  const std::vector<double> ranks = average_ranks(mag, &ties);
+  double w_plus = 0.0;  // ranks are multiples of 1/2: this sum is exact
+  for (std::size_t i = 0; i < m; ++i) {
+    if (positive[i]) w_plus += ranks[i];
+  }
+
+  if (m <= 50 && ties.empty()) {
+    // Exact null distribution: count[s] = number of subsets of {1..m} with rank sum s.
+    // The counts are at most 2^50, exact in uint64.
+    const std::size_t total = m * (m + 1) / 2;
+    std::vector<std::uint64_t> count(total + 1, 0);
+    count[0] = 1;
+    for (std::size_t k = 1; k <= m; ++k) {
+      for (std::size_t s = k * (k + 1) / 2; s >= k; --s) count[s] += count[s - k];
+    }
+    const auto w = static_cast<std::size_t>(w_plus);  // an integer without ties
+    std::uint64_t le = 0, ge = 0;
+    for (std::size_t s = 0; s <= total; ++s) {
+      if (s <= w) le += count[s];
+      if (s >= w) ge += count[s];
+    }
+    // 2 min(le, ge) <= 2^51 converts exactly; the scaling by 2^-m is exact too.
+    const double p =
+        std::ldexp(2.0 * static_cast<double>(std::min(le, ge)), -static_cast<int>(m));
+    return std::min(1.0, p);
+  }
+
+  const double md = static_cast<double>(m);
+  double tie_term = 0.0;
+  for (std::size_t t : ties) {
+    const double td = static_cast<double>(t);
+    tie_term += td * td * td - td;
+  }
+  const double mean = md * (md + 1.0) / 4.0;
+  const double var = md * (md + 1.0) * (2.0 * md + 1.0) / 24.0 - tie_term / 48.0;
+  const double z = std::max(0.0, std::fabs(w_plus - mean) - 0.5) / std::sqrt(var);
+  const boost::math::normal_distribution<double, DoublePolicy> normal(0.0, 1.0);
+  const double p = 2.0 * boost::math::cdf(boost::math::complement(normal, z));
+  return std::min(1.0, p);
+}
+
+}  // namespace
+
+double quantile_sorted(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) {
+    throw std::invalid_argument("quantile_sorted: empty input");
+  }
+  if (!(p >= 0.0 && p <= 1.0)) {
+    throw std::invalid_argument("quantile_sorted: p = " + std::to_string(p) +
+                                " is outside [0, 1]");
+  }
+  const std::size_t n = sorted.size();
+  const double h = static_cast<double>(n - 1) * p;
+  const double j = std::floor(h);
+  const auto lo = static_cast<std::size_t>(j);
+  const std::size_t hi = std::min(lo + 1, n - 1);
+  return lerp(sorted[lo], sorted[hi], h - j);
+}
+
+Summary summarize(std::vector<double> values) {
+  Summary s;
+  s.n = values.size();
+  if (s.n == 0) return s;
+  if (std::any_of(values.begin(), values.end(), [](double v) { return std::isnan(v); })) {
+    throw std::invalid_argument("summarize: input contains NaN");
+  }
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(s.n);
+
+  s.mean = compensated_sum(values) / n;
+  s.min = values.front();
+  s.max = values.back();
+  s.p05 = quantile_sorted(values, 0.05);
+  s.p25 = quantile_sorted(values, 0.25);
+  s.p50 = quantile_sorted(values, 0.50);
+  s.p75 = quantile_sorted(values, 0.75);
+  s.p95 = quantile_sorted(values, 0.95);
+  s.p99 = quantile_sorted(values, 0.99);
+  if (s.n < 2) return s;
+
+  // Two-pass variance around the (compensated) mean.
+  std::vector<double> sq(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double dev = values[i] - s.mean;
+    sq[i] = dev * dev;
+  }
+  s.std = std::sqrt(compensated_sum(sq) / (n - 1.0));
+
+  const boost::math::students_t_distribution<double, DoublePolicy> t_dist(n - 1.0);
+  const double t = boost::math::quantile(t_dist, 0.975);
+  const double half = t * s.std / std::sqrt(n);
+  s.mean_ci_lo = s.mean - half;
+  s.mean_ci_hi = s.mean + half;
+  return s;
+}
+
+Interval wilson_interval(std::size_t k, std::size_t n, double z) {
+  if (k > n) {
+    throw std::invalid_argument("wilson_interval: k = " + std::to_string(k) +
+                                " exceeds n = " + std::to_string(n));
+  }
+  if (!(z >= 0.0) || !std::isfinite(z)) {
+    throw std::invalid_argument("wilson_interval: z = " + std::to_string(z) +
+                                " must be finite and >= 0");
+  }
+  if (n == 0) return {0.0, 1.0};
+  const double kd = static_cast<double>(k), nd = static_cast<double>(n);
+  const double z2 = z * z;
+  const double center = kd + 0.5 * z2;
+  const double half = z * std::sqrt(kd * (nd - kd) / nd + 0.25 * z2);
+  const double denom = nd + z2;
+  Interval out;
+  out.lo = k == 0 ? 0.0 : std::max(0.0, (center - half) / denom);
+  out.hi = k == n ? 1.0 : std::min(1.0, (center + half) / denom);
+  return out;
+}
+
+PairedComparison compare_paired(const std::vector<double>& a,
+                                const std::vector<double>& ref, std::uint64_t seed,
+                                int n_boot) {
+  if (a.size() != ref.size()) {
+    throw std::invalid_argument("compare_paired: lengths differ (" +
+                                std::to_string(a.size()) + " vs " +
+                                std::to_string(ref.size()) + ")");
+  }
+  if (n_boot < 1) {
+    throw std::invalid_argument("compare_paired: n_boot = " + std::to_string(n_boot) +
+                                " must be >= 1");
+  }
+
+  std::vector<double> d;
+  d.reserve(a.size());
+  double wins = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double di = a[i] - ref[i];  // NaN if either side is NaN, or inf - inf
+    if (std::isnan(di)) continue;
+    d.push_back(di);
+    if (a[i] < ref[i]) {
+      wins += 1.0;
+    } else if (a[i] == ref[i]) {
+      wins += 0.5;
+    }
+  }
+
+  PairedComparison out;
+  out.n = d.size();
+  if (out.n == 0) return out;
+
+  std::sort(d.begin(), d.end());
+  out.median_diff = quantile_sorted(d, 0.5);
+  out.win_rate = wins / static_cast<double>(out.n);
+  out.wilcoxon_p = wilcoxon_signed_rank_p(d);
+
+  Xoshiro256StarStar rng(seed);
+  std::vector<double> resample(d.size());
+  std::vector<double> medians(static_cast<std::size_t>(n_boot));
+  for (double& med : medians) {
+    for (double& v : resample) v = d[rng.bounded(d.size())];
+    med = median_inplace(resample);
+  }
+  std::sort(medians.begin(), medians.end());
+  out.ci_lo = quantile_sorted(medians, 0.025);
+  out.ci_hi = quantile_sorted(medians, 0.975);
+  return out;
+}
+
+double spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) {
+    throw std::invalid_argument("spearman: lengths differ (" + std::to_string(x.size()) +
+                                " vs " + std::to_string(y.size()) + ")");
+  }
+  std::vector<double> xs, ys;
+  xs.reserve(x.size());
+  ys.reserve(y.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::isnan(x[i]) || std::isnan(y[i])) continue;
+    xs.push_back(x[i]);
+    ys.push_back(y[i]);
+  }
+  const std::size_t n = xs.size();
+  if (n < 3) return kNaN;
+
+  const std::vector<double> rx = average_ranks(xs), ry = average_ranks(ys);
+  // Average ranks always have mean (n + 1) / 2; deviations are multiples of 1/2.
+  const double mean_rank = 0.5 * static_cast<double>(n + 1);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = rx[i] - mean_rank, dy = ry[i] - mean_rank;
+    sxy += dx * dy;
+    sxx += dx * dx;
+    syy += dy * dy;
+  }
+  if (sxx == 0.0 || syy == 0.0) return kNaN;
+  const double r = sxy / std::sqrt(sxx * syy);
+  return std::clamp(r, -1.0, 1.0);
+}
+
+}  // namespace quadmc

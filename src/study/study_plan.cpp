@@ -1,0 +1,96 @@
+#include "quadmc/study/study_plan.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace quadmc {
+
+StudyPlan make_plan(const Config& cfg) {
+  StudyPlan plan;
+  plan.config = cfg;
+  const StudySettings& st = cfg.study;
+  if (st.variants.empty()) {
+    throw ConfigError("config key 'study.variants' is required for a study (e.g. " +
+                      variant_names(cfg.scenario.plant).front() + ")");
+  }
+  for (const auto& name : st.variants) {
+    try {
+      plan.variants.push_back(parse_variant(cfg.scenario.plant, name));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("config key 'study.variants': ") + e.what());
+    }
+  }
+  if (!st.reference.empty()) {
+    const auto it = std::find(st.variants.begin(), st.variants.end(), st.reference);
+    if (it == st.variants.end()) {
+      throw ConfigError("config key 'study.reference' = '" + st.reference +
+                        "' is not one of study.variants");
+    }
+    plan.reference = static_cast<std::size_t>(it - st.variants.begin());
+  }
+  if (st.traces > st.samples) {
+    throw ConfigError("config key 'study.traces' = " + std::to_string(st.traces) +
+                      " exceeds study.samples = " + std::to_string(st.samples));
+  }
+  plan.sampler_kind = parse_sampler(st.sampler);
+  plan.n_samples = static_cast<std::uint64_t>(st.samples);
+  plan.seed = st.seed;
+  std::set<std::string> seen;
+  for (const SampleEntry& e : cfg.samples) {
+    const std::string key = "sample." + e.param.name();
+    const Distribution d = parse_distribution(key, e.distribution);
+    const ParamDef& def = *e.param.def;
+    std::vector<int> elements;
+    if (e.param.element >= 0 || def.kind == ParamKind::kReal) {
+      elements.push_back(std::max(e.param.element, 0));
+    } else {
+      elements = {0, 1, 2};
+    }
+    for (int el : elements) {
+      ParamRef r{&def, def.kind == ParamKind::kReal ? -1 : el};
+      const std::string name = r.name();
+      if (!seen.insert(name).second) {
+        throw ConfigError("config key '" + key + "': parameter '" + name +
+                          "' is sampled twice (by a list key and one of its elements)");
+      }
+      plan.params.push_back({r, el, name, d});
+    }
+  }
+  if (plan.sampler_kind == SamplerKind::kSobol &&
+      static_cast<int>(plan.params.size()) > sobol_max_dims()) {
+    throw ConfigError("config key 'study.sampler' = sobol supports at most " +
+                      std::to_string(sobol_max_dims()) +
+                      " sampled dimensions, the study has " +
+                      std::to_string(plan.params.size()));
+  }
+  return plan;
+}
+
+SampleGenerator::SampleGenerator(const StudyPlan& plan)
+    : plan_(&plan),
+      sampler_(plan.sampler_kind, plan.seed, plan.n_samples,
+               static_cast<int>(plan.params.size())) {}
+
+std::vector<double> SampleGenerator::values(std::uint64_t i) const {
+  const std::size_t d = plan_->params.size();
+  std::vector<double> u(d), v(d);
+  if (d > 0) sampler_.point(i, u.data());
+  const Scenario& nominal = plan_->config.scenario;
+  for (std::size_t j = 0; j < d; ++j) {
+    const SampledParam& p = plan_->params[j];
+    const double nom = get_param(nominal, p.ref, p.element);
+    v[j] = p.dist.sample(u[j], nom);
+  }
+  return v;
+}
+
+Scenario SampleGenerator::scenario(const std::vector<double>& values) const {
+  Scenario sc = plan_->config.scenario;
+  for (std::size_t j = 0; j < plan_->params.size(); ++j) {
+    const SampledParam& p = plan_->params[j];
+    set_param_value(sc, p.ref, p.element, values[j]);
+  }
+  return sc;
+}
+
+}  // namespace quadmc

@@ -1,0 +1,97 @@
+#include "quadmc/study/study_summary.hpp"
+
+#include <cmath>
+
+#include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/sampler.hpp"
+
+namespace quadmc {
+
+std::vector<MetricColumn> metric_columns(PlantKind p) {
+  std::vector<MetricColumn> cols;
+  const char* axes[3] = {"_x", "_y", "_z"};
+  for (int m = 0; m < kMetricCount; ++m) {
+    const Metric id = static_cast<Metric>(m);
+    if (!metric_applies(p, id)) continue;
+    const MetricInfo& info = metric_info(id);
+    const int off = metric_offset(id);
+    if (info.width == 1) {
+      cols.push_back({info.name, id, off});
+    } else {
+      // smc2 has one adaptive gain: only its first element is defined.
+      const int w = p == PlantKind::kSmc2 ? 1 : info.width;
+      for (int i = 0; i < w; ++i)
+        cols.push_back({std::string(info.name) + axes[i], id, off + i});
+    }
+  }
+  return cols;
+}
+
+std::vector<MetricColumn> summary_columns(PlantKind p) {
+  std::vector<MetricColumn> cols;
+  for (const auto& c : metric_columns(p))
+    if (c.metric != Metric::kFailTime) cols.push_back(c);
+  return cols;
+}
+
+FailureStats failure_stats(const std::uint8_t* status, std::uint64_t n) {
+  FailureStats f;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < 7; ++k) {
+      if (status[i] == static_cast<std::uint8_t>(kAllStatuses[k])) ++f.counts[k];
+    }
+  }
+  f.n_run = n - f.counts[6];
+  if (f.n_run > 0) {
+    const std::uint64_t failed = f.n_run - f.counts[0];
+    f.failure_rate = static_cast<double>(failed) / static_cast<double>(f.n_run);
+    f.ci = wilson_interval(failed, f.n_run);
+  }
+  return f;
+}
+
+std::vector<SummaryRow> summary_rows(PlantKind p, const std::uint8_t* status,
+                                     const double* metrics, std::uint64_t n,
+                                     std::vector<std::string>* omitted) {
+  std::vector<SummaryRow> rows;
+  for (const auto& c : summary_columns(p)) {
+    std::vector<double> v;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      if (status[i] != static_cast<std::uint8_t>(Status::kOk)) continue;
+      const double x = metrics[i * kMetricSlots + c.slot];
+      if (std::isfinite(x)) v.push_back(x);
+    }
+    if (v.size() < 2) {
+      if (omitted) omitted->push_back(c.name);
+      continue;
+    }
+    rows.push_back({c.name, summarize(std::move(v))});
+  }
+  return rows;
+}
+
+std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* status,
+                                           const double* metrics,
+                                           const std::uint8_t* ref_status,
+                                           const double* ref_metrics, std::uint64_t n,
+                                           std::uint64_t seed) {
+  std::vector<ComparisonRow> rows;
+  const auto cols = summary_columns(p);
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    const auto& c = cols[k];
+    std::vector<double> a, r;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      if (status[i] != static_cast<std::uint8_t>(Status::kOk) ||
+          ref_status[i] != static_cast<std::uint8_t>(Status::kOk))
+        continue;
+      a.push_back(metrics[i * kMetricSlots + c.slot]);
+      r.push_back(ref_metrics[i * kMetricSlots + c.slot]);
+    }
+    const PairedComparison pc = compare_paired(a, r, sample_seed(seed, 1000003u + k));
+    if (pc.n == 0) continue;
+    rows.push_back({c.name, pc});
+  }
+  return rows;
+}
+
+}  // namespace quadmc
