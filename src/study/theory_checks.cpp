@@ -1,5 +1,6 @@
 #include "quadmc/study/theory_checks.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -123,6 +124,24 @@ std::vector<TheoryCheck> check_theory(const Scenario& sc) {
        << (ok ? ": b3d_z > 0, the commanded attitude cannot overturn the vehicle"
               : ": the commanded thrust direction may overturn the vehicle");
     out.push_back({"overturn", ok, os.str()});
+  }
+  if (translational && sc.translational.switching.kind != SwitchingKind::kSign) {
+    // Discrete loop gain of the outer sliding term k3 sgn(y3) on e_v' = nu: with
+    // tanh/sat of width w its slope is k3/w, so one period changes y3 by ~k3 dt/w times
+    // itself; beyond 1 the loop alternates sign every sample (Nyquist-rate chattering).
+    double k3 = 0.0;
+    for (int a = 0; a < (sc.plant == PlantKind::kQuadrotor ? 3 : 1); ++a)
+      k3 = std::max(k3, sc.translational.axis[a].k[2]);
+    const double r = k3 * sc.dt() / sc.translational.switching.width;
+    const bool ok = r < 1.0;
+    std::ostringstream os;
+    os << "robust translational law: k3 dt / width = " << num(k3) << " * " << num(sc.dt())
+       << " / " << num(sc.translational.switching.width) << " = " << num(r)
+       << (ok ? " < 1" : " >= 1")
+       << (ok ? ""
+              : ": the sliding term chatters at the controller's Nyquist rate (raise "
+                "scenario.controller_rate_hz or gains.translational.width)");
+    out.push_back({"discrete", ok, os.str()});
   }
   if (sc.plant == PlantKind::kQuadrotor || sc.plant == PlantKind::kAttitude) {
     const double dt = sc.dt();
