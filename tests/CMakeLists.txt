@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest binary per layer: tests/<layer>/*_test.cpp.
-set(QUADMC_TEST_LAYERS math model control sim study io cli)
+set(QUADMC_TEST_LAYERS math model control sim study io cli perf)
 foreach(layer ${QUADMC_TEST_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(NOT layer_sources)
@@ -19,3 +19,14 @@ foreach(layer ${QUADMC_TEST_LAYERS})
   endif()
   gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
+
+# Benchmarks: built, not run by ctest (scripts/bench.sh runs them).
+if(QUADMC_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(quadmc_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/quadmc_bench.cpp)
+    target_link_libraries(quadmc_bench PRIVATE quadmc_core benchmark::benchmark)
+  else()
+    message(STATUS "Google Benchmark not found: quadmc_bench is not built")
+  endif()
+endif()

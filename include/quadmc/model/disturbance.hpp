@@ -32,6 +32,47 @@ struct SinusoidalDisturbance {
   void validate(const std::string& prefix) const;
 };
 
+/// Disturbance values at the three distinct RK4 stage times t, t + h/2 and t + h.
+struct DisturbanceStages {
+  Eigen::Vector3d start, half, end;
+};
+
+/// Evaluates a SinusoidalDisturbance at the RK4 stage times of steps of length h with one
+/// sin/cos pair per axis per step: the values at t + h/2 and t + h follow from the angle
+/// addition formulas with cos/sin(w h/2) and cos/sin(w h) precomputed once.
+class DisturbanceStepper {
+ public:
+  DisturbanceStepper() = default;
+  /// Precomputes the rotation constants for step length h [s].
+  DisturbanceStepper(const SinusoidalDisturbance& d, double h) : d_(d) {
+    for (int i = 0; i < 3; ++i) {
+      const double w = d.frequency_rad_s[i];
+      ch_[i] = std::cos(0.5 * w * h);
+      sh_[i] = std::sin(0.5 * w * h);
+      cf_[i] = std::cos(w * h);
+      sf_[i] = std::sin(w * h);
+    }
+  }
+  /// Values at t, t + h/2, t + h. Allocation free.
+  DisturbanceStages at(double t) const {
+    DisturbanceStages s{d_.bias, d_.bias, d_.bias};
+    for (int i = 0; i < 3; ++i) {
+      const double a = d_.amplitude[i];
+      if (a == 0.0) continue;
+      const double ph = d_.frequency_rad_s[i] * t + d_.phase_rad[i];
+      const double sn = std::sin(ph), cs = std::cos(ph);
+      s.start[i] += a * sn;
+      s.half[i] += a * (sn * ch_[i] + cs * sh_[i]);
+      s.end[i] += a * (sn * cf_[i] + cs * sf_[i]);
+    }
+    return s;
+  }
+
+ private:
+  SinusoidalDisturbance d_;
+  Eigen::Vector3d ch_{1, 1, 1}, sh_{0, 0, 0}, cf_{1, 1, 1}, sf_{0, 0, 0};
+};
+
 /// Force and torque disturbances of one scenario.
 struct Disturbances {
   SinusoidalDisturbance

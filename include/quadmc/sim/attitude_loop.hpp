@@ -47,7 +47,7 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
   const Eigen::Vector3d J0 = sc.nominal.inertia_kgm2;
   const Eigen::Vector3d a0 = coriolis_coefficients(J0);
   const AttitudeGains& ag = sc.attitude;
-  const SinusoidalDisturbance& dT = sc.disturbance.torque;
+  const DisturbanceStepper dT(sc.disturbance.torque, h);
 
   RotationalState x;
   Eigen::Map<Eigen::Quaterniond>(x.data()) = euler_to_quaternion(sc.initial.euler_rad);
@@ -138,11 +138,13 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
     }
     if (k == n) break;
     attitude_update<AL>(as, bt, ag, dt);
-    const auto f = [&](double ts, const RotationalState& s) {
-      return rotational_derivative(model, s, tau, dT.at(ts));
-    };
     for (int j = 0; j < sub; ++j) {
-      x = rk4_step(f, t + j * h, x, h);
+      const DisturbanceStages d = dT.at(t + j * h);
+      const Eigen::Vector3d* dist[3] = {&d.start, &d.half, &d.end};
+      const auto f = [&](int stage, const RotationalState& s) {
+        return rotational_derivative(model, s, tau, *dist[stage]);
+      };
+      x = rk4_step_staged(f, x, h);
       x.head<4>().normalize();
     }
     ++res.steps;

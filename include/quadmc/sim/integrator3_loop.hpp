@@ -29,6 +29,7 @@ SimulationResult run_integrator3(const Scenario& sc, Trace* trace) {
   const NestedSaturationParams& p = sc.translational;
   const NestedSaturationAxis& g = p.axis[0];
   const SinusoidalDisturbance& dist = sc.disturbance.force;
+  const DisturbanceStepper stepper(dist, h);
 
   V3 x = sc.initial.x;
   MetricAccumulator acc(sc.metrics, sc.sim.duration_s, 0.0);
@@ -74,10 +75,14 @@ SimulationResult run_integrator3(const Scenario& sc, Trace* trace) {
       trace->put(c_d, dist.at(t).x());
     }
     if (k == n) break;
-    const auto f = [&](double ts, const V3& s) {
-      return V3(s[1], s[2], u + dist.at(ts).x());
-    };
-    for (int j = 0; j < sub; ++j) x = rk4_step(f, t + j * h, x, h);
+    for (int j = 0; j < sub; ++j) {
+      const DisturbanceStages d = stepper.at(t + j * h);
+      const double delta[3] = {d.start.x(), d.half.x(), d.end.x()};
+      const auto f = [&](int stage, const V3& s) {
+        return V3(s[1], s[2], u + delta[stage]);
+      };
+      x = rk4_step_staged(f, x, h);
+    }
     ++res.steps;
   }
   res.simulated_s = static_cast<double>(res.steps) * dt;

@@ -40,8 +40,8 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
   const Eigen::Vector3d a0 = coriolis_coefficients(J0);
   const CommandFilter filter(sc.filter, dt);
   const AttitudeGains& ag = sc.attitude;
-  const SinusoidalDisturbance& dF = sc.disturbance.force;
-  const SinusoidalDisturbance& dT = sc.disturbance.torque;
+  const DisturbanceStepper dF(sc.disturbance.force, h);
+  const DisturbanceStepper dT(sc.disturbance.torque, h);
 
   QuadrotorState s;
   s.p() = sc.initial.position_m;
@@ -186,16 +186,16 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     attitude_update<AL>(as, bt, ag, dt);
 
     // Plant: RK4 with the command held, disturbances at the stage times.
-    const auto f = [&](double ts, const QuadrotorState::Vector& x) {
-      QuadrotorInput in;
-      in.thrust_n = thrust;
-      in.torque_nm = tau;
-      in.force_dist = dF.at(ts);
-      in.torque_dist = dT.at(ts);
-      return quadrotor_derivative(model, x, in);
-    };
+    QuadrotorInput in[3];
     for (int j = 0; j < sub; ++j) {
-      s.x = rk4_step(f, t + j * h, s.x, h);
+      const DisturbanceStages f_s = dF.at(t + j * h), t_s = dT.at(t + j * h);
+      in[0] = {thrust, tau, f_s.start, t_s.start};
+      in[1] = {thrust, tau, f_s.half, t_s.half};
+      in[2] = {thrust, tau, f_s.end, t_s.end};
+      const auto f = [&](int stage, const QuadrotorState::Vector& x) {
+        return quadrotor_derivative(model, x, in[stage]);
+      };
+      s.x = rk4_step_staged(f, s.x, h);
       s.normalize();
     }
     ++res.steps;

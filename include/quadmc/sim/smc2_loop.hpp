@@ -26,7 +26,7 @@ SimulationResult run_smc2(const Scenario& sc, Trace* trace) {
   const double h = dt / sub;
   const SmcGains& g = sc.smc;
   const double I = sc.sim.smc2_I;
-  const SinusoidalDisturbance& dist = sc.disturbance.force;
+  const DisturbanceStepper stepper(sc.disturbance.force, h);
 
   V2 x(sc.initial.x[0], sc.initial.x[1]);
   SmcState st;
@@ -74,10 +74,14 @@ SimulationResult run_smc2(const Scenario& sc, Trace* trace) {
     }
     if (k == n) break;
     smc_update<L>(st, g, s, dt);
-    const auto f = [&](double ts, const V2& y) {
-      return V2(y[1], I * std::sin(y[0]) + dist.at(ts).x() + u);
-    };
-    for (int j = 0; j < sub; ++j) x = rk4_step(f, t + j * h, x, h);
+    for (int j = 0; j < sub; ++j) {
+      const DisturbanceStages d = stepper.at(t + j * h);
+      const double delta[3] = {d.start.x(), d.half.x(), d.end.x()};
+      const auto f = [&](int stage, const V2& y) {
+        return V2(y[1], I * std::sin(y[0]) + delta[stage] + u);
+      };
+      x = rk4_step_staged(f, x, h);
+    }
     ++res.steps;
   }
   res.simulated_s = static_cast<double>(res.steps) * dt;
