@@ -1,6 +1,7 @@
-"""Shared plotting helpers for quadmc traces (`quadmc simulate` HDF5 output).
+"""Shared plotting helpers for quadmc traces (`quadmc simulate`) and studies (`quadmc run`).
 
-Used by scripts/figures.py (the dissertation's figures) and by later study-plot scripts:
+Used by scripts/figures.py (the dissertation's figures) and scripts/plot_study.py (study
+statistics). Traces:
 
     import quadmc_plot as qp
     qp.require_modules()                   # exits 1 with the apt-get hint if something is missing
@@ -10,6 +11,20 @@ Used by scripts/figures.py (the dissertation's figures) and by later study-plot 
     qp.plot_series(axes[0], tr.t, ref, label="reference", reference=True)   # dashed
     qp.finish_axes(axes[0], "t [s]", "x [-]")
     qp.save_figure(fig, "fig.png")         # refuses to write a figure with an empty axes
+
+Study files (every figure title via st.title(); save_figure accepts lines, bars, scatter
+points and images as data):
+
+    st = qp.Study.load("study.h5")         # qp.StudyError unless a complete quadmc study
+    st.variants, st.reference, st.n_samples, st.status[v], st.metric(v, "pos_rms")  # ok only
+    st.samples[p], st.sampled_parameters(), st.failure_rate(v), st.failure_counts(v)
+    styles = qp.variant_styles(st.variants)                 # colour / line style / marker
+    qp.box_plot(ax, groups, labels, n_total=[...])         # n annotated, log y if > 2 decades
+    qp.violin_plot(ax, groups, labels, reference=5.0)      # same, violins
+    qp.ecdf(ax, values, n_total=N)                         # left-out samples count at +inf
+    qp.hist_compare(ax, groups, labels)                    # overlaid step histograms
+    im = qp.heat_map(ax, matrix, rows, cols)               # annotated cells, colour in [-1, 1]
+    rho, n = qp.spearman(x, y)                             # rank correlation, NaN-safe
 
 Only numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib) are
 needed; matplotlib runs with the non-interactive Agg backend. `python3 quadmc_plot.py --check`
@@ -71,12 +86,15 @@ try:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.collections  # noqa: F401  (check_nonblank)
+    import matplotlib.ticker  # noqa: F401  (violin_plot)
     from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3-D projection)
 except Exception:  # pragma: no cover - reported by check_modules()
     np = h5py = matplotlib = plt = None
 
 
-STATUS_NAMES = {0: "ok", 1: "diverged", 2: "overturned", 3: "singular", 4: "nonfinite", 5: "error"}
+STATUS_NAMES = {0: "ok", 1: "diverged", 2: "overturned", 3: "singular", 4: "nonfinite", 5: "error",
+                255: "not_run"}
 
 
 def _text(value):
@@ -155,6 +173,174 @@ class Trace:
         if isinstance(ft, float) and math.isfinite(ft):
             return " [%s at t = %.3g s]" % (self.status_name, ft)
         return " [%s]" % self.status_name
+
+
+class StudyError(ValueError):
+    """The file is not a complete `quadmc run` study (message says why)."""
+
+
+class Study:
+    """One `quadmc run` study file, read into memory (a few MB even for large studies).
+
+    attrs: root attributes (str, or int/float for numeric ones); name, n_samples, plant,
+    reference, variants (list, in study order), complete (bool), config (the resolved INI);
+    status[v]: uint8 (N); metrics[v][m]: float64 (N) or (N x 3); units[m], definitions[m];
+    samples[p]: float64 (N) for every /samples dataset (index and seed included),
+    sample_attrs[p]: dict (distribution, unit); failures[v]: the /variants/<v>/failures attrs.
+    """
+
+    def __init__(self, path, attrs, variants, status, metrics, units, definitions, samples,
+                 sample_attrs, failures):
+        self.path = path
+        self.attrs = attrs
+        self.variants = variants
+        self.status = status
+        self.metrics = metrics
+        self.units = units
+        self.definitions = definitions
+        self.samples = samples
+        self.sample_attrs = sample_attrs
+        self.failures = failures
+        self.name = str(attrs.get("study_name", os.path.splitext(os.path.basename(path))[0]))
+        self.n_samples = int(attrs.get("n_samples", len(next(iter(status.values()), []))))
+        self.plant = str(attrs.get("plant", ""))
+        self.reference = str(attrs.get("reference", "")) or (variants[0] if variants else "")
+        self.complete = str(attrs.get("complete", "0")) == "1"
+        self.config = str(attrs.get("config", ""))
+
+    @staticmethod
+    def _attr(value):
+        if isinstance(value, (bytes, str)):
+            return _text(value)
+        a = np.asarray(value)
+        if a.ndim == 0 and a.dtype.kind in "iub":
+            return int(a)
+        if a.ndim == 0 and a.dtype.kind == "f":
+            return float(a)
+        return _text(value)
+
+    @classmethod
+    def load(cls, path, require_complete=True):
+        """Reads a study file; StudyError unless it is a (complete) quadmc study."""
+        if not os.path.isfile(path):
+            raise StudyError("%s: no such file" % path)
+        try:
+            f = h5py.File(path, "r")
+        except Exception as e:
+            raise StudyError("%s: not an HDF5 file (%s)" % (path, e)) from None
+        with f:
+            attrs = {k: cls._attr(v) for k, v in f.attrs.items()}
+            if "variants" not in f or not isinstance(f["variants"], h5py.Group):
+                raise StudyError("%s: not a quadmc study file (no /variants group; a "
+                                 "`quadmc simulate` trace? use scripts/figures.py)" % path)
+            if "complete" not in attrs:
+                raise StudyError("%s: not a quadmc study file (no root attribute 'complete')"
+                                 % path)
+            if require_complete and str(attrs["complete"]) != "1":
+                raise StudyError("%s: incomplete study (complete = %s); finish it with "
+                                 "`quadmc run STUDY.ini --resume --out %s`"
+                                 % (path, attrs["complete"], path))
+            listed = [v.strip() for v in str(attrs.get("variants", "")).split(",") if v.strip()]
+            present = list(f["variants"].keys())
+            variants = [v for v in listed if v in f["variants"]] + \
+                [v for v in present if v not in listed]
+            if not variants:
+                raise StudyError("%s: the study has no variants" % path)
+            status, metrics, failures = {}, {}, {}
+            units, definitions = {}, {}
+            for v in variants:
+                g = f["variants"][v]
+                if "status" not in g:
+                    raise StudyError("%s: /variants/%s has no status dataset" % (path, v))
+                status[v] = np.asarray(g["status"][()]).astype(np.uint8)
+                metrics[v] = {}
+                if "metrics" in g:
+                    for m, d in g["metrics"].items():
+                        metrics[v][m] = np.asarray(d[()], dtype=float)
+                        units.setdefault(m, _text(d.attrs.get("units", "")))
+                        definitions.setdefault(m, _text(d.attrs.get("definition", "")))
+                failures[v] = ({k: cls._attr(a) for k, a in g["failures"].attrs.items()}
+                               if "failures" in g else {})
+            samples, sample_attrs = {}, {}
+            if "samples" in f:
+                for p, d in f["samples"].items():
+                    samples[p] = np.asarray(d[()], dtype=float)
+                    sample_attrs[p] = {k: _text(a) for k, a in d.attrs.items()}
+        return cls(path, attrs, variants, status, metrics, units, definitions, samples,
+                   sample_attrs, failures)
+
+    def title(self, what):
+        """Figure title: what the figure shows, with the study name and N."""
+        return "%s - study '%s', N = %d, plant %s" % (what, self.name, self.n_samples, self.plant)
+
+    def ok(self, variant):
+        """Boolean mask of the samples with status ok (0)."""
+        return self.status[variant] == 0
+
+    def n_ok(self, variant):
+        return int(np.count_nonzero(self.ok(variant)))
+
+    def n_run(self, variant):
+        """Samples that were run (status != 255 not_run)."""
+        return int(np.count_nonzero(self.status[variant] != 255))
+
+    def has_metric(self, metric, variant=None):
+        vs = [variant] if variant else self.variants
+        return any(metric in self.metrics[v] for v in vs)
+
+    def metric(self, variant, metric, ok_only=True):
+        """/variants/<v>/metrics/<m> (None if absent); ok_only keeps status-ok samples."""
+        a = self.metrics[variant].get(metric)
+        if a is None:
+            return None
+        return a[self.ok(variant)] if ok_only else a
+
+    def label(self, metric):
+        """'pos_rms [m]' (units from the file)."""
+        u = self.units.get(metric, "")
+        return "%s [%s]" % (metric, u) if u and u != "1" else metric
+
+    def sampled_parameters(self, skip=("index", "seed")):
+        """Names of the sampled parameters that vary (constant columns left out)."""
+        out = []
+        for p, a in self.samples.items():
+            if p in skip:
+                continue
+            good = a[np.isfinite(a)]
+            if len(good) >= 2 and np.ptp(good) > 0:
+                out.append(p)
+        return out
+
+    def failure_counts(self, variant):
+        """{status name: count} of the failed statuses (count_<status> attrs, else counted)."""
+        fa = self.failures.get(variant, {})
+        out = {}
+        for code, name in STATUS_NAMES.items():
+            if code == 0 or name == "not_run":
+                continue
+            key = "count_" + name
+            out[name] = int(fa[key]) if key in fa else \
+                int(np.count_nonzero(self.status[variant] == code))
+        return out
+
+    def failure_rate(self, variant):
+        """(rate, Wilson 95 % lo, hi) from the failures attrs (NaN if absent)."""
+        fa = self.failures.get(variant, {})
+        return tuple(float(fa.get(k, float("nan")))
+                     for k in ("failure_rate", "failure_ci_lo", "failure_ci_hi"))
+
+    def config_value(self, section, key):
+        """A value of the resolved config (str), or None."""
+        section_now = None
+        for line in self.config.splitlines():
+            line = line.split(";")[0].split("#")[0].strip()
+            if line.startswith("[") and line.endswith("]"):
+                section_now = line[1:-1].strip()
+            elif section_now == section and "=" in line:
+                k, v = line.split("=", 1)
+                if k.strip() == key:
+                    return v.strip()
+        return None
 
 
 def apply_style():
@@ -263,6 +449,267 @@ def plot_path3d(ax, x, y, z, label, reference=False, color=None, max_points=MAX_
     return ax.plot(x, y, z, label=label, **style)[0]
 
 
+# --------------------------------------------------------------------------- study plots
+
+def variant_colors(variants):
+    """{variant: colour}, in study order (tab10, tab20 beyond ten variants)."""
+    cmap = plt.get_cmap("tab10" if len(variants) <= 10 else "tab20")
+    return {v: cmap(i % cmap.N) for i, v in enumerate(variants)}
+
+
+LINESTYLES = ("-", "--", "-.", ":")
+MARKERS = ("o", "s", "^", "v", "D", "P", "X", "<", ">", "*")
+
+
+def variant_styles(variants):
+    """{variant: dict(color, linestyle, marker)}: colour as variant_colors(), line style and
+    marker cycling so that curves or points of variants that coincide stay distinguishable."""
+    colors = variant_colors(variants)
+    return {v: dict(color=colors[v], linestyle=LINESTYLES[i % len(LINESTYLES)],
+                    marker=MARKERS[i % len(MARKERS)]) for i, v in enumerate(variants)}
+
+
+def finite(values):
+    """The finite entries of values as a flat float array."""
+    a = np.asarray(values, dtype=float).ravel()
+    return a[np.isfinite(a)]
+
+
+def spans_decades(values, decades=2.0):
+    """True when every value is > 0 and max/min exceeds 10**decades (worth a log axis)."""
+    a = finite(values)
+    if len(a) < 2 or a.min() <= 0:
+        return False
+    return a.max() / a.min() > 10.0 ** decades
+
+
+def _headroom(ax, fraction):
+    """Raises the top of the y-range by `fraction` of its height (log-aware)."""
+    lo, hi = ax.get_ylim()
+    if ax.get_yscale() == "log" and lo > 0 and hi > 0:
+        ax.set_ylim(lo, hi * (hi / lo) ** fraction)
+    else:
+        ax.set_ylim(lo, hi + (hi - lo) * fraction)
+
+
+def set_category_ticks(ax, positions, labels, axis="x"):
+    """Category tick labels, slanted when they would collide."""
+    longest = max((len(str(l)) for l in labels), default=0)
+    slant = axis == "x" and len(labels) * max(longest, 1) * 0.075 > ax.figure.get_figwidth() * 0.8
+    if axis == "x":
+        ax.set_xticks(positions)
+        ax.set_xticklabels(labels, rotation=25 if slant else 0, ha="right" if slant else "center")
+    else:
+        ax.set_yticks(positions)
+        ax.set_yticklabels(labels)
+
+
+def box_plot(ax, groups, labels, n_total=None, colors=None, log="auto", decades=2.0):
+    """One box per group (non-finite values dropped), annotated 'n = k' (or 'n = k/N' with
+    n_total) above each box; an empty group keeps its slot and says n = 0.
+
+    log: True, False or "auto" (log y when all values are > 0 and span > `decades` decades).
+    Whiskers at 1.5 IQR, outliers as small dots, mean as a white diamond. Returns True if
+    the y-axis is logarithmic.
+    """
+    data = [finite(g) for g in groups]
+    positions = np.arange(1, len(data) + 1)
+    filled = [i for i, d in enumerate(data) if len(d)]
+    if filled:
+        bp = ax.boxplot([data[i] for i in filled], positions=positions[filled], widths=0.55,
+                        patch_artist=True, showmeans=True, manage_ticks=False,
+                        medianprops=dict(color="black", linewidth=1.5),
+                        meanprops=dict(marker="D", markerfacecolor="white",
+                                       markeredgecolor="black", markersize=4),
+                        flierprops=dict(marker=".", markersize=3, alpha=0.6))
+        for k, (i, box) in enumerate(zip(filled, bp["boxes"])):
+            box.set_facecolor(colors[i] if colors else "tab:blue")
+            box.set_alpha(0.55)
+            bp["fliers"][k].set_markeredgecolor(colors[i] if colors else "tab:blue")
+    use_log = spans_decades(np.concatenate(data) if data else [], decades) if log == "auto" \
+        else bool(log)
+    if use_log:
+        ax.set_yscale("log")
+    ax.set_xlim(0.4, len(data) + 0.6)
+    set_category_ticks(ax, positions, labels)
+    _headroom(ax, 0.10)
+    for i, d in enumerate(data):
+        text = "n = %d" % len(d) if n_total is None else "n = %d/%d" % (len(d), n_total[i])
+        ax.text(positions[i], 0.985, text, transform=ax.get_xaxis_transform(), ha="center",
+                va="top", fontsize=7.5,
+                bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none",
+                          alpha=0.8))
+    ax.grid(True, axis="y", which="major", alpha=0.3)
+    ax.grid(False, axis="x")
+    return use_log
+
+
+def ecdf(ax, values, n_total=None, label=None, color=None, **kw):
+    """Empirical CDF of the finite values as a step line starting at 0.
+
+    n_total (default: the number of finite values) is the denominator: the samples left out
+    count at +inf, so the curve tops out at len(values)/n_total. Returns the line, or None
+    when there is no finite value.
+    """
+    x = np.sort(finite(values))
+    if not len(x):
+        return None
+    n = float(n_total if n_total else len(x))
+    y = np.arange(1, len(x) + 1) / n
+    x = np.concatenate([[x[0]], x])
+    y = np.concatenate([[0.0], y])
+    style = dict(RUN_STYLE)
+    style.update(kw)
+    if color is not None:
+        style["color"] = color
+    return ax.step(x, y, where="post", label=label, **style)[0]
+
+
+def violin_plot(ax, groups, labels, n_total=None, colors=None, log="auto", decades=2.0,
+                reference=None, reference_label=None):
+    """One violin per group (non-finite values dropped) with median (white dot) and
+    quartiles (thick bar), annotated 'n = k' (or 'n = k/N') like box_plot().
+
+    Each violin is scaled to its own width, so a narrow and a wide distribution stay
+    readable side by side. log: True, False or "auto" (positive data spanning more than
+    `decades` decades): the violins are then drawn for log10 of the values (the kernel
+    density of the logarithm) on an axis labelled in the original values. A constant group
+    is drawn as a bar. reference: a value drawn as a dashed horizontal line (legend entry
+    reference_label). Returns True if the axis is logarithmic.
+    """
+    data = [finite(g) for g in groups]
+    allv = np.concatenate(data) if data else np.array([])
+    use_log = (spans_decades(allv, decades) if log == "auto"
+               else bool(log and len(allv) and allv.min() > 0))
+    tf = np.log10 if use_log else (lambda a: a)
+    positions = np.arange(1, len(data) + 1)
+    spread = [i for i, d in enumerate(data) if len(d) >= 2 and np.ptp(d) > 0]
+    if spread:
+        parts = ax.violinplot([tf(data[i]) for i in spread], positions=positions[spread],
+                              widths=0.75, showextrema=False)
+        for i, body in zip(spread, parts["bodies"]):
+            body.set_facecolor(colors[i] if colors else "tab:blue")
+            body.set_edgecolor("black")
+            body.set_linewidth(0.6)
+            body.set_alpha(0.6)
+    for i, d in enumerate(data):
+        if not len(d):
+            continue
+        q1, med, q3 = np.percentile(tf(d), [25, 50, 75])
+        if i not in spread:                                   # constant (or single) value
+            ax.plot([positions[i] - 0.3, positions[i] + 0.3], [med, med], linewidth=3,
+                    color=colors[i] if colors else "tab:blue")
+        ax.plot([positions[i], positions[i]], [q1, q3], color="black", linewidth=4,
+                solid_capstyle="butt", zorder=3)
+        ax.plot([positions[i]], [med], marker="o", markersize=4, color="white",
+                markeredgecolor="black", zorder=4)
+    if reference is not None and np.isfinite(reference) and (reference > 0 or not use_log):
+        ax.axhline(tf(reference), color=REFERENCE_COLOR, linestyle="--", linewidth=1.0,
+                   label=reference_label, zorder=1)
+    if use_log:
+        fmt = matplotlib.ticker.FuncFormatter(lambda v, _pos: "%g" % (10.0 ** v))
+        ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
+        ax.yaxis.set_major_formatter(fmt)
+    ax.set_xlim(0.4, len(data) + 0.6)
+    set_category_ticks(ax, positions, labels)
+    _headroom(ax, 0.12)
+    for i, d in enumerate(data):
+        text = "n = %d" % len(d) if n_total is None else "n = %d/%d" % (len(d), n_total[i])
+        ax.text(positions[i], 0.985, text, transform=ax.get_xaxis_transform(), ha="center",
+                va="top", fontsize=7.5)
+    ax.grid(False, axis="x")
+    return use_log
+
+
+def hist_compare(ax, groups, labels, colors=None, bins=30, log="auto", decades=2.0):
+    """Overlaid step histograms of several groups on shared bins (non-finite dropped);
+    log: True, False or "auto" (log-spaced bins and a log x-axis for positive data spanning
+    more than `decades` decades). Groups without finite values are skipped. Returns True if
+    the x-axis is logarithmic."""
+    data = [finite(g) for g in groups]
+    allv = np.concatenate(data) if data else np.array([])
+    if not len(allv):
+        return False
+    use_log = spans_decades(allv, decades) if log == "auto" else bool(log and allv.min() > 0)
+    lo, hi = allv.min(), allv.max()
+    if use_log:
+        edges = np.geomspace(lo, hi, bins + 1)
+        ax.set_xscale("log")
+    else:
+        if hi == lo:
+            lo, hi = lo - 0.5 * max(abs(lo), 1e-3), hi + 0.5 * max(abs(hi), 1e-3)
+        edges = np.linspace(lo, hi, bins + 1)
+    for i, d in enumerate(data):
+        if not len(d):
+            continue
+        ax.hist(d, bins=edges, histtype="step", linewidth=1.5, label=labels[i],
+                color=colors[i] if colors else None)
+    return use_log
+
+
+def heat_map(ax, matrix, row_labels, col_labels, vmin=-1.0, vmax=1.0, cmap="RdBu_r",
+             fmt="%.2f", annotate=True, row_ticks=True, emphasize=None):
+    """A matrix as coloured cells (colour scale fixed to [vmin, vmax], NaN in grey and
+    annotated '-'), each cell annotated with its value (in bold where |value| >= emphasize);
+    returns the image for colorbar()."""
+    m = np.asarray(matrix, dtype=float)
+    cm = plt.get_cmap(cmap).copy()
+    cm.set_bad("0.85")
+    im = ax.imshow(np.ma.masked_invalid(m), cmap=cm, vmin=vmin, vmax=vmax, aspect="auto",
+                   interpolation="nearest")
+    ax.grid(False)
+    ax.set_xticks(np.arange(m.shape[1]))
+    ax.set_xticklabels(col_labels, rotation=30, ha="right")
+    ax.set_yticks(np.arange(m.shape[0]))
+    ax.set_yticklabels(row_labels if row_ticks else [""] * m.shape[0])
+    ax.tick_params(length=0)
+    if annotate:
+        span = max(abs(vmin), abs(vmax)) or 1.0
+        size = 7.5 if m.shape[0] <= 20 else 6.5
+        for i in range(m.shape[0]):
+            for j in range(m.shape[1]):
+                v = m[i, j]
+                if not np.isfinite(v):
+                    ax.text(j, i, "-", ha="center", va="center", fontsize=size, color="0.4")
+                    continue
+                bold = emphasize is not None and abs(v) >= emphasize
+                ax.text(j, i, fmt % v, ha="center", va="center", fontsize=size,
+                        color="white" if abs(v) > 0.6 * span else "black",
+                        fontweight="bold" if bold else "normal")
+    return im
+
+
+def rankdata(values):
+    """Ranks 1..n with ties given their average rank (scipy.stats.rankdata 'average')."""
+    a = np.asarray(values, dtype=float)
+    order = np.argsort(a, kind="mergesort")
+    sa = a[order]
+    new = np.concatenate([[True], sa[1:] != sa[:-1]])
+    dense = np.cumsum(new)
+    counts = np.concatenate([np.nonzero(new)[0], [len(a)]])
+    ranks = np.empty(len(a))
+    ranks[order] = 0.5 * (counts[dense] + counts[dense - 1] + 1)
+    return ranks
+
+
+def spearman(x, y, min_n=3):
+    """(Spearman rank correlation, n) over the pairs where both are finite; NaN if fewer
+    than min_n pairs or either side is constant."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    good = np.isfinite(x) & np.isfinite(y)
+    n = int(good.sum())
+    if n < min_n:
+        return float("nan"), n
+    rx, ry = rankdata(x[good]), rankdata(y[good])
+    rx -= rx.mean()
+    ry -= ry.mean()
+    den = math.sqrt(float((rx * rx).sum() * (ry * ry).sum()))
+    if den == 0:
+        return float("nan"), n
+    return float((rx * ry).sum() / den), n
+
+
 def shared_legend(fig, ax, ncol=None):
     """One legend for the whole figure, placed below the suptitle by save_figure()."""
     handles, labels = ax.get_legend_handles_labels()
@@ -298,13 +745,45 @@ def _line_has_data(line):
     return int(good.sum()) >= 2
 
 
+def _collection_has_data(coll):
+    if isinstance(coll, matplotlib.collections.PathCollection):   # scatter: the offsets
+        off = np.asarray(coll.get_offsets(), dtype=float).reshape(-1, 2)
+        return bool(np.isfinite(off).all(axis=1).any())
+    for path in coll.get_paths():
+        v = np.asarray(path.vertices, dtype=float)
+        if len(v) >= 2 and np.isfinite(v).all():
+            return True
+    return False
+
+
+def _patch_has_data(patch):
+    v = np.asarray(patch.get_verts(), dtype=float)
+    return len(v) >= 2 and bool(np.isfinite(v).all())
+
+
+def _image_has_data(image):
+    return bool(np.isfinite(np.ma.filled(np.ma.asarray(image.get_array(), dtype=float),
+                                         np.nan)).any())
+
+
+def axes_has_data(ax):
+    """True when ax shows data: a line with >= 2 finite points, a scatter point, a
+    collection or patch (bars, histograms, error bars) with finite coordinates, or an image
+    with a finite cell."""
+    return (any(_line_has_data(line) for line in ax.get_lines())
+            or any(_collection_has_data(c) for c in ax.collections)
+            or any(_patch_has_data(p) for p in ax.patches)
+            or any(_image_has_data(im) for im in ax.images))
+
+
 def check_nonblank(fig, name="figure"):
-    """Raises ValueError unless every axes of fig has a line with >= 2 finite points."""
+    """Raises ValueError unless every axes of fig (colorbars aside) shows data
+    (axes_has_data: lines with >= 2 finite points, scatter points, bars, images...)."""
     for i, ax in enumerate(fig.axes):
         if ax.get_label() == "<colorbar>":
             continue
-        if not any(_line_has_data(line) for line in ax.get_lines()):
-            raise ValueError("%s: axes %d (%r) has no line with finite data"
+        if not axes_has_data(ax):
+            raise ValueError("%s: axes %d (%r) shows no finite data"
                              % (name, i, ax.get_title()))
 
 

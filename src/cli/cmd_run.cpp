@@ -130,7 +130,7 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
 
   const SampleGenerator gen(plan);
   StudyResults results;
-  results.reset(plan.variants.size(), plan.n_samples);
+  results.reset(plan.variants.size(), plan.n_points() * plan.n_samples);
   StudyWriter writer = [&]() {
     try {
       if (resume) return StudyWriter::resume(out, plan, results);

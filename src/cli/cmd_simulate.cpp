@@ -65,7 +65,7 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
       "present).\n"
       "\noptions");
   std::string config, variant, out;
-  long sample = -1;
+  long sample = -1, point = 0;
   std::vector<std::string> sets;
   bool quiet = false;
   desc.add_options()                                                          //
@@ -76,6 +76,7 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
       ("out,o", po::value(&out), "output HDF5 file (required)")  //
       ("sample,s", po::value(&sample),
        "replay sample i of the study CONFIG exactly (same sampled values as in run)")  //
+      ("point,p", po::value(&point), "with --sample: the sweep point (default 0)")     //
       ("quiet,q", po::bool_switch(&quiet), "no result line on stdout");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&config));
@@ -132,8 +133,14 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
                      "--sample " + std::to_string(sample) + " is outside [0, " +
                          std::to_string(plan.n_samples) + ") (study.samples)"};
     }
+    if (point < 0 || static_cast<std::uint64_t>(point) >= plan.n_points()) {
+      throw CliError{kExitInvalid,
+                     "--point " + std::to_string(point) + " is outside [0, " +
+                         std::to_string(plan.n_points()) + ") (sweep points)"};
+    }
     const SampleGenerator gen(plan);
-    r = run_sample(gen, static_cast<std::uint64_t>(sample), v, &trace);
+    r = run_sample(gen, static_cast<std::uint64_t>(sample),
+                   static_cast<std::uint64_t>(point), v, &trace);
   } else {
     r = simulate(cfg.scenario, v, &trace);
   }

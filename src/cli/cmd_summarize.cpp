@@ -1,5 +1,6 @@
 // quadmc summarize: the per-variant table of a study file, paired against the reference.
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
@@ -22,10 +23,21 @@ std::string fmt(double v, const char* f = "%.4g") {
   return b;
 }
 
-const SummaryRow* find_row(const StudyFileSummary::Variant& v, const std::string& m) {
-  for (const auto& r : v.summary)
-    if (r.metric == m) return &r;
-  return nullptr;
+const Summary* find_summary(const StudyFileSummary::Variant& v, std::uint64_t p,
+                            const std::string& m) {
+  const auto it = v.summary.find({p, m});
+  return it == v.summary.end() ? nullptr : &it->second;
+}
+
+const PairedComparison* find_cmp(const StudyFileSummary::Variant& v, std::uint64_t p,
+                                 const std::string& m) {
+  const auto it = v.comparison.find({p, m});
+  return it == v.comparison.end() ? nullptr : &it->second;
+}
+
+std::string rate_ci(const FailureStats& f) {
+  return fmt(f.failure_rate, "%.3f") + " [" + fmt(f.ci.lo, "%.3f") + ", " +
+         fmt(f.ci.hi, "%.3f") + "]";
 }
 
 }  // namespace
@@ -81,6 +93,8 @@ int cmd_summarize(int argc, char** argv) {
                        file};
   }
   // Resolve the metric columns.
+  const bool sweep = !s.sweep_names.empty();
+  const bool explicit_metrics = !metrics.empty();
   if (metrics.empty()) metrics = {"pos_rms", "pos_tail_max"};
   const std::vector<MetricColumn> known = summary_columns(parse_plant(s.plant));
   std::vector<std::string> cols;
@@ -100,73 +114,127 @@ int cmd_summarize(int argc, char** argv) {
                                        s.plant + " (known: " + all_names + ")"};
     }
   }
+  const std::uint64_t P = s.n_points;
+  int lw = 0;  // width of the point-label column
+  for (std::uint64_t p = 0; p < P; ++p)
+    lw = std::max<int>(lw, static_cast<int>(s.point_label(p).size()));
 
   if (csv) {
     std::printf(
-        "variant,metric,n_ok,failure_rate,failure_ci_lo,failure_ci_hi,median,p95,mean,"
-        "diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p\n");
+        "variant,point,%smetric,n_ok,failure_rate,failure_ci_lo,failure_ci_hi,median,p95,"
+        "mean,diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p\n",
+        [&] {
+          static std::string h;
+          h.clear();
+          for (const auto& n : s.sweep_names) h += n + ",";
+          return h.c_str();
+        }());
     for (std::size_t k = 0; k < s.variants.size(); ++k) {
       const auto& v = s.v[k];
-      for (const auto& c : cols) {
-        const SummaryRow* r = find_row(v, c);
-        const auto it = v.comparison.find(c);
-        const PairedComparison pc =
-            it == v.comparison.end() ? PairedComparison{} : it->second;
-        std::printf(
-            "%s,%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
-            "17g\n",
-            s.variants[k].c_str(), c.c_str(), r ? r->s.n : 0, v.failures.failure_rate,
-            v.failures.ci.lo, v.failures.ci.hi, r ? r->s.p50 : NAN, r ? r->s.p95 : NAN,
-            r ? r->s.mean : NAN, pc.median_diff, pc.ci_lo, pc.ci_hi, pc.win_rate,
-            pc.wilcoxon_p);
+      for (std::uint64_t p = 0; p < P; ++p) {
+        std::string pv;
+        for (std::size_t a = 0; a < s.sweep_names.size(); ++a) {
+          char b[32];
+          std::snprintf(b, sizeof b, "%.17g,", s.sweep_points[p][a]);
+          pv += b;
+        }
+        for (const auto& c : cols) {
+          const Summary* r = find_summary(v, p, c);
+          const PairedComparison* pc = find_cmp(v, p, c);
+          const PairedComparison z{};
+          const PairedComparison& q = pc ? *pc : z;
+          std::printf(
+              "%s,%llu,%s%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
+              "17g,"
+              "%.17g\n",
+              s.variants[k].c_str(), static_cast<unsigned long long>(p), pv.c_str(),
+              c.c_str(), r ? r->n : 0, v.failures[p].failure_rate, v.failures[p].ci.lo,
+              v.failures[p].ci.hi, r ? r->p50 : NAN, r ? r->p95 : NAN, r ? r->mean : NAN,
+              q.median_diff, q.ci_lo, q.ci_hi, q.win_rate, q.wilcoxon_p);
+        }
       }
     }
     return kExitOk;
   }
 
-  std::printf("study %s: %llu samples (%s sampler, seed %llu), plant %s, reference %s\n",
-              s.name.c_str(), static_cast<unsigned long long>(s.n_samples),
-              s.sampler.c_str(), static_cast<unsigned long long>(s.seed), s.plant.c_str(),
-              s.reference.c_str());
+  std::printf(
+      "study %s: %llu samples (%s sampler, seed %llu)%s, plant %s, reference %s\n",
+      s.name.c_str(), static_cast<unsigned long long>(s.n_samples), s.sampler.c_str(),
+      static_cast<unsigned long long>(s.seed),
+      sweep ? (" x " + std::to_string(P) + " sweep points").c_str() : "", s.plant.c_str(),
+      s.reference.c_str());
   std::printf("%llu simulations, %.3g closed-loop steps, wall %.1f s, CPU %.1f s\n\n",
               static_cast<unsigned long long>(s.simulations),
               static_cast<double>(s.sim_steps), s.wall_time_s, s.cpu_time_s);
-  std::printf("%-14s %6s %6s %8s %10s %8s %9s %6s  %-22s\n", "variant", "runs", "ok",
-              "diverged", "overturned", "singular", "nonfinite", "error",
-              "failure rate [95% CI]");
+
+  if (sweep && explicit_metrics) {
+    // Compact matrices: points x variants.
+    auto matrix = [&](const std::string& title, auto cell) {
+      std::printf("%s (rows: sweep points, columns: variants)\n", title.c_str());
+      std::printf("%-*s", std::max(lw, 5), "point");
+      for (const auto& n : s.variants) std::printf(" %22s", n.c_str());
+      std::printf("\n");
+      for (std::uint64_t p = 0; p < P; ++p) {
+        std::printf("%-*s", std::max(lw, 5), s.point_label(p).c_str());
+        for (std::size_t k = 0; k < s.variants.size(); ++k)
+          std::printf(" %22s", cell(s.v[k], p).c_str());
+        std::printf("\n");
+      }
+      std::printf("\n");
+    };
+    matrix("failure rate [95% CI]",
+           [&](const auto& v, std::uint64_t p) { return rate_ci(v.failures[p]); });
+    for (const auto& c : cols) {
+      matrix("median " + c + " over successful samples",
+             [&](const auto& v, std::uint64_t p) {
+               const Summary* r = find_summary(v, p, c);
+               return r ? fmt(r->p50) : std::string("-");
+             });
+    }
+    return kExitOk;
+  }
+
+  std::printf("%-14s %-*s %6s %6s %8s %10s %8s %9s %6s  %-22s\n", "variant", lw,
+              sweep ? "point" : "", "runs", "ok", "diverged", "overturned", "singular",
+              "nonfinite", "error", "failure rate [95% CI]");
   for (std::size_t k = 0; k < s.variants.size(); ++k) {
-    const FailureStats& f = s.v[k].failures;
-    std::printf("%-14s %6llu %6llu %8llu %10llu %8llu %9llu %6llu  %s [%s, %s]\n",
-                s.variants[k].c_str(), static_cast<unsigned long long>(f.n_run),
-                static_cast<unsigned long long>(f.counts[0]),
-                static_cast<unsigned long long>(f.counts[1]),
-                static_cast<unsigned long long>(f.counts[2]),
-                static_cast<unsigned long long>(f.counts[3]),
-                static_cast<unsigned long long>(f.counts[4]),
-                static_cast<unsigned long long>(f.counts[5]),
-                fmt(f.failure_rate, "%.3f").c_str(), fmt(f.ci.lo, "%.3f").c_str(),
-                fmt(f.ci.hi, "%.3f").c_str());
+    for (std::uint64_t p = 0; p < P; ++p) {
+      const FailureStats& f = s.v[k].failures[p];
+      std::printf("%-14s %-*s %6llu %6llu %8llu %10llu %8llu %9llu %6llu  %s\n",
+                  s.variants[k].c_str(), lw, s.point_label(p).c_str(),
+                  static_cast<unsigned long long>(f.n_run),
+                  static_cast<unsigned long long>(f.counts[0]),
+                  static_cast<unsigned long long>(f.counts[1]),
+                  static_cast<unsigned long long>(f.counts[2]),
+                  static_cast<unsigned long long>(f.counts[3]),
+                  static_cast<unsigned long long>(f.counts[4]),
+                  static_cast<unsigned long long>(f.counts[5]), rate_ci(f).c_str());
+    }
   }
   for (const auto& c : cols) {
     std::printf("\n%s (successful samples; difference = variant - %s, paired)\n",
                 c.c_str(), s.reference.c_str());
-    std::printf("%-14s %6s %11s %11s %11s   %-32s %6s %9s\n", "variant", "n_ok", "median",
-                "p95", "mean", "median difference [95% CI]", "win", "Wilcoxon p");
+    std::printf("%-14s %-*s %6s %11s %11s %11s   %-32s %6s %9s\n", "variant", lw,
+                sweep ? "point" : "", "n_ok", "median", "p95", "mean",
+                "median difference [95% CI]", "win", "Wilcoxon p");
     for (std::size_t k = 0; k < s.variants.size(); ++k) {
-      const auto& v = s.v[k];
-      const SummaryRow* r = find_row(v, c);
-      std::string diff = s.variants[k] == s.reference ? "(reference)" : "-";
-      std::string win = "", p = "";
-      if (const auto it = v.comparison.find(c); it != v.comparison.end()) {
-        const PairedComparison& pc = it->second;
-        diff = fmt(pc.median_diff) + " [" + fmt(pc.ci_lo) + ", " + fmt(pc.ci_hi) + "]";
-        win = fmt(pc.win_rate, "%.2f");
-        p = fmt(pc.wilcoxon_p, "%.2g");
+      for (std::uint64_t p = 0; p < P; ++p) {
+        const auto& v = s.v[k];
+        const Summary* r = find_summary(v, p, c);
+        std::string diff = s.variants[k] == s.reference ? "(reference)" : "-";
+        std::string win, pv;
+        if (const PairedComparison* pc = find_cmp(v, p, c)) {
+          diff =
+              fmt(pc->median_diff) + " [" + fmt(pc->ci_lo) + ", " + fmt(pc->ci_hi) + "]";
+          win = fmt(pc->win_rate, "%.2f");
+          pv = fmt(pc->wilcoxon_p, "%.2g");
+        }
+        std::printf("%-14s %-*s %6zu %11s %11s %11s   %-32s %6s %9s\n",
+                    s.variants[k].c_str(), lw, s.point_label(p).c_str(), r ? r->n : 0,
+                    r ? fmt(r->p50).c_str() : "-", r ? fmt(r->p95).c_str() : "-",
+                    r ? fmt(r->mean).c_str() : "-", diff.c_str(), win.c_str(),
+                    pv.c_str());
       }
-      std::printf("%-14s %6zu %11s %11s %11s   %-32s %6s %9s\n", s.variants[k].c_str(),
-                  r ? r->s.n : 0, r ? fmt(r->s.p50).c_str() : "-",
-                  r ? fmt(r->s.p95).c_str() : "-", r ? fmt(r->s.mean).c_str() : "-",
-                  diff.c_str(), win.c_str(), p.c_str());
     }
   }
   return kExitOk;

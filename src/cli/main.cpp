@@ -18,6 +18,7 @@ const char* kUsage =
     "  run STUDY.ini [--samples N] [--threads T] [--out FILE] [--resume]   Monte Carlo "
     "study\n"
     "  summarize FILE.h5 [--metric M]... [--csv]                  per-variant table\n"
+    "  margin STUDY.ini --parameter K --range LO,HI --criterion E  robustness margin\n"
     "  simulate [CONFIG.ini] --variant V [--set k=v]... --out FILE   one simulation\n"
     "  check CONFIG.ini [--set k=v]...                             validate, report "
     "theory\n"
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
     if (cmd == "check") return cmd_check(sub_argc, sub_argv);
     if (cmd == "run") return cmd_run(sub_argc, sub_argv, argc, argv);
     if (cmd == "summarize") return cmd_summarize(sub_argc, sub_argv);
+    if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
   } catch (const CliError& e) {
     print_error(cmd, e.message);
     return e.code;

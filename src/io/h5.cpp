@@ -315,6 +315,44 @@ void write_rows(const H5::DataSet& ds, const H5::DataType& type, std::size_t row
   }
 }
 
+H5::DataSet create_filled_nd(const H5::Group& g, const std::string& name,
+                             const H5::DataType& type, const std::vector<hsize_t>& dims,
+                             const void* fill, const std::vector<hsize_t>& chunk) {
+  try {
+    H5::DSetCreatPropList p;
+    bool empty = false;
+    for (hsize_t d : dims) empty = empty || d == 0;
+    if (!empty) {
+      p.setChunk(static_cast<int>(chunk.size()), chunk.data());
+      p.setShuffle();
+      p.setDeflate(4);
+    }
+    if (fill) {
+      p.setFillValue(type, fill);
+      p.setFillTime(H5D_FILL_TIME_ALLOC);
+    }
+    return g.createDataSet(name, type,
+                           H5::DataSpace(static_cast<int>(dims.size()), dims.data()), p);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot create dataset '" + name + "'");
+  }
+}
+
+void write_slab(const H5::DataSet& ds, const H5::DataType& type,
+                const std::vector<hsize_t>& start, const std::vector<hsize_t>& count,
+                const void* data) {
+  try {
+    for (hsize_t c : count)
+      if (c == 0) return;
+    H5::DataSpace fs = ds.getSpace();
+    fs.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
+    H5::DataSpace ms(static_cast<int>(count.size()), count.data());
+    ds.write(data, type, ms, fs);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write dataset slab");
+  }
+}
+
 H5::DataSet create_strings(const H5::Group& g, const std::string& name, std::size_t rows,
                            std::size_t chunk_rows) {
   try {

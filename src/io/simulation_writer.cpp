@@ -15,7 +15,7 @@ void write_metric_datasets(const H5::Group& g, PlantKind p, const MetricValues& 
     H5::DataSet ds = info.width == 1
                          ? h5::write_scalar(g, info.name, m[metric_offset(id)])
                          : h5::write_doubles(g, info.name, &m[metric_offset(id)], 3, 0);
-    h5::set_attr(ds, "units", std::string(info.unit));
+    h5::set_attr(ds, "units", std::string(metric_unit(p, id)));
     h5::set_attr(ds, "definition", std::string(info.doc));
   }
 }

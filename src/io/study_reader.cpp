@@ -1,10 +1,22 @@
 #include "quadmc/io/study_reader.hpp"
 
+#include <cstdio>
+
 #include "quadmc/io/h5.hpp"
 #include "quadmc/io/study_records.hpp"
 #include "quadmc/study/parameters.hpp"
 
 namespace quadmc {
+
+std::string StudyFileSummary::point_label(std::uint64_t p) const {
+  std::string s;
+  for (std::size_t a = 0; a < sweep_names.size(); ++a) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", sweep_points[p][a]);
+    s += (a ? ", " : "") + sweep_names[a] + " = " + buf;
+  }
+  return s;
+}
 
 StudyFileSummary read_study_summary(const std::string& path) {
   StudyFileSummary s;
@@ -20,6 +32,7 @@ StudyFileSummary read_study_summary(const std::string& path) {
   s.sampler = h5::get_attr_string(root, "sampler");
   s.variants = split_list(h5::get_attr_string(root, "variants"));
   s.n_samples = h5::get_attr_uint64(root, "n_samples");
+  s.n_points = h5::has_attr(root, "n_points") ? h5::get_attr_uint64(root, "n_points") : 1;
   s.seed = h5::get_attr_uint64(root, "seed");
   s.sim_steps = h5::get_attr_uint64(root, "sim_steps");
   s.simulations = h5::get_attr_uint64(root, "simulations");
@@ -28,34 +41,51 @@ StudyFileSummary read_study_summary(const std::string& path) {
   std::int64_t complete = 0;
   root.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &complete);
   s.complete = complete == 1;
+  if (h5::exists(root, "sweep")) {
+    const H5::Group swg = root.openGroup("sweep");
+    H5::DataSet pt = swg.openDataSet("point");
+    s.sweep_names = split_list(h5::get_attr_string(pt, "columns"));
+    std::vector<hsize_t> dims;
+    const auto table = h5::read_doubles(swg, "point", &dims);
+    const std::size_t K = s.sweep_names.size();
+    for (std::uint64_t p = 0; p < s.n_points; ++p)
+      s.sweep_points.emplace_back(table.begin() + p * K, table.begin() + (p + 1) * K);
+  }
   if (!s.complete) return s;
   try {
     for (const auto& name : s.variants) {
       StudyFileSummary::Variant v;
       const H5::Group vg = root.openGroup("variants/" + name);
       const H5::Group fg = vg.openGroup("failures");
-      for (std::size_t k = 0; k < 7; ++k)
-        v.failures.counts[k] =
-            h5::get_attr_uint64(fg, std::string("count_") + status_name(kAllStatuses[k]));
-      v.failures.n_run = h5::get_attr_uint64(fg, "n_run");
-      v.failures.failure_rate = h5::get_attr_double(fg, "failure_rate");
-      v.failures.ci = {h5::get_attr_double(fg, "failure_ci_lo"),
-                       h5::get_attr_double(fg, "failure_ci_hi")};
+      const auto n_run = h5::read_uint64(fg, "n_run");
+      const auto counts = h5::read_uint64(fg, "counts");
+      const auto rate = h5::read_doubles(fg, "failure_rate");
+      const auto lo = h5::read_doubles(fg, "failure_ci_lo");
+      const auto hi = h5::read_doubles(fg, "failure_ci_hi");
+      for (std::uint64_t p = 0; p < s.n_points; ++p) {
+        FailureStats fs;
+        for (std::size_t k = 0; k < 7; ++k) fs.counts[k] = counts[p * 7 + k];
+        fs.n_run = n_run[p];
+        fs.failure_rate = rate[p];
+        fs.ci = {lo[p], hi[p]};
+        v.failures.push_back(fs);
+      }
       H5::DataSet sd = vg.openDataSet("summary");
       hsize_t n = 0;
       sd.getSpace().getSimpleExtentDims(&n);
       std::vector<SummaryRecord> rec(static_cast<std::size_t>(n));
-      const H5::CompType t = summary_record_type();
-      if (n > 0) sd.read(rec.data(), t);
+      if (n > 0) sd.read(rec.data(), summary_record_type());
       for (const auto& r : rec)
-        v.summary.push_back({std::string(r.metric), from_record(r)});
+        v.summary[{r.point, std::string(r.metric)}] = from_record(r);
       if (name != s.reference && root.nameExists("comparison/" + name)) {
         const H5::Group cg = root.openGroup("comparison/" + name);
-        const H5::CompType ct = comparison_record_type();
         for (const auto& m : h5::members(cg)) {
-          ComparisonRecord r{};
-          cg.openDataSet(m).read(&r, ct);
-          v.comparison[m] = from_record(r);
+          H5::DataSet ds = cg.openDataSet(m);
+          const hssize_t npts = ds.getSpace().getSimpleExtentNpoints();
+          std::vector<ComparisonRecord> r(static_cast<std::size_t>(npts));
+          ds.read(r.data(), comparison_record_type());
+          for (std::size_t p = 0; p < r.size(); ++p)
+            v.comparison[{p, m}] = from_record(r[p]);
         }
       }
       s.v.push_back(std::move(v));

@@ -6,6 +6,7 @@ namespace quadmc {
 
 H5::CompType summary_record_type() {
   H5::CompType t(sizeof(SummaryRecord));
+  t.insertMember("point", HOFFSET(SummaryRecord, point), H5::PredType::NATIVE_UINT64);
   t.insertMember("metric", HOFFSET(SummaryRecord, metric),
                  H5::StrType(H5::PredType::C_S1, 40));
   t.insertMember("n_ok", HOFFSET(SummaryRecord, n_ok), H5::PredType::NATIVE_UINT64);
@@ -41,8 +42,10 @@ H5::CompType comparison_record_type() {
   return t;
 }
 
-SummaryRecord to_record(const std::string& metric, const Summary& s) {
+SummaryRecord to_record(std::uint64_t point, const std::string& metric,
+                        const Summary& s) {
   SummaryRecord x{};
+  x.point = point;
   std::strncpy(x.metric, metric.c_str(), sizeof x.metric - 1);
   x.n_ok = s.n;
   x.mean = s.mean;

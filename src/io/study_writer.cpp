@@ -10,7 +10,7 @@ namespace quadmc {
 
 namespace {
 
-constexpr std::size_t kChunkRows = 1024;
+constexpr hsize_t kChunkRows = 1024;
 
 std::string variants_attr(const StudyPlan& plan) {
   std::string s;
@@ -31,6 +31,38 @@ auto guarded(const char* what, F&& f) {
   }
 }
 
+// Shape of a per-(point, sample) dataset: (N[, w]) without a sweep, (P, N[, w]) with one.
+std::vector<hsize_t> result_dims(const StudyPlan& plan, int width) {
+  std::vector<hsize_t> d;
+  if (plan.sweep.active()) d.push_back(plan.n_points());
+  d.push_back(plan.n_samples);
+  if (width > 1) d.push_back(static_cast<hsize_t>(width));
+  return d;
+}
+
+std::vector<hsize_t> result_chunk(const StudyPlan& plan, int width) {
+  std::vector<hsize_t> c = result_dims(plan, width);
+  if (plan.sweep.active()) c[0] = 1;
+  c[plan.sweep.active() ? 1 : 0] = std::min<hsize_t>(plan.n_samples, kChunkRows);
+  return c;
+}
+
+// True when a sampled parameter's value depends on the sweep point (scale_* distribution
+// on a swept parameter): its /samples dataset then has a leading point dimension.
+bool point_dependent(const StudyPlan& plan, const SampledParam& sp) {
+  for (const auto& ax : plan.sweep.axes)
+    if (ax.param.def == sp.ref.def &&
+        (ax.param.element < 0 || ax.param.element == sp.element))
+      return true;
+  return false;
+}
+
+std::string trace_path(const StudyPlan& plan, const std::string& v, std::uint64_t row) {
+  const std::uint64_t N = plan.n_samples;
+  if (!plan.sweep.active()) return "traces/" + v + "/" + std::to_string(row);
+  return "traces/" + v + "/p" + std::to_string(row / N) + "/" + std::to_string(row % N);
+}
+
 }  // namespace
 
 StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
@@ -45,49 +77,93 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
   h5::set_attr(root, "seed", static_cast<std::uint64_t>(plan.seed));
   h5::set_attr(root, "sampler", std::string(sampler_name(plan.sampler_kind)));
   h5::set_attr(root, "n_samples", static_cast<std::uint64_t>(plan.n_samples));
+  h5::set_attr(root, "n_points", static_cast<std::uint64_t>(plan.n_points()));
   h5::set_attr(root, "complete", static_cast<std::int64_t>(0));
   for (const char* a : {"wall_time_s", "cpu_time_s", "simulated_s"})
     h5::set_attr(root, a, 0.0);
   for (const char* a : {"sim_steps", "simulations"})
     h5::set_attr(root, a, static_cast<std::uint64_t>(0));
 
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  // Sweep points.
+  if (plan.sweep.active()) {
+    H5::Group swg = h5::ensure_group(root, "sweep");
+    h5::set_attr(swg, "mode", plan.sweep.mode);
+    std::string cols;
+    std::vector<double> table;
+    for (const auto& pt : plan.sweep.points)
+      table.insert(table.end(), pt.begin(), pt.end());
+    for (std::size_t a = 0; a < plan.sweep.axes.size(); ++a) {
+      const SweepAxis& ax = plan.sweep.axes[a];
+      cols += (cols.empty() ? "" : ",") + ax.name;
+      std::vector<double> col(P);
+      for (std::uint64_t p = 0; p < P; ++p) col[p] = plan.sweep.points[p][a];
+      H5::DataSet ds = h5::write_doubles(swg, ax.name, col);
+      h5::set_attr(ds, "unit", ax.param.def->unit);
+    }
+    H5::DataSet pt =
+        h5::write_doubles(swg, "point", table.data(), P, plan.sweep.axes.size());
+    h5::set_attr(pt, "columns", cols);
+  }
+
   // Samples: a pure function of (seed, i, sampler), written up front.
-  const std::uint64_t N = plan.n_samples;
   H5::Group sg = h5::ensure_group(root, "samples");
   std::vector<std::uint64_t> idx(N), seeds(N);
-  std::vector<std::vector<double>> cols(plan.params.size(), std::vector<double>(N));
   for (std::uint64_t i = 0; i < N; ++i) {
     idx[i] = i;
     seeds[i] = gen.seed_of(i);
-    const std::vector<double> v = gen.values(i);
-    for (std::size_t j = 0; j < v.size(); ++j) cols[j][i] = v[j];
   }
   h5::write_uint64(sg, "index", idx);
   h5::write_uint64(sg, "seed", seeds);
+  std::vector<bool> per_point(plan.params.size());
+  for (std::size_t j = 0; j < plan.params.size(); ++j)
+    per_point[j] = point_dependent(plan, plan.params[j]);
+  std::vector<std::vector<double>> cols(plan.params.size());
+  for (std::size_t j = 0; j < plan.params.size(); ++j)
+    cols[j].resize(per_point[j] ? P * N : N);
+  for (std::uint64_t p = 0; p < P; ++p) {
+    for (std::uint64_t i = 0; i < N; ++i) {
+      const std::vector<double> v = gen.values(i, p);
+      for (std::size_t j = 0; j < v.size(); ++j) {
+        if (per_point[j]) {
+          cols[j][p * N + i] = v[j];
+        } else if (p == 0) {
+          cols[j][i] = v[j];
+        }
+      }
+    }
+  }
   for (std::size_t j = 0; j < plan.params.size(); ++j) {
-    H5::DataSet ds = h5::write_doubles(sg, plan.params[j].name, cols[j]);
+    H5::DataSet ds =
+        per_point[j] ? h5::write_doubles(sg, plan.params[j].name, cols[j].data(), P, N)
+                     : h5::write_doubles(sg, plan.params[j].name, cols[j]);
     h5::set_attr(ds, "distribution", plan.params[j].dist.text());
     h5::set_attr(ds, "unit", plan.params[j].ref.def->unit);
   }
 
   const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
   const double nan = NAN;
+  const PlantKind plant = plan.config.scenario.plant;
   for (const auto& v : plan.variants) {
     H5::Group vg = variant_group(w.file_, v.name);
-    H5::DataSet st = h5::create_filled(vg, "status", H5::PredType::NATIVE_UINT8, N, 0,
-                                       &not_run, kChunkRows);
+    H5::DataSet st =
+        h5::create_filled_nd(vg, "status", H5::PredType::NATIVE_UINT8,
+                             result_dims(plan, 1), &not_run, result_chunk(plan, 1));
     h5::set_attr(st, "meaning",
                  std::string("0 ok, 1 diverged, 2 overturned, 3 singular, "
                              "4 nonfinite, 5 error, 255 not_run"));
-    h5::create_strings(vg, "messages", N, kChunkRows);
+    H5::DataSet ms = h5::create_strings(vg, "messages", P * N, kChunkRows);
+    if (plan.sweep.active())
+      h5::set_attr(ms, "index", std::string("point * n_samples + sample"));
     H5::Group mg = h5::ensure_group(vg, "metrics");
     for (int m = 0; m < kMetricCount; ++m) {
       const Metric id = static_cast<Metric>(m);
-      if (!metric_applies(plan.config.scenario.plant, id)) continue;
+      if (!metric_applies(plant, id)) continue;
       const MetricInfo& info = metric_info(id);
-      H5::DataSet ds = h5::create_filled(mg, info.name, H5::PredType::NATIVE_DOUBLE, N,
-                                         info.width == 1 ? 0 : 3, &nan, kChunkRows);
-      h5::set_attr(ds, "units", std::string(info.unit));
+      H5::DataSet ds = h5::create_filled_nd(mg, info.name, H5::PredType::NATIVE_DOUBLE,
+                                            result_dims(plan, info.width), &nan,
+                                            result_chunk(plan, info.width));
+      h5::set_attr(ds, "units", std::string(metric_unit(plant, id)));
       h5::set_attr(ds, "definition", std::string(info.doc));
     }
   }
@@ -138,11 +214,9 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
                       "' was written by a different config (file has '" + la +
                       "', this run has '" + lb + "')");
   }
-  if (h5::get_attr_uint64(root, "n_samples") != plan.n_samples) {
-    throw ConfigError("--resume: sample count differs from '" + path + "'");
-  }
   w.open_datasets();
-  results.reset(plan.variants.size(), plan.n_samples);
+  const std::uint64_t rows = plan.n_points() * plan.n_samples;
+  results.reset(plan.variants.size(), rows);
   for (std::size_t v = 0; v < plan.variants.size(); ++v) {
     H5::Group vg = variant_group(w.file_, plan.variants[v].name);
     results.variants[v].status = h5::read_uint8(vg, "status");
@@ -153,10 +227,13 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
       const std::vector<double> data =
           h5::read_doubles(vg.openGroup("metrics"), info.name);
       const int off = metric_offset(id);
-      for (std::uint64_t i = 0; i < plan.n_samples; ++i)
+      for (std::uint64_t r = 0; r < rows; ++r)
         for (int k = 0; k < info.width; ++k)
-          results.variants[v].metrics[i * kMetricSlots + off + k] =
-              data[i * info.width + k];
+          results.variants[v].metrics[r * kMetricSlots + off + k] =
+              data[r * info.width + k];
+    }
+    if (results.variants[v].status.size() != rows) {
+      throw ConfigError("--resume: '" + path + "' has an unexpected result size");
     }
   }
   h5::set_attr(root, "complete", static_cast<std::int64_t>(0));
@@ -164,35 +241,54 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
 }
 
 void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint64_t i1) {
-  const std::size_t n = static_cast<std::size_t>(i1 - i0);
+  const hsize_t n = i1 - i0;
+  const std::uint64_t N = plan_->n_samples, P = plan_->n_points();
+  const bool sweep = plan_->sweep.active();
   std::vector<double> buf;
   for (std::size_t v = 0; v < sets_.size(); ++v) {
     const VariantResults& vr = r.variants[v];
-    h5::write_rows(sets_[v].status, H5::PredType::NATIVE_UINT8, i0, n, 0,
-                   vr.status.data() + i0);
-    h5::write_strings(sets_[v].messages, i0, vr.messages, i0, n);
-    for (const auto& [ds, m] : sets_[v].metrics) {
-      const Metric id = static_cast<Metric>(m);
-      const int w = metric_info(id).width, off = metric_offset(id);
-      buf.resize(n * static_cast<std::size_t>(w));
-      for (std::size_t i = 0; i < n; ++i)
-        for (int k = 0; k < w; ++k)
-          buf[i * w + k] = vr.metrics[(i0 + i) * kMetricSlots + off + k];
-      h5::write_rows(ds, H5::PredType::NATIVE_DOUBLE, i0, n, w == 1 ? 0 : 3, buf.data());
+    for (std::uint64_t p = 0; p < P; ++p) {
+      const std::uint64_t row0 = p * N + i0;
+      auto start = [&](bool width3) {
+        std::vector<hsize_t> s;
+        if (sweep) s.push_back(p);
+        s.push_back(i0);
+        if (width3) s.push_back(0);
+        return s;
+      };
+      auto count = [&](int w) {
+        std::vector<hsize_t> c;
+        if (sweep) c.push_back(1);
+        c.push_back(n);
+        if (w > 1) c.push_back(static_cast<hsize_t>(w));
+        return c;
+      };
+      h5::write_slab(sets_[v].status, H5::PredType::NATIVE_UINT8, start(false), count(1),
+                     vr.status.data() + row0);
+      h5::write_strings(sets_[v].messages, row0, vr.messages, row0, n);
+      for (const auto& [ds, m] : sets_[v].metrics) {
+        const Metric id = static_cast<Metric>(m);
+        const int w = metric_info(id).width, off = metric_offset(id);
+        buf.resize(n * static_cast<std::size_t>(w));
+        for (std::size_t i = 0; i < n; ++i)
+          for (int k = 0; k < w; ++k)
+            buf[i * w + k] = vr.metrics[(row0 + i) * kMetricSlots + off + k];
+        h5::write_slab(ds, H5::PredType::NATIVE_DOUBLE, start(w > 1), count(w),
+                       buf.data());
+      }
     }
   }
   file_.flush();
 }
 
-void StudyWriter::write_traces(std::uint64_t i, const std::vector<Trace>& per_variant) {
+void StudyWriter::write_traces(std::uint64_t row, const std::vector<Trace>& per_variant) {
   for (std::size_t v = 0; v < per_variant.size() && v < plan_->variants.size(); ++v) {
     const Trace& tr = per_variant[v];
     if (tr.columns().empty() || tr.rows() == 0) continue;
-    const std::string path =
-        "traces/" + plan_->variants[v].name + "/" + std::to_string(i);
-    h5::remove_if_exists(
-        h5::ensure_group(file_.root(), "traces/" + plan_->variants[v].name),
-        std::to_string(i));
+    const std::string path = trace_path(*plan_, plan_->variants[v].name, row);
+    const auto slash = path.rfind('/');
+    h5::remove_if_exists(h5::ensure_group(file_.root(), path.substr(0, slash)),
+                         path.substr(slash + 1));
     H5::Group g = h5::ensure_group(file_.root(), path);
     const std::size_t rows = tr.rows();
     for (const auto& c : tr.columns()) {
@@ -220,7 +316,8 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
     return;
   }
   const PlantKind plant = plan_->config.scenario.plant;
-  const std::uint64_t N = plan_->n_samples;
+  const std::uint64_t N = plan_->n_samples, P = plan_->n_points();
+  const bool sweep = plan_->sweep.active();
   const std::size_t ref = plan_->reference;
   guarded("cannot write summaries", [&] {
     h5::remove_if_exists(root, "comparison");
@@ -228,49 +325,84 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       const std::string& name = plan_->variants[v].name;
       const VariantResults& vr = r.variants[v];
       H5::Group vg = variant_group(file_, name);
-      // Summary table.
-      std::vector<std::string> omitted;
-      const auto rows =
-          summary_rows(plant, vr.status.data(), vr.metrics.data(), N, &omitted);
+      // Summary table: one row per (point, metric).
       std::vector<SummaryRecord> rec;
-      for (const auto& row : rows) rec.push_back(to_record(row.metric, row.s));
+      std::string om;
+      for (std::uint64_t p = 0; p < P; ++p) {
+        std::vector<std::string> omitted;
+        const auto rows =
+            summary_rows(plant, vr.status.data() + p * N,
+                         vr.metrics.data() + p * N * kMetricSlots, N, &omitted);
+        for (const auto& row : rows) rec.push_back(to_record(p, row.metric, row.s));
+        for (const auto& o : omitted) {
+          if (!om.empty()) om += ',';
+          if (sweep) {
+            om += 'p';
+            om += std::to_string(p);
+            om += ':';
+          }
+          om += o;
+        }
+      }
       h5::remove_if_exists(vg, "summary");
       const hsize_t dims[1] = {rec.size()};
       H5::DataSet sd =
           vg.createDataSet("summary", summary_record_type(), H5::DataSpace(1, dims));
       if (!rec.empty()) sd.write(rec.data(), summary_record_type());
-      std::string om;
-      for (const auto& o : omitted) om += (om.empty() ? "" : ",") + o;
       h5::set_attr(sd, "omitted_metrics", om);
       h5::set_attr(
           sd, "definition",
           std::string("statistics over samples with status ok and a finite value; "
                       "metrics with fewer than 2 such values are omitted"));
-      // Failures.
-      const FailureStats f = failure_stats(vr.status.data(), N);
+      // Failures: per-point datasets; attributes too when there is a single point.
       h5::remove_if_exists(vg, "failures");
       H5::Group fg = vg.createGroup("failures");
-      for (std::size_t k = 0; k < 7; ++k)
-        h5::set_attr(fg, std::string("count_") + status_name(kAllStatuses[k]),
-                     f.counts[k]);
-      h5::set_attr(fg, "n_run", f.n_run);
-      h5::set_attr(fg, "failure_rate", f.failure_rate);
-      h5::set_attr(fg, "failure_ci_lo", f.ci.lo);
-      h5::set_attr(fg, "failure_ci_hi", f.ci.hi);
-      std::vector<std::uint64_t> fs;
+      std::vector<std::uint64_t> n_run(P), counts(P * 7);
+      std::vector<double> rate(P), lo(P), hi(P);
+      for (std::uint64_t p = 0; p < P; ++p) {
+        const FailureStats f = failure_stats(vr.status.data() + p * N, N);
+        n_run[p] = f.n_run;
+        for (std::size_t k = 0; k < 7; ++k) counts[p * 7 + k] = f.counts[k];
+        rate[p] = f.failure_rate;
+        lo[p] = f.ci.lo;
+        hi[p] = f.ci.hi;
+        if (P == 1) {
+          for (std::size_t k = 0; k < 7; ++k)
+            h5::set_attr(fg, std::string("count_") + status_name(kAllStatuses[k]),
+                         f.counts[k]);
+          h5::set_attr(fg, "n_run", f.n_run);
+          h5::set_attr(fg, "failure_rate", f.failure_rate);
+          h5::set_attr(fg, "failure_ci_lo", f.ci.lo);
+          h5::set_attr(fg, "failure_ci_hi", f.ci.hi);
+        }
+      }
+      h5::write_uint64(fg, "n_run", n_run);
+      H5::DataSet cd =
+          h5::create_filled_nd(fg, "counts", H5::PredType::NATIVE_UINT64, {P, 7}, nullptr,
+                               {std::min<hsize_t>(P, 1024), 7});
+      h5::write_slab(cd, H5::PredType::NATIVE_UINT64, {0, 0}, {P, 7}, counts.data());
+      h5::set_attr(
+          cd, "columns",
+          std::string("ok,diverged,overturned,singular,nonfinite,error,not_run"));
+      h5::write_doubles(fg, "failure_rate", rate);
+      h5::write_doubles(fg, "failure_ci_lo", lo);
+      h5::write_doubles(fg, "failure_ci_hi", hi);
+      std::vector<std::uint64_t> fs, fp;
       std::vector<std::uint8_t> fst;
       std::vector<std::string> fm;
-      for (std::uint64_t i = 0; i < N; ++i) {
-        if (vr.status[i] == static_cast<std::uint8_t>(Status::kOk)) continue;
-        fs.push_back(i);
-        fst.push_back(vr.status[i]);
-        fm.push_back(vr.messages[i]);
+      for (std::uint64_t row = 0; row < P * N; ++row) {
+        if (vr.status[row] == static_cast<std::uint8_t>(Status::kOk)) continue;
+        fp.push_back(row / N);
+        fs.push_back(row % N);
+        fst.push_back(vr.status[row]);
+        fm.push_back(vr.messages[row]);
       }
       h5::write_uint64(fg, "sample", fs);
+      if (sweep) h5::write_uint64(fg, "point", fp);
       h5::write_uint8(fg, "status", fst);
       H5::DataSet md = h5::create_strings(fg, "message", fm.size(), kChunkRows);
       h5::write_strings(md, 0, fm, 0, fm.size());
-      // Paired comparison against the reference.
+      // Paired comparison against the reference, per point.
       if (v == ref) continue;
       H5::Group cg = h5::ensure_group(root, "comparison/" + name);
       h5::set_attr(cg, "reference", plan_->variants[ref].name);
@@ -280,14 +412,29 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
                                "fraction with variant < reference (ties 1/2); two-sided "
                                "Wilcoxon signed-rank p"));
       const VariantResults& rr = r.variants[ref];
-      const auto cmp =
-          comparison_rows(plant, vr.status.data(), vr.metrics.data(), rr.status.data(),
-                          rr.metrics.data(), N, plan_->seed + 7919 * v);
-      for (const auto& c : cmp) {
-        const ComparisonRecord x = to_record(c.c);
-        H5::DataSet cd = cg.createDataSet(c.metric, comparison_record_type(),
-                                          H5::DataSpace(H5S_SCALAR));
-        cd.write(&x, comparison_record_type());
+      std::map<std::string, std::vector<ComparisonRecord>> by_metric;
+      for (std::uint64_t p = 0; p < P; ++p) {
+        const auto cmp = comparison_rows(
+            plant, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
+            rr.status.data() + p * N, rr.metrics.data() + p * N * kMetricSlots, N,
+            plan_->seed + 7919 * v + 104729 * p);
+        for (const auto& c : cmp) {
+          auto& vec = by_metric[c.metric];
+          if (vec.empty()) vec.assign(P, ComparisonRecord{0, NAN, NAN, NAN, NAN, NAN});
+          vec[p] = to_record(c.c);
+        }
+      }
+      for (const auto& [metric, vec] : by_metric) {
+        if (!sweep) {
+          H5::DataSet ds = cg.createDataSet(metric, comparison_record_type(),
+                                            H5::DataSpace(H5S_SCALAR));
+          ds.write(vec.data(), comparison_record_type());
+        } else {
+          const hsize_t d[1] = {P};
+          H5::DataSet ds =
+              cg.createDataSet(metric, comparison_record_type(), H5::DataSpace(1, d));
+          ds.write(vec.data(), comparison_record_type());
+        }
       }
     }
     return 0;

@@ -24,7 +24,7 @@ Eigen::Matrix3d VehicleParams::inertia() const {
   J << inertia_kgm2.x(), -ixy, -ixz,  //
       -ixy, inertia_kgm2.y(), -iyz,   //
       -ixz, -iyz, inertia_kgm2.z();
-  return J;
+  return inertia_scale * J;
 }
 
 void VehicleParams::validate() const {
@@ -45,6 +45,8 @@ void VehicleParams::validate() const {
     require(lmin > 0.0, "inertia_xy", products_kgm2.x(),
             "a positive definite inertia matrix (products of inertia too large)");
   }
+  require(std::isfinite(inertia_scale) && inertia_scale > 0.0, "inertia_scale",
+          inertia_scale, "inertia_scale > 0");
   require(std::isfinite(arm_m) && arm_m > 0.0, "arm", arm_m, "arm > 0");
   require(std::isfinite(yaw_moment_ratio_m) && yaw_moment_ratio_m > 0.0,
           "yaw_moment_ratio", yaw_moment_ratio_m, "yaw_moment_ratio > 0");

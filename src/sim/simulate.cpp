@@ -126,4 +126,24 @@ bool metric_applies(PlantKind p, Metric m) {
   return false;
 }
 
+const char* metric_unit(PlantKind p, Metric m) {
+  const bool pos =
+      m == Metric::kPosRms || m == Metric::kPosMax || m == Metric::kPosTailMax;
+  switch (p) {
+    case PlantKind::kQuadrotor:
+      return metric_info(m).unit;
+    case PlantKind::kAttitude:
+      return pos ? "rad" : metric_info(m).unit;
+    case PlantKind::kIntegrator3:
+    case PlantKind::kSmc2:
+      if (pos || m == Metric::kTorqueMax || m == Metric::kGainFinal ||
+          m == Metric::kGainMax || m == Metric::kGainMean || m == Metric::kNuSatFraction)
+        return "1";
+      if (m == Metric::kEffortL2) return "s";
+      if (m == Metric::kTorqueTv) return "1/s";
+      return metric_info(m).unit;
+  }
+  return metric_info(m).unit;
+}
+
 }  // namespace quadmc

@@ -265,6 +265,9 @@ std::vector<ParamDef> build() {
     P.push_back(real("vehicle", pr[i], "kg m^2", "true product of inertia (3.22)",
                      [i](Scenario& s) -> double& { return s.vehicle.products_kgm2[i]; }));
   }
+  P.push_back(real("vehicle", "inertia_scale", "1",
+                   "factor on the true inertia matrix (principal moments and products)",
+                   [](Scenario& s) -> double& { return s.vehicle.inertia_scale; }));
   P.push_back(real("vehicle", "arm", "m", "rotor arm length l",
                    [](Scenario& s) -> double& { return s.vehicle.arm_m; }));
   P.push_back(real("vehicle", "yaw_moment_ratio", "m", "c_Q / c_T of the mixer",

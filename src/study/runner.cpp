@@ -11,20 +11,20 @@
 
 namespace quadmc {
 
-void StudyResults::reset(std::size_t n_variants, std::uint64_t n_samples) {
+void StudyResults::reset(std::size_t n_variants, std::uint64_t rows) {
   variants.assign(n_variants, VariantResults{});
   for (auto& v : variants) {
-    v.status.assign(n_samples, static_cast<std::uint8_t>(Status::kNotRun));
-    v.metrics.assign(n_samples * kMetricSlots, NAN);
-    v.messages.assign(n_samples, std::string());
+    v.status.assign(rows, static_cast<std::uint8_t>(Status::kNotRun));
+    v.metrics.assign(rows * kMetricSlots, NAN);
+    v.messages.assign(rows, std::string());
   }
 }
 
-SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, const Variant& v,
-                            Trace* trace) {
+SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
+                            const Variant& v, Trace* trace) {
   SimulationResult r;
   try {
-    const Scenario sc = gen.scenario(i);
+    const Scenario sc = gen.scenario(i, p);
     try {
       sc.validate();
     } catch (const std::invalid_argument& e) {
@@ -48,6 +48,7 @@ SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, const V
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt) {
   const std::uint64_t N = plan.n_samples;
+  const std::uint64_t P = plan.n_points();
   const std::size_t V = plan.variants.size();
   const std::uint64_t n_traces = static_cast<std::uint64_t>(plan.config.study.traces);
   const int trace_stride = plan.config.scenario.sim.trace_stride;
@@ -67,19 +68,21 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
   for (std::uint64_t i0 = 0; i0 < N; i0 += B) {
     const std::uint64_t i1 = std::min(N, i0 + B);
     struct Item {
-      std::uint64_t i;
+      std::uint64_t i, p, row;
       std::size_t v;
     };
     std::vector<Item> items;
-    for (std::uint64_t i = i0; i < i1; ++i)
-      for (std::size_t v = 0; v < V; ++v)
-        if (results.variants[v].status[i] == static_cast<std::uint8_t>(Status::kNotRun))
-          items.push_back({i, v});
+    for (std::uint64_t p = 0; p < P; ++p)
+      for (std::uint64_t i = i0; i < i1; ++i)
+        for (std::size_t v = 0; v < V; ++v)
+          if (results.variants[v].status[p * N + i] ==
+              static_cast<std::uint8_t>(Status::kNotRun))
+            items.push_back({i, p, p * N + i, v});
     if (items.empty()) continue;
-    std::map<std::uint64_t, std::vector<Trace>> traces;
+    std::map<std::uint64_t, std::vector<Trace>> traces;  // keyed by row p N + i
     for (const Item& it : items) {
       if (it.i < n_traces) {
-        auto& vec = traces[it.i];
+        auto& vec = traces[it.row];
         if (vec.empty()) vec.resize(V);
         vec[it.v].stride = trace_stride;
       }
@@ -89,7 +92,7 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
     std::vector<Trace*> item_trace(items.size(), nullptr);
     for (std::size_t k = 0; k < items.size(); ++k)
       if (items[k].i < n_traces)
-        item_trace[k] = &traces.find(items[k].i)->second[items[k].v];
+        item_trace[k] = &traces.find(items[k].row)->second[items[k].v];
     std::atomic<std::uint64_t> block_done{0}, steps{0}, sims{0};
     std::atomic<long long> sim_us{0};
     const long n_items = static_cast<long>(items.size());
@@ -101,7 +104,7 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
       // run_sample never throws; the guard keeps the parallel region exception free.
       SimulationResult r;
       try {
-        r = run_sample(gen, it.i, plan.variants[it.v], tr);
+        r = run_sample(gen, it.i, it.p, plan.variants[it.v], tr);
       } catch (...) {
         r.status = Status::kError;
         r.message = "unexpected exception";
@@ -109,9 +112,9 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
       }
       VariantResults& vr = results.variants[it.v];
       std::copy(r.metrics.begin(), r.metrics.end(),
-                vr.metrics.begin() + it.i * kMetricSlots);
-      vr.messages[it.i] = std::move(r.message);
-      vr.status[it.i] = static_cast<std::uint8_t>(r.status);
+                vr.metrics.begin() + it.row * kMetricSlots);
+      vr.messages[it.row] = std::move(r.message);
+      vr.status[it.row] = static_cast<std::uint8_t>(r.status);
       steps.fetch_add(r.steps, std::memory_order_relaxed);
       sims.fetch_add(1, std::memory_order_relaxed);
       sim_us.fetch_add(static_cast<long long>(std::llround(r.simulated_s * 1e6)),
@@ -133,9 +136,9 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
     results.simulated_s += static_cast<double>(sim_us.load()) * 1e-6;
     if (opt.progress) opt.progress(done, total);
     // Drop traces of items that did not run (cancelled).
-    for (auto& [i, vec] : traces)
+    for (auto& [row, vec] : traces)
       for (std::size_t v = 0; v < V; ++v)
-        if (results.variants[v].status[i] == static_cast<std::uint8_t>(Status::kNotRun))
+        if (results.variants[v].status[row] == static_cast<std::uint8_t>(Status::kNotRun))
           vec[v] = Trace{};
     if (opt.on_block) opt.on_block(i0, i1, traces);
     if (cancelled()) {

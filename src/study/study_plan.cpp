@@ -56,6 +56,18 @@ StudyPlan make_plan(const Config& cfg) {
       plan.params.push_back({r, el, name, d});
     }
   }
+  plan.sweep = make_sweep(cfg);
+  for (const SampledParam& sp : plan.params) {
+    for (const SweepAxis& ax : plan.sweep.axes) {
+      const bool overlaps = ax.param.def == sp.ref.def &&
+                            (ax.param.element < 0 || ax.param.element == sp.element);
+      if (overlaps && !sp.dist.is_scale()) {
+        throw ConfigError("config key 'sample." + sp.name + "': '" + ax.name +
+                          "' is swept; sample it only with a scale_* distribution (which "
+                          "multiplies the swept value)");
+      }
+    }
+  }
   if (plan.sampler_kind == SamplerKind::kSobol &&
       static_cast<int>(plan.params.size()) > sobol_max_dims()) {
     throw ConfigError("config key 'study.sampler' = sobol supports at most " +
@@ -71,11 +83,26 @@ SampleGenerator::SampleGenerator(const StudyPlan& plan)
       sampler_(plan.sampler_kind, plan.seed, plan.n_samples,
                static_cast<int>(plan.params.size())) {}
 
-std::vector<double> SampleGenerator::values(std::uint64_t i) const {
+Scenario SampleGenerator::point_scenario(std::uint64_t p) const {
+  Scenario sc = plan_->config.scenario;
+  if (!plan_->sweep.active()) return sc;
+  const std::vector<double>& pt = plan_->sweep.points[p];
+  for (std::size_t a = 0; a < plan_->sweep.axes.size(); ++a) {
+    const SweepAxis& ax = plan_->sweep.axes[a];
+    if (ax.param.element >= 0 || ax.param.def->kind == ParamKind::kReal) {
+      set_param_value(sc, ax.param, std::max(ax.param.element, 0), pt[a]);
+    } else {
+      for (int e = 0; e < 3; ++e) set_param_value(sc, ax.param, e, pt[a]);
+    }
+  }
+  return sc;
+}
+
+std::vector<double> SampleGenerator::values(std::uint64_t i, std::uint64_t p) const {
   const std::size_t d = plan_->params.size();
   std::vector<double> u(d), v(d);
   if (d > 0) sampler_.point(i, u.data());
-  const Scenario& nominal = plan_->config.scenario;
+  const Scenario nominal = point_scenario(p);
   for (std::size_t j = 0; j < d; ++j) {
     const SampledParam& p = plan_->params[j];
     const double nom = get_param(nominal, p.ref, p.element);
@@ -84,8 +111,9 @@ std::vector<double> SampleGenerator::values(std::uint64_t i) const {
   return v;
 }
 
-Scenario SampleGenerator::scenario(const std::vector<double>& values) const {
-  Scenario sc = plan_->config.scenario;
+Scenario SampleGenerator::scenario(const std::vector<double>& values,
+                                   std::uint64_t p) const {
+  Scenario sc = point_scenario(p);
   for (std::size_t j = 0; j < plan_->params.size(); ++j) {
     const SampledParam& p = plan_->params[j];
     set_param_value(sc, p.ref, p.element, values[j]);

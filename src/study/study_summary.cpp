@@ -88,7 +88,7 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
       r.push_back(ref_metrics[i * kMetricSlots + c.slot]);
     }
     const PairedComparison pc = compare_paired(a, r, sample_seed(seed, 1000003u + k));
-    if (pc.n == 0) continue;
+    if (pc.n < 2) continue;  // as for summary rows: no statistics from a single pair
     rows.push_back({c.name, pc});
   }
   return rows;

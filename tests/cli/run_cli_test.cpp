@@ -70,7 +70,7 @@ TEST(RunCli, CiSmokeStudyIsSane) {
   EXPECT_NE(s.out.find("(reference)"), std::string::npos) << s.out;
   const auto c = run_command(exe() + " summarize s.h5 --csv --metric gain_final", d.path);
   EXPECT_EQ(c.code, 0) << c.err;
-  EXPECT_NE(c.out.find("rteel+sbs,gain_final_y,12,"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("rteel+sbs,0,gain_final_y,12,"), std::string::npos) << c.out;
   EXPECT_EQ(run_command(exe() + " summarize s.h5 --metric nonsense", d.path).code, 2);
 }
 

@@ -78,6 +78,14 @@ H5::DataSet create_filled(const H5::Group& g, const std::string& name,
 /// Writes rows [row0, row0 + n) of a dataset created by create_filled.
 void write_rows(const H5::DataSet& ds, const H5::DataType& type, std::size_t row0,
                 std::size_t n, std::size_t cols, const void* data);
+/// N-dimensional versions: dims of the dataset; chunk along the first dimension(s).
+H5::DataSet create_filled_nd(const H5::Group& g, const std::string& name,
+                             const H5::DataType& type, const std::vector<hsize_t>& dims,
+                             const void* fill, const std::vector<hsize_t>& chunk);
+/// Writes the hyperslab [start, start + count) from contiguous memory.
+void write_slab(const H5::DataSet& ds, const H5::DataType& type,
+                const std::vector<hsize_t>& start, const std::vector<hsize_t>& count,
+                const void* data);
 /// Variable-length string datasets (1-D).
 H5::DataSet create_strings(const H5::Group& g, const std::string& name, std::size_t rows,
                            std::size_t chunk_rows);

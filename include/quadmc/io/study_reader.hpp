@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadmc/study/study_summary.hpp"
@@ -15,15 +16,21 @@ namespace quadmc {
 struct StudyFileSummary {
   std::string path, name, plant, reference, sampler;
   std::vector<std::string> variants;
-  std::uint64_t n_samples{0}, seed{0}, sim_steps{0}, simulations{0};
+  std::uint64_t n_samples{0}, n_points{1}, seed{0}, sim_steps{0}, simulations{0};
   double wall_time_s{0}, cpu_time_s{0};
   bool complete{false};
+  std::vector<std::string> sweep_names;           ///< swept parameters (empty: no sweep)
+  std::vector<std::vector<double>> sweep_points;  ///< P x sweep_names.size()
   struct Variant {
-    FailureStats failures;
-    std::vector<SummaryRow> summary;
-    std::map<std::string, PairedComparison> comparison;  ///< empty for the reference
+    std::vector<FailureStats> failures;  ///< per point
+    /// (point, metric) -> summary over successful samples
+    std::map<std::pair<std::uint64_t, std::string>, Summary> summary;
+    /// (point, metric) -> paired comparison with the reference (empty for the reference)
+    std::map<std::pair<std::uint64_t, std::string>, PairedComparison> comparison;
   };
   std::vector<Variant> v;  ///< in `variants` order
+  /// "x = 1, y = 2" label of a sweep point ("" without a sweep).
+  std::string point_label(std::uint64_t p) const;
 };
 
 /// Reads a study file; throws h5::Error if it is not a readable study file.

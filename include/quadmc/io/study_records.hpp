@@ -12,8 +12,9 @@
 
 namespace quadmc {
 
-/// One row of /variants/<v>/summary.
+/// One row of /variants/<v>/summary (point = sweep point, 0 without a sweep).
 struct SummaryRecord {
+  std::uint64_t point;
   char metric[40];
   std::uint64_t n_ok;
   double mean, std, min, p05, p25, p50, p75, p95, p99, max, mean_ci_lo, mean_ci_hi;
@@ -30,7 +31,7 @@ H5::CompType summary_record_type();
 H5::CompType comparison_record_type();
 
 /// Conversions.
-SummaryRecord to_record(const std::string& metric, const Summary& s);
+SummaryRecord to_record(std::uint64_t point, const std::string& metric, const Summary& s);
 Summary from_record(const SummaryRecord& r);
 ComparisonRecord to_record(const PairedComparison& c);
 PairedComparison from_record(const ComparisonRecord& r);

@@ -25,8 +25,12 @@ struct VehicleParams {
   double yaw_moment_ratio_m{0.024};  ///< c_Q / c_T [m] of the mixer (3.40).
   double thrust_to_weight{2.5};      ///< Rotor limit: T_max = ratio * m g / 4 per rotor.
   bool mixer{false};                 ///< Map the wrench through rotor thrusts (3.40).
+  /// Factor on the whole inertia matrix (principal moments and products) of the true
+  /// plant: an inertia error of the vehicle as a whole, convenient to sweep.
+  double inertia_scale{1.0};
 
-  /// Full inertia matrix J of (3.22) [kg m^2] (diagonal plus products).
+  /// Full inertia matrix J of (3.22) [kg m^2] (diagonal plus products, times
+  /// inertia_scale).
   Eigen::Matrix3d inertia() const;
   /// Per-rotor thrust limit T_max [N].
   double max_rotor_thrust_n() const {

@@ -11,6 +11,7 @@
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
 #include "quadmc/sim/euler_reference.hpp"
+#include "quadmc/sim/failure_message.hpp"
 #include "quadmc/sim/metrics.hpp"
 #include "quadmc/sim/rk4.hpp"
 #include "quadmc/sim/scenario.hpp"
@@ -79,6 +80,7 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
     const double t = static_cast<double>(k) * dt;
     if (!x.allFinite()) {
       res.status = Status::kNonfinite;
+      res.message = failure_message("non-finite plant state at t = %.6g s", t);
       fail_t = t;
       break;
     }
@@ -87,11 +89,15 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
     const Eigen::Vector3d w = x.segment<3>(4);
     if (w.cwiseAbs().maxCoeff() > sc.fail.rate_rad_s) {
       res.status = Status::kDiverged;
+      res.message =
+          failure_message("|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s",
+                          w.cwiseAbs().maxCoeff(), sc.fail.rate_rad_s, t);
       fail_t = t;
       break;
     }
     if (!(R(2, 2) > 0.0)) {
       res.status = Status::kOverturned;
+      res.message = failure_message("R33 = %.6g <= 0 at t = %.6g s", R(2, 2), t);
       fail_t = t;
       break;
     }
@@ -107,6 +113,7 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
     const Eigen::Vector3d tau = J0.cwiseProduct(u);
     if (!tau.allFinite()) {
       res.status = Status::kNonfinite;
+      res.message = failure_message("non-finite command at t = %.6g s", t);
       fail_t = t;
       break;
     }

@@ -15,6 +15,7 @@
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
 #include "quadmc/model/rotor_mixer.hpp"
+#include "quadmc/sim/failure_message.hpp"
 #include "quadmc/sim/metrics.hpp"
 #include "quadmc/sim/rk4.hpp"
 #include "quadmc/sim/scenario.hpp"
@@ -89,6 +90,7 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     const double t = static_cast<double>(k) * dt;
     if (!s.x.allFinite()) {
       res.status = Status::kNonfinite;
+      res.message = failure_message("non-finite plant state at t = %.6g s", t);
       fail_t = t;
       break;
     }
@@ -100,11 +102,19 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     const double err = e_p.norm();
     if (err > sc.fail.position_m || w.cwiseAbs().maxCoeff() > sc.fail.rate_rad_s) {
       res.status = Status::kDiverged;
+      res.message =
+          err > sc.fail.position_m
+              ? failure_message("|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
+                                err, sc.fail.position_m, t)
+              : failure_message(
+                    "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s",
+                    w.cwiseAbs().maxCoeff(), sc.fail.rate_rad_s, t);
       fail_t = t;
       break;
     }
     if (!(R(2, 2) > 0.0)) {
       res.status = Status::kOverturned;
+      res.message = failure_message("R33 = %.6g <= 0 at t = %.6g s", R(2, 2), t);
       fail_t = t;
       break;
     }
@@ -144,6 +154,7 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     }
     if (!std::isfinite(thrust) || !tau.allFinite()) {
       res.status = Status::kNonfinite;
+      res.message = failure_message("non-finite command at t = %.6g s", t);
       fail_t = t;
       break;
     }

@@ -18,4 +18,9 @@ SimulationResult simulate(const Scenario& sc, const Variant& v, Trace* trace = n
 /// Whether metric m is defined on plant p (others are not written to result files).
 bool metric_applies(PlantKind p, Metric m);
 
+/// Unit of metric m on plant p: the tracking error is a position [m] on the quadrotor,
+/// Euler angles [rad] on the attitude plant and the dimensionless state x1 on the small
+/// example plants, whose input u is dimensionless too.
+const char* metric_unit(PlantKind p, Metric m);
+
 }  // namespace quadmc

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "quadmc/control/smc.hpp"
+#include "quadmc/sim/failure_message.hpp"
 #include "quadmc/sim/metrics.hpp"
 #include "quadmc/sim/rk4.hpp"
 #include "quadmc/sim/scenario.hpp"
@@ -48,11 +49,14 @@ SimulationResult run_smc2(const Scenario& sc, Trace* trace) {
     const double t = static_cast<double>(k) * dt;
     if (!x.allFinite()) {
       res.status = Status::kNonfinite;
+      res.message = failure_message("non-finite plant state at t = %.6g s", t);
       fail_t = t;
       break;
     }
     if (std::fabs(x[0]) > sc.fail.position_m) {
       res.status = Status::kDiverged;
+      res.message = failure_message("|x1| = %.6g > fail.position_m = %.6g at t = %.6g s",
+                                    std::fabs(x[0]), sc.fail.position_m, t);
       fail_t = t;
       break;
     }

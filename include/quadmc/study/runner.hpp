@@ -18,12 +18,13 @@
 
 namespace quadmc {
 
-/// Results of one variant over all samples (row i = sample i).
+/// Results of one variant over all points and samples (row p N + i = sample i of sweep
+/// point p; P = 1 without a sweep).
 struct VariantResults {
-  std::vector<std::uint8_t> status;   ///< N, Status codes (255 = not run yet)
-  std::vector<double> metrics;        ///< N x kMetricSlots, row-major
-  std::vector<std::string> messages;  ///< N, failure detail (empty when none)
-  const double* row(std::uint64_t i) const { return metrics.data() + i * kMetricSlots; }
+  std::vector<std::uint8_t> status;   ///< P N, Status codes (255 = not run yet)
+  std::vector<double> metrics;        ///< P N x kMetricSlots, row-major
+  std::vector<std::string> messages;  ///< P N, failure detail (empty when none)
+  const double* row(std::uint64_t r) const { return metrics.data() + r * kMetricSlots; }
 };
 
 /// Results of a study, plus the work done in this process.
@@ -32,8 +33,8 @@ struct StudyResults {
   std::uint64_t sim_steps{0};            ///< closed-loop steps simulated (this process)
   std::uint64_t simulations{0};          ///< simulations run (this process)
   double simulated_s{0.0};               ///< simulated seconds (this process)
-  /// Allocates N rows per variant, all `not_run`.
-  void reset(std::size_t n_variants, std::uint64_t n_samples);
+  /// Allocates rows (P N) per variant, all `not_run`.
+  void reset(std::size_t n_variants, std::uint64_t rows);
 };
 
 /// Execution options.
@@ -52,14 +53,16 @@ struct RunnerOptions {
       on_block;
 };
 
-/// Runs every (sample, variant) whose status is `not_run`, in blocks of samples.
-/// Samples i < plan.config.study.traces are traced. Returns true when all work is done,
-/// false when cancelled (unfinished items stay `not_run`).
+/// Runs every (point, sample, variant) whose status is `not_run`, in blocks of samples
+/// (all points of a block together). Samples i < plan.config.study.traces are traced at
+/// every point. Returns true when all work is done, false when cancelled (unfinished
+/// items stay `not_run`). on_block receives traces keyed by row p N + i.
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt);
 
-/// Runs sample i with variant v exactly as run_study does (used by `simulate --sample`).
-SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, const Variant& v,
-                            Trace* trace);
+/// Runs sample i of sweep point p with variant v exactly as run_study does (used by
+/// `simulate --sample`).
+SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
+                            const Variant& v, Trace* trace);
 
 }  // namespace quadmc

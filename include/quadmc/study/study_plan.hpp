@@ -13,6 +13,7 @@
 #include "quadmc/study/config.hpp"
 #include "quadmc/study/distribution.hpp"
 #include "quadmc/study/sampler.hpp"
+#include "quadmc/study/sweep.hpp"
 
 namespace quadmc {
 
@@ -33,6 +34,9 @@ struct StudyPlan {
   SamplerKind sampler_kind{SamplerKind::kRandom};
   std::uint64_t n_samples{0};
   std::uint64_t seed{1};
+  SweepPlan sweep;  ///< empty when the study has no [sweep] section
+  /// Number of sweep points P (1 without a sweep); results have P x N rows.
+  std::uint64_t n_points() const { return sweep.size(); }
 };
 
 /// Builds the plan; throws ConfigError for unknown variants, a bad reference, a bad
@@ -43,12 +47,17 @@ StudyPlan make_plan(const Config& cfg);
 class SampleGenerator {
  public:
   explicit SampleGenerator(const StudyPlan& plan);
-  /// Sampled values of sample i (one per plan.params entry). Thread safe.
-  std::vector<double> values(std::uint64_t i) const;
-  /// Scenario of sample i with the given values applied (not validated).
-  Scenario scenario(const std::vector<double>& values) const;
-  /// Convenience: scenario of sample i.
-  Scenario scenario(std::uint64_t i) const { return scenario(values(i)); }
+  /// Sampled values of sample i at sweep point p (one per plan.params entry; a scale_*
+  /// distribution on a swept parameter multiplies that point's value). Thread safe.
+  std::vector<double> values(std::uint64_t i, std::uint64_t p = 0) const;
+  /// Scenario of sweep point p with the given sampled values applied (not validated).
+  Scenario scenario(const std::vector<double>& values, std::uint64_t p = 0) const;
+  /// Convenience: scenario of sample i at sweep point p.
+  Scenario scenario(std::uint64_t i, std::uint64_t p = 0) const {
+    return scenario(values(i, p), p);
+  }
+  /// Nominal scenario of sweep point p (the swept values applied, nothing sampled).
+  Scenario point_scenario(std::uint64_t p) const;
   /// Per-sample generator seed (replayable), stored in /samples/seed.
   std::uint64_t seed_of(std::uint64_t i) const { return sample_seed(plan_->seed, i); }
 

@@ -1,0 +1,168 @@
+#include "quadmc/study/margin.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "quadmc/sim/metrics.hpp"
+#include "quadmc/study/parameters.hpp"
+#include "quadmc/study/study_summary.hpp"
+
+namespace quadmc {
+
+bool Criterion::holds(double v) const {
+  if (std::isnan(v)) return false;
+  if (op == "<=") return v <= threshold;
+  if (op == "<") return v < threshold;
+  if (op == ">=") return v >= threshold;
+  return v > threshold;
+}
+
+Criterion parse_criterion(const std::string& text, PlantKind p) {
+  Criterion c;
+  const std::string t = trim(text);
+  auto fail = [&](const std::string& why) {
+    throw ConfigError("--criterion '" + t + "': " + why +
+                      " (examples: 'failure_rate <= 0.05', 'p95(pos_tail_max) <= 0.2')");
+  };
+  std::size_t pos = std::string::npos;
+  for (const char* o : {"<=", ">=", "<", ">"}) {
+    pos = t.find(o);
+    if (pos != std::string::npos) {
+      c.op = o;
+      break;
+    }
+  }
+  if (pos == std::string::npos) fail("no comparison operator (<=, <, >=, >)");
+  const std::string lhs = trim(t.substr(0, pos));
+  const std::string rhs = trim(t.substr(pos + c.op.size()));
+  if (rhs.find_first_of("<>=") != std::string::npos) fail("more than one comparison");
+  try {
+    c.threshold = parse_real("--criterion", rhs);
+  } catch (const ConfigError&) {
+    fail("'" + rhs + "' is not a number");
+  }
+  if (lhs == "failure_rate") {
+    c.stat = Criterion::Stat::kFailureRate;
+    if (c.threshold < 0.0 || c.threshold > 1.0)
+      fail("a failure rate threshold must be in [0, 1]");
+  } else {
+    const auto open = lhs.find('(');
+    if (open == std::string::npos || lhs.back() != ')') {
+      fail("left side must be failure_rate or STAT(metric)");
+    }
+    const std::string stat = trim(lhs.substr(0, open));
+    c.metric = trim(lhs.substr(open + 1, lhs.size() - open - 2));
+    if (stat == "median") {
+      c.stat = Criterion::Stat::kQuantile;
+      c.quantile = 0.5;
+    } else if (stat == "mean") {
+      c.stat = Criterion::Stat::kMean;
+    } else if (stat == "min") {
+      c.stat = Criterion::Stat::kMin;
+    } else if (stat == "max") {
+      c.stat = Criterion::Stat::kMax;
+    } else if (stat.size() >= 2 && stat[0] == 'p' &&
+               std::all_of(stat.begin() + 1, stat.end(), ::isdigit)) {
+      const int q = std::stoi(stat.substr(1));
+      if (q < 1 || q > 99) fail("percentile must be p1 ... p99");
+      c.stat = Criterion::Stat::kQuantile;
+      c.quantile = q / 100.0;
+    } else {
+      fail("unknown statistic '" + stat + "' (pNN, median, mean, min, max)");
+    }
+    bool known = false;
+    std::string names;
+    for (const auto& col : summary_columns(p)) {
+      known = known || col.name == c.metric;
+      names += (names.empty() ? "" : ", ") + col.name;
+    }
+    if (!known)
+      fail("'" + c.metric + "' is not a metric of plant " + plant_name(p) + " (" + names +
+           ")");
+  }
+  std::ostringstream os;
+  os << lhs << " " << c.op << " " << format_real(c.threshold);
+  c.text = os.str();
+  return c;
+}
+
+double criterion_statistic(const Criterion& c, PlantKind p, const std::uint8_t* status,
+                           const double* metrics, std::uint64_t n) {
+  const FailureStats f = failure_stats(status, n);
+  if (c.stat == Criterion::Stat::kFailureRate) return f.failure_rate;
+  int slot = -1;
+  for (const auto& col : summary_columns(p))
+    if (col.name == c.metric) slot = col.slot;
+  const bool lower_is_better = c.op == "<=" || c.op == "<";
+  const double worst = lower_is_better ? INFINITY : -INFINITY;
+  std::vector<double> v;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    if (status[i] == static_cast<std::uint8_t>(Status::kNotRun)) continue;
+    const double x = metrics[i * kMetricSlots + slot];
+    v.push_back(status[i] == static_cast<std::uint8_t>(Status::kOk) && !std::isnan(x)
+                    ? x
+                    : worst);
+  }
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  switch (c.stat) {
+    case Criterion::Stat::kQuantile:
+      return quantile_sorted(v, c.quantile);
+    case Criterion::Stat::kMin:
+      return v.front();
+    case Criterion::Stat::kMax:
+      return v.back();
+    case Criterion::Stat::kMean: {
+      double s = 0.0;
+      for (double x : v) s += x;
+      return s / static_cast<double>(v.size());
+    }
+    default:
+      return NAN;
+  }
+}
+
+const char* MarginResult::outcome_name() const {
+  switch (outcome) {
+    case Outcome::kFound:
+      return "found";
+    case Outcome::kHoldsEverywhere:
+      return "holds_everywhere";
+    case Outcome::kFailsEverywhere:
+      return "fails_everywhere";
+  }
+  return "?";
+}
+
+MarginResult bisect_margin(const std::function<MarginEvaluation(double)>& eval, double lo,
+                           double hi, double tol) {
+  MarginResult r;
+  MarginEvaluation a = eval(lo);
+  r.evaluations.push_back(a);
+  if (!a.holds) {
+    r.outcome = MarginResult::Outcome::kFailsEverywhere;
+    r.lo = a;
+    return r;
+  }
+  MarginEvaluation b = eval(hi);
+  r.evaluations.push_back(b);
+  if (b.holds) {
+    r.outcome = MarginResult::Outcome::kHoldsEverywhere;
+    r.margin = hi;
+    r.lo = b;
+    return r;
+  }
+  while (b.value - a.value > tol) {
+    const MarginEvaluation m = eval(0.5 * (a.value + b.value));
+    r.evaluations.push_back(m);
+    (m.holds ? a : b) = m;
+  }
+  r.outcome = MarginResult::Outcome::kFound;
+  r.margin = a.value;
+  r.lo = a;
+  r.hi = b;
+  return r;
+}
+
+}  // namespace quadmc
