@@ -37,6 +37,13 @@ std::vector<ConfigEntry> read_ini_file(const std::string& path) {
   if (!in) {
     throw ConfigError("cannot read config file '" + path + "': " + std::strerror(errno));
   }
+  std::stringstream text;
+  text << in.rdbuf();
+  return read_ini_text(text.str(), path);
+}
+
+std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string& path) {
+  std::istringstream in(raw);
   std::ostringstream cleaned;
   std::string line;
   while (std::getline(in, line)) cleaned << strip_comments(line) << "\n";

@@ -28,6 +28,11 @@ struct CliError {
 /// Throws ConfigError for a missing/unreadable file, bad syntax or a repeated key.
 std::vector<ConfigEntry> read_ini_file(const std::string& path);
 
+/// Parses INI text (e.g. the resolved config stored in a result file); `origin` names it
+/// in messages. Same rules as read_ini_file.
+std::vector<ConfigEntry> read_ini_text(const std::string& text,
+                                       const std::string& origin);
+
 /// Loads CONFIG (optional, empty = defaults) plus `--set` overrides into a Config.
 Config load_config(const std::string& path, const std::vector<std::string>& sets);
 

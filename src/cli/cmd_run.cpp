@@ -60,7 +60,7 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   std::string config, out;
   std::vector<std::string> sets;
   long samples = -1, threads = 0;
-  std::string seed;
+  std::string seed, shard_text;
   bool resume = false, force = false, quiet = false;
   desc.add_options()("help,h", "show this help")(
       "samples,n", po::value(&samples), "number of samples (overrides study.samples)")(
@@ -68,6 +68,8 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       "seed", po::value(&seed), "master seed (overrides study.seed)")(
       "out,o", po::value(&out), "output HDF5 file (default results/<study.name>.h5)")(
       "set", po::value(&sets)->composing(), "override a config key: section.key=value")(
+      "shard", po::value(&shard_text),
+      "run only shard k/n of the samples (job arrays; combine with quadmc merge)")(
       "resume", po::bool_switch(&resume), "finish an interrupted study in FILE")(
       "force", po::bool_switch(&force), "overwrite FILE if it exists")(
       "quiet,q", po::bool_switch(&quiet), "no progress display");
@@ -114,9 +116,21 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   } catch (const std::invalid_argument& e) {
     throw CliError{kExitInvalid, e.what()};
   }
+  Shard shard;
+  if (vm.count("shard")) {
+    try {
+      shard = parse_shard(shard_text, plan.n_samples);
+    } catch (const std::invalid_argument& e) {
+      throw CliError{kExitInvalid, e.what()};
+    }
+  }
   if (out.empty()) {
     ::mkdir("results", 0755);
-    out = "results/" + plan.config.study.name + ".h5";
+    out = "results/" + plan.config.study.name +
+          (shard.active() ? ".shard-" + std::to_string(shard.index) + "-of-" +
+                                std::to_string(shard.count)
+                          : std::string()) +
+          ".h5";
   }
   const bool exists = file_exists(out);
   if (exists && !resume && !force) {
@@ -133,10 +147,11 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   results.reset(plan.variants.size(), plan.n_points() * plan.n_samples);
   StudyWriter writer = [&]() {
     try {
-      if (resume) return StudyWriter::resume(out, plan, results);
+      if (resume) return StudyWriter::resume(out, plan, results, shard);
       return StudyWriter::create(
           out, plan, gen,
-          Provenance{joined_command_line(argc0, argv0), plan.config.resolved_ini()});
+          Provenance{joined_command_line(argc0, argv0), plan.config.resolved_ini()},
+          shard);
     } catch (const ConfigError& e) {
       throw CliError{kExitInvalid, e.what()};
     } catch (const std::exception& e) {
@@ -157,6 +172,10 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(n_threads));
   opt.cancel = &g_interrupted;
   opt.stop_after = stop_after;
+  if (shard.active()) {
+    opt.sample_begin = shard.begin;
+    opt.sample_end = shard.end;
+  }
   if (show_progress) {
     opt.progress = [&](std::uint64_t done, std::uint64_t total) {
       const double el =
@@ -208,13 +227,19 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       out.c_str());
   if (!complete) {
     std::uint64_t left = 0;
+    const std::uint64_t N = plan.n_samples;
     for (const auto& v : results.variants)
-      for (auto s : v.status) left += s == static_cast<std::uint8_t>(Status::kNotRun);
+      for (std::uint64_t r = 0; r < v.status.size(); ++r) {
+        const std::uint64_t i = r % N;
+        const bool mine = !shard.active() || (i >= shard.begin && i < shard.end);
+        left += mine && v.status[r] == static_cast<std::uint8_t>(Status::kNotRun);
+      }
     std::fprintf(
         stderr,
         "quadmc run: interrupted; %llu simulations not run yet. Results so far are in "
-        "'%s'; finish with: quadmc run %s --resume --out %s\n",
-        static_cast<unsigned long long>(left), out.c_str(), config.c_str(), out.c_str());
+        "'%s'; finish with: quadmc run %s%s --resume --out %s\n",
+        static_cast<unsigned long long>(left), out.c_str(), config.c_str(),
+        shard.active() ? (" --shard " + shard.label()).c_str() : "", out.c_str());
     return kExitInterrupted;
   }
   std::uint64_t errors = 0;

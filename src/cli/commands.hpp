@@ -9,5 +9,6 @@ int cmd_check(int argc, char** argv);
 int cmd_run(int argc, char** argv, int argc0, char** argv0);
 int cmd_summarize(int argc, char** argv);
 int cmd_margin(int argc, char** argv, int argc0, char** argv0);
+int cmd_merge(int argc, char** argv, int argc0, char** argv0);
 
 }  // namespace quadmc::cli

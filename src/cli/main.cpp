@@ -19,6 +19,7 @@ const char* kUsage =
     "study\n"
     "  summarize FILE.h5 [--metric M]... [--csv]                  per-variant table\n"
     "  margin STUDY.ini --parameter K --range LO,HI --criterion E  robustness margin\n"
+    "  merge PART.h5... --out FILE                                combine shard files\n"
     "  simulate [CONFIG.ini] --variant V [--set k=v]... --out FILE   one simulation\n"
     "  check CONFIG.ini [--set k=v]...                             validate, report "
     "theory\n"
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(sub_argc, sub_argv, argc, argv);
     if (cmd == "summarize") return cmd_summarize(sub_argc, sub_argv);
     if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
+    if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
   } catch (const CliError& e) {
     print_error(cmd, e.message);
     return e.code;

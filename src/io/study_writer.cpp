@@ -66,7 +66,8 @@ std::string trace_path(const StudyPlan& plan, const std::string& v, std::uint64_
 }  // namespace
 
 StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
-                                const SampleGenerator& gen, const Provenance& prov) {
+                                const SampleGenerator& gen, const Provenance& prov,
+                                const Shard& shard) {
   StudyWriter w(h5::File::create(path), plan);
   H5::Group root = w.file_.root();
   write_provenance(root, prov);
@@ -79,6 +80,10 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
   h5::set_attr(root, "n_samples", static_cast<std::uint64_t>(plan.n_samples));
   h5::set_attr(root, "n_points", static_cast<std::uint64_t>(plan.n_points()));
   h5::set_attr(root, "complete", static_cast<std::int64_t>(0));
+  h5::set_attr(root, "shard_index", shard.index);
+  h5::set_attr(root, "shard_count", shard.count);
+  h5::set_attr(root, "shard_begin", shard.active() ? shard.begin : std::uint64_t{0});
+  h5::set_attr(root, "shard_end", shard.active() ? shard.end : plan.n_samples);
   for (const char* a : {"wall_time_s", "cpu_time_s", "simulated_s"})
     h5::set_attr(root, a, 0.0);
   for (const char* a : {"sim_steps", "simulations"})
@@ -193,7 +198,7 @@ void StudyWriter::open_datasets() {
 }
 
 StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
-                                StudyResults& results) {
+                                StudyResults& results, const Shard& shard) {
   StudyWriter w(h5::File::open(path, true), plan);
   H5::Group root = w.file_.root();
   const std::string stored = h5::get_attr_string(root, "config");
@@ -213,6 +218,15 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
     throw ConfigError("--resume: '" + path +
                       "' was written by a different config (file has '" + la +
                       "', this run has '" + lb + "')");
+  }
+  const std::uint64_t file_shard =
+      h5::has_attr(root, "shard_count") ? h5::get_attr_uint64(root, "shard_count") : 1;
+  const std::uint64_t file_index =
+      h5::has_attr(root, "shard_index") ? h5::get_attr_uint64(root, "shard_index") : 0;
+  if (file_shard != shard.count || file_index != shard.index) {
+    throw ConfigError("--resume: '" + path + "' is shard " + std::to_string(file_index) +
+                      "/" + std::to_string(file_shard) + ", this run is shard " +
+                      shard.label());
   }
   w.open_datasets();
   const std::uint64_t rows = plan.n_points() * plan.n_samples;
@@ -298,6 +312,42 @@ void StudyWriter::write_traces(std::uint64_t row, const std::vector<Trace>& per_
       h5::set_attr(ds, "units", c.unit);
     }
   }
+}
+
+namespace {
+
+// Copies the trace groups (groups holding a "t" dataset) under `from` into `to`, creating
+// intermediate groups (sweep points) as needed, so traces of several parts combine.
+void copy_trace_groups(const H5::Group& from, H5::Group& to, const std::string& where) {
+  for (const auto& name : h5::members(from)) {
+    const H5::Group child = from.openGroup(name);
+    if (h5::exists(child, "t")) {
+      h5::remove_if_exists(to, name);
+      if (H5Ocopy(from.getId(), name.c_str(), to.getId(), name.c_str(), H5P_DEFAULT,
+                  H5P_DEFAULT) < 0)
+        throw h5::Error("cannot copy trace " + where + "/" + name);
+    } else {
+      H5::Group sub = h5::ensure_group(to, name);
+      copy_trace_groups(child, sub, where + "/" + name);
+    }
+  }
+}
+
+}  // namespace
+
+void StudyWriter::copy_traces_from(const std::string& path) {
+  h5::File src = h5::File::open(path, false);
+  if (!h5::exists(src.root(), "traces")) return;
+  guarded("cannot copy traces", [&] {
+    H5::Group to = h5::ensure_group(file_.root(), "traces");
+    copy_trace_groups(src.root().openGroup("traces"), to, path + ":/traces");
+    return 0;
+  });
+}
+
+void StudyWriter::set_root_attr(const std::string& name, const std::string& value) {
+  h5::set_attr(file_.root(), name, value);
+  file_.flush();
 }
 
 void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool complete) {

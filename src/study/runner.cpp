@@ -58,15 +58,19 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
     return stop.load(std::memory_order_relaxed) ||
            (opt.cancel && opt.cancel->load(std::memory_order_relaxed));
   };
+  const std::uint64_t first = opt.sample_begin;
+  const std::uint64_t last = opt.sample_end == 0 ? N : std::min(N, opt.sample_end);
   for (const auto& vr : results.variants)
-    for (auto s : vr.status)
-      total += s == static_cast<std::uint8_t>(Status::kNotRun) ? 1 : 0;
+    for (std::uint64_t p = 0; p < P; ++p)
+      for (std::uint64_t i = first; i < last; ++i)
+        total +=
+            vr.status[p * N + i] == static_cast<std::uint8_t>(Status::kNotRun) ? 1 : 0;
   auto last_report = std::chrono::steady_clock::now();
   const std::uint64_t B = std::max<std::uint64_t>(1, opt.block_samples);
   bool complete = true;
 
-  for (std::uint64_t i0 = 0; i0 < N; i0 += B) {
-    const std::uint64_t i1 = std::min(N, i0 + B);
+  for (std::uint64_t i0 = first; i0 < last; i0 += B) {
+    const std::uint64_t i1 = std::min(last, i0 + B);
     struct Item {
       std::uint64_t i, p, row;
       std::size_t v;

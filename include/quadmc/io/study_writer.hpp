@@ -14,6 +14,8 @@
 ///   /comparison/<v>/<m>             paired vs reference: n, median_diff, ci_lo, ci_hi,
 ///                                   win_rate, wilcoxon_p
 ///   /traces/<v>/<sample>/...        time series of the first study.traces samples
+/// A shard file (`run --shard k/n`) has the same layout with only its samples' rows
+/// filled, and root attributes shard_index, shard_count, shard_begin, shard_end.
 /// Result rows are written block by block in sample order and flushed, so a crash loses
 /// at most the block in flight; `complete` is 1 only after the summaries are written.
 /// Single-threaded use only.
@@ -26,6 +28,7 @@
 #include "quadmc/io/provenance.hpp"
 #include "quadmc/sim/trace.hpp"
 #include "quadmc/study/runner.hpp"
+#include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
 
 namespace quadmc {
@@ -44,17 +47,22 @@ class StudyWriter {
  public:
   /// Creates `path` (truncating): provenance, /samples, and all-not-run result datasets.
   static StudyWriter create(const std::string& path, const StudyPlan& plan,
-                            const SampleGenerator& gen, const Provenance& prov);
+                            const SampleGenerator& gen, const Provenance& prov,
+                            const Shard& shard = Shard{});
   /// Opens `path` to finish an interrupted study: checks that it was written by the same
   /// resolved config (throws ConfigError naming the difference otherwise) and loads the
   /// results done so far into `results`.
   static StudyWriter resume(const std::string& path, const StudyPlan& plan,
-                            StudyResults& results);
+                            StudyResults& results, const Shard& shard = Shard{});
 
   /// Writes result rows [i0, i1) of every variant and flushes.
   void write_block(const StudyResults& r, std::uint64_t i0, std::uint64_t i1);
   /// Writes the traces of sample i (one per variant; empty traces are skipped).
   void write_traces(std::uint64_t i, const std::vector<Trace>& per_variant);
+  /// Copies every /traces group of another study file (merge of shards).
+  void copy_traces_from(const std::string& path);
+  /// Sets a string attribute on the root group.
+  void set_root_attr(const std::string& name, const std::string& value);
   /// Adds this invocation's throughput to the file's totals; when `complete`, writes
   /// summaries, failures and comparisons and sets complete = 1. Flushes.
   void finish(const StudyResults& r, const Throughput& t, bool complete);

@@ -47,6 +47,8 @@ struct RunnerOptions {
   /// Testing aid: behave as if interrupted once this many simulations are done (0:
   /// never).
   std::uint64_t stop_after{0};
+  /// Samples to run: [sample_begin, sample_end) (a shard); sample_end = 0 means all.
+  std::uint64_t sample_begin{0}, sample_end{0};
   /// Called after each block [i0, i1) with its traces (sample -> per-variant trace).
   std::function<void(std::uint64_t, std::uint64_t,
                      std::map<std::uint64_t, std::vector<Trace>>&)>
