@@ -11,6 +11,7 @@ QUADMC_PACKAGES=(
   libeigen3-dev libhdf5-dev hdf5-tools
   libboost-dev libboost-program-options-dev
   libgtest-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
 )
 

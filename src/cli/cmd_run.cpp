@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -11,9 +12,11 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "mpi_run.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/study_plan.hpp"
@@ -132,37 +135,54 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
                           : std::string()) +
           ".h5";
   }
-  const bool exists = file_exists(out);
-  if (exists && !resume && !force) {
-    throw CliError{
-        kExitOutput,
-        "'" + out + "' exists; use --resume to finish it or --force to overwrite"};
-  }
-  if (resume && !exists)
-    throw CliError{kExitInvalid, "--resume: '" + out + "' does not exist"};
-  check_writable(out);
-
+  const bool distributed = mpi::distributed();
+  const bool master = mpi::rank() == 0;
   const SampleGenerator gen(plan);
   StudyResults results;
-  results.reset(plan.variants.size(), plan.n_points() * plan.n_samples);
-  StudyWriter writer = [&]() {
+  std::optional<StudyWriter> writer_holder;
+  int setup_code = kExitOk;
+  std::string setup_error;
+  if (master) {  // only rank 0 touches the output file
     try {
-      if (resume) return StudyWriter::resume(out, plan, results, shard);
-      return StudyWriter::create(
-          out, plan, gen,
-          Provenance{joined_command_line(argc0, argv0), plan.config.resolved_ini()},
-          shard);
-    } catch (const ConfigError& e) {
-      throw CliError{kExitInvalid, e.what()};
-    } catch (const std::exception& e) {
-      throw CliError{kExitOutput, e.what()};
+      const bool exists = file_exists(out);
+      if (exists && !resume && !force) {
+        throw CliError{
+            kExitOutput,
+            "'" + out + "' exists; use --resume to finish it or --force to overwrite"};
+      }
+      if (resume && !exists)
+        throw CliError{kExitInvalid, "--resume: '" + out + "' does not exist"};
+      check_writable(out);
+      results.reset(plan.variants.size(), plan.n_points() * plan.n_samples);
+      try {
+        if (resume) {
+          writer_holder.emplace(StudyWriter::resume(out, plan, results, shard));
+        } else {
+          writer_holder.emplace(StudyWriter::create(
+              out, plan, gen,
+              Provenance{joined_command_line(argc0, argv0), plan.config.resolved_ini()},
+              shard));
+        }
+      } catch (const ConfigError& e) {
+        throw CliError{kExitInvalid, e.what()};
+      } catch (const std::exception& e) {
+        throw CliError{kExitOutput, e.what()};
+      }
+    } catch (const CliError& e) {
+      setup_code = e.code;
+      setup_error = e.message;
     }
-  }();
+  }
+  mpi::broadcast(setup_code);
+  if (setup_code != kExitOk) {
+    if (master) throw CliError{setup_code, setup_error};
+    return setup_code;
+  }
 
   g_interrupted.store(false);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const bool show_progress = !quiet && ::isatty(STDERR_FILENO);
+  const bool show_progress = master && !quiet && ::isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = cpu_seconds();
 
@@ -189,6 +209,13 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       std::fflush(stderr);
     };
   }
+  if (distributed && !master) {
+    mpi::run_worker(plan, gen, n_threads, &g_interrupted);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    return g_interrupted.load() ? kExitInterrupted : kExitOk;
+  }
+  StudyWriter& writer = *writer_holder;
   std::string write_error;
   opt.on_block = [&](std::uint64_t i0, std::uint64_t i1,
                      std::map<std::uint64_t, std::vector<Trace>>& traces) {
@@ -201,7 +228,23 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       g_interrupted.store(true);  // stop: results can no longer be stored
     }
   };
-  const bool complete = run_study(plan, gen, results, opt);
+  mpi::Totals totals;
+  bool complete = false;
+  if (distributed) {
+    try {
+      // Several blocks per rank so the dynamic hand-out balances the load.
+      const std::uint64_t span =
+          shard.active() ? shard.end - shard.begin : plan.n_samples;
+      const std::uint64_t mpi_block = std::clamp<std::uint64_t>(
+          span / (8 * static_cast<std::uint64_t>(mpi::size())), 1, opt.block_samples);
+      complete = mpi::run_master(plan, gen, n_threads, shard, mpi_block, results, writer,
+                                 &g_interrupted, opt.progress, totals);
+    } catch (const std::exception& e) {
+      write_error = e.what();
+    }
+  } else {
+    complete = run_study(plan, gen, results, opt);
+  }
   if (show_progress) std::fprintf(stderr, "\n");
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -213,6 +256,12 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   tp.sim_steps = results.sim_steps;
   tp.simulations = results.simulations;
   tp.simulated_s = results.simulated_s;
+  if (distributed) {  // work of every rank: rank 0's process time plus the workers'
+    tp.cpu_time_s += totals.cpu_s;
+    tp.sim_steps = totals.sim_steps;
+    tp.simulations = totals.simulations;
+    tp.simulated_s = totals.simulated_s;
+  }
   if (!write_error.empty()) throw CliError{kExitOutput, write_error};
   try {
     writer.finish(results, tp, complete);
@@ -221,9 +270,13 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   }
   std::printf(
       "quadmc run: %llu simulations, %.4g simulated s, wall %.3f s, CPU %.3f s, %.3g "
-      "closed-loop steps per CPU-second (%d threads) -> %s\n",
+      "closed-loop steps per CPU-second (%s) -> %s\n",
       static_cast<unsigned long long>(tp.simulations), tp.simulated_s, tp.wall_time_s,
-      tp.cpu_time_s, tp.cpu_time_s > 0 ? tp.sim_steps / tp.cpu_time_s : 0.0, n_threads,
+      tp.cpu_time_s, tp.cpu_time_s > 0 ? tp.sim_steps / tp.cpu_time_s : 0.0,
+      (distributed ? std::to_string(mpi::size()) + " MPI ranks x " +
+                         std::to_string(n_threads) + " threads"
+                   : std::to_string(n_threads) + " threads")
+          .c_str(),
       out.c_str());
   if (!complete) {
     std::uint64_t left = 0;

@@ -6,37 +6,49 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "mpi_run.hpp"
 #include "quadmc/build_info.hpp"
 #include "quadmc/io/h5.hpp"
 
 namespace {
 
+// clang-format off
 const char* kUsage =
     "usage: quadmc <command> [options]\n"
     "\n"
     "commands:\n"
-    "  run STUDY.ini [--samples N] [--threads T] [--out FILE] [--resume]   Monte Carlo "
-    "study\n"
-    "  summarize FILE.h5 [--metric M]... [--csv]                  per-variant table\n"
-    "  margin STUDY.ini --parameter K --range LO,HI --criterion E  robustness margin\n"
-    "  merge PART.h5... --out FILE                                combine shard files\n"
-    "  simulate [CONFIG.ini] --variant V [--set k=v]... --out FILE   one simulation\n"
-    "  check CONFIG.ini [--set k=v]...                             validate, report "
-    "theory\n"
-    "                                                             conditions on the "
-    "gains\n"
-    "  list                                                       plants, variants, "
-    "keys\n"
+    "  run STUDY.ini [--samples N] [--threads T] [--out FILE] [--resume] [--shard k/n]\n"
+    "                                           Monte Carlo study (also under mpirun)\n"
+    "  summarize FILE.h5 [--metric M]... [--csv]   per-variant table of a study file\n"
+    "  margin STUDY.ini --parameter K --range LO,HI --criterion E\n"
+    "                                           largest K at which the criterion holds\n"
+    "  merge PART.h5... --out FILE              combine the shard files of a study\n"
+    "  simulate [CONFIG.ini] --variant V [--sample i] [--set k=v]... --out FILE\n"
+    "                                           one simulation with its full trace\n"
+    "  check CONFIG.ini [--set k=v]...          validate; report theory conditions on gains\n"
+    "  list                                     plants, variants, metrics, config keys\n"
     "\n"
     "  quadmc <command> --help   shows the options of a command\n"
     "  quadmc --version          prints the version\n"
     "\n"
     "exit codes: 0 done, 2 invalid input, 3 output not writable, 4 internal simulation\n"
     "error, 130 interrupted\n";
+// clang-format on
+
+int dispatch(int argc, char** argv);
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  quadmc::cli::mpi::init(&argc, &argv);
+  const int code = dispatch(argc, argv);
+  quadmc::cli::mpi::finalize();
+  return code;
+}
+
+namespace {
+
+int dispatch(int argc, char** argv) {
   using namespace quadmc::cli;
   quadmc::h5::silence_errors();
   if (argc < 2) {
@@ -64,12 +76,14 @@ int main(int argc, char** argv) {
     if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
     if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
   } catch (const CliError& e) {
-    print_error(cmd, e.message);
+    if (mpi::rank() == 0) print_error(cmd, e.message);  // every rank fails alike
     return e.code;
   } catch (const std::exception& e) {
-    print_error(cmd, e.what());
+    if (mpi::rank() == 0) print_error(cmd, e.what());
     return kExitInvalid;
   }
   std::cerr << "quadmc: unknown command '" << cmd << "'\n\n" << kUsage;
   return kExitInvalid;
 }
+
+}  // namespace

@@ -45,14 +45,82 @@ SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::ui
   return r;
 }
 
+std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen, std::uint64_t i0,
+                        std::uint64_t i1, const std::vector<std::vector<std::uint8_t>>& todo,
+                        int threads, const std::function<bool()>& cancelled,
+                        const std::function<void(std::uint64_t)>& on_item, BlockResults& out) {
+  const std::uint64_t N = plan.n_samples, P = plan.n_points(), B = i1 - i0;
+  const std::size_t V = plan.variants.size();
+  const std::uint64_t n_traces = static_cast<std::uint64_t>(plan.config.study.traces);
+  out.i0 = i0;
+  out.i1 = i1;
+  out.rows.reset(V, P * B);
+  out.traces.clear();
+  struct Item {
+    std::uint64_t i, p, row;
+    std::size_t v;
+  };
+  std::vector<Item> items;
+  for (std::uint64_t p = 0; p < P; ++p)
+    for (std::uint64_t i = i0; i < i1; ++i)
+      for (std::size_t v = 0; v < V; ++v)
+        if (todo[v][out.row(p, i)]) items.push_back({i, p, out.row(p, i), v});
+  for (const Item& it : items) {
+    if (it.i < n_traces) {
+      auto& vec = out.traces[it.p * N + it.i];
+      if (vec.empty()) vec.resize(V);
+      vec[it.v].stride = plan.config.scenario.sim.trace_stride;
+    }
+  }
+  // Trace slot of each item, resolved before the parallel region (no map access inside).
+  std::vector<Trace*> item_trace(items.size(), nullptr);
+  for (std::size_t k = 0; k < items.size(); ++k)
+    if (items[k].i < n_traces)
+      item_trace[k] = &out.traces.find(items[k].p * N + items[k].i)->second[items[k].v];
+  std::atomic<std::uint64_t> done{0}, steps{0};
+  std::atomic<long long> sim_us{0};
+  const long n_items = static_cast<long>(items.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long k = 0; k < n_items; ++k) {
+    if (cancelled && cancelled()) continue;
+    const Item it = items[static_cast<std::size_t>(k)];
+    // run_sample never throws; the guard keeps the parallel region exception free.
+    SimulationResult r;
+    try {
+      r = run_sample(gen, it.i, it.p, plan.variants[it.v], item_trace[static_cast<std::size_t>(k)]);
+    } catch (...) {
+      r.status = Status::kError;
+      r.message = "unexpected exception";
+      r.metrics.fill(NAN);
+    }
+    VariantResults& vr = out.rows.variants[it.v];
+    std::copy(r.metrics.begin(), r.metrics.end(), vr.metrics.begin() + it.row * kMetricSlots);
+    vr.messages[it.row] = std::move(r.message);
+    vr.status[it.row] = static_cast<std::uint8_t>(r.status);
+    steps.fetch_add(r.steps, std::memory_order_relaxed);
+    sim_us.fetch_add(static_cast<long long>(std::llround(r.simulated_s * 1e6)),
+                     std::memory_order_relaxed);
+    const std::uint64_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (on_item && omp_get_thread_num() == 0) on_item(d);
+  }
+  out.rows.sim_steps = steps.load();
+  out.rows.simulations = done.load();
+  out.rows.simulated_s = static_cast<double>(sim_us.load()) * 1e-6;
+  // Drop traces of items that did not run (cancelled).
+  for (auto& [row, vec] : out.traces)
+    for (std::size_t v = 0; v < V; ++v)
+      if (out.rows.variants[v].status[out.row(row / N, row % N)] ==
+          static_cast<std::uint8_t>(Status::kNotRun))
+        vec[v] = Trace{};
+  return done.load();
+}
+
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt) {
   const std::uint64_t N = plan.n_samples;
   const std::uint64_t P = plan.n_points();
   const std::size_t V = plan.variants.size();
-  const std::uint64_t n_traces = static_cast<std::uint64_t>(plan.config.study.traces);
-  const int trace_stride = plan.config.scenario.sim.trace_stride;
-  std::uint64_t total = 0, done = 0, done_all = 0;
+  std::uint64_t total = 0, done = 0;
   std::atomic<bool> stop{false};
   auto cancelled = [&] {
     return stop.load(std::memory_order_relaxed) ||
@@ -60,97 +128,58 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
   };
   const std::uint64_t first = opt.sample_begin;
   const std::uint64_t last = opt.sample_end == 0 ? N : std::min(N, opt.sample_end);
+  const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
   for (const auto& vr : results.variants)
     for (std::uint64_t p = 0; p < P; ++p)
-      for (std::uint64_t i = first; i < last; ++i)
-        total +=
-            vr.status[p * N + i] == static_cast<std::uint8_t>(Status::kNotRun) ? 1 : 0;
+      for (std::uint64_t i = first; i < last; ++i) total += vr.status[p * N + i] == not_run;
   auto last_report = std::chrono::steady_clock::now();
   const std::uint64_t B = std::max<std::uint64_t>(1, opt.block_samples);
-  bool complete = true;
-
+  BlockResults block;
   for (std::uint64_t i0 = first; i0 < last; i0 += B) {
-    const std::uint64_t i1 = std::min(last, i0 + B);
-    struct Item {
-      std::uint64_t i, p, row;
-      std::size_t v;
+    const std::uint64_t i1 = std::min(last, i0 + B), nb = i1 - i0;
+    std::vector<std::vector<std::uint8_t>> todo(V, std::vector<std::uint8_t>(P * nb, 0));
+    bool any = false;
+    for (std::size_t v = 0; v < V; ++v)
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = i0; i < i1; ++i)
+          if (results.variants[v].status[p * N + i] == not_run) {
+            todo[v][p * nb + (i - i0)] = 1;
+            any = true;
+          }
+    if (!any) continue;
+    const std::uint64_t done_before = done;
+    auto on_item = [&](std::uint64_t d) {
+      if (opt.stop_after > 0 && done_before + d >= opt.stop_after) stop.store(true);
+      if (!opt.progress) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_report > std::chrono::milliseconds(200)) {
+        last_report = now;
+        opt.progress(done_before + d, total);
+      }
     };
-    std::vector<Item> items;
-    for (std::uint64_t p = 0; p < P; ++p)
-      for (std::uint64_t i = i0; i < i1; ++i)
-        for (std::size_t v = 0; v < V; ++v)
-          if (results.variants[v].status[p * N + i] ==
-              static_cast<std::uint8_t>(Status::kNotRun))
-            items.push_back({i, p, p * N + i, v});
-    if (items.empty()) continue;
-    std::map<std::uint64_t, std::vector<Trace>> traces;  // keyed by row p N + i
-    for (const Item& it : items) {
-      if (it.i < n_traces) {
-        auto& vec = traces[it.row];
-        if (vec.empty()) vec.resize(V);
-        vec[it.v].stride = trace_stride;
-      }
-    }
-    // Trace slot of each item, resolved before the parallel region (no map access
-    // inside).
-    std::vector<Trace*> item_trace(items.size(), nullptr);
-    for (std::size_t k = 0; k < items.size(); ++k)
-      if (items[k].i < n_traces)
-        item_trace[k] = &traces.find(items[k].row)->second[items[k].v];
-    std::atomic<std::uint64_t> block_done{0}, steps{0}, sims{0};
-    std::atomic<long long> sim_us{0};
-    const long n_items = static_cast<long>(items.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(opt.threads)
-    for (long k = 0; k < n_items; ++k) {
-      if (cancelled()) continue;
-      const Item it = items[static_cast<std::size_t>(k)];
-      Trace* tr = item_trace[static_cast<std::size_t>(k)];
-      // run_sample never throws; the guard keeps the parallel region exception free.
-      SimulationResult r;
-      try {
-        r = run_sample(gen, it.i, it.p, plan.variants[it.v], tr);
-      } catch (...) {
-        r.status = Status::kError;
-        r.message = "unexpected exception";
-        r.metrics.fill(NAN);
-      }
-      VariantResults& vr = results.variants[it.v];
-      std::copy(r.metrics.begin(), r.metrics.end(),
-                vr.metrics.begin() + it.row * kMetricSlots);
-      vr.messages[it.row] = std::move(r.message);
-      vr.status[it.row] = static_cast<std::uint8_t>(r.status);
-      steps.fetch_add(r.steps, std::memory_order_relaxed);
-      sims.fetch_add(1, std::memory_order_relaxed);
-      sim_us.fetch_add(static_cast<long long>(std::llround(r.simulated_s * 1e6)),
-                       std::memory_order_relaxed);
-      const std::uint64_t d = block_done.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (opt.stop_after > 0 && done_all + d >= opt.stop_after) stop.store(true);
-      if (opt.progress && omp_get_thread_num() == 0) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_report > std::chrono::milliseconds(200)) {
-          last_report = now;
-          opt.progress(done + d, total);
+    done += run_block(plan, gen, i0, i1, todo, opt.threads, cancelled, on_item, block);
+    for (std::size_t v = 0; v < V; ++v) {
+      const VariantResults& src = block.rows.variants[v];
+      VariantResults& dst = results.variants[v];
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = i0; i < i1; ++i) {
+          const std::uint64_t r = block.row(p, i);
+          if (src.status[r] == not_run) continue;
+          dst.status[p * N + i] = src.status[r];
+          dst.messages[p * N + i] = src.messages[r];
+          std::copy(src.metrics.begin() + r * kMetricSlots,
+                    src.metrics.begin() + (r + 1) * kMetricSlots,
+                    dst.metrics.begin() + (p * N + i) * kMetricSlots);
         }
-      }
     }
-    done += block_done.load();
-    done_all = done;
-    results.sim_steps += steps.load();
-    results.simulations += sims.load();
-    results.simulated_s += static_cast<double>(sim_us.load()) * 1e-6;
+    results.sim_steps += block.rows.sim_steps;
+    results.simulations += block.rows.simulations;
+    results.simulated_s += block.rows.simulated_s;
     if (opt.progress) opt.progress(done, total);
-    // Drop traces of items that did not run (cancelled).
-    for (auto& [row, vec] : traces)
-      for (std::size_t v = 0; v < V; ++v)
-        if (results.variants[v].status[row] == static_cast<std::uint8_t>(Status::kNotRun))
-          vec[v] = Trace{};
-    if (opt.on_block) opt.on_block(i0, i1, traces);
-    if (cancelled()) {
-      complete = false;
-      break;
-    }
+    if (opt.on_block) opt.on_block(i0, i1, block.traces);
+    if (cancelled()) return false;
   }
-  return complete;
+  return true;
 }
 
 }  // namespace quadmc

@@ -1,0 +1,430 @@
+#include "mpi_run.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <deque>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifdef QUADMC_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace quadmc::cli::mpi {
+
+namespace {
+
+[[maybe_unused]] bool g_started = false;
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Minimal byte (de)serialisation of block results for MPI messages.
+class Writer {
+ public:
+  template <class T>
+  void pod(const T& v) {
+    const auto* p = reinterpret_cast<const char*>(&v);
+    buf_.insert(buf_.end(), p, p + sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    const auto* p = reinterpret_cast<const char*>(v.data());
+    buf_.insert(buf_.end(), p, p + v.size() * sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    buf_.insert(buf_.end(), s.begin(), s.end());
+  }
+  std::vector<char>& bytes() { return buf_; }
+
+ private:
+  std::vector<char> buf_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& b) : b_(b) {}
+  template <class T>
+  T pod() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, b_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  std::vector<T> vec() {
+    const auto n = pod<std::uint64_t>();
+    need(n * sizeof(T));
+    std::vector<T> v(n);
+    std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return v;
+  }
+  std::string str() {
+    const auto n = pod<std::uint64_t>();
+    need(n);
+    std::string s(b_.data() + pos_, n);
+    pos_ += n;
+    return s;
+  }
+
+ private:
+  void need(std::size_t n) {
+    if (pos_ + n > b_.size()) throw std::runtime_error("MPI message truncated");
+  }
+  const std::vector<char>& b_;
+  std::size_t pos_{0};
+};
+
+void put_block(Writer& w, const BlockResults& b, double cpu_s) {
+  w.pod(b.i0);
+  w.pod(b.i1);
+  w.pod(cpu_s);
+  w.pod(b.rows.sim_steps);
+  w.pod(b.rows.simulations);
+  w.pod(b.rows.simulated_s);
+  w.pod<std::uint64_t>(b.rows.variants.size());
+  for (const auto& v : b.rows.variants) {
+    w.vec(v.status);
+    w.vec(v.metrics);
+    for (const auto& m : v.messages) w.str(m);
+  }
+  w.pod<std::uint64_t>(b.traces.size());
+  for (const auto& [row, per_variant] : b.traces) {
+    w.pod(row);
+    w.pod<std::uint64_t>(per_variant.size());
+    for (const Trace& t : per_variant) {
+      w.pod<std::uint64_t>(t.columns().size());
+      for (const auto& c : t.columns()) {
+        w.str(c.name);
+        w.pod<std::int32_t>(c.width);
+        w.str(c.unit);
+        w.vec(c.data);
+      }
+    }
+  }
+}
+
+BlockResults get_block(Reader& r, double& cpu_s) {
+  BlockResults b;
+  b.i0 = r.pod<std::uint64_t>();
+  b.i1 = r.pod<std::uint64_t>();
+  cpu_s = r.pod<double>();
+  b.rows.sim_steps = r.pod<std::uint64_t>();
+  b.rows.simulations = r.pod<std::uint64_t>();
+  b.rows.simulated_s = r.pod<double>();
+  const auto nv = r.pod<std::uint64_t>();
+  b.rows.variants.resize(nv);
+  for (auto& v : b.rows.variants) {
+    v.status = r.vec<std::uint8_t>();
+    v.metrics = r.vec<double>();
+    v.messages.resize(v.status.size());
+    for (auto& m : v.messages) m = r.str();
+  }
+  const auto nt = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nt; ++k) {
+    const auto row = r.pod<std::uint64_t>();
+    std::vector<Trace> per_variant(r.pod<std::uint64_t>());
+    for (Trace& t : per_variant) {
+      const auto nc = r.pod<std::uint64_t>();
+      for (std::uint64_t c = 0; c < nc; ++c) {
+        const std::string name = r.str();
+        const int width = r.pod<std::int32_t>();
+        const std::string unit = r.str();
+        const int id = t.add_column(name, width, unit);
+        const std::vector<double> data = r.vec<double>();
+        const std::size_t rows =
+            width > 0 ? data.size() / static_cast<std::size_t>(width) : 0;
+        for (std::size_t i = 0; i < rows; ++i) t.put(id, data.data() + i * width);
+      }
+    }
+    b.traces.emplace(row, std::move(per_variant));
+  }
+  return b;
+}
+
+#ifdef QUADMC_HAVE_MPI
+enum Tag : int { kRequest = 1, kWork = 2, kStop = 3, kResult = 4 };
+#endif
+
+}  // namespace
+
+void init(int* argc, char*** argv) {
+#ifdef QUADMC_HAVE_MPI
+  if (!launched_by_mpi()) return;
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  g_started = true;
+#else
+  (void)argc;
+  (void)argv;
+  (void)launched_by_mpi;
+#endif
+}
+
+void finalize() {
+#ifdef QUADMC_HAVE_MPI
+  if (g_started) MPI_Finalize();
+  g_started = false;
+#endif
+}
+
+int rank() {
+#ifdef QUADMC_HAVE_MPI
+  if (!g_started) return 0;
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+#else
+  return 0;
+#endif
+}
+
+int size() {
+#ifdef QUADMC_HAVE_MPI
+  if (!g_started) return 1;
+  int s = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+#else
+  return 1;
+#endif
+}
+
+void broadcast(int& value) {
+#ifdef QUADMC_HAVE_MPI
+  if (g_started) MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#else
+  (void)value;
+#endif
+}
+
+double reduce_sum(double v) {
+#ifdef QUADMC_HAVE_MPI
+  if (!g_started) return v;
+  double s = 0.0;
+  MPI_Reduce(&v, &s, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  return s;
+#else
+  return v;
+#endif
+}
+
+bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
+                const Shard& shard, std::uint64_t block_samples, StudyResults& results,
+                StudyWriter& writer, const std::atomic<bool>* cancel,
+                const std::function<void(std::uint64_t, std::uint64_t)>& progress,
+                Totals& totals) {
+#ifdef QUADMC_HAVE_MPI
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  const std::size_t V = plan.variants.size();
+  const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
+  const std::uint64_t first = shard.active() ? shard.begin : 0;
+  const std::uint64_t last = shard.active() ? shard.end : N;
+  const std::uint64_t B = std::max<std::uint64_t>(1, block_samples);
+  // The work: every block with a not-yet-run item and its item flags, prepared up front
+  // so that handing a block out never reads `results` while it is being updated.
+  struct Block {
+    std::uint64_t i0, i1;
+    std::vector<std::vector<std::uint8_t>> todo;
+  };
+  std::deque<Block> queue;
+  std::uint64_t total = 0, done = 0;
+  for (std::uint64_t i0 = first; i0 < last; i0 += B) {
+    Block blk{i0, std::min(last, i0 + B), {}};
+    const std::uint64_t nb = blk.i1 - blk.i0;
+    std::uint64_t n = 0;
+    blk.todo.assign(V, std::vector<std::uint8_t>(P * nb, 0));
+    for (std::size_t v = 0; v < V; ++v)
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = blk.i0; i < blk.i1; ++i)
+          if (results.variants[v].status[p * N + i] == not_run) {
+            blk.todo[v][p * nb + (i - blk.i0)] = 1;
+            ++n;
+          }
+    if (n > 0) queue.push_back(std::move(blk));
+    total += n;
+  }
+  auto stopped = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
+  std::mutex mu;  // guards queue and local_done
+  std::deque<std::pair<BlockResults, double>> local_done;
+  auto take = [&](Block& out) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (stopped() || queue.empty()) return false;
+    out = std::move(queue.front());
+    queue.pop_front();
+    return true;
+  };
+  // Rank 0 computes too, on its own thread; this (main) thread alone calls MPI and HDF5.
+  std::atomic<bool> local_running{true};
+  std::thread local([&] {
+    Block blk;
+    while (take(blk)) {
+      BlockResults out;
+      run_block(plan, gen, blk.i0, blk.i1, blk.todo, threads, stopped, {}, out);
+      std::lock_guard<std::mutex> lock(mu);
+      // Rank 0's CPU time is measured for the whole process by the caller.
+      local_done.emplace_back(std::move(out), 0.0);
+    }
+    local_running.store(false);
+  });
+  auto store = [&](BlockResults& b, double cpu) {
+    for (std::size_t v = 0; v < V; ++v) {
+      const VariantResults& src = b.rows.variants[v];
+      VariantResults& dst = results.variants[v];
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = b.i0; i < b.i1; ++i) {
+          const std::uint64_t row = b.row(p, i);
+          if (src.status[row] == not_run) continue;
+          dst.status[p * N + i] = src.status[row];
+          dst.messages[p * N + i] = src.messages[row];
+          std::copy(src.metrics.begin() + row * kMetricSlots,
+                    src.metrics.begin() + (row + 1) * kMetricSlots,
+                    dst.metrics.begin() + (p * N + i) * kMetricSlots);
+        }
+    }
+    writer.write_block(results, b.i0, b.i1);
+    for (auto& [row, per_variant] : b.traces) writer.write_traces(row, per_variant);
+    totals.simulations += b.rows.simulations;
+    totals.sim_steps += b.rows.sim_steps;
+    totals.simulated_s += b.rows.simulated_s;
+    totals.cpu_s += cpu;  // CPU time of a remote rank (0 for rank 0's own blocks)
+    done += b.rows.simulations;
+    if (progress) progress(done, total);
+  };
+  int workers = size() - 1;
+  std::vector<char> buf;
+  auto send_next = [&](int dest) {
+    Block blk;
+    if (!take(blk)) {
+      MPI_Send(nullptr, 0, MPI_BYTE, dest, kStop, MPI_COMM_WORLD);
+      --workers;
+      return;
+    }
+    Writer w;
+    w.pod(blk.i0);
+    w.pod(blk.i1);
+    for (const auto& t : blk.todo) w.vec(t);
+    MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, dest, kWork,
+             MPI_COMM_WORLD);
+  };
+  std::string failure;
+  while (workers > 0 || local_running.load() || !local_done.empty()) {
+    bool idle = true;
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      while (!local_done.empty()) {
+        auto item = std::move(local_done.front());
+        local_done.pop_front();
+        lock.unlock();
+        if (failure.empty()) {
+          try {
+            store(item.first, item.second);
+          } catch (const std::exception& e) {
+            failure = e.what();
+          }
+        }
+        lock.lock();
+        idle = false;
+      }
+    }
+    if (workers > 0) {
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      if (flag) {
+        idle = false;
+        int count = 0;
+        MPI_Get_count(&st, MPI_BYTE, &count);
+        buf.resize(static_cast<std::size_t>(count));
+        MPI_Recv(buf.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+        if (st.MPI_TAG == kResult && failure.empty()) {
+          Reader r(buf);
+          double cpu = 0.0;
+          BlockResults b = get_block(r, cpu);
+          try {
+            store(b, cpu);
+          } catch (const std::exception& e) {
+            failure = e.what();
+          }
+        }
+        if (!failure.empty()) {
+          std::lock_guard<std::mutex> lock(mu);
+          queue.clear();  // results can no longer be stored: hand out no more work
+        }
+        send_next(st.MPI_SOURCE);
+      }
+    }
+    if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  local.join();
+  if (!failure.empty()) throw std::runtime_error(failure);
+  for (std::size_t v = 0; v < V; ++v)
+    for (std::uint64_t p = 0; p < P; ++p)
+      for (std::uint64_t i = first; i < last; ++i)
+        if (results.variants[v].status[p * N + i] == not_run) return false;
+  return true;
+#else
+  (void)plan, (void)gen, (void)threads, (void)shard, (void)block_samples, (void)results,
+      (void)writer, (void)cancel, (void)progress, (void)totals;
+  (void)put_block, (void)get_block, (void)cpu_seconds;
+  return false;
+#endif
+}
+
+void run_worker(const StudyPlan& plan, const SampleGenerator& gen, int threads,
+                const std::atomic<bool>* cancel) {
+#ifdef QUADMC_HAVE_MPI
+  const std::uint64_t P = plan.n_points();
+  const std::size_t V = plan.variants.size();
+  MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
+  std::vector<char> buf;
+  BlockResults block;
+  while (true) {
+    MPI_Status st;
+    MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    int count = 0;
+    MPI_Get_count(&st, MPI_BYTE, &count);
+    buf.resize(static_cast<std::size_t>(count));
+    MPI_Recv(buf.data(), count, MPI_BYTE, 0, st.MPI_TAG, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    if (st.MPI_TAG == kStop) return;
+    Reader r(buf);
+    const auto i0 = r.pod<std::uint64_t>(), i1 = r.pod<std::uint64_t>();
+    std::vector<std::vector<std::uint8_t>> todo(V);
+    for (auto& t : todo) t = r.vec<std::uint8_t>();
+    (void)P;
+    const double c0 = cpu_seconds();
+    run_block(
+        plan, gen, i0, i1, todo, threads,
+        [cancel] { return cancel && cancel->load(std::memory_order_relaxed); }, {},
+        block);
+    Writer w;
+    put_block(w, block, cpu_seconds() - c0);
+    MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, 0, kResult,
+             MPI_COMM_WORLD);
+  }
+#else
+  (void)plan, (void)gen, (void)threads, (void)cancel;
+#endif
+}
+
+}  // namespace quadmc::cli::mpi
