@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Figures of one `quadmc run` study file (the robustness statistics, not the traces).
+"""Figures of one `quadmc run` study file (the robustness statistics, not the traces),
+or of one `quadmc margin` file.
 
-    plot_study.py FILE.h5 [OUTDIR]      # default OUTDIR: <dir of FILE>/<stem of FILE>_plots/
+    plot_study.py FILE.h5 [OUTDIR] [--point K]
+                                        # default OUTDIR: <dir of FILE>/<stem of FILE>_plots/
 
 writes into OUTDIR (titles carry the study name and N):
 
+  plain study (one point):
     box_pos_rms.png, box_pos_tail_max.png   per-variant box plots over successful samples
     ecdf_pos_rms.png, ecdf_pos_tail_max.png empirical CDFs, failed runs counted at +inf
     failure_rates.png                       failure rate, Wilson 95 % CI, status breakdown
@@ -13,9 +16,24 @@ writes into OUTDIR (titles carry the study name and N):
     effort_vs_error.png                     effort_l2 against pos_rms, per variant
     rank_correlation.png                    Spearman correlation, sampled parameters x metrics
 
+  sweep study ([sweep] section, n_points P > 1) - these replace the figures above:
+    sweep_pos_rms.png, sweep_pos_tail_max.png, sweep_effort_l2.png, sweep_torque_tv.png
+                                            median over successful samples, p05-p95 band,
+                                            against the swept parameter, one line per variant
+    sweep_failure_rate.png                  failure rate with Wilson 95 % CI per point
+    x axis: the (first) swept parameter, other zipped parameters named in the axis label;
+    a grid of several parameters gets one panel per value of the others (small multiples).
+    --point K draws the plain-study figures of point K alone (default OUTDIR .../pointK/).
+
+  margin file (`quadmc margin`: /margin, no /variants):
+    margin.png                              margin per variant with its bisection bracket and
+                                            the failure rates (Wilson CI) at the bracket ends
+    margin_evaluations.png                  criterion statistic of every evaluation, threshold
+
 Figures whose data the study lacks (e.g. metrics the small example plants do not write)
 are skipped with a note. Exit status: 0 done, 1 numpy/h5py/matplotlib missing (the
-apt-get hint is printed), 2 bad command line or FILE is not a complete quadmc study.
+apt-get hint is printed), 2 bad command line or FILE is not a complete quadmc study or a
+margin file.
 Run with /usr/bin/python3 (Debian's numpy, h5py, matplotlib); helpers in quadmc_plot.py.
 """
 
@@ -32,6 +50,12 @@ np = qp.np          # None when numpy is missing: main() exits 1 with the hint f
 BOX_METRICS = ("pos_rms", "pos_tail_max")
 CORRELATION_METRICS = ("pos_rms", "pos_tail_max", "effort_l2", "torque_tv", "thrust_l2")
 MAX_CORRELATION_PANELS = 4          # one panel per variant up to this many variants
+SWEEP_METRICS = ("pos_rms", "pos_tail_max", "effort_l2", "torque_tv")
+MAX_SWEEP_PANELS = 16               # small multiples of a grid sweep
+FAILURE_DODGE_PT = 2.5              # sideways offset of each variant's CI bar [points]
+ZOOM_BELOW = 0.25                   # margin_evaluations: inset when the values around the
+                                    # final bracket span less than this share of the range
+ZOOM_CONTEXT = 3.0                  # inset: at most this many bracket widths either side
 # adaptive laws whose final gain estimate is stored in gain_final: K-hat of the adaptive
 # sliding laws (method 1 / method 2 adaptation), a-hat (inertia-ratio estimate) of abs
 KHAT_PAIRS = (("asbs1", "asbs2"), ("asmc1", "asmc2"))
@@ -370,25 +394,534 @@ class StudyPlots:
         self.save(fig, "rank_correlation.png")
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description="Plot the statistics of a quadmc study file.")
-    ap.add_argument("file", metavar="FILE.h5", help="study file written by `quadmc run`")
-    ap.add_argument("outdir", metavar="OUTDIR", nargs="?",
-                    help="output directory (default: <dir of FILE>/<stem>_plots/)")
-    args = ap.parse_args(argv)
-    qp.require_modules()
-    start = time.time()
-    try:
-        study = qp.Study.load(args.file)
-    except qp.StudyError as e:
-        print("plot_study: %s" % e, file=sys.stderr)
-        return 2
-    outdir = args.outdir or os.path.join(
-        os.path.dirname(os.path.abspath(args.file)),
-        os.path.splitext(os.path.basename(args.file))[0] + "_plots")
-    print("plot_study: study '%s', N = %d, plant %s, %d variants (reference %s) -> %s"
-          % (study.name, study.n_samples, study.plant, len(study.variants), study.reference,
-             outdir))
+class SweepPlots:
+    """Figures of a sweep study (P > 1 points): per-point statistics against the swept
+    parameter, one line per variant; small multiples over a grid's second parameter."""
+
+    def __init__(self, study, outdir):
+        self.s = study
+        self.outdir = outdir
+        self.styles = qp.variant_styles(study.variants)
+        self.written = []
+        self.layout = study.sweep_layout(max_panels=MAX_SWEEP_PANELS)
+        lay = self.layout
+        if lay["dropped"]:
+            note("%d more panels (values of %s) left out: at most %d per figure"
+                 % (lay["dropped"], ", ".join(lay["panel_columns"]), MAX_SWEEP_PANELS))
+        self.kx = study.sweep_columns.index(lay["x"]) if lay["x"] else None
+        xs = study.sweep_point[:, self.kx] if self.kx is not None else []
+        self.log_x = not lay["x_is_index"] and qp.log_spaced(xs)
+
+    def save(self, fig, name):
+        self.written.append(qp.save_figure(fig, os.path.join(self.outdir, name)))
+
+    def _x(self, pts):
+        if self.layout["x_is_index"] or self.kx is None:
+            return np.arange(len(pts), dtype=float)
+        return self.s.sweep_point[pts, self.kx]
+
+    def _x_name(self):
+        lay = self.layout
+        return "sweep point" if lay["x_is_index"] or lay["x"] is None else lay["x"]
+
+    def _xlabel(self):
+        s, lay = self.s, self.layout
+        if lay["x_is_index"] or lay["x"] is None:
+            return "sweep point"
+        label = s.sweep_label(lay["x"])
+        pts = lay["panels"][0][1]
+        xv = s.sweep_point[pts, self.kx]
+        for c in lay["others"]:
+            ov = s.sweep_point[pts, s.sweep_columns.index(c)]
+            if np.array_equal(ov, xv):
+                label += "\n(zipped: %s = the same values)" % s.sweep_label(c)
+            elif len(ov) <= 10:
+                label += "\n(zipped: %s = %s)" % (s.sweep_label(c),
+                                                  ", ".join(qp.fmt_value(v, 3) for v in ov))
+            else:
+                label += "\n(zipped: %s from %s to %s)" % (s.sweep_label(c),
+                                                           qp.fmt_value(ov[0], 3),
+                                                           qp.fmt_value(ov[-1], 3))
+        return label
+
+    def _figure(self, what):
+        panels = self.layout["panels"]
+        n = len(panels)
+        ncols = min(3, n)
+        nrows = int(np.ceil(n / float(ncols)))
+        size = (8.5, 4.6) if n == 1 else (4.5, 3.4)
+        fig, axes = qp.new_figure(nrows, ncols, self.s.title(what), panel_size=size)
+        for ax in axes[n:]:
+            fig.delaxes(ax)
+        axes = axes[:n]
+        for ax in axes[1:]:
+            ax.sharex(axes[0])
+            ax.sharey(axes[0])
+        return fig, axes
+
+    def _finish_panels(self, fig, axes, ylabel, extra=()):
+        lay = self.layout
+        n = len(axes)
+        ncols = min(3, n)
+        for i, (ax, (title, pts)) in enumerate(zip(axes, lay["panels"])):
+            if self.log_x:
+                ax.set_xscale("log")
+            if lay["x_is_index"]:
+                qp.set_category_ticks(ax, np.arange(len(pts)),
+                                      [self.s.point_label(p, short=True).replace(", ", "\n")
+                                       for p in pts])
+            else:
+                qp.value_ticks(ax, self._x(pts))
+            bottom_row = i + ncols >= n
+            qp.finish_axes(ax, self._xlabel() if bottom_row else "",
+                           ylabel if i % ncols == 0 else "", title=title or None, legend=False)
+            if not bottom_row:
+                ax.tick_params(labelbottom=True)
+        # every swept value on the axis, also those where no variant has data
+        allx = np.concatenate([self._x(pts) for _, pts in lay["panels"]])
+        lo, hi = float(np.min(allx)), float(np.max(allx))
+        if self.log_x:
+            f = (hi / lo) ** 0.04 if hi > lo else 1.5
+            axes[0].set_xlim(lo / f, hi * f)
+        else:
+            pad = 0.04 * (hi - lo) if hi > lo else 0.5
+            axes[0].set_xlim(lo - pad, hi + pad)
+        qp.shared_legend(fig, axes[0], ncol=min(5, len(self.s.variants) + len(extra)),
+                         extra=extra)
+
+    # ------------------------------------------------------------------ metric vs parameter
+    def metric(self, metric):
+        s = self.s
+        lacking = [v for v in s.variants if metric not in s.metrics[v]]
+        if len(lacking) == len(s.variants):
+            note("no variant has %s: sweep_%s.png skipped" % (metric, metric))
+            return
+        if lacking:
+            note("%s missing for %s" % (metric, ", ".join(lacking)))
+        if any(s.metrics[v][metric].ndim != 2 for v in s.variants if v not in lacking):
+            note("%s is per axis (P x N x 3): sweep_%s.png skipped" % (metric, metric))
+            return
+        stats = {}              # v -> (median, p05, p95, n_ok, n_run), each (P)
+        mismatch = []
+        for v in s.variants:
+            if v in lacking:
+                continue
+            P = s.n_points
+            med, p05, p95 = (np.full(P, np.nan) for _ in range(3))
+            n_ok = np.zeros(P, dtype=int)
+            for p in range(P):
+                vals = qp.finite(s.point_metric(v, metric, p))
+                n_ok[p] = len(vals)
+                if len(vals):
+                    p05[p], med[p], p95[p] = np.percentile(vals, [5, 50, 95])
+            stats[v] = (med, p05, p95, n_ok, s.failure_table[v]["n_run"])
+            rows = s.summary_rows(v, metric)
+            if len(rows) and "point" in rows.dtype.names and "p50" in rows.dtype.names:
+                for r in rows:
+                    p = int(r["point"])
+                    if p < P and np.isfinite(med[p]) and \
+                            abs(float(r["p50"]) - med[p]) > 1e-9 * max(1.0, abs(med[p])):
+                        mismatch.append("%s point %d: file %.6g, recomputed %.6g"
+                                        % (v, p, float(r["p50"]), med[p]))
+        if mismatch:
+            note("sweep_%s: the file's summary medians differ from the samples' for %d "
+                 "(variant, point): %s" % (metric, len(mismatch), "; ".join(mismatch[:3])))
+        allv = np.concatenate([np.concatenate(st[:3]) for st in stats.values()])
+        if not len(qp.finite(allv)):
+            note("no successful sample has a finite %s at any point: sweep_%s.png skipped"
+                 % (metric, metric))
+            return
+        fin = qp.finite(allv)
+        # log y when the positive values span > 2 decades; exact zeros (e.g. no torque at
+        # zero disturbance) are then marked at the bottom edge instead of forcing linear
+        log_y = fin.min() >= 0 and qp.spans_decades(fin[fin > 0])
+        zeros = False
+        fig, axes = self._figure("median %s of the successful samples (band: p05-p95) vs %s"
+                                 % (metric, self._x_name()))
+        few = False
+        band_alpha = max(0.06, 0.22 / np.sqrt(len(stats)))     # overlapping bands stay light
+        for ax, (title, pts) in zip(axes, self.layout["panels"]):
+            x = self._x(pts)
+            drawn = False
+            for v in s.variants:
+                if v not in stats:
+                    continue
+                med, p05, p95, n_ok, n_run = (a[pts] for a in stats[v])
+                hollow = (n_ok > 0) & (n_ok < 0.5 * np.maximum(n_run, 1))
+                few |= bool(hollow.any())
+                st = self.styles[v]
+                if log_y:
+                    zero = med == 0
+                    med, p05, p95 = (np.where(a > 0, a, np.nan) for a in (med, p05, p95))
+                    if zero.any():
+                        zeros = True
+                        tr = qp.matplotlib.transforms.blended_transform_factory(
+                            ax.transData, ax.transAxes)
+                        ax.plot(x[zero], np.full(zero.sum(), 0.02), linestyle="none",
+                                marker="v", markersize=6, markerfacecolor="white",
+                                markeredgecolor=st["color"], transform=tr, clip_on=False,
+                                zorder=5)
+                qp.line_band(ax, x, med, p05, p95, label=v, color=st["color"],
+                             linestyle=st["linestyle"], marker=st["marker"], hollow=hollow,
+                             band_alpha=band_alpha,
+                             linewidth=1.8 if v == s.reference else 1.3)
+                drawn |= bool(np.isfinite(med).any())
+            if log_y:
+                ax.set_yscale("log")
+            if not drawn:
+                qp.mark_empty(ax, "no successful sample\nat any point of this panel")
+        ylabel = s.label(metric) + (", log scale" if log_y else "")
+        extra = [(qp.matplotlib.patches.Patch(color="0.5", alpha=0.25, linewidth=0),
+                  "p05-p95 of successful samples")]
+        if few:
+            extra.append((qp.plt.Line2D([], [], linestyle="none", marker="o",
+                                        markerfacecolor="white", markeredgecolor="black"),
+                          "hollow: < 50 % of runs ok"))
+        if zeros:
+            extra.append((qp.plt.Line2D([], [], linestyle="none", marker="v",
+                                        markerfacecolor="white", markeredgecolor="black"),
+                          "median = 0 (below log axis)"))
+        self._finish_panels(fig, axes, ylabel, extra=extra)
+        self.save(fig, "sweep_%s.png" % metric)
+
+    # ------------------------------------------------------------------ failure rate
+    def failure_rate(self):
+        s = self.s
+        vs = s.variants
+        odd = []
+        for v in vs:
+            t = s.failure_table[v]
+            n_run = t["n_run"].astype(float)
+            failed = n_run - t["counts"]["ok"]
+            with np.errstate(invalid="ignore", divide="ignore"):
+                counted = np.where(n_run > 0, failed / n_run, np.nan)
+            bad = np.nonzero(np.abs(counted - t["rate"]) > 1e-9)[0]
+            if len(bad):
+                odd.append("%s at point %s" % (v, ", ".join(str(p) for p in bad[:5])))
+            if not np.array_equal(t["counts"]["ok"], t["counted"]["ok"]):
+                odd.append("%s: failures/counts ok != statuses" % v)
+        if odd:
+            note("failure_rate datasets disagree with the counts for %s" % "; ".join(odd))
+        fig, axes = self._figure("failure rate with Wilson 95 %% CI vs %s"
+                                 % self._x_name())
+        top = 0.0
+        for ax, (title, pts) in zip(axes, self.layout["panels"]):
+            x = self._x(pts)
+            for i, v in enumerate(vs):
+                rate, lo, hi = (np.asarray(a, dtype=float)[pts] for a in s.failure_rates(v))
+                st = self.styles[v]
+                tr = qp.dodge(ax, i, len(vs), step=FAILURE_DODGE_PT)
+                ax.vlines(x, lo, hi, color=st["color"], linewidth=1.0, alpha=0.8,
+                          transform=tr, zorder=2)
+                for end in (lo, hi):
+                    ax.plot(x, end, linestyle="none", marker="_", markersize=5,
+                            color=st["color"], transform=tr, zorder=2)
+                qp.line_band(ax, x, rate, label=v, color=st["color"],
+                             linestyle=st["linestyle"], marker=st["marker"], transform=tr,
+                             linewidth=1.8 if v == s.reference else 1.3, markersize=4)
+                top = max(top, float(np.nanmax(hi)) if np.isfinite(hi).any() else 0.0)
+        for ax in axes:
+            ax.set_ylim(-0.02, min(1.0, top if top > 0 else 0.05) * 1.08 + 0.01)
+            qp.percent_axis(ax)
+        n_run = sorted({int(n) for v in vs for n in s.failure_table[v]["n_run"]})
+        self._finish_panels(fig, axes, "failure rate [%% of %s runs per point]"
+                            % "/".join(str(n) for n in n_run),
+                            extra=[(qp.plt.Line2D([], [], color="black", marker="_",
+                                                  markersize=6, linewidth=1.0),
+                                    "Wilson 95 % CI (variants offset sideways)")])
+        self.save(fig, "sweep_failure_rate.png")
+
+
+class MarginPlots:
+    """Figures of a `quadmc margin` file."""
+
+    def __init__(self, margin, outdir):
+        self.m = margin
+        self.outdir = outdir
+        self.styles = qp.variant_styles(margin.variants)
+        self.written = []
+
+    def save(self, fig, name):
+        self.written.append(qp.save_figure(fig, os.path.join(self.outdir, name)))
+
+    def _eval_text(self, v, value):
+        """'at 3.44 (holds): failure rate 5.0 % [0.9, 23.6]' (Wilson CI; plus the criterion
+        statistic when it is not the failure rate) of the evaluation of v at value."""
+        m = self.m
+        r = m.results[v]
+        i = m.evaluation_at(v, value)
+        if i is None:
+            return "at %s: not evaluated" % qp.fmt_value(value)
+        text = "at %s (%s): failure rate %.1f %% [%.1f, %.1f]" % (
+            qp.fmt_value(value), "holds" if r["holds"][i] else "fails",
+            100 * r["failure_rate"][i], 100 * r["failure_ci_lo"][i], 100 * r["failure_ci_hi"][i])
+        stat, _, _ = m.criterion_parts()
+        if stat != "failure_rate":
+            text += ", %s = %s" % (stat, qp.fmt_value(r["statistic"][i], 3))
+        return text
+
+    def margin(self):
+        m = self.m
+        vs = m.variants
+        lo, hi = m.range_lo, m.range_hi
+        span = (hi - lo) if np.isfinite(hi - lo) and hi > lo else 1.0
+        fig, (ax,) = qp.new_figure(
+            1, 1, m.title("largest %s at which the criterion holds (bar: margin, error bar: "
+                          "final bisection bracket)" % m.parameter),
+            panel_size=(9.0, 0.62 * len(vs) + 1.3))
+        ypos = np.arange(len(vs))
+        for y, v in zip(ypos, vs):
+            r = m.results[v]
+            st = self.styles[v]
+            out = r["outcome"]
+            if out == "found":
+                ax.barh(y, r["margin"] - lo, left=lo, height=0.55, color=st["color"],
+                        alpha=0.75, edgecolor="black", linewidth=0.6)
+                bl, bh = r["bracket_lo"], r["bracket_hi"]
+                ax.errorbar([r["margin"]], [y], xerr=[[r["margin"] - bl], [bh - r["margin"]]],
+                            fmt="none", ecolor="black", capsize=6, elinewidth=1.6,
+                            capthick=1.6, zorder=4)
+                text = "margin %s, bracket [%s, %s]\n%s\n%s" % (
+                    qp.fmt_value(r["margin"]), qp.fmt_value(bl), qp.fmt_value(bh),
+                    self._eval_text(v, bl), self._eval_text(v, bh))
+                self._label(ax, y, bh, r["margin"], text, lo, span)
+            elif out == "holds_everywhere":
+                ax.barh(y, hi - lo, left=lo, height=0.55, color=st["color"], alpha=0.45,
+                        edgecolor="black", linewidth=0.6, hatch="///")
+                ax.annotate("", xy=(hi + 0.045 * span, y), xytext=(hi - 0.005 * span, y),
+                            arrowprops=dict(arrowstyle="-|>", color="black", linewidth=1.6),
+                            annotation_clip=False, zorder=5)
+                text = "≥ %s (holds in the whole range)\n%s" % (
+                    qp.fmt_value(hi), self._eval_text(v, hi))
+                self._label(ax, y, hi, hi, text, lo, span)
+            elif out == "fails_everywhere":
+                ax.barh(y, 0.012 * span, left=lo, height=0.55, facecolor="none",
+                        edgecolor=st["color"], linewidth=1.2)
+                ax.plot([lo], [y], marker="x", color="tab:red", markersize=9,
+                        markeredgewidth=2, zorder=5, clip_on=False)
+                text = "fails at %s (criterion not met anywhere)\n%s" % (
+                    qp.fmt_value(lo), self._eval_text(v, lo))
+                self._label(ax, y, lo + 0.025 * span, lo, text, lo, span)
+            else:
+                note("%s: unknown outcome %r, drawn without a bar" % (v, out))
+        for edge in (lo, hi):
+            ax.axvline(edge, color="0.4", linestyle="--", linewidth=0.9, zorder=1)
+        ax.set_xlim(lo - 0.02 * span, hi + 0.08 * span)
+        ax.set_ylim(len(vs) - 0.45, -0.55)            # first variant on top
+        qp.set_category_ticks(ax, ypos, vs, axis="y")
+        ax.grid(False, axis="y")
+        qp.finish_axes(ax, "%s  (search range [%s, %s] dashed; margin = largest value found "
+                       "to hold, within tol %s)" % (m.parameter, qp.fmt_value(lo),
+                                                    qp.fmt_value(hi), qp.fmt_value(m.tol)),
+                       "variant", legend=False)
+        self.save(fig, "margin.png")
+
+    @staticmethod
+    def _label(ax, y, right_end, bar_end, text, lo, span):
+        """The annotation of one bar: right of `right_end` when there is room, otherwise
+        inside the bar, left of `bar_end` (on a white box)."""
+        if right_end - lo < 0.55 * span:
+            ax.text(right_end + 0.012 * span, y, text, va="center", ha="left", fontsize=7.2,
+                    zorder=6)
+        else:
+            ax.text(bar_end - 0.012 * span, y, text, va="center", ha="right", fontsize=7.2,
+                    zorder=6, bbox=dict(boxstyle="round,pad=0.2", facecolor="white",
+                                        edgecolor="none", alpha=0.85))
+
+    def _draw_evaluations(self, ax, v, is_rate, numbers=None, fontsize=6.5, inset=False):
+        """The evaluations of v on ax: statistic vs value (line in evaluation-value order),
+        holds / fails markers, Wilson CIs (failure-rate criterion), inf statistics as
+        triangles at the top, final bracket shaded, evaluation numbers where `numbers`."""
+        m = self.m
+        r = m.results[v]
+        st = self.styles[v]
+        _, _, thr = m.criterion_parts()
+        x, y, holds = r["value"], r["statistic"], r["holds"]
+        order = np.argsort(x, kind="mergesort")
+        if r["outcome"] == "found":
+            ax.axvspan(r["bracket_lo"], r["bracket_hi"], color=st["color"], alpha=0.2,
+                       linewidth=0, zorder=0)
+        yf = np.where(np.isfinite(y), y, np.nan)
+        ax.plot(x[order], yf[order], color=st["color"], linestyle=st["linestyle"],
+                linewidth=1.0, zorder=2)
+        if is_rate:
+            ax.vlines(x, r["failure_ci_lo"], r["failure_ci_hi"], color="0.45", linewidth=1.0,
+                      zorder=2)
+        fin = np.isfinite(y)
+        for mask, mk, col in ((holds & fin, "o", "tab:green"), (~holds & fin, "X", "tab:red")):
+            if mask.any():
+                ax.plot(x[mask], y[mask], linestyle="none", marker=mk, color=col,
+                        markeredgecolor="black", markeredgewidth=0.5, markersize=6.5, zorder=4)
+        tr = qp.matplotlib.transforms.blended_transform_factory(ax.transData, ax.transAxes)
+        for i in np.nonzero(~fin)[0]:
+            if inset and numbers is not None and not numbers[i]:
+                continue                         # outside the zoom window
+            ax.plot([x[i]], [0.95], linestyle="none", marker="^",
+                    color="tab:green" if holds[i] else "tab:red", markeredgecolor="black",
+                    markeredgewidth=0.5, markersize=7, transform=tr, zorder=4,
+                    clip_on=inset)
+            ax.text(x[i], 0.89, "inf", transform=tr, ha="center", va="top", fontsize=fontsize)
+        for i in range(len(x)):
+            if numbers is not None and not numbers[i]:
+                continue
+            if np.isfinite(y[i]):
+                ax.annotate(str(i + 1), (x[i], y[i]), xytext=(4, 3), textcoords="offset points",
+                            fontsize=fontsize, color="0.2", zorder=5)
+            else:
+                ax.text(x[i], 0.95, " %d" % (i + 1), transform=tr, ha="left", va="bottom",
+                        fontsize=fontsize, color="0.2")
+        if np.isfinite(thr):
+            ax.axhline(thr, color="black", linestyle="--", linewidth=1.0, zorder=1)
+
+    def _zoom_window(self, v):
+        """(lo, hi) of the values around the final bracket (the nearest evaluations outside
+        it), or None when the bracket is readable without a zoom."""
+        m = self.m
+        r = m.results[v]
+        if r["outcome"] != "found" or not np.isfinite(r["bracket_lo"]):
+            return None
+        vals = np.unique(qp.finite(r["value"]))
+        bl, bh = r["bracket_lo"], r["bracket_hi"]
+        below, above = vals[vals < bl], vals[vals > bh]
+        width = bh - bl
+        wlo = max(below.max(), bl - ZOOM_CONTEXT * width) if len(below) else bl
+        whi = min(above.min(), bh + ZOOM_CONTEXT * width) if len(above) else bh
+        span = (m.range_hi - m.range_lo) or 1.0
+        if whi - wlo > ZOOM_BELOW * span or whi <= wlo:
+            return None
+        pad = 0.1 * (whi - wlo)
+        return wlo - pad, whi + pad
+
+    def evaluations(self):
+        m = self.m
+        vs = m.variants
+        stat, op, thr = m.criterion_parts()
+        is_rate = stat == "failure_rate"
+        allv = np.concatenate([m.results[v]["statistic"] for v in vs])
+        fin = qp.finite(allv)
+        if not len(fin) and not np.isinf(allv).any():
+            note("no finite criterion statistic: margin_evaluations.png skipped")
+            return
+        with_thr = np.concatenate([fin, [thr]]) if np.isfinite(thr) else fin
+        log_y = (not is_rate) and qp.spans_decades(with_thr)
+        n = len(vs)
+        ncols = min(3, n)
+        nrows = int(np.ceil(n / float(ncols)))
+        fig, axes = qp.new_figure(
+            nrows, ncols, m.title("criterion statistic %s at every bisection evaluation "
+                                  "(numbers: evaluation order; inset: zoom on the final "
+                                  "bracket)" % stat),
+            panel_size=(4.6, 3.5) if n > 1 else (8.0, 4.8))
+        for ax in axes[n:]:
+            fig.delaxes(ax)
+        axes = axes[:n]
+        for ax in axes[1:]:
+            ax.sharex(axes[0])
+            ax.sharey(axes[0])
+        windows = {v: self._zoom_window(v) for v in vs}
+        for k, (ax, v) in enumerate(zip(axes, vs)):
+            r = m.results[v]
+            w = windows[v]
+            numbers = None if w is None else ~((r["value"] >= w[0]) & (r["value"] <= w[1]))
+            self._draw_evaluations(ax, v, is_rate, numbers=numbers)
+            if log_y:
+                ax.set_yscale("log")
+            outcome = {"found": "margin %s" % qp.fmt_value(r["margin"]),
+                       "holds_everywhere": "holds everywhere (≥ %s)" % qp.fmt_value(m.range_hi),
+                       "fails_everywhere": "fails at %s" % qp.fmt_value(m.range_lo)}
+            ne = len(r["value"])
+            ax.set_title("%s: %s (%d evaluation%s)" % (v, outcome.get(r["outcome"], r["outcome"]),
+                                                       ne, "" if ne == 1 else "s"))
+            bottom_row = k + ncols >= n
+            qp.finish_axes(ax, m.parameter if bottom_row else "",
+                           (stat + (", log scale" if log_y else "")) if k % ncols == 0 else "",
+                           legend=False)
+            if not bottom_row:
+                ax.tick_params(labelbottom=True)
+        span = (m.range_hi - m.range_lo) or 1.0
+        axes[0].set_xlim(m.range_lo - 0.04 * span, m.range_hi + 0.06 * span)
+        lo_fin = with_thr.min() if len(with_thr) else 0.0
+        hi_fin = with_thr.max() if len(with_thr) else 1.0
+        if is_rate:
+            ci_hi = qp.finite(np.concatenate([m.results[v]["failure_ci_hi"] for v in vs]))
+            hi_fin = max(hi_fin, ci_hi.max() if len(ci_hi) else hi_fin)
+        if log_y:
+            axes[0].set_ylim(lo_fin / 2.0, hi_fin * 8.0)    # room for the 'inf' markers
+        else:
+            pad = 0.05 * ((hi_fin - lo_fin) or 1.0)
+            axes[0].set_ylim(min(0.0, lo_fin) - pad, hi_fin + 3 * pad)
+        for ax, v in zip(axes, vs):
+            if windows[v] is not None:
+                self._inset(ax, v, windows[v], is_rate, log_y)
+            if is_rate:
+                qp.percent_axis(ax)
+        L = qp.plt.Line2D
+        extra = [(L([], [], linestyle="none", marker="o", color="tab:green",
+                    markeredgecolor="black"), "criterion holds"),
+                 (L([], [], linestyle="none", marker="X", color="tab:red",
+                    markeredgecolor="black"), "criterion fails"),
+                 (L([], [], color="black", linestyle="--"),
+                  "threshold %s %s" % (op, qp.fmt_value(thr)) if np.isfinite(thr)
+                  else "threshold"),
+                 (qp.matplotlib.patches.Patch(color="0.5", alpha=0.3, linewidth=0),
+                  "final bracket")]
+        if is_rate:
+            extra.append((L([], [], color="0.45"), "Wilson 95 % CI"))
+        if np.isinf(allv).any():
+            extra.append((L([], [], linestyle="none", marker="^", color="tab:red",
+                            markeredgecolor="black"),
+                          "statistic = inf (failed samples count as worst)"))
+        qp.shared_legend(fig, axes[0], ncol=len(extra), extra=extra)
+        self.save(fig, "margin_evaluations.png")
+
+    def _inset(self, ax, v, window, is_rate, log_y):
+        """A zoom on the values around v's final bracket, where the panel has room."""
+        m = self.m
+        r = m.results[v]
+        x, y = r["value"], r["statistic"]
+        inside = (x >= window[0]) & (x <= window[1])
+        ys = [y[inside]]
+        _, _, thr = m.criterion_parts()
+        if np.isfinite(thr):
+            ys.append([thr])
+        if is_rate:
+            ys += [r["failure_ci_lo"][inside], r["failure_ci_hi"][inside]]
+        yv = qp.finite(np.concatenate([np.asarray(a, dtype=float) for a in ys]))
+        if log_y:
+            yv = yv[yv > 0]
+        if not len(yv):
+            return
+        tr = qp.matplotlib.transforms.blended_transform_factory(ax.transData, ax.transAxes)
+        pts = [qp.to_axes(ax, x, y)]
+        pts.append(ax.transAxes.inverted().transform(
+            tr.transform(np.column_stack([x[~np.isfinite(y)],
+                                          np.full((~np.isfinite(y)).sum(), 0.92)]))))
+        if is_rate:
+            for a in (r["failure_ci_lo"], r["failure_ci_hi"], (r["failure_ci_lo"] +
+                                                               r["failure_ci_hi"]) / 2):
+                pts.append(qp.to_axes(ax, x, a))
+        box = qp.free_inset_box(ax, np.vstack(pts), size=(0.40, 0.42))
+        ins = ax.inset_axes(box)
+        self._draw_evaluations(ins, v, is_rate, numbers=inside, fontsize=6, inset=True)
+        ins.set_xlim(*window)
+        lo, hi = yv.min(), yv.max()
+        if log_y:
+            ins.set_yscale("log")
+            ins.set_ylim(lo / 1.6, hi * 2.2)
+        else:
+            pad = 0.12 * ((hi - lo) or max(abs(hi), 0.01))
+            ins.set_ylim(lo - pad, hi + 2 * pad)
+        if is_rate:
+            ins.yaxis.set_major_formatter(qp.matplotlib.ticker.PercentFormatter(1.0, decimals=0))
+        ins.tick_params(labelsize=6, length=2, pad=1)
+        ins.set_facecolor("white")
+        ins.grid(True, alpha=0.3)
+        _, connectors = ax.indicate_inset_zoom(ins, edgecolor="0.35", alpha=0.6)
+        for c in connectors:
+            c.set_visible(False)
+
+
+def plot_plain(study, outdir):
     p = StudyPlots(study, outdir)
     for metric in BOX_METRICS:
         p.box(metric)
@@ -398,8 +931,93 @@ def main(argv=None):
     p.gain_estimates()
     p.effort_vs_error()
     p.rank_correlation()
-    print("plot_study: wrote %d files in %.1f s:" % (len(p.written), time.time() - start))
-    for path in p.written:
+    return p.written
+
+
+def plot_sweep(study, outdir):
+    p = SweepPlots(study, outdir)
+    for metric in SWEEP_METRICS:
+        p.metric(metric)
+    p.failure_rate()
+    return p.written
+
+
+def plot_margin(margin, outdir):
+    p = MarginPlots(margin, outdir)
+    p.margin()
+    p.evaluations()
+    return p.written
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="Plot the statistics of a quadmc study file "
+                                 "(`quadmc run`) or margin file (`quadmc margin`).")
+    ap.add_argument("file", metavar="FILE.h5",
+                    help="study file written by `quadmc run`, or a `quadmc margin` file")
+    ap.add_argument("outdir", metavar="OUTDIR", nargs="?",
+                    help="output directory (default: <dir of FILE>/<stem>_plots/)")
+    ap.add_argument("--point", type=int, metavar="K",
+                    help="sweep study: the plain per-variant figures of sweep point K "
+                    "(0-based) instead of the sweep figures")
+    args = ap.parse_args(argv)
+    qp.require_modules()
+    start = time.time()
+    outdir = args.outdir or os.path.join(
+        os.path.dirname(os.path.abspath(args.file)),
+        os.path.splitext(os.path.basename(args.file))[0] + "_plots")
+    try:
+        if qp.file_kind(args.file) == "margin":
+            if args.point is not None:
+                print("plot_study: --point applies to sweep studies, not to margin files",
+                      file=sys.stderr)
+                return 2
+            margin = qp.Margin.load(args.file)
+            print("plot_study: margin study '%s' of %s in [%s, %s], criterion '%s', N = %d, "
+                  "%d variants -> %s" % (margin.name, margin.parameter,
+                                         qp.fmt_value(margin.range_lo),
+                                         qp.fmt_value(margin.range_hi), margin.criterion,
+                                         margin.n_samples, len(margin.variants), outdir))
+            written = plot_margin(margin, outdir)
+        else:
+            study = qp.Study.load(args.file)
+            if args.point is not None and not 0 <= args.point < study.n_points:
+                print("plot_study: --point %d: the study has %d point%s (0 to %d)"
+                      % (args.point, study.n_points, "s" if study.n_points > 1 else "",
+                         study.n_points - 1), file=sys.stderr)
+                return 2
+            sweep = ""
+            if study.is_sweep:
+                sweep = ", %s sweep of %s over P = %d points" % (
+                    study.sweep_mode or "parameter", ", ".join(study.sweep_columns),
+                    study.n_points)
+            if study.is_sweep and args.point is not None:
+                view = study.point(args.point)
+                outdir = args.outdir or os.path.join(outdir, "point%d" % args.point)
+                print("plot_study: study '%s', point %d of %d (%s), N = %d, plant %s, "
+                      "%d variants (reference %s) -> %s"
+                      % (study.name, args.point, study.n_points, view.point_label(0),
+                         study.n_samples, study.plant, len(study.variants), study.reference,
+                         outdir))
+                written = plot_plain(view, outdir)
+            elif study.is_sweep:
+                print("plot_study: study '%s', N = %d per point%s, plant %s, %d variants "
+                      "(reference %s) -> %s"
+                      % (study.name, study.n_samples, sweep, study.plant,
+                         len(study.variants), study.reference, outdir))
+                note("sweep study: the per-variant figures (box_*, ecdf_*, failure_rates, "
+                     "gain_estimates, effort_vs_error, rank_correlation) are replaced by the "
+                     "sweep figures sweep_*.png; `--point K` draws them for one point")
+                written = plot_sweep(study, outdir)
+            else:
+                print("plot_study: study '%s', N = %d, plant %s, %d variants (reference %s) "
+                      "-> %s" % (study.name, study.n_samples, study.plant,
+                                 len(study.variants), study.reference, outdir))
+                written = plot_plain(study, outdir)
+    except qp.StudyError as e:
+        print("plot_study: %s" % e, file=sys.stderr)
+        return 2
+    print("plot_study: wrote %d files in %.1f s:" % (len(written), time.time() - start))
+    for path in written:
         print("  %s" % path)
     return 0
 

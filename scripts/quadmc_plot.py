@@ -26,6 +26,17 @@ points and images as data):
     im = qp.heat_map(ax, matrix, rows, cols)               # annotated cells, colour in [-1, 1]
     rho, n = qp.spearman(x, y)                             # rank correlation, NaN-safe
 
+Sweep studies (`[sweep]`, st.n_points = P > 1: per-sample data are P x N) and margin files:
+
+    st.is_sweep, st.sweep_columns, st.sweep_point (P x K), st.sweep_mode, st.point(p)
+    st.point_metric(v, "pos_rms", p), st.failure_rates(v)  # per point: rate, Wilson lo, hi (P)
+    lay = st.sweep_layout()                 # x parameter, zipped others, panels of a grid
+    qp.line_band(ax, x, median, p05, p95, label=v, **style)  # line, markers, shaded band
+    qp.dodge(ax, i, n), qp.log_spaced(x), qp.value_ticks(ax, x), qp.percent_axis(ax)
+    qp.mark_empty(ax, "no data")            # a deliberately empty panel of small multiples
+    qp.file_kind("f.h5")                    # 'study' | 'margin' | 'trace' | None
+    mg = qp.Margin.load("margin.h5")        # mg.results[v]: outcome, margin, bracket, evaluations
+
 Only numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib) are
 needed; matplotlib runs with the non-interactive Agg backend. `python3 quadmc_plot.py --check`
 reports whether they import.
@@ -87,6 +98,7 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import matplotlib.collections  # noqa: F401  (check_nonblank)
+    import matplotlib.transforms  # noqa: F401  (dodge)
     import matplotlib.ticker  # noqa: F401  (violin_plot)
     from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3-D projection)
 except Exception:  # pragma: no cover - reported by check_modules()
@@ -179,18 +191,63 @@ class StudyError(ValueError):
     """The file is not a complete `quadmc run` study (message says why)."""
 
 
+FAILURE_COLUMNS = ("ok", "diverged", "overturned", "singular", "nonfinite", "error", "not_run")
+
+
+def wilson(k, n, z=1.959963984540054):
+    """Wilson score interval (lo, hi) of k successes in n trials (arrays allowed; NaN if n = 0)."""
+    k = np.asarray(k, dtype=float)
+    n = np.asarray(n, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p = k / n
+        den = 1.0 + z * z / n
+        mid = (p + z * z / (2 * n)) / den
+        half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+        lo = np.where(n > 0, np.clip(mid - half, 0, 1), np.nan)
+        hi = np.where(n > 0, np.clip(mid + half, 0, 1), np.nan)
+    return lo, hi
+
+
+def file_kind(path):
+    """'study' (`quadmc run`: has /variants), 'margin' (`quadmc margin`: /margin, no
+    /variants), 'trace' (`quadmc simulate`: /trace), or None (unknown or unreadable)."""
+    try:
+        with h5py.File(path, "r") as f:
+            if "variants" in f:
+                return "study"
+            if "margin" in f:
+                return "margin"
+            if "trace" in f:
+                return "trace"
+    except Exception:
+        return None
+    return None
+
+
 class Study:
     """One `quadmc run` study file, read into memory (a few MB even for large studies).
 
-    attrs: root attributes (str, or int/float for numeric ones); name, n_samples, plant,
-    reference, variants (list, in study order), complete (bool), config (the resolved INI);
-    status[v]: uint8 (N); metrics[v][m]: float64 (N) or (N x 3); units[m], definitions[m];
-    samples[p]: float64 (N) for every /samples dataset (index and seed included),
-    sample_attrs[p]: dict (distribution, unit); failures[v]: the /variants/<v>/failures attrs.
+    attrs: root attributes (str, or int/float for numeric ones); name, n_samples (N per
+    point), n_points (P: 1 on plain studies and on files older than sweeps), plant,
+    reference, variants (list, in study order), complete (bool), config (the resolved INI).
+
+    Per-(point, sample) data are (N) on a plain study and (P x N) on a sweep (P > 1):
+    status[v]: uint8; metrics[v][m]: float64, with a trailing 3 for per-axis metrics;
+    samples[p]: float64 (N), or (P x N) for a parameter whose value depends on the point
+    (a scale_* distribution on a swept parameter); sample_attrs[p]: dict (distribution,
+    unit); units[m], definitions[m]. failures[v]: the /variants/<v>/failures attrs of a
+    plain study (for a sweep: synthesised per point by point(p)); failure_table[v]: per-point
+    arrays rate, ci_lo, ci_hi, n_run (P) and counts {status name: (P)}.
+
+    Sweeps: sweep_columns (swept parameter names, /sweep/point column order), sweep_point
+    (P x K values), sweep_units {name: unit}, sweep_mode (grid | zip); point(p) is a plain
+    Study view of one point; sweep_layout() picks the x parameter and the panels.
     """
 
     def __init__(self, path, attrs, variants, status, metrics, units, definitions, samples,
-                 sample_attrs, failures):
+                 sample_attrs, failures, n_points=1, failure_table=None, sweep_columns=(),
+                 sweep_point=None, sweep_units=None, sweep_mode="", summary=None,
+                 point_index=None):
         self.path = path
         self.attrs = attrs
         self.variants = variants
@@ -201,12 +258,27 @@ class Study:
         self.samples = samples
         self.sample_attrs = sample_attrs
         self.failures = failures
+        self.n_points = int(n_points)
+        self.failure_table = failure_table or {}
+        self.sweep_columns = list(sweep_columns)
+        self.sweep_point = (np.zeros((self.n_points, 0)) if sweep_point is None
+                            else np.asarray(sweep_point, dtype=float).reshape(self.n_points, -1))
+        self.sweep_units = sweep_units or {}
+        self.sweep_mode = sweep_mode
+        self.summary = summary or {}
+        self.point_index = point_index        # set on point(p) views of a sweep
         self.name = str(attrs.get("study_name", os.path.splitext(os.path.basename(path))[0]))
-        self.n_samples = int(attrs.get("n_samples", len(next(iter(status.values()), []))))
+        first = next(iter(status.values()), np.zeros(0))
+        self.n_samples = int(attrs.get("n_samples", first.shape[-1] if first.ndim else 0))
         self.plant = str(attrs.get("plant", ""))
         self.reference = str(attrs.get("reference", "")) or (variants[0] if variants else "")
         self.complete = str(attrs.get("complete", "0")) == "1"
         self.config = str(attrs.get("config", ""))
+
+    @property
+    def is_sweep(self):
+        """True for a sweep with more than one point (per-point data are P x N)."""
+        return self.n_points > 1
 
     @staticmethod
     def _attr(value):
@@ -218,6 +290,18 @@ class Study:
         if a.ndim == 0 and a.dtype.kind == "f":
             return float(a)
         return _text(value)
+
+    @staticmethod
+    def _per_point(a, pointed, P, N, what, path):
+        """a as (P, N, ...): a dataset with a leading point dimension (`pointed`, a sweep
+        file) is checked, a plain (N, ...) one becomes point 0 of P = 1."""
+        a = np.asarray(a)
+        if pointed and a.ndim >= 2 and a.shape[:2] == (P, N):
+            return a
+        if not pointed and P == 1 and a.ndim >= 1 and a.shape[0] == N:
+            return a[None, ...]
+        raise StudyError("%s: %s has shape %s, expected %s" % (
+            path, what, a.shape, "(%d x %d)" % (P, N) if pointed else "(%d)" % N))
 
     @classmethod
     def load(cls, path, require_complete=True):
@@ -231,6 +315,9 @@ class Study:
         with f:
             attrs = {k: cls._attr(v) for k, v in f.attrs.items()}
             if "variants" not in f or not isinstance(f["variants"], h5py.Group):
+                if "margin" in f:
+                    raise StudyError("%s: a `quadmc margin` file, not a study (use "
+                                     "quadmc_plot.Margin.load)" % path)
                 raise StudyError("%s: not a quadmc study file (no /variants group; a "
                                  "`quadmc simulate` trace? use scripts/figures.py)" % path)
             if "complete" not in attrs:
@@ -246,35 +333,218 @@ class Study:
                 [v for v in present if v not in listed]
             if not variants:
                 raise StudyError("%s: the study has no variants" % path)
-            status, metrics, failures = {}, {}, {}
+            # P: the n_points attr (absent on files older than sweeps: 1, or /sweep/point rows)
+            sweep_point, sweep_columns, sweep_units, sweep_mode = None, [], {}, ""
+            if "sweep" in f and "point" in f["sweep"]:
+                d = f["sweep"]["point"]
+                sweep_point = np.asarray(d[()], dtype=float)
+                if sweep_point.ndim == 1:
+                    sweep_point = sweep_point[:, None]
+                sweep_columns = [c.strip() for c in _text(d.attrs.get("columns", "")).split(",")
+                                 if c.strip()]
+                if len(sweep_columns) != sweep_point.shape[1]:
+                    sweep_columns = ["sweep_%d" % k for k in range(sweep_point.shape[1])]
+                sweep_mode = _text(f["sweep"].attrs.get("mode", ""))
+                for c in sweep_columns:
+                    if c in f["sweep"]:
+                        sweep_units[c] = _text(f["sweep"][c].attrs.get("unit", ""))
+            if "n_points" in attrs:
+                P = int(attrs["n_points"])
+            else:
+                P = sweep_point.shape[0] if sweep_point is not None else 1
+            if sweep_point is not None and sweep_point.shape[0] != P:
+                raise StudyError("%s: /sweep/point has %d rows but n_points = %d"
+                                 % (path, sweep_point.shape[0], P))
+            N = int(attrs.get("n_samples", 0))
+            status, metrics, failures, table, summary = {}, {}, {}, {}, {}
             units, definitions = {}, {}
             for v in variants:
                 g = f["variants"][v]
                 if "status" not in g:
                     raise StudyError("%s: /variants/%s has no status dataset" % (path, v))
-                status[v] = np.asarray(g["status"][()]).astype(np.uint8)
+                st = np.asarray(g["status"][()]).astype(np.uint8)
+                pointed = st.ndim == 2          # (P x N) on sweep files, (N) on plain ones
+                if not N:
+                    N = st.shape[-1]
+                status[v] = cls._per_point(st, pointed, P, N, "/variants/%s/status" % v, path)
                 metrics[v] = {}
                 if "metrics" in g:
                     for m, d in g["metrics"].items():
-                        metrics[v][m] = np.asarray(d[()], dtype=float)
+                        metrics[v][m] = cls._per_point(
+                            np.asarray(d[()], dtype=float), pointed, P, N,
+                            "/variants/%s/metrics/%s" % (v, m), path)
                         units.setdefault(m, _text(d.attrs.get("units", "")))
                         definitions.setdefault(m, _text(d.attrs.get("definition", "")))
-                failures[v] = ({k: cls._attr(a) for k, a in g["failures"].attrs.items()}
-                               if "failures" in g else {})
+                fg = g["failures"] if "failures" in g else None
+                failures[v] = {k: cls._attr(a) for k, a in fg.attrs.items()} if fg else {}
+                table[v] = cls._failure_table(fg, status[v], P)
+                if "summary" in g:
+                    summary[v] = np.asarray(g["summary"][()])
             samples, sample_attrs = {}, {}
             if "samples" in f:
                 for p, d in f["samples"].items():
-                    samples[p] = np.asarray(d[()], dtype=float)
-                    sample_attrs[p] = {k: _text(a) for k, a in d.attrs.items()}
-        return cls(path, attrs, variants, status, metrics, units, definitions, samples,
-                   sample_attrs, failures)
+                    a = np.asarray(d[()], dtype=float)
+                    if a.ndim == 2 and a.shape[0] == 1 and P == 1:
+                        a = a[0]                            # single-point sweep
+                    samples[p] = a
+                    sample_attrs[p] = {k: _text(a_) for k, a_ in d.attrs.items()}
+        if P == 1:            # plain study: (N) arrays, as before sweeps existed
+            status = {v: a[0] for v, a in status.items()}
+            metrics = {v: {m: a[0] for m, a in ms.items()} for v, ms in metrics.items()}
+        study = cls(path, attrs, variants, status, metrics, units, definitions, samples,
+                    sample_attrs, failures, n_points=P, failure_table=table,
+                    sweep_columns=sweep_columns, sweep_point=sweep_point,
+                    sweep_units=sweep_units, sweep_mode=sweep_mode, summary=summary)
+        if P == 1:
+            for v in variants:        # old files: attrs only; new ones: datasets (and attrs)
+                study.failures[v] = dict(study._point_failure_attrs(v, 0), **failures[v])
+        return study
+
+    @staticmethod
+    def _failure_table(group, status_pn, P):
+        """Per-point failure arrays from /variants/<v>/failures (datasets of length P, else
+        counted from the statuses, CIs by wilson())."""
+        counted = {name: np.count_nonzero(status_pn == code, axis=1)
+                   for code, name in STATUS_NAMES.items()}
+        out = {}
+        counts = None
+        if group is not None and "counts" in group:
+            c = np.asarray(group["counts"][()], dtype=float).reshape(P, -1)
+            cols = [s.strip() for s in _text(group["counts"].attrs.get(
+                "columns", ",".join(FAILURE_COLUMNS))).split(",")]
+            if len(cols) == c.shape[1]:
+                counts = {name: c[:, k].astype(int) for k, name in enumerate(cols)}
+        out["counts"] = counts or {name: counted[name].astype(int) for name in FAILURE_COLUMNS}
+        out["counted"] = {name: counted[name].astype(int) for name in FAILURE_COLUMNS}
+        n_run_counted = (status_pn != 255).sum(axis=1)
+        fail_counted = n_run_counted - counted["ok"]
+
+        def dataset(name, fallback):
+            if group is not None and name in group and isinstance(group[name], h5py.Dataset):
+                a = np.asarray(group[name][()], dtype=float).ravel()
+                if len(a) == P:
+                    return a
+            if group is not None and name in group.attrs and P == 1:
+                return np.array([float(group.attrs[name])])
+            return np.asarray(fallback, dtype=float)
+
+        out["n_run"] = dataset("n_run", n_run_counted).astype(int)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rate = np.where(n_run_counted > 0, fail_counted / n_run_counted, np.nan)
+        lo, hi = wilson(fail_counted, n_run_counted)
+        out["rate"] = dataset("failure_rate", rate)
+        out["ci_lo"] = dataset("failure_ci_lo", lo)
+        out["ci_hi"] = dataset("failure_ci_hi", hi)
+        return out
+
+    def _point_failure_attrs(self, variant, p):
+        """The plain-study failures attrs (failure_rate, failure_ci_lo/hi, n_run,
+        count_<status>) of point p."""
+        t = self.failure_table[variant]
+        out = {"failure_rate": float(t["rate"][p]), "failure_ci_lo": float(t["ci_lo"][p]),
+               "failure_ci_hi": float(t["ci_hi"][p]), "n_run": int(t["n_run"][p])}
+        for name, c in t["counts"].items():
+            out["count_" + name] = int(c[p])
+        return out
+
+    def point(self, p):
+        """A plain Study (1-D per-sample arrays) of sweep point p; titles name the point."""
+        if not self.is_sweep:
+            if p != 0:
+                raise IndexError("plain study: only point 0")
+            return self
+        if not 0 <= p < self.n_points:
+            raise IndexError("point %d out of range (P = %d)" % (p, self.n_points))
+        samples = {k: (a[p] if a.ndim == 2 and a.shape[0] == self.n_points else a)
+                   for k, a in self.samples.items()}
+        view = Study(self.path, self.attrs, self.variants,
+                     {v: a[p] for v, a in self.status.items()},
+                     {v: {m: a[p] for m, a in ms.items()} for v, ms in self.metrics.items()},
+                     self.units, self.definitions, samples, self.sample_attrs,
+                     {v: self._point_failure_attrs(v, p) for v in self.variants},
+                     n_points=1,
+                     failure_table={v: {k: ({n: c[p:p + 1] for n, c in a.items()}
+                                            if isinstance(a, dict) else a[p:p + 1])
+                                        for k, a in t.items()}
+                                    for v, t in self.failure_table.items()},
+                     sweep_columns=self.sweep_columns, sweep_point=self.sweep_point[p:p + 1],
+                     sweep_units=self.sweep_units, sweep_mode=self.sweep_mode,
+                     point_index=p)
+        return view
+
+    def point_label(self, p, columns=None, short=False):
+        """'disturbance.force.amplitude = 2, vehicle.inertia_scale = 0.5' for point p
+        (short: the last dotted component of each name)."""
+        cols = self.sweep_columns if columns is None else columns
+        parts = []
+        for c in cols:
+            k = self.sweep_columns.index(c)
+            name = c.split(".")[-1] if short else c
+            parts.append("%s = %s" % (name, fmt_value(self.sweep_point[p, k])))
+        return ", ".join(parts)
+
+    def sweep_label(self, column):
+        """'vehicle.inertia_scale' or 'disturbance.force.amplitude [m/s^2]'."""
+        u = self.sweep_units.get(column, "")
+        return "%s [%s]" % (column, u) if u and u != "1" else column
+
+    def sweep_layout(self, max_panels=16):
+        """How to draw per-point statistics: dict(x=column drawn on the x axis, others=
+        the zipped columns noted in the axis label, panel_columns=columns that split the
+        panels (grid sweeps of >= 2 parameters), panels=[(title, point indices sorted by
+        x)], x_is_index=True when x repeats within a panel (points then drawn at 0..n-1),
+        dropped=panels beyond max_panels)."""
+        P, K = self.sweep_point.shape
+        cols = list(self.sweep_columns)
+        varying = [c for k, c in enumerate(cols) if np.ptp(self.sweep_point[:, k]) > 0] \
+            if P else []
+        x = varying[0] if varying else (cols[0] if cols else None)
+        if x is None:
+            return dict(x=None, others=[], panel_columns=[], x_is_index=True, dropped=0,
+                        panels=[("", list(range(P)))])
+        kx = cols.index(x)
+        rest = [c for c in varying if c != x]
+        if self.sweep_mode == "grid" and rest:
+            panel_columns, others = rest, []
+        else:
+            panel_columns, others = [], rest
+        keys = []
+        groups = {}
+        for p in range(P):
+            key = tuple(self.sweep_point[p, cols.index(c)] for c in panel_columns)
+            if key not in groups:
+                groups[key] = []
+                keys.append(key)
+            groups[key].append(p)
+        panels = []
+        x_is_index = False
+        for key in sorted(keys):
+            pts = sorted(groups[key], key=lambda q: (self.sweep_point[q, kx], q))
+            xs = self.sweep_point[pts, kx]
+            if len(np.unique(xs)) < len(xs):
+                x_is_index = True
+                pts = sorted(groups[key])
+            title = ", ".join("%s = %s" % (c, fmt_value(v)) for c, v in zip(panel_columns, key))
+            panels.append((title, pts))
+        dropped = max(0, len(panels) - max_panels)
+        return dict(x=x, others=others, panel_columns=panel_columns, panels=panels[:max_panels],
+                    x_is_index=x_is_index, dropped=dropped)
 
     def title(self, what):
-        """Figure title: what the figure shows, with the study name and N."""
+        """Figure title: what the figure shows, with the study name and N (and the sweep:
+        P points, or the point of a point(p) view)."""
+        if self.is_sweep:
+            return "%s - study '%s', N = %d samples at each of P = %d points (%s sweep), " \
+                "plant %s" % (what, self.name, self.n_samples, self.n_points,
+                              self.sweep_mode or "parameter", self.plant)
+        if self.point_index is not None:
+            return "%s - study '%s', point %d (%s), N = %d, plant %s" % (
+                what, self.name, self.point_index, self.point_label(0), self.n_samples,
+                self.plant)
         return "%s - study '%s', N = %d, plant %s" % (what, self.name, self.n_samples, self.plant)
 
     def ok(self, variant):
-        """Boolean mask of the samples with status ok (0)."""
+        """Boolean mask of the samples with status ok (0) ((P x N) on a sweep)."""
         return self.status[variant] == 0
 
     def n_ok(self, variant):
@@ -289,11 +559,31 @@ class Study:
         return any(metric in self.metrics[v] for v in vs)
 
     def metric(self, variant, metric, ok_only=True):
-        """/variants/<v>/metrics/<m> (None if absent); ok_only keeps status-ok samples."""
+        """/variants/<v>/metrics/<m> (None if absent); ok_only keeps status-ok samples
+        (pooled over the points of a sweep: use point(p) or point_metric there)."""
         a = self.metrics[variant].get(metric)
         if a is None:
             return None
         return a[self.ok(variant)] if ok_only else a
+
+    def point_metric(self, variant, metric, p, ok_only=True):
+        """The values of `metric` at sweep point p (successful samples with ok_only)."""
+        a = self.metrics[variant].get(metric)
+        if a is None:
+            return None
+        a = a[p] if self.is_sweep else a
+        if ok_only:
+            st = self.status[variant][p] if self.is_sweep else self.status[variant]
+            a = a[st == 0]
+        return a
+
+    def summary_rows(self, variant, metric):
+        """Rows of /variants/<v>/summary for `metric` (structured array; empty if none)."""
+        s = self.summary.get(variant)
+        if s is None or s.dtype.names is None or "metric" not in s.dtype.names:
+            return np.zeros(0)
+        names = np.array([_text(x) for x in s["metric"]])
+        return s[names == metric]
 
     def label(self, metric):
         """'pos_rms [m]' (units from the file)."""
@@ -312,22 +602,34 @@ class Study:
         return out
 
     def failure_counts(self, variant):
-        """{status name: count} of the failed statuses (count_<status> attrs, else counted)."""
+        """{status name: count} of the failed statuses (count_<status> attrs, else counted;
+        summed over the points of a sweep)."""
         fa = self.failures.get(variant, {})
+        t = self.failure_table.get(variant)
         out = {}
         for code, name in STATUS_NAMES.items():
             if code == 0 or name == "not_run":
                 continue
             key = "count_" + name
-            out[name] = int(fa[key]) if key in fa else \
-                int(np.count_nonzero(self.status[variant] == code))
+            if key in fa:
+                out[name] = int(fa[key])
+            elif t is not None and name in t["counts"]:
+                out[name] = int(np.sum(t["counts"][name]))
+            else:
+                out[name] = int(np.count_nonzero(self.status[variant] == code))
         return out
 
     def failure_rate(self, variant):
-        """(rate, Wilson 95 % lo, hi) from the failures attrs (NaN if absent)."""
+        """(rate, Wilson 95 % lo, hi) from the failures attrs (NaN if absent; on a sweep
+        use failure_rates())."""
         fa = self.failures.get(variant, {})
         return tuple(float(fa.get(k, float("nan")))
                      for k in ("failure_rate", "failure_ci_lo", "failure_ci_hi"))
+
+    def failure_rates(self, variant):
+        """(rate, Wilson 95 % lo, hi) per point, each an array of length P."""
+        t = self.failure_table[variant]
+        return t["rate"], t["ci_lo"], t["ci_hi"]
 
     def config_value(self, section, key):
         """A value of the resolved config (str), or None."""
@@ -341,6 +643,104 @@ class Study:
                 if k.strip() == key:
                     return v.strip()
         return None
+
+
+def fmt_value(x, digits=4):
+    """A parameter value for labels: '2', '0.25', '1.2e-05', 'nan'."""
+    x = float(x)
+    if not math.isfinite(x):
+        return str(x)
+    return "%.*g" % (digits, x)
+
+
+class Margin:
+    """One `quadmc margin` file: the largest value of `parameter` in [range_lo, range_hi]
+    at which `criterion` holds, per variant (bisection on paired samples).
+
+    attrs (root), name, parameter, range_lo, range_hi, criterion, tol, n_samples, variants;
+    results[v]: dict(outcome = found | holds_everywhere | fails_everywhere, margin,
+    bracket_lo, bracket_hi, and per evaluation (in evaluation order) arrays value,
+    statistic, holds (bool), failure_rate, failure_ci_lo, failure_ci_hi, n_run).
+    """
+
+    OUTCOMES = ("found", "holds_everywhere", "fails_everywhere")
+    ARRAYS = ("value", "statistic", "holds", "failure_rate", "failure_ci_lo", "failure_ci_hi",
+              "n_run")
+
+    def __init__(self, path, attrs, variants, results):
+        self.path = path
+        self.attrs = attrs
+        self.variants = variants
+        self.results = results
+        self.name = str(attrs.get("study_name", os.path.splitext(os.path.basename(path))[0]))
+        self.parameter = str(attrs.get("parameter", "parameter"))
+        self.range_lo = float(attrs.get("range_lo", float("nan")))
+        self.range_hi = float(attrs.get("range_hi", float("nan")))
+        self.criterion = str(attrs.get("criterion", ""))
+        self.tol = float(attrs.get("tol", float("nan")))
+        self.n_samples = int(attrs.get("n_samples", 0))
+
+    @classmethod
+    def load(cls, path):
+        """Reads a margin file; StudyError unless it has a /margin group."""
+        if not os.path.isfile(path):
+            raise StudyError("%s: no such file" % path)
+        try:
+            f = h5py.File(path, "r")
+        except Exception as e:
+            raise StudyError("%s: not an HDF5 file (%s)" % (path, e)) from None
+        with f:
+            if "margin" not in f or not isinstance(f["margin"], h5py.Group):
+                raise StudyError("%s: not a `quadmc margin` file (no /margin group)" % path)
+            attrs = {k: Study._attr(v) for k, v in f.attrs.items()}
+            listed = [v.strip() for v in str(attrs.get("variants", "")).split(",") if v.strip()]
+            present = list(f["margin"].keys())
+            variants = [v for v in listed if v in f["margin"]] + \
+                [v for v in present if v not in listed]
+            if not variants:
+                raise StudyError("%s: the margin file has no variants" % path)
+            results = {}
+            for v in variants:
+                g = f["margin"][v]
+                r = {k: Study._attr(a) for k, a in g.attrs.items()}
+                r["outcome"] = str(r.get("outcome", ""))
+                for k in ("margin", "bracket_lo", "bracket_hi"):
+                    r[k] = float(r.get(k, float("nan")))
+                for k in cls.ARRAYS:
+                    a = np.asarray(g[k][()]).ravel() if k in g else np.full(0, np.nan)
+                    r[k] = a.astype(bool) if k == "holds" else a.astype(float)
+                n = len(r["value"])
+                for k in cls.ARRAYS:
+                    if len(r[k]) != n:
+                        raise StudyError("%s: /margin/%s/%s has %d entries, value has %d"
+                                         % (path, v, k, len(r[k]), n))
+                results[v] = r
+        return cls(path, attrs, variants, results)
+
+    def criterion_parts(self):
+        """(statistic, operator, threshold) of the criterion, e.g. ('failure_rate', '<=',
+        0.05); (criterion, '', NaN) if it does not parse."""
+        import re
+        m = re.match(r"^\s*(.+?)\s*(<=|>=|<|>)\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*$",
+                     self.criterion)
+        if not m:
+            return self.criterion, "", float("nan")
+        return m.group(1), m.group(2), float(m.group(3))
+
+    def evaluation_at(self, variant, value):
+        """Index of the evaluation of `variant` at `value` (nearest; None if none)."""
+        vals = self.results[variant]["value"]
+        if not len(vals) or not np.isfinite(value):
+            return None
+        i = int(np.nanargmin(np.abs(vals - value)))
+        span = abs(self.range_hi - self.range_lo) or 1.0
+        return i if abs(vals[i] - value) <= 1e-9 * span else None
+
+    def title(self, what):
+        return "%s - margin study '%s', N = %d paired samples per evaluation, criterion " \
+            "'%s', %s in [%s, %s], tol %s" % (what, self.name, self.n_samples, self.criterion,
+                                              self.parameter, fmt_value(self.range_lo),
+                                              fmt_value(self.range_hi), fmt_value(self.tol))
 
 
 def apply_style():
@@ -481,6 +881,124 @@ def spans_decades(values, decades=2.0):
     if len(a) < 2 or a.min() <= 0:
         return False
     return a.max() / a.min() > 10.0 ** decades
+
+
+def log_spaced(values, ratio=8.0):
+    """True when the distinct values are > 0, span at least `ratio` (max/min) and are more
+    evenly spaced in log than in linear terms (a logspace sweep): worth a log axis."""
+    a = np.unique(finite(values))
+    if len(a) < 3 or a.min() <= 0 or a.max() / a.min() < ratio:
+        return len(a) == 2 and a.min() > 0 and a.max() / a.min() >= ratio
+
+    def spread(d):
+        return np.std(d) / np.mean(d) if np.mean(d) > 0 else np.inf
+    return spread(np.diff(np.log(a))) < spread(np.diff(a))
+
+
+def value_ticks(ax, values, axis="x", max_ticks=12):
+    """Major ticks at the given values (labelled '%g'-style) when there are at most
+    max_ticks distinct finite ones; minor tick labels off (log axes)."""
+    a = np.unique(finite(values))
+    if not len(a) or len(a) > max_ticks:
+        return
+    target = ax.xaxis if axis == "x" else ax.yaxis
+    target.set_major_locator(matplotlib.ticker.FixedLocator(a))
+    target.set_major_formatter(matplotlib.ticker.FixedFormatter([fmt_value(v, 3) for v in a]))
+    target.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    if len(a) > 7 and axis == "x":
+        longest = max(len(fmt_value(v, 3)) for v in a)
+        if longest * len(a) * 0.075 > ax.get_position().width * ax.figure.get_figwidth():
+            for t in ax.get_xticklabels():
+                t.set_rotation(30)
+                t.set_ha("right")
+
+
+def dodge(ax, i, n, step=2.5):
+    """ax.transData shifted horizontally by (i - (n-1)/2) * step points, so that markers
+    and error bars of n series at the same x stay apart (also on log axes)."""
+    return matplotlib.transforms.offset_copy(ax.transData, fig=ax.figure,
+                                             x=(i - (n - 1) / 2.0) * step, y=0, units="points")
+
+
+def line_band(ax, x, mid, lo=None, hi=None, label=None, color=None, linestyle="-",
+              marker="o", hollow=None, band_alpha=0.12, transform=None, markersize=4.5,
+              linewidth=1.4, zorder=3):
+    """A line with markers through (x, mid) and a shaded band [lo, hi] (both optional).
+    NaN entries leave gaps (line, band and marker); `hollow` (bool array) draws those
+    markers unfilled (e.g. statistics of few samples). Returns the line (for legends)."""
+    x = np.asarray(x, dtype=float)
+    mid = np.asarray(mid, dtype=float)
+    kw = {} if transform is None else dict(transform=transform)
+    if lo is not None and hi is not None:
+        lo = np.asarray(lo, dtype=float)
+        hi = np.asarray(hi, dtype=float)
+        good = np.isfinite(x) & np.isfinite(lo) & np.isfinite(hi)
+        if good.any():
+            ax.fill_between(x, np.where(good, lo, np.nan), np.where(good, hi, np.nan),
+                            where=good, color=color, alpha=band_alpha, linewidth=0,
+                            interpolate=False, zorder=zorder - 1, **kw)
+    line = ax.plot(x, mid, color=color, linestyle=linestyle, linewidth=linewidth,
+                   label=label, zorder=zorder, **kw)[0]
+    hollow = np.zeros(len(x), dtype=bool) if hollow is None else np.asarray(hollow, dtype=bool)
+    for mask, face in ((~hollow, color), (hollow, "white")):
+        if mask.any():
+            ax.plot(x[mask], mid[mask], linestyle="none", marker=marker, markersize=markersize,
+                    markerfacecolor=face, markeredgecolor=color, markeredgewidth=1.0,
+                    zorder=zorder + 1, **kw)
+    if marker:
+        line.set_marker(marker)           # the legend shows line and marker
+        line.set_markersize(markersize)
+        line.set_markevery([])
+    return line
+
+
+def percent_axis(ax, axis="y"):
+    """Tick labels as percentages of 1 (0.05 -> 5 %)."""
+    (ax.yaxis if axis == "y" else ax.xaxis).set_major_formatter(
+        matplotlib.ticker.PercentFormatter(1.0))
+
+
+def free_inset_box(ax, points_axes, size=(0.42, 0.42), margin=0.03, label_room=(0.09, 0.11)):
+    """[x0, y0, w, h] (axes fraction) of the candidate inset position (corners, then edge
+    middles) that covers the fewest of points_axes (N x 2, axes-fraction coordinates,
+    e.g. from to_axes()); ties go to the earlier candidate. label_room keeps the inset's own
+    tick labels (left, below) inside the axes."""
+    w, h = size
+    pts = np.asarray(points_axes, dtype=float).reshape(-1, 2)
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    lo_x, lo_y = label_room
+    mid_x, mid_y = 0.5 - w / 2 + lo_x / 2, 0.5 - h / 2 + lo_y / 2
+    hi_x, hi_y = 1 - margin - w, 1 - margin - h
+    candidates = [(lo_x, hi_y), (hi_x, hi_y), (hi_x, lo_y), (lo_x, lo_y), (mid_x, hi_y),
+                  (hi_x, mid_y), (mid_x, lo_y), (lo_x, mid_y)]
+    best, best_n = None, None
+    for x0, y0 in candidates:
+        inside = ((pts[:, 0] > x0 - lo_x) & (pts[:, 0] < x0 + w + margin) &
+                  (pts[:, 1] > y0 - lo_y) & (pts[:, 1] < y0 + h + margin))
+        n = int(inside.sum())
+        if best_n is None or n < best_n:
+            best, best_n = [x0, y0, w, h], n
+    return best
+
+
+def to_axes(ax, x, y):
+    """Data coordinates -> axes fraction (N x 2), for the axes' current limits and scales."""
+    xy = np.column_stack([np.asarray(x, dtype=float), np.asarray(y, dtype=float)])
+    good = np.isfinite(xy).all(axis=1)
+    out = np.full(xy.shape, np.nan)
+    if good.any():
+        disp = ax.transData.transform(xy[good])
+        out[good] = ax.transAxes.inverted().transform(disp)
+    return out
+
+
+def mark_empty(ax, message):
+    """Marks ax as intentionally empty (e.g. one panel of small multiples without data):
+    writes `message` in its middle; check_nonblank() accepts it as long as another axes
+    of the figure shows data."""
+    ax.text(0.5, 0.5, message, transform=ax.transAxes, ha="center", va="center",
+            fontsize=8, color="0.35", wrap=True)
+    ax._quadmc_empty_ok = True
 
 
 def _headroom(ax, fraction):
@@ -710,13 +1228,26 @@ def spearman(x, y, min_n=3):
     return float((rx * ry).sum() / den), n
 
 
-def shared_legend(fig, ax, ncol=None):
-    """One legend for the whole figure, placed below the suptitle by save_figure()."""
+def shared_legend(fig, ax, ncol=None, extra=()):
+    """One legend for the whole figure, placed below the suptitle by save_figure(): the
+    labelled artists of ax, then `extra` (handle, label) pairs (e.g. proxy artists that
+    explain bands or marker styles). Columns are reduced until it fits the figure width."""
     handles, labels = ax.get_legend_handles_labels()
-    if handles:
-        fig._quadmc_legend = fig.legend(handles, labels, loc="upper center",
-                                        ncol=ncol or len(handles), frameon=False,
-                                        bbox_to_anchor=(0.5, 0.9))
+    for h, l in extra:
+        handles.append(h)
+        labels.append(l)
+    if not handles:
+        return
+    ncol = ncol or len(handles)
+    renderer = fig.canvas.get_renderer()
+    while True:
+        legend = fig.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False,
+                            bbox_to_anchor=(0.5, 0.9))
+        if ncol == 1 or legend.get_window_extent(renderer).width <= 0.98 * fig.bbox.width:
+            break
+        legend.remove()
+        ncol -= 1
+    fig._quadmc_legend = legend
 
 
 def finish_axes(ax, xlabel, ylabel, title=None, legend=True, zlabel=None, legend_loc="best"):
@@ -778,13 +1309,19 @@ def axes_has_data(ax):
 
 def check_nonblank(fig, name="figure"):
     """Raises ValueError unless every axes of fig (colorbars aside) shows data
-    (axes_has_data: lines with >= 2 finite points, scatter points, bars, images...)."""
+    (axes_has_data: lines with >= 2 finite points, scatter points, bars, images...);
+    axes marked by mark_empty() may be empty when another one shows data."""
+    shown = 0
     for i, ax in enumerate(fig.axes):
         if ax.get_label() == "<colorbar>":
             continue
-        if not axes_has_data(ax):
+        if axes_has_data(ax):
+            shown += 1
+        elif not getattr(ax, "_quadmc_empty_ok", False):
             raise ValueError("%s: axes %d (%r) shows no finite data"
                              % (name, i, ax.get_title()))
+    if not shown:
+        raise ValueError("%s: no axes shows finite data" % name)
 
 
 def _layout(fig):

@@ -23,6 +23,13 @@ foreach(layer ${QUADMC_TEST_LAYERS})
   gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
 
+# The plotting scripts on real quadmc output (skipped when the Python modules are absent).
+add_test(NAME plot_scripts_smoke
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_smoke.sh $<TARGET_FILE:quadmc>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(plot_scripts_smoke PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 300)
+
 # Benchmarks: built, not run by ctest (scripts/bench.sh runs them).
 if(QUADMC_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
