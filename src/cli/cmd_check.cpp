@@ -1,14 +1,12 @@
 // quadmc check: validate a config and report the theory conditions its gains violate.
 
-#include <boost/program_options.hpp>
 #include <iostream>
 
+#include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/sim/variant.hpp"
 #include "quadmc/study/theory_checks.hpp"
-
-namespace po = boost::program_options;
 
 namespace quadmc::cli {
 
@@ -29,21 +27,8 @@ int cmd_check(int argc, char** argv) {
       "quiet,q", po::bool_switch(&quiet), "print warnings only");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&config));
-  po::options_description all;
-  all.add(desc).add(hidden);
-  po::positional_options_description pos;
-  pos.add("config", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw CliError{kExitInvalid, std::string(e.what()) + " (see quadmc check --help)"};
-  }
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return kExitOk;
-  }
+  if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "check", vm)) return kExitOk;
   if (config.empty()) throw CliError{kExitInvalid, "CONFIG.ini is required"};
   Config cfg;
   try {

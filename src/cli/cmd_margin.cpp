@@ -4,11 +4,11 @@
 #include <sys/stat.h>
 
 #include <atomic>
-#include <boost/program_options.hpp>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 
+#include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/io/h5.hpp"
@@ -17,8 +17,6 @@
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/study_summary.hpp"
-
-namespace po = boost::program_options;
 
 namespace quadmc::cli {
 
@@ -75,21 +73,9 @@ int cmd_margin(int argc, char** argv, int argc0, char** argv0) {
       "quiet,q", po::bool_switch(&quiet), "no per-evaluation progress lines");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&config));
-  po::options_description all;
-  all.add(desc).add(hidden);
-  po::positional_options_description pos;
-  pos.add("config", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw CliError{kExitInvalid, std::string(e.what()) + " (see quadmc margin --help)"};
-  }
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
+  if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "margin", vm))
     return kExitOk;
-  }
   if (config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};
   if (key.empty()) throw CliError{kExitInvalid, "--parameter KEY is required"};
   if (range.empty()) throw CliError{kExitInvalid, "--range LO,HI is required"};

@@ -1,18 +1,16 @@
 // quadmc merge: combine the shard files of one study into the full study file.
 
-#include <boost/program_options.hpp>
 #include <cstdio>
 #include <iostream>
 #include <map>
 
+#include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/io/h5.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/study_plan.hpp"
-
-namespace po = boost::program_options;
 
 namespace quadmc::cli {
 
@@ -57,22 +55,6 @@ Part read_part(const std::string& path) {
   return p;
 }
 
-// First line where two config texts differ, for the message.
-std::string first_difference(const std::string& a, const std::string& b) {
-  std::size_t i = 0, j = 0;
-  while (i < a.size() || j < b.size()) {
-    const std::size_t ea = a.find('\n', i), eb = b.find('\n', j);
-    const std::string la =
-        a.substr(i, ea == std::string::npos ? std::string::npos : ea - i);
-    const std::string lb =
-        b.substr(j, eb == std::string::npos ? std::string::npos : eb - j);
-    if (la != lb) return "'" + la + "' vs '" + lb + "'";
-    i = ea == std::string::npos ? a.size() : ea + 1;
-    j = eb == std::string::npos ? b.size() : eb + 1;
-  }
-  return "(none)";
-}
-
 }  // namespace
 
 int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
@@ -95,21 +77,8 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
                                                       "overwrite FILE if it exists");
   po::options_description hidden;
   hidden.add_options()("parts", po::value(&parts_paths)->composing());
-  po::options_description all;
-  all.add(desc).add(hidden);
-  po::positional_options_description pos;
-  pos.add("parts", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw CliError{kExitInvalid, std::string(e.what()) + " (see quadmc merge --help)"};
-  }
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return kExitOk;
-  }
+  if (!parse_args(argc, argv, desc, hidden, {{"parts", -1}}, "merge", vm)) return kExitOk;
   if (parts_paths.empty()) throw CliError{kExitInvalid, "no part files given"};
   if (out.empty()) throw CliError{kExitInvalid, "--out FILE is required"};
   for (const auto& p : parts_paths) {
@@ -128,7 +97,7 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
     if (p.config != first.config) {
       throw CliError{kExitInvalid, "'" + p.path + "' and '" + first.path +
                                        "' come from different configs: " +
-                                       first_difference(first.config, p.config)};
+                                       first_differing_line(first.config, p.config)};
     }
     if (p.seed != first.seed) {
       throw CliError{kExitInvalid, "'" + p.path + "' has seed " + std::to_string(p.seed) +

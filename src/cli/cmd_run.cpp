@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -14,14 +13,13 @@
 #include <iostream>
 #include <optional>
 
+#include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "mpi_run.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/study_plan.hpp"
-
-namespace po = boost::program_options;
 
 namespace quadmc::cli {
 
@@ -81,21 +79,8 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   hidden.add_options()("config", po::value(&config))(
       "debug-stop-after", po::value(&stop_after),
       "testing aid: act as if interrupted after this many simulations");
-  po::options_description all;
-  all.add(desc).add(hidden);
-  po::positional_options_description pos;
-  pos.add("config", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw CliError{kExitInvalid, std::string(e.what()) + " (see quadmc run --help)"};
-  }
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return kExitOk;
-  }
+  if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "run", vm)) return kExitOk;
   if (config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};
   if (resume && force)
     throw CliError{kExitInvalid, "--resume and --force exclude each other"};

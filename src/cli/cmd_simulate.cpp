@@ -1,18 +1,16 @@
 // quadmc simulate: one closed-loop simulation written to HDF5.
 
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
+#include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/io/simulation_writer.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/runner.hpp"
-
-namespace po = boost::program_options;
 
 namespace quadmc::cli {
 
@@ -80,21 +78,9 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
       ("quiet,q", po::bool_switch(&quiet), "no result line on stdout");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&config));
-  po::options_description all;
-  all.add(desc).add(hidden);
-  po::positional_options_description pos;
-  pos.add("config", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw CliError{kExitInvalid, std::string(e.what()) + " (see quadmc simulate --help)"};
-  }
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
+  if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "simulate", vm))
     return kExitOk;
-  }
   if (out.empty()) throw CliError{kExitInvalid, "--out FILE is required"};
 
   Config cfg;

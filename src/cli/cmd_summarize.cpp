@@ -1,16 +1,14 @@
 // quadmc summarize: the per-variant table of a study file, paired against the reference.
 
 #include <algorithm>
-#include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
+#include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/io/study_reader.hpp"
-
-namespace po = boost::program_options;
 
 namespace quadmc::cli {
 
@@ -61,22 +59,9 @@ int cmd_summarize(int argc, char** argv) {
                                            "comma-separated output for spreadsheets");
   po::options_description hidden;
   hidden.add_options()("file", po::value(&file));
-  po::options_description all;
-  all.add(desc).add(hidden);
-  po::positional_options_description pos;
-  pos.add("file", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw CliError{kExitInvalid,
-                   std::string(e.what()) + " (see quadmc summarize --help)"};
-  }
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
+  if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
     return kExitOk;
-  }
   if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
   if (!file_exists(file)) throw CliError{kExitInvalid, "'" + file + "' does not exist"};
   StudyFileSummary s;

@@ -286,20 +286,7 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
     local_running.store(false);
   });
   auto store = [&](BlockResults& b, double cpu) {
-    for (std::size_t v = 0; v < V; ++v) {
-      const VariantResults& src = b.rows.variants[v];
-      VariantResults& dst = results.variants[v];
-      for (std::uint64_t p = 0; p < P; ++p)
-        for (std::uint64_t i = b.i0; i < b.i1; ++i) {
-          const std::uint64_t row = b.row(p, i);
-          if (src.status[row] == not_run) continue;
-          dst.status[p * N + i] = src.status[row];
-          dst.messages[p * N + i] = src.messages[row];
-          std::copy(src.metrics.begin() + row * kMetricSlots,
-                    src.metrics.begin() + (row + 1) * kMetricSlots,
-                    dst.metrics.begin() + (p * N + i) * kMetricSlots);
-        }
-    }
+    store_block(b, N, results);
     writer.write_block(results, b.i0, b.i1);
     for (auto& [row, per_variant] : b.traces) writer.write_traces(row, per_variant);
     totals.simulations += b.rows.simulations;

@@ -204,20 +204,9 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
   const std::string stored = h5::get_attr_string(root, "config");
   const std::string now = plan.config.resolved_ini();
   if (stored != now) {
-    // Name the first differing line so the user sees what changed.
-    std::size_t a = 0, b = 0;
-    std::string la, lb;
-    while (a < stored.size() || b < now.size()) {
-      const std::size_t ea = stored.find('\n', a), eb = now.find('\n', b);
-      la = stored.substr(a, ea == std::string::npos ? std::string::npos : ea - a);
-      lb = now.substr(b, eb == std::string::npos ? std::string::npos : eb - b);
-      if (la != lb) break;
-      a = ea == std::string::npos ? stored.size() : ea + 1;
-      b = eb == std::string::npos ? now.size() : eb + 1;
-    }
     throw ConfigError("--resume: '" + path +
-                      "' was written by a different config (file has '" + la +
-                      "', this run has '" + lb + "')");
+                      "' was written by a different config (file vs " +
+                      "this run: " + first_differing_line(stored, now) + ")");
   }
   const std::uint64_t file_shard =
       h5::has_attr(root, "shard_count") ? h5::get_attr_uint64(root, "shard_count") : 1;

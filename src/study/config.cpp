@@ -116,6 +116,21 @@ ParamRef resolve_numeric(const std::string& section, const ConfigEntry& e) {
 
 }  // namespace
 
+std::string first_differing_line(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    const std::size_t ea = a.find('\n', i), eb = b.find('\n', j);
+    const std::string la =
+        a.substr(i, ea == std::string::npos ? std::string::npos : ea - i);
+    const std::string lb =
+        b.substr(j, eb == std::string::npos ? std::string::npos : eb - j);
+    if (la != lb) return "'" + la + "' vs '" + lb + "'";
+    i = ea == std::string::npos ? a.size() : ea + 1;
+    j = eb == std::string::npos ? b.size() : eb + 1;
+  }
+  return "(identical)";
+}
+
 ConfigEntry parse_set_argument(const std::string& arg) {
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0) {

@@ -45,10 +45,12 @@ SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::ui
   return r;
 }
 
-std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen, std::uint64_t i0,
-                        std::uint64_t i1, const std::vector<std::vector<std::uint8_t>>& todo,
-                        int threads, const std::function<bool()>& cancelled,
-                        const std::function<void(std::uint64_t)>& on_item, BlockResults& out) {
+std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
+                        std::uint64_t i0, std::uint64_t i1,
+                        const std::vector<std::vector<std::uint8_t>>& todo, int threads,
+                        const std::function<bool()>& cancelled,
+                        const std::function<void(std::uint64_t)>& on_item,
+                        BlockResults& out) {
   const std::uint64_t N = plan.n_samples, P = plan.n_points(), B = i1 - i0;
   const std::size_t V = plan.variants.size();
   const std::uint64_t n_traces = static_cast<std::uint64_t>(plan.config.study.traces);
@@ -87,14 +89,16 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen, std::
     // run_sample never throws; the guard keeps the parallel region exception free.
     SimulationResult r;
     try {
-      r = run_sample(gen, it.i, it.p, plan.variants[it.v], item_trace[static_cast<std::size_t>(k)]);
+      r = run_sample(gen, it.i, it.p, plan.variants[it.v],
+                     item_trace[static_cast<std::size_t>(k)]);
     } catch (...) {
       r.status = Status::kError;
       r.message = "unexpected exception";
       r.metrics.fill(NAN);
     }
     VariantResults& vr = out.rows.variants[it.v];
-    std::copy(r.metrics.begin(), r.metrics.end(), vr.metrics.begin() + it.row * kMetricSlots);
+    std::copy(r.metrics.begin(), r.metrics.end(),
+              vr.metrics.begin() + it.row * kMetricSlots);
     vr.messages[it.row] = std::move(r.message);
     vr.status[it.row] = static_cast<std::uint8_t>(r.status);
     steps.fetch_add(r.steps, std::memory_order_relaxed);
@@ -115,6 +119,32 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen, std::
   return done.load();
 }
 
+void store_block(const BlockResults& block, std::uint64_t n_samples,
+                 StudyResults& results) {
+  const std::uint64_t N = n_samples, nb = block.i1 - block.i0;
+  const std::uint64_t P = nb == 0 || block.rows.variants.empty()
+                              ? 0
+                              : block.rows.variants.front().status.size() / nb;
+  const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
+  for (std::size_t v = 0; v < block.rows.variants.size(); ++v) {
+    const VariantResults& src = block.rows.variants[v];
+    VariantResults& dst = results.variants[v];
+    for (std::uint64_t p = 0; p < P; ++p)
+      for (std::uint64_t i = block.i0; i < block.i1; ++i) {
+        const std::uint64_t r = block.row(p, i);
+        if (src.status[r] == not_run) continue;
+        dst.status[p * N + i] = src.status[r];
+        dst.messages[p * N + i] = src.messages[r];
+        std::copy(src.metrics.begin() + r * kMetricSlots,
+                  src.metrics.begin() + (r + 1) * kMetricSlots,
+                  dst.metrics.begin() + (p * N + i) * kMetricSlots);
+      }
+  }
+  results.sim_steps += block.rows.sim_steps;
+  results.simulations += block.rows.simulations;
+  results.simulated_s += block.rows.simulated_s;
+}
+
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt) {
   const std::uint64_t N = plan.n_samples;
@@ -131,7 +161,8 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
   const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
   for (const auto& vr : results.variants)
     for (std::uint64_t p = 0; p < P; ++p)
-      for (std::uint64_t i = first; i < last; ++i) total += vr.status[p * N + i] == not_run;
+      for (std::uint64_t i = first; i < last; ++i)
+        total += vr.status[p * N + i] == not_run;
   auto last_report = std::chrono::steady_clock::now();
   const std::uint64_t B = std::max<std::uint64_t>(1, opt.block_samples);
   BlockResults block;
@@ -158,23 +189,7 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
       }
     };
     done += run_block(plan, gen, i0, i1, todo, opt.threads, cancelled, on_item, block);
-    for (std::size_t v = 0; v < V; ++v) {
-      const VariantResults& src = block.rows.variants[v];
-      VariantResults& dst = results.variants[v];
-      for (std::uint64_t p = 0; p < P; ++p)
-        for (std::uint64_t i = i0; i < i1; ++i) {
-          const std::uint64_t r = block.row(p, i);
-          if (src.status[r] == not_run) continue;
-          dst.status[p * N + i] = src.status[r];
-          dst.messages[p * N + i] = src.messages[r];
-          std::copy(src.metrics.begin() + r * kMetricSlots,
-                    src.metrics.begin() + (r + 1) * kMetricSlots,
-                    dst.metrics.begin() + (p * N + i) * kMetricSlots);
-        }
-    }
-    results.sim_steps += block.rows.sim_steps;
-    results.simulations += block.rows.simulations;
-    results.simulated_s += block.rows.simulated_s;
+    store_block(block, N, results);
     if (opt.progress) opt.progress(done, total);
     if (opt.on_block) opt.on_block(i0, i1, block.traces);
     if (cancelled()) return false;

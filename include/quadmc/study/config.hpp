@@ -63,6 +63,10 @@ Config build_config(const std::vector<ConfigEntry>& entries);
 /// Parses `key=value` of a `--set` argument; throws ConfigError.
 ConfigEntry parse_set_argument(const std::string& arg);
 
+/// The first line where two texts differ, as "'line a' vs 'line b'" (for messages about
+/// result files written by a different config).
+std::string first_differing_line(const std::string& a, const std::string& b);
+
 /// Known `[study]` keys (for suggestions and `quadmc list`).
 const std::vector<std::string>& study_keys();
 

@@ -62,18 +62,27 @@ struct BlockResults {
   StudyResults rows;
   /// Traces of traced samples, keyed by the study row p N + i, one per variant.
   std::map<std::uint64_t, std::vector<Trace>> traces;
-  std::uint64_t row(std::uint64_t p, std::uint64_t i) const { return p * (i1 - i0) + (i - i0); }
+  std::uint64_t row(std::uint64_t p, std::uint64_t i) const {
+    return p * (i1 - i0) + (i - i0);
+  }
 };
+
+/// Copies the rows of a block that ran (status != not_run) into the study's results
+/// (row p N + i) and adds the block's work counters.
+void store_block(const BlockResults& block, std::uint64_t n_samples,
+                 StudyResults& results);
 
 /// Runs, for samples [i0, i1), every (point, sample, variant) item whose flag in
 /// `todo[v][row]` (rows as in BlockResults) is nonzero; other rows stay `not_run`.
-/// OpenMP over items with dynamic scheduling; exception free. `cancelled` is polled before
-/// each item; `on_item` (may be empty) is called from thread 0 with the number of items
-/// finished in this block. Returns the number of items run.
-std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen, std::uint64_t i0,
-                        std::uint64_t i1, const std::vector<std::vector<std::uint8_t>>& todo,
-                        int threads, const std::function<bool()>& cancelled,
-                        const std::function<void(std::uint64_t)>& on_item, BlockResults& out);
+/// OpenMP over items with dynamic scheduling; exception free. `cancelled` is polled
+/// before each item; `on_item` (may be empty) is called from thread 0 with the number of
+/// items finished in this block. Returns the number of items run.
+std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
+                        std::uint64_t i0, std::uint64_t i1,
+                        const std::vector<std::vector<std::uint8_t>>& todo, int threads,
+                        const std::function<bool()>& cancelled,
+                        const std::function<void(std::uint64_t)>& on_item,
+                        BlockResults& out);
 
 /// Runs every (point, sample, variant) whose status is `not_run`, in blocks of samples
 /// (all points of a block together). Samples i < plan.config.study.traces are traced at
