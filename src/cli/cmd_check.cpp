@@ -6,6 +6,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/sim/variant.hpp"
+#include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/theory_checks.hpp"
 
 namespace quadmc::cli {
@@ -33,7 +34,17 @@ int cmd_check(int argc, char** argv) {
   Config cfg;
   try {
     cfg = load_config(config, sets);
-    for (const auto& v : cfg.study.variants) parse_variant(cfg.scenario.plant, v);
+    // The study parts too: what `run` would refuse, `check` refuses.
+    if (cfg.has_variants) {
+      for (const auto& w : make_plan(cfg).warnings)
+        std::cerr << "quadmc check: warning: " << w << "\n";
+    } else {
+      for (const auto& e : cfg.samples)
+        parse_distribution("sample." + e.param.name(), e.distribution);
+      const SweepPlan sweep = make_sweep(cfg);
+      for (std::uint64_t p = 0; p < sweep.points.size(); ++p)
+        apply_sweep_point(cfg.scenario, sweep, p).validate();
+    }
   } catch (const std::invalid_argument& e) {
     throw CliError{kExitInvalid, e.what()};
   }

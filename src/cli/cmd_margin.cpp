@@ -98,6 +98,8 @@ int cmd_margin(int argc, char** argv, int argc0, char** argv0) {
   double lo = 0.0, hi = 0.0;
   try {
     plan = make_plan(load_config(config, sets));
+    for (const auto& w : plan.warnings)
+      std::fprintf(stderr, "quadmc margin: warning: %s\n", w.c_str());
     if (plan.sweep.active()) {
       throw ConfigError(
           "margin varies --parameter itself: remove the [sweep] section from '" + config +
@@ -121,7 +123,9 @@ int cmd_margin(int argc, char** argv, int argc0, char** argv0) {
     if (!vm.count("tol")) tol = (hi - lo) / 64.0;
     crit = parse_criterion(criterion, plan.config.scenario.plant);
     for (const SampledParam& sp : plan.params) {
-      if (sp.ref.def == ref.def && (ref.element < 0 || ref.element == sp.element) &&
+      if (params_overlap(*sp.ref.def,
+                         sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element, *ref.def,
+                         ref.element) &&
           !sp.dist.is_scale()) {
         throw ConfigError("'sample." + sp.name + "' overrides --parameter " + key +
                           "; sample it only with a scale_* distribution");

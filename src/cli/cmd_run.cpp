@@ -101,6 +101,9 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   StudyPlan plan;
   try {
     plan = make_plan(load_config(config, sets));
+    if (mpi::rank() == 0)
+      for (const auto& w : plan.warnings)
+        std::fprintf(stderr, "quadmc run: warning: %s\n", w.c_str());
   } catch (const std::invalid_argument& e) {
     throw CliError{kExitInvalid, e.what()};
   }
@@ -150,6 +153,9 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
         }
       } catch (const ConfigError& e) {
         throw CliError{kExitInvalid, e.what()};
+      } catch (const h5::Error& e) {
+        // An unreadable file given to --resume is bad input; otherwise the output failed.
+        throw CliError{resume ? kExitInvalid : kExitOutput, e.what()};
       } catch (const std::exception& e) {
         throw CliError{kExitOutput, e.what()};
       }
@@ -196,6 +202,7 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   }
   if (distributed && !master) {
     mpi::run_worker(plan, gen, n_threads, &g_interrupted);
+    mpi::barrier();  // rank 0 has finished the file
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     return g_interrupted.load() ? kExitInterrupted : kExitOk;
@@ -206,8 +213,9 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
                      std::map<std::uint64_t, std::vector<Trace>>& traces) {
     if (!write_error.empty()) return;
     try {
-      writer.write_block(results, i0, i1);
+      // Traces first: a crash in between leaves rows not_run, which --resume re-traces.
       for (auto& [i, per_variant] : traces) writer.write_traces(i, per_variant);
+      writer.write_block(results, i0, i1);
     } catch (const std::exception& e) {
       write_error = e.what();
       g_interrupted.store(true);  // stop: results can no longer be stored
@@ -247,12 +255,17 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
     tp.simulations = totals.simulations;
     tp.simulated_s = totals.simulated_s;
   }
-  if (!write_error.empty()) throw CliError{kExitOutput, write_error};
+  if (!write_error.empty()) {
+    if (distributed) mpi::barrier();
+    throw CliError{kExitOutput, write_error};
+  }
   try {
     writer.finish(results, tp, complete);
   } catch (const std::exception& e) {
+    if (distributed) mpi::barrier();
     throw CliError{kExitOutput, e.what()};
   }
+  if (distributed) mpi::barrier();  // the workers may exit now
   std::printf(
       "quadmc run: %llu simulations, %.4g simulated s, wall %.3f s, CPU %.3f s, %.3g "
       "closed-loop steps per CPU-second (%s) -> %s\n",
@@ -272,12 +285,34 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
         const bool mine = !shard.active() || (i >= shard.begin && i < shard.end);
         left += mine && v.status[r] == static_cast<std::uint8_t>(Status::kNotRun);
       }
+    // The same command with --resume (and without --force / testing aids) finishes it.
+    std::string again;
+    for (int k = 0; k < argc0; ++k) {
+      const std::string a = argv0[k];
+      if (a == "--force" || a == "--resume") continue;
+      if (a == "--debug-stop-after") {
+        ++k;
+        continue;
+      }
+      if (a.rfind("--debug-stop-after=", 0) == 0) continue;
+      if (!again.empty()) again += ' ';
+      if (a.find_first_of(" '\"()") == std::string::npos) {
+        again += a;
+      } else {
+        again += '\'';
+        again += a;
+        again += '\'';
+      }
+    }
+    if (!vm.count("out")) {
+      again += " --out ";
+      again += out;
+    }
     std::fprintf(
         stderr,
         "quadmc run: interrupted; %llu simulations not run yet. Results so far are in "
-        "'%s'; finish with: quadmc run %s%s --resume --out %s\n",
-        static_cast<unsigned long long>(left), out.c_str(), config.c_str(),
-        shard.active() ? (" --shard " + shard.label()).c_str() : "", out.c_str());
+        "'%s'; finish with:\n  %s --resume\n",
+        static_cast<unsigned long long>(left), out.c_str(), again.c_str());
     return kExitInterrupted;
   }
   std::uint64_t errors = 0;

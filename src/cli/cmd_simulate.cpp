@@ -105,6 +105,10 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
   trace.stride = cfg.scenario.sim.trace_stride;
   const auto t0 = std::chrono::steady_clock::now();
   SimulationResult r;
+  if (vm.count("point") && !vm.count("sample")) {
+    throw CliError{kExitInvalid,
+                   "--point needs --sample (it picks the sweep point of a study sample)"};
+  }
   if (vm.count("sample")) {
     // Replay: the scenario of sample i is a pure function of (config, seed, i, sampler).
     StudyPlan plan;

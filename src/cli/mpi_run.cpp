@@ -1,6 +1,8 @@
 #include "mpi_run.hpp"
 
 #include <chrono>
+#include <climits>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -162,6 +164,15 @@ BlockResults get_block(Reader& r, double& cpu_s) {
 
 #ifdef QUADMC_HAVE_MPI
 enum Tag : int { kRequest = 1, kWork = 2, kStop = 3, kResult = 4 };
+
+// MPI counts are int: refuse (rather than truncate) a message above 2 GiB.
+int message_size(const std::vector<char>& bytes) {
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
+    throw std::runtime_error("MPI message of " + std::to_string(bytes.size()) +
+                             " bytes exceeds 2 GiB; run fewer variants or sweep points");
+  }
+  return static_cast<int>(bytes.size());
+}
 #endif
 
 }  // namespace
@@ -172,6 +183,13 @@ void init(int* argc, char*** argv) {
   int provided = 0;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
   g_started = true;
+  if (provided < MPI_THREAD_FUNNELED && rank() == 0) {
+    std::fprintf(
+        stderr,
+        "quadmc: warning: the MPI library grants thread level %d < FUNNELED; quadmc "
+        "calls MPI from the main thread only, but runs OpenMP threads beside it\n",
+        provided);
+  }
 #else
   (void)argc;
   (void)argv;
@@ -205,6 +223,12 @@ int size() {
   return s;
 #else
   return 1;
+#endif
+}
+
+void barrier() {
+#ifdef QUADMC_HAVE_MPI
+  if (g_started) MPI_Barrier(MPI_COMM_WORLD);
 #endif
 }
 
@@ -265,18 +289,24 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
   auto stopped = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
   std::mutex mu;  // guards queue and local_done
   std::deque<std::pair<BlockResults, double>> local_done;
-  auto take = [&](Block& out) {
+  const std::uint64_t n_traces = static_cast<std::uint64_t>(plan.config.study.traces);
+  // Rank 0 computes the traced blocks itself, so time series never travel over MPI.
+  auto take = [&](Block& out, bool local) {
     std::lock_guard<std::mutex> lock(mu);
-    if (stopped() || queue.empty()) return false;
-    out = std::move(queue.front());
-    queue.pop_front();
-    return true;
+    if (stopped()) return false;
+    for (auto it = queue.begin(); it != queue.end(); ++it) {
+      if (!local && it->i0 < n_traces) continue;
+      out = std::move(*it);
+      queue.erase(it);
+      return true;
+    }
+    return false;
   };
   // Rank 0 computes too, on its own thread; this (main) thread alone calls MPI and HDF5.
   std::atomic<bool> local_running{true};
   std::thread local([&] {
     Block blk;
-    while (take(blk)) {
+    while (take(blk, true)) {
       BlockResults out;
       run_block(plan, gen, blk.i0, blk.i1, blk.todo, threads, stopped, {}, out);
       std::lock_guard<std::mutex> lock(mu);
@@ -287,8 +317,8 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
   });
   auto store = [&](BlockResults& b, double cpu) {
     store_block(b, N, results);
-    writer.write_block(results, b.i0, b.i1);
     for (auto& [row, per_variant] : b.traces) writer.write_traces(row, per_variant);
+    writer.write_block(results, b.i0, b.i1);
     totals.simulations += b.rows.simulations;
     totals.sim_steps += b.rows.sim_steps;
     totals.simulated_s += b.rows.simulated_s;
@@ -300,7 +330,7 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
   std::vector<char> buf;
   auto send_next = [&](int dest) {
     Block blk;
-    if (!take(blk)) {
+    if (!take(blk, false)) {
       MPI_Send(nullptr, 0, MPI_BYTE, dest, kStop, MPI_COMM_WORLD);
       --workers;
       return;
@@ -309,8 +339,26 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
     w.pod(blk.i0);
     w.pod(blk.i1);
     for (const auto& t : blk.todo) w.vec(t);
-    MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, dest, kWork,
+    MPI_Send(w.bytes().data(), message_size(w.bytes()), MPI_BYTE, dest, kWork,
              MPI_COMM_WORLD);
+  };
+  // Items of a block a stopping worker left unfinished go back into the queue.
+  auto requeue_unfinished = [&](const BlockResults& b) {
+    const std::uint64_t nb = b.i1 - b.i0;
+    Block again{
+        b.i0, b.i1,
+        std::vector<std::vector<std::uint8_t>>(V, std::vector<std::uint8_t>(P * nb, 0))};
+    bool any = false;
+    for (std::size_t v = 0; v < V; ++v)
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = b.i0; i < b.i1; ++i)
+          if (results.variants[v].status[p * N + i] == not_run) {
+            again.todo[v][p * nb + (i - b.i0)] = 1;
+            any = true;
+          }
+    if (!any) return;
+    std::lock_guard<std::mutex> lock(mu);
+    queue.push_front(std::move(again));
   };
   std::string failure;
   while (workers > 0 || local_running.load() || !local_done.empty()) {
@@ -343,12 +391,17 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
         buf.resize(static_cast<std::size_t>(count));
         MPI_Recv(buf.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
                  MPI_STATUS_IGNORE);
+        // The first byte of a result says whether that worker is leaving (read even if
+        // the rest cannot be stored, so the loop never waits for a worker that has left).
+        const bool worker_stops = st.MPI_TAG == kResult && !buf.empty() && buf[0] != 0;
         if (st.MPI_TAG == kResult && failure.empty()) {
-          Reader r(buf);
-          double cpu = 0.0;
-          BlockResults b = get_block(r, cpu);
           try {
+            Reader r(buf);
+            r.pod<std::uint8_t>();
+            double cpu = 0.0;
+            BlockResults b = get_block(r, cpu);
             store(b, cpu);
+            if (worker_stops) requeue_unfinished(b);
           } catch (const std::exception& e) {
             failure = e.what();
           }
@@ -357,7 +410,11 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
           std::lock_guard<std::mutex> lock(mu);
           queue.clear();  // results can no longer be stored: hand out no more work
         }
-        send_next(st.MPI_SOURCE);
+        if (worker_stops) {
+          --workers;  // it has left the loop; send it nothing more
+        } else {
+          send_next(st.MPI_SOURCE);
+        }
       }
     }
     if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -380,8 +437,8 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
 void run_worker(const StudyPlan& plan, const SampleGenerator& gen, int threads,
                 const std::atomic<bool>* cancel) {
 #ifdef QUADMC_HAVE_MPI
-  const std::uint64_t P = plan.n_points();
   const std::size_t V = plan.variants.size();
+  auto stopped = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
   std::vector<char> buf;
   BlockResults block;
@@ -398,16 +455,17 @@ void run_worker(const StudyPlan& plan, const SampleGenerator& gen, int threads,
     const auto i0 = r.pod<std::uint64_t>(), i1 = r.pod<std::uint64_t>();
     std::vector<std::vector<std::uint8_t>> todo(V);
     for (auto& t : todo) t = r.vec<std::uint8_t>();
-    (void)P;
     const double c0 = cpu_seconds();
-    run_block(
-        plan, gen, i0, i1, todo, threads,
-        [cancel] { return cancel && cancel->load(std::memory_order_relaxed); }, {},
-        block);
+    run_block(plan, gen, i0, i1, todo, threads, stopped, {}, block);
+    // A signalled worker says so with its last result and leaves: rank 0 hands the
+    // unfinished items to the other ranks.
+    const std::uint8_t stopping = stopped() ? 1 : 0;
     Writer w;
+    w.pod(stopping);
     put_block(w, block, cpu_seconds() - c0);
-    MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, 0, kResult,
+    MPI_Send(w.bytes().data(), message_size(w.bytes()), MPI_BYTE, 0, kResult,
              MPI_COMM_WORLD);
+    if (stopping) return;
   }
 #else
   (void)plan, (void)gen, (void)threads, (void)cancel;

@@ -25,6 +25,9 @@ int rank();
 int size();
 /// True when running with more than one rank.
 inline bool distributed() { return size() > 1; }
+/// Waits until every rank arrives (no-op without MPI). Used so that no rank exits (and
+/// lets mpirun abort the job) before rank 0 has finished the result file.
+void barrier();
 /// Broadcasts an int from rank 0 to every rank.
 void broadcast(int& value);
 /// Sums a double / uint64 over the ranks onto rank 0.

@@ -23,8 +23,11 @@ StudyFileSummary read_study_summary(const std::string& path) {
   s.path = path;
   h5::File f = h5::File::open(path, false);
   const H5::Group root = f.root();
-  if (!h5::has_attr(root, "variants") || !h5::has_attr(root, "n_samples")) {
-    throw h5::Error("'" + path + "' is not a quadmc study file (no variants/n_samples)");
+  if (!h5::has_attr(root, "variants") || !h5::has_attr(root, "n_samples") ||
+      !h5::has_attr(root, "plant") || !h5::exists(root, "variants")) {
+    throw h5::Error("'" + path +
+                    "' is not a quadmc run file (a margin or simulate file? " +
+                    "plot it with scripts/plot_study.py or inspect it with h5dump)");
   }
   s.name = h5::get_attr_string(root, "study_name");
   s.plant = h5::get_attr_string(root, "plant");

@@ -51,9 +51,7 @@ std::vector<hsize_t> result_chunk(const StudyPlan& plan, int width) {
 // on a swept parameter): its /samples dataset then has a leading point dimension.
 bool point_dependent(const StudyPlan& plan, const SampledParam& sp) {
   for (const auto& ax : plan.sweep.axes)
-    if (ax.param.def == sp.ref.def &&
-        (ax.param.element < 0 || ax.param.element == sp.element))
-      return true;
+    if (sweep_touches(ax, sp)) return true;
   return false;
 }
 
@@ -199,24 +197,39 @@ void StudyWriter::open_datasets() {
 
 StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
                                 StudyResults& results, const Shard& shard) {
+  // Every check on a read-only handle first: a refused --resume leaves the file
+  // untouched.
+  {
+    h5::File ro = h5::File::open(path, false);
+    const H5::Group root = ro.root();
+    for (const char* a : {"config", "n_samples", "variants", "complete", "shard_count"}) {
+      if (!h5::has_attr(root, a) || !h5::exists(root, "variants")) {
+        throw ConfigError("--resume: '" + path +
+                          "' is not a quadmc study file (quadmc run writes those)");
+      }
+    }
+    const std::string stored = h5::get_attr_string(root, "config");
+    const std::string now = plan.config.resolved_ini();
+    if (stored != now) {
+      throw ConfigError("--resume: '" + path +
+                        "' was written by a different config (file vs " +
+                        "this run: " + first_differing_line(stored, now) + ")");
+    }
+    const std::uint64_t file_shard = h5::get_attr_uint64(root, "shard_count");
+    const std::uint64_t file_index = h5::get_attr_uint64(root, "shard_index");
+    if (file_shard != shard.count || file_index != shard.index) {
+      throw ConfigError("--resume: '" + path + "' is shard " +
+                        std::to_string(file_index) + "/" + std::to_string(file_shard) +
+                        ", this run is shard " + shard.label());
+    }
+    for (const auto& v : plan.variants) {
+      if (!h5::exists(root.openGroup("variants"), v.name)) {
+        throw ConfigError("--resume: '" + path + "' has no results of variant " + v.name);
+      }
+    }
+  }
   StudyWriter w(h5::File::open(path, true), plan);
   H5::Group root = w.file_.root();
-  const std::string stored = h5::get_attr_string(root, "config");
-  const std::string now = plan.config.resolved_ini();
-  if (stored != now) {
-    throw ConfigError("--resume: '" + path +
-                      "' was written by a different config (file vs " +
-                      "this run: " + first_differing_line(stored, now) + ")");
-  }
-  const std::uint64_t file_shard =
-      h5::has_attr(root, "shard_count") ? h5::get_attr_uint64(root, "shard_count") : 1;
-  const std::uint64_t file_index =
-      h5::has_attr(root, "shard_index") ? h5::get_attr_uint64(root, "shard_index") : 0;
-  if (file_shard != shard.count || file_index != shard.index) {
-    throw ConfigError("--resume: '" + path + "' is shard " + std::to_string(file_index) +
-                      "/" + std::to_string(file_shard) + ", this run is shard " +
-                      shard.label());
-  }
   w.open_datasets();
   const std::uint64_t rows = plan.n_points() * plan.n_samples;
   results.reset(plan.variants.size(), rows);
@@ -430,7 +443,10 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       std::vector<std::uint8_t> fst;
       std::vector<std::string> fm;
       for (std::uint64_t row = 0; row < P * N; ++row) {
-        if (vr.status[row] == static_cast<std::uint8_t>(Status::kOk)) continue;
+        // Failed samples only: not_run rows are another shard's samples.
+        if (vr.status[row] == static_cast<std::uint8_t>(Status::kOk) ||
+            vr.status[row] == static_cast<std::uint8_t>(Status::kNotRun))
+          continue;
         fp.push_back(row / N);
         fs.push_back(row % N);
         fst.push_back(vr.status[row]);

@@ -202,6 +202,7 @@ Config build_config(const std::vector<ConfigEntry>& entries) {
                                                        : a.element < b.element;
                    });
   for (const auto& p : scenario_entries) {
+    cfg.explicit_params.emplace_back(p.ref, p.entry->origin);
     try {
       set_param(cfg.scenario, p.ref, p.entry->value);
     } catch (const ConfigError& err) {

@@ -541,6 +541,19 @@ std::optional<ParamRef> find_param(const std::string& key) {
   return std::nullopt;
 }
 
+bool params_overlap(const ParamDef& a, int ea, const ParamDef& b, int eb) {
+  const bool elements = ea < 0 || eb < 0 || ea == eb;
+  if (&a == &b) return elements;
+  // gains.translational: "K" (all axes) and "K_x" (axis x) share their level elements.
+  if (a.section == "gains.translational" && b.section == "gains.translational" &&
+      !a.name.empty() && a.name[0] == b.name[0] &&
+      (a.name.size() == 1 || b.name.size() == 1) &&
+      (a.name[0] == 'M' || a.name[0] == 'L' || a.name[0] == 'K')) {
+    return elements;
+  }
+  return false;
+}
+
 std::vector<std::string> all_param_spellings() {
   std::vector<std::string> out;
   for (const auto& d : scenario_params()) {

@@ -192,8 +192,14 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
     store_block(block, N, results);
     if (opt.progress) opt.progress(done, total);
     if (opt.on_block) opt.on_block(i0, i1, block.traces);
-    if (cancelled()) return false;
+    if (cancelled()) break;
   }
+  // Complete when every item of the range ran (a cancel after the last block is
+  // harmless).
+  for (const auto& vr : results.variants)
+    for (std::uint64_t p = 0; p < P; ++p)
+      for (std::uint64_t i = first; i < last; ++i)
+        if (vr.status[p * N + i] == not_run) return false;
   return true;
 }
 

@@ -1,9 +1,29 @@
 #include "quadmc/study/study_plan.hpp"
 
 #include <algorithm>
-#include <set>
 
 namespace quadmc {
+
+bool sweep_touches(const SweepAxis& ax, const SampledParam& sp) {
+  return params_overlap(*ax.param.def, ax.param.element, *sp.ref.def,
+                        sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element);
+}
+
+Scenario apply_sweep_point(const Scenario& base, const SweepPlan& sweep,
+                           std::uint64_t p) {
+  Scenario sc = base;
+  if (!sweep.active()) return sc;
+  const std::vector<double>& pt = sweep.points[p];
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    const SweepAxis& ax = sweep.axes[a];
+    if (ax.param.element >= 0 || ax.param.def->kind == ParamKind::kReal) {
+      set_param_value(sc, ax.param, std::max(ax.param.element, 0), pt[a]);
+    } else {
+      for (int e = 0; e < 3; ++e) set_param_value(sc, ax.param, e, pt[a]);
+    }
+  }
+  return sc;
+}
 
 StudyPlan make_plan(const Config& cfg) {
   StudyPlan plan;
@@ -35,7 +55,6 @@ StudyPlan make_plan(const Config& cfg) {
   plan.sampler_kind = parse_sampler(st.sampler);
   plan.n_samples = static_cast<std::uint64_t>(st.samples);
   plan.seed = st.seed;
-  std::set<std::string> seen;
   for (const SampleEntry& e : cfg.samples) {
     const std::string key = "sample." + e.param.name();
     const Distribution d = parse_distribution(key, e.distribution);
@@ -49,9 +68,29 @@ StudyPlan make_plan(const Config& cfg) {
     for (int el : elements) {
       ParamRef r{&def, def.kind == ParamKind::kReal ? -1 : el};
       const std::string name = r.name();
-      if (!seen.insert(name).second) {
-        throw ConfigError("config key '" + key + "': parameter '" + name +
-                          "' is sampled twice (by a list key and one of its elements)");
+      for (const SampledParam& other : plan.params) {
+        if (params_overlap(
+                def, def.kind == ParamKind::kReal ? -1 : el, *other.ref.def,
+                other.ref.def->kind == ParamKind::kReal ? -1 : other.element)) {
+          throw ConfigError(
+              "config key '" + key + "': parameter '" + name + "' is also sampled as '" +
+              other.name +
+              "' (a list key and its element, or gains.translational.K and K_x, "
+              "write the same value)");
+        }
+      }
+      // A shared translational gain has one nominal only when the axes agree.
+      if (def.section == "gains.translational" && def.name.size() == 1 && d.is_scale()) {
+        const int f = def.name[0] == 'M' ? 0 : (def.name[0] == 'L' ? 1 : 2);
+        const auto& ax = cfg.scenario.translational.axis;
+        auto val = [&](int a) {
+          return f == 0 ? ax[a].level[el].M : (f == 1 ? ax[a].level[el].L : ax[a].k[el]);
+        };
+        if (val(0) != val(1) || val(0) != val(2)) {
+          throw ConfigError("config key '" + key + "': the axes have different " + name +
+                            " (per-axis overrides); sample " + def.name + "_x, " +
+                            def.name + "_y, " + def.name + "_z separately");
+        }
       }
       plan.params.push_back({r, el, name, d});
     }
@@ -59,13 +98,44 @@ StudyPlan make_plan(const Config& cfg) {
   plan.sweep = make_sweep(cfg);
   for (const SampledParam& sp : plan.params) {
     for (const SweepAxis& ax : plan.sweep.axes) {
-      const bool overlaps = ax.param.def == sp.ref.def &&
-                            (ax.param.element < 0 || ax.param.element == sp.element);
-      if (overlaps && !sp.dist.is_scale()) {
+      if (sweep_touches(ax, sp) && !sp.dist.is_scale()) {
         throw ConfigError("config key 'sample." + sp.name + "': '" + ax.name +
                           "' is swept; sample it only with a scale_* distribution (which "
                           "multiplies the swept value)");
       }
+    }
+  }
+  // A value given for a key that a non-scale distribution then replaces has no effect.
+  for (const SampledParam& sp : plan.params) {
+    if (sp.dist.is_scale()) continue;
+    for (const auto& [ref, origin] : cfg.explicit_params) {
+      if (params_overlap(*ref.def, ref.element, *sp.ref.def,
+                         sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element)) {
+        std::string w = "'";
+        w += ref.name();
+        w += "' (";
+        w += origin;
+        w += ") has no effect: [sample] ";
+        w += sp.name + " = " + sp.dist.text();
+        w += " replaces it (use a scale_* distribution, or set sample.";
+        w += sp.name;
+        w += " instead)";
+        plan.warnings.push_back(w);
+        break;
+      }
+    }
+  }
+  // Every sweep point must be a valid scenario: a bad swept value is a config error.
+  for (std::uint64_t p = 0; p < plan.sweep.points.size(); ++p) {
+    try {
+      apply_sweep_point(plan.config.scenario, plan.sweep, p).validate();
+    } catch (const std::invalid_argument& e) {
+      std::string at;
+      for (std::size_t a = 0; a < plan.sweep.axes.size(); ++a)
+        at += (a ? ", " : "") + plan.sweep.axes[a].name + " = " +
+              format_real(plan.sweep.points[p][a]);
+      throw ConfigError("sweep point " + std::to_string(p) + " (" + at +
+                        ") is invalid: " + e.what());
     }
   }
   if (plan.sampler_kind == SamplerKind::kSobol &&
@@ -84,18 +154,7 @@ SampleGenerator::SampleGenerator(const StudyPlan& plan)
                static_cast<int>(plan.params.size())) {}
 
 Scenario SampleGenerator::point_scenario(std::uint64_t p) const {
-  Scenario sc = plan_->config.scenario;
-  if (!plan_->sweep.active()) return sc;
-  const std::vector<double>& pt = plan_->sweep.points[p];
-  for (std::size_t a = 0; a < plan_->sweep.axes.size(); ++a) {
-    const SweepAxis& ax = plan_->sweep.axes[a];
-    if (ax.param.element >= 0 || ax.param.def->kind == ParamKind::kReal) {
-      set_param_value(sc, ax.param, std::max(ax.param.element, 0), pt[a]);
-    } else {
-      for (int e = 0; e < 3; ++e) set_param_value(sc, ax.param, e, pt[a]);
-    }
-  }
-  return sc;
+  return apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
 }
 
 std::vector<double> SampleGenerator::values(std::uint64_t i, std::uint64_t p) const {

@@ -77,8 +77,8 @@ SweepPlan make_sweep(const Config& cfg) {
     }
     // A whole list key and one of its elements would fight over the same value.
     for (const auto& other : sp.axes) {
-      if (other.param.def == e.param.def &&
-          (other.param.element < 0 || e.param.element < 0)) {
+      if (params_overlap(*other.param.def, other.param.element, *e.param.def,
+                         e.param.element)) {
         throw ConfigError("config key '" + key + "' overlaps 'sweep." + other.name + "'");
       }
     }

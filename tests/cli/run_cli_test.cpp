@@ -240,3 +240,67 @@ TEST(RunCli, SigintFlushesExits130AndResumes) {
 
 }  // namespace
 }  // namespace quadmc
+
+namespace quadmc {
+namespace {
+
+TEST(RunCliRegression, PrintedResumeCommandFinishesTheStudy) {
+  TempDir d;
+  const auto r =
+      run_command(exe() + " run " + smoke() +
+                      " --samples 5 --set gains.attitude.gamma=3 --out i.h5 -q "
+                      "--debug-stop-after 3",
+                  d.path);
+  ASSERT_EQ(r.code, 130) << r.err;
+  const auto pos = r.err.find("finish with:\n  ");
+  ASSERT_NE(pos, std::string::npos) << r.err;
+  std::string cmd = r.err.substr(pos + 15);
+  cmd = cmd.substr(0, cmd.find('\n'));
+  EXPECT_NE(cmd.find("--samples 5"), std::string::npos) << cmd;
+  EXPECT_EQ(cmd.find("--debug-stop-after"), std::string::npos) << cmd;
+  const auto again = run_command(cmd, d.path);
+  EXPECT_EQ(again.code, 0) << cmd << "\n" << again.err;
+}
+
+TEST(RunCliRegression, ResumeRefusesNonStudyFileWithoutTouchingIt) {
+  TempDir d;
+  ASSERT_EQ(
+      run_command(exe() + " simulate " + smoke() + " --variant teel+sbs --out sim.h5 -q",
+                  d.path)
+          .code,
+      0);
+  const std::string before = test::slurp(d.file("sim.h5"));
+  const auto r =
+      run_command(exe() + " run " + smoke() + " --resume --out sim.h5 -q", d.path);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("not a quadmc study file"), std::string::npos) << r.err;
+  EXPECT_EQ(test::slurp(d.file("sim.h5")), before);
+  const auto s = run_command(exe() + " summarize sim.h5", d.path);
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("not a quadmc run file"), std::string::npos) << s.err;
+}
+
+TEST(RunCliRegression, CheckRefusesWhatRunRefusesAndWarnsLikeRun) {
+  TempDir d;
+  d.write("bad.ini",
+          "[study]\nvariants = rteel+bs\nreference = zzz\n[sample]\nvehicle.mass = "
+          "uniform(2,1)\n");
+  EXPECT_EQ(run_command(exe() + " check bad.ini", d.path).code, 2);
+  d.write("sw.ini", "[study]\nvariants = rteel+bs\n[sweep]\nvehicle.mass = -1, 0.65\n");
+  const auto c = run_command(exe() + " check sw.ini", d.path);
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.err.find("sweep point 0"), std::string::npos) << c.err;
+  const auto r = run_command(exe() + " run sw.ini --out o.h5 -q", d.path);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(std::filesystem::exists(d.file("o.h5")));
+  const auto w =
+      run_command(exe() + " run " + smoke() +
+                      " --samples 2 --set disturbance.force.amplitude=8 --out w.h5 -q",
+                  d.path);
+  EXPECT_EQ(w.code, 0);
+  EXPECT_NE(w.err.find("warning: 'disturbance.force.amplitude"), std::string::npos)
+      << w.err;
+}
+
+}  // namespace
+}  // namespace quadmc

@@ -129,3 +129,23 @@ TEST(ShardCli, MergeRefusesGapsDuplicatesMismatchesAndIncompleteParts) {
 
 }  // namespace
 }  // namespace quadmc
+
+namespace quadmc {
+namespace {
+
+TEST(ShardCliRegression, ShardFailuresListOnlyItsOwnFailedSamples) {
+  TempDir d;
+  ASSERT_EQ(
+      run_command(exe() + " run " + smoke() + " --shard 0/3 --out p.h5 -q", d.path).code,
+      0);
+  H5::H5File f(d.file("p.h5"), H5F_ACC_RDONLY);
+  hsize_t n = 99;
+  f.openDataSet("/variants/teel+asbs2/failures/sample")
+      .getSpace()
+      .getSimpleExtentDims(&n);
+  EXPECT_EQ(n,
+            0u);  // every run of the shard succeeded; other shards' rows are not failures
+}
+
+}  // namespace
+}  // namespace quadmc

@@ -167,7 +167,7 @@ TEST(Runner, PlanRefusesBadStudies) {
   fails({{"study.variants", "teel+bs", "t"},
          {"sample.disturbance.force.amplitude", "uniform(0,1)", "t"},
          {"sample.disturbance.force.amplitude_x", "uniform(0,1)", "t"}},
-        "sampled twice");
+        "also sampled");
   fails({}, "study.variants");
 }
 

@@ -52,6 +52,8 @@ struct Config {
   std::vector<SampleEntry> samples;
   std::vector<SweepEntry> sweep;
   std::string sweep_mode{"grid"};
+  /// Scenario keys given explicitly (file or --set), with their origin, for warnings.
+  std::vector<std::pair<ParamRef, std::string>> explicit_params;
   /// Full resolved INI text: [study], every scenario key, [sample], [sweep].
   std::string resolved_ini() const;
 };

@@ -71,6 +71,11 @@ struct ParamRef {
 /// Resolves `section.name[_suffix]`; std::nullopt if no such key.
 std::optional<ParamRef> find_param(const std::string& key);
 
+/// Whether two keys (or elements; -1 = whole key) write a common value. Besides a key and
+/// its own elements, the shared translational gains M, L, K overlap their per-axis
+/// overrides M_x ... K_z level by level.
+bool params_overlap(const ParamDef& a, int element_a, const ParamDef& b, int element_b);
+
 /// Every valid spelling (keys and element keys), for suggestions and `quadmc list`.
 std::vector<std::string> all_param_spellings();
 

@@ -35,13 +35,23 @@ struct StudyPlan {
   std::uint64_t n_samples{0};
   std::uint64_t seed{1};
   SweepPlan sweep;  ///< empty when the study has no [sweep] section
+  /// Non-fatal problems worth telling the user (e.g. a value that [sample] replaces).
+  std::vector<std::string> warnings;
   /// Number of sweep points P (1 without a sweep); results have P x N rows.
   std::uint64_t n_points() const { return sweep.size(); }
 };
 
 /// Builds the plan; throws ConfigError for unknown variants, a bad reference, a bad
-/// distribution (message names the key) or a parameter sampled twice.
+/// distribution (message names the key), a parameter sampled twice, a swept parameter
+/// sampled with a non-scale distribution, or an invalid sweep point.
 StudyPlan make_plan(const Config& cfg);
+
+/// The scenario `base` with the swept values of point p applied (p < sweep.size()).
+Scenario apply_sweep_point(const Scenario& base, const SweepPlan& sweep, std::uint64_t p);
+
+/// Whether sweep axis `ax` writes the value that sampled dimension `sp` draws (so a
+/// scale_* distribution on it multiplies the swept value).
+bool sweep_touches(const SweepAxis& ax, const SampledParam& sp);
 
 /// Generates sample values of a plan. Holds the sampler (O(N dims) for lhs/sobol).
 class SampleGenerator {
