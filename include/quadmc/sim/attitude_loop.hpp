@@ -59,7 +59,6 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
   MetricAccumulator acc(sc.metrics, sc.sim.duration_s, 0.0);
   SimulationResult res;
   res.status = Status::kOk;
-  double fail_t = NAN;
   int c_t = 0, c_eu = 0, c_eur = 0, c_w = 0, c_tau = 0, c_gain = 0, c_eta = 0, c_etar = 0,
       c_z2 = 0, c_z1 = 0, c_chi = 0;
   if (trace) {
@@ -79,42 +78,37 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (!x.allFinite()) {
-      res.status = Status::kNonfinite;
-      res.message = failure_message("non-finite plant state at t = %.6g s", t);
-      fail_t = t;
+      res.fail(Status::kNonfinite, t,
+               failure_message("non-finite plant state at t = %.6g s", t));
       break;
     }
     const Eigen::Matrix3d R =
         Eigen::Map<const Eigen::Quaterniond>(x.data()).toRotationMatrix();
     const Eigen::Vector3d w = x.segment<3>(4);
     if (w.cwiseAbs().maxCoeff() > sc.fail.rate_rad_s) {
-      res.status = Status::kDiverged;
-      res.message =
+      res.fail(
+          Status::kDiverged, t,
           failure_message("|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s",
-                          w.cwiseAbs().maxCoeff(), sc.fail.rate_rad_s, t);
-      fail_t = t;
+                          w.cwiseAbs().maxCoeff(), sc.fail.rate_rad_s, t));
       break;
     }
     if (!(R(2, 2) > 0.0)) {
-      res.status = Status::kOverturned;
-      res.message = failure_message("R33 = %.6g <= 0 at t = %.6g s", R(2, 2), t);
-      fail_t = t;
+      res.fail(Status::kOverturned, t,
+               failure_message("R33 = %.6g <= 0 at t = %.6g s", R(2, 2), t));
       break;
     }
     const EulerReference ref = evaluate_euler_reference(sc.attitude_reference, t);
     const BacksteppingTerms bt = backstepping_terms(R, w, as.chi, ref.eta, ag);
     if (bt.singular) {
-      res.status = Status::kSingular;
-      res.message = "attitude map G singular (|phi| or |theta| at 90 deg)";
-      fail_t = t;
+      res.fail(Status::kSingular, t,
+               "attitude map G singular (|phi| or |theta| at 90 deg)");
       break;
     }
     const Eigen::Vector3d u = attitude_command<AL>(bt, ag, a0, as);
     const Eigen::Vector3d tau = J0.cwiseProduct(u);
     if (!tau.allFinite()) {
-      res.status = Status::kNonfinite;
-      res.message = failure_message("non-finite command at t = %.6g s", t);
-      fail_t = t;
+      res.fail(Status::kNonfinite, t,
+               failure_message("non-finite command at t = %.6g s", t));
       break;
     }
     const Eigen::Vector3d euler = rotation_to_euler(R);
@@ -157,7 +151,7 @@ SimulationResult run_attitude(const Scenario& sc, Trace* trace) {
     ++res.steps;
   }
   res.simulated_s = static_cast<double>(res.steps) * dt;
-  res.metrics = acc.finish(res.status, fail_t);
+  res.metrics = acc.finish(res.status, res.fail_time_s);
   return res;
 }
 

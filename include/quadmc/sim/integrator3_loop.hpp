@@ -36,7 +36,6 @@ SimulationResult run_integrator3(const Scenario& sc, Trace* trace) {
   MetricAccumulator acc(sc.metrics, sc.sim.duration_s, 0.0);
   SimulationResult res;
   res.status = Status::kOk;
-  double fail_t = NAN;
   int c_t = 0, c_x = 0, c_u = 0, c_y = 0, c_d = 0;
   if (trace) {
     c_t = trace->add_column("t", 1, "s");
@@ -49,16 +48,14 @@ SimulationResult run_integrator3(const Scenario& sc, Trace* trace) {
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (!x.allFinite()) {
-      res.status = Status::kNonfinite;
-      res.message = failure_message("non-finite plant state at t = %.6g s", t);
-      fail_t = t;
+      res.fail(Status::kNonfinite, t,
+               failure_message("non-finite plant state at t = %.6g s", t));
       break;
     }
     if (std::fabs(x[0]) > sc.fail.position_m) {
-      res.status = Status::kDiverged;
-      res.message = failure_message("|x1| = %.6g > fail.position_m = %.6g at t = %.6g s",
-                                    std::fabs(x[0]), sc.fail.position_m, t);
-      fail_t = t;
+      res.fail(Status::kDiverged, t,
+               failure_message("|x1| = %.6g > fail.position_m = %.6g at t = %.6g s",
+                               std::fabs(x[0]), sc.fail.position_m, t));
       break;
     }
     const double y1 = x[0] + 2.0 * x[1] + x[2], y2 = x[1] + x[2], y3 = x[2];
@@ -90,7 +87,7 @@ SimulationResult run_integrator3(const Scenario& sc, Trace* trace) {
     ++res.steps;
   }
   res.simulated_s = static_cast<double>(res.steps) * dt;
-  res.metrics = acc.finish(res.status, fail_t);
+  res.metrics = acc.finish(res.status, res.fail_time_s);
   return res;
 }
 

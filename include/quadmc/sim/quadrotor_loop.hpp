@@ -65,7 +65,6 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
   MetricAccumulator acc(sc.metrics, sc.sim.duration_s, m0 * kGravity);
   SimulationResult res;
   res.status = Status::kOk;
-  double fail_t = NAN;
 
   int c_t = 0, c_p = 0, c_pr = 0, c_v = 0, c_eu = 0, c_eur = 0, c_b3d = 0, c_T = 0,
       c_tau = 0, c_gain = 0, c_rot = 0, c_nu = 0, c_w = 0;
@@ -89,9 +88,8 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (!s.x.allFinite()) {
-      res.status = Status::kNonfinite;
-      res.message = failure_message("non-finite plant state at t = %.6g s", t);
-      fail_t = t;
+      res.fail(Status::kNonfinite, t,
+               failure_message("non-finite plant state at t = %.6g s", t));
       break;
     }
     const Eigen::Matrix3d R = s.R();
@@ -101,29 +99,25 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     const Eigen::Vector3d e_v = s.v() - ref.v;
     const double err = e_p.norm();
     if (err > sc.fail.position_m || w.cwiseAbs().maxCoeff() > sc.fail.rate_rad_s) {
-      res.status = Status::kDiverged;
-      res.message =
+      res.fail(
+          Status::kDiverged, t,
           err > sc.fail.position_m
               ? failure_message("|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
                                 err, sc.fail.position_m, t)
               : failure_message(
                     "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s",
-                    w.cwiseAbs().maxCoeff(), sc.fail.rate_rad_s, t);
-      fail_t = t;
+                    w.cwiseAbs().maxCoeff(), sc.fail.rate_rad_s, t));
       break;
     }
     if (!(R(2, 2) > 0.0)) {
-      res.status = Status::kOverturned;
-      res.message = failure_message("R33 = %.6g <= 0 at t = %.6g s", R(2, 2), t);
-      fail_t = t;
+      res.fail(Status::kOverturned, t,
+               failure_message("R33 = %.6g <= 0 at t = %.6g s", R(2, 2), t));
       break;
     }
     const TranslationalCommand tc =
         translational_command<TL>(sc.translational, m0, chi, e_p, e_v, ref.a);
     if (tc.singular) {
-      res.status = Status::kSingular;
-      res.message = "b3d undefined: |g e3 - a_d - nu| = 0";
-      fail_t = t;
+      res.fail(Status::kSingular, t, "b3d undefined: |g e3 - a_d - nu| = 0");
       break;
     }
     const Eigen::Vector2d b3d_xy = tc.b3d.head<2>();
@@ -135,9 +129,8 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     aref.eta_ddot << xdd, ref.yaw_acc;
     const BacksteppingTerms bt = backstepping_terms(R, w, as.chi, aref, ag);
     if (bt.singular) {
-      res.status = Status::kSingular;
-      res.message = "attitude map G singular (|phi| or |theta| at 90 deg)";
-      fail_t = t;
+      res.fail(Status::kSingular, t,
+               "attitude map G singular (|phi| or |theta| at 90 deg)");
       break;
     }
     const Eigen::Vector3d u = attitude_command<AL>(bt, ag, a0, as);
@@ -153,9 +146,8 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
       rotor = mw.rotor_thrust_n;
     }
     if (!std::isfinite(thrust) || !tau.allFinite()) {
-      res.status = Status::kNonfinite;
-      res.message = failure_message("non-finite command at t = %.6g s", t);
-      fail_t = t;
+      res.fail(Status::kNonfinite, t,
+               failure_message("non-finite command at t = %.6g s", t));
       break;
     }
 
@@ -212,7 +204,7 @@ SimulationResult run_quadrotor(const Scenario& sc, Trace* trace) {
     ++res.steps;
   }
   res.simulated_s = static_cast<double>(res.steps) * dt;
-  res.metrics = acc.finish(res.status, fail_t);
+  res.metrics = acc.finish(res.status, res.fail_time_s);
   return res;
 }
 

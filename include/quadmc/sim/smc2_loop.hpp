@@ -35,7 +35,6 @@ SimulationResult run_smc2(const Scenario& sc, Trace* trace) {
   MetricAccumulator acc(sc.metrics, sc.sim.duration_s, 0.0);
   SimulationResult res;
   res.status = Status::kOk;
-  double fail_t = NAN;
   int c_t = 0, c_x = 0, c_u = 0, c_g = 0, c_s = 0;
   if (trace) {
     c_t = trace->add_column("t", 1, "s");
@@ -48,16 +47,14 @@ SimulationResult run_smc2(const Scenario& sc, Trace* trace) {
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (!x.allFinite()) {
-      res.status = Status::kNonfinite;
-      res.message = failure_message("non-finite plant state at t = %.6g s", t);
-      fail_t = t;
+      res.fail(Status::kNonfinite, t,
+               failure_message("non-finite plant state at t = %.6g s", t));
       break;
     }
     if (std::fabs(x[0]) > sc.fail.position_m) {
-      res.status = Status::kDiverged;
-      res.message = failure_message("|x1| = %.6g > fail.position_m = %.6g at t = %.6g s",
-                                    std::fabs(x[0]), sc.fail.position_m, t);
-      fail_t = t;
+      res.fail(Status::kDiverged, t,
+               failure_message("|x1| = %.6g > fail.position_m = %.6g at t = %.6g s",
+                               std::fabs(x[0]), sc.fail.position_m, t));
       break;
     }
     const double u = smc_command<L>(g, st, x[0], x[1]);
@@ -89,7 +86,7 @@ SimulationResult run_smc2(const Scenario& sc, Trace* trace) {
     ++res.steps;
   }
   res.simulated_s = static_cast<double>(res.steps) * dt;
-  res.metrics = acc.finish(res.status, fail_t);
+  res.metrics = acc.finish(res.status, res.fail_time_s);
   return res;
 }
 
