@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest binary per layer: tests/<layer>/*_test.cpp.
-set(QUADMC_TEST_LAYERS math model control sim study io cli perf)
+set(QUADMC_TEST_LAYERS math model control sim study io cli perf golden)
 foreach(layer ${QUADMC_TEST_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(NOT layer_sources)
@@ -14,7 +14,7 @@ foreach(layer ${QUADMC_TEST_LAYERS})
   target_compile_definitions(${layer}_tests PRIVATE
     QUADMC_EXE="$<TARGET_FILE:quadmc>"
     QUADMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  if(layer STREQUAL "cli")
+  if(layer STREQUAL "cli" OR layer STREQUAL "golden")
     add_dependencies(${layer}_tests quadmc)
     if(QUADMC_HAVE_MPI AND MPIEXEC_EXECUTABLE)
       target_compile_definitions(${layer}_tests PRIVATE QUADMC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
