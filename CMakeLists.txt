@@ -50,7 +50,7 @@ target_include_directories(quadmc_core PUBLIC
 target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(quadmc_core PUBLIC
-  Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost
+  Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
   OpenMP::OpenMP_CXX)
 
 file(GLOB QUADMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

@@ -10,7 +10,10 @@ foreach(layer ${QUADMC_TEST_LAYERS})
   endif()
   add_executable(${layer}_tests ${layer_sources})
   target_link_libraries(${layer}_tests PRIVATE quadmc_core GTest::gtest GTest::gtest_main)
-  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Internal headers (src/: the closed-loop skeleton, plants, controllers) are
+  # reachable from tests as "sim/...".
+  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${CMAKE_SOURCE_DIR}/src)
   target_compile_definitions(${layer}_tests PRIVATE
     QUADMC_EXE="$<TARGET_FILE:quadmc>"
     QUADMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -36,6 +39,7 @@ if(QUADMC_BUILD_BENCHMARKS)
   if(benchmark_FOUND)
     add_executable(quadmc_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/quadmc_bench.cpp)
     target_link_libraries(quadmc_bench PRIVATE quadmc_core benchmark::benchmark)
+    target_include_directories(quadmc_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
   else()
     message(STATUS "Google Benchmark not found: quadmc_bench is not built")
   endif()

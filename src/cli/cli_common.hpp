@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "quadmc/study/config.hpp"
+#include "quadmc/study/config_file.hpp"
 
 namespace quadmc::cli {
 
@@ -23,18 +23,6 @@ struct CliError {
   int code;
   std::string message;
 };
-
-/// Reads an INI file into entries (keys `section.key`). `;` and `#` start comments.
-/// Throws ConfigError for a missing/unreadable file, bad syntax or a repeated key.
-std::vector<ConfigEntry> read_ini_file(const std::string& path);
-
-/// Parses INI text (e.g. the resolved config stored in a result file); `origin` names it
-/// in messages. Same rules as read_ini_file.
-std::vector<ConfigEntry> read_ini_text(const std::string& text,
-                                       const std::string& origin);
-
-/// Loads CONFIG (optional, empty = defaults) plus `--set` overrides into a Config.
-Config load_config(const std::string& path, const std::vector<std::string>& sets);
 
 /// The command line as one string (for provenance).
 std::string joined_command_line(int argc, char** argv);

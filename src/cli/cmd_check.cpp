@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "quadmc/sim/variant.hpp"
 #include "quadmc/study/study_plan.hpp"
-#include "quadmc/study/theory_checks.hpp"
+#include "quadmc/sim/theory_checks.hpp"
 
 namespace quadmc::cli {
 

@@ -16,20 +16,6 @@ namespace quadmc::cli {
 
 namespace {
 
-std::string default_variant(PlantKind p) {
-  switch (p) {
-    case PlantKind::kQuadrotor:
-      return "rteel+asbs2";
-    case PlantKind::kIntegrator3:
-      return "rteel";
-    case PlantKind::kAttitude:
-      return "asbs2";
-    case PlantKind::kSmc2:
-      return "smc";
-  }
-  return "";
-}
-
 // Tracking error at the last trace row: |p - p_d| (quadrotor), |x1| (small plants),
 // |euler - euler_ref| (attitude plant).
 double final_error(const Trace& tr) {

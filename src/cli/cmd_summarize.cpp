@@ -9,6 +9,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/io/study_reader.hpp"
+#include "quadmc/sim/plant_info.hpp"
 
 namespace quadmc::cli {
 

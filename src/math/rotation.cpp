@@ -6,14 +6,6 @@
 
 namespace quadmc {
 
-Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d S;
-  S << 0.0, -w.z(), w.y(),  //
-      w.z(), 0.0, -w.x(),   //
-      -w.y(), w.x(), 0.0;
-  return S;
-}
-
 Eigen::Vector3d vee(const Eigen::Matrix3d& S) {
   return 0.5 * Eigen::Vector3d(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1));
 }
@@ -55,13 +47,5 @@ Eigen::Matrix3d euler_rate_matrix(const Eigen::Vector3d& euler) {
   return P;
 }
 
-double wrap_angle(double a) {
-  constexpr double kPi = std::numbers::pi;
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  if (a > -kPi && a <= kPi) return a;
-  double r = std::fmod(a + kPi, kTwoPi);
-  if (r <= 0.0) r += kTwoPi;
-  return r - kPi;
-}
 
 }  // namespace quadmc

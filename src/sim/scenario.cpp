@@ -6,22 +6,6 @@
 
 namespace quadmc {
 
-const std::vector<std::string>& plant_names() {
-  static const std::vector<std::string> n{"quadrotor", "integrator3", "attitude", "smc2"};
-  return n;
-}
-
-PlantKind parse_plant(const std::string& name) {
-  const auto& n = plant_names();
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    if (n[i] == name) return static_cast<PlantKind>(i);
-  }
-  throw std::invalid_argument("unknown plant '" + name +
-                              "' (known: quadrotor, integrator3, attitude, smc2)");
-}
-
-std::string plant_name(PlantKind p) { return plant_names()[static_cast<int>(p)]; }
-
 void NominalModel::validate() const {
   auto fail = [](const char* key, double v, const char* what) {
     std::ostringstream os;

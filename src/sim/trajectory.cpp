@@ -13,15 +13,6 @@ const std::vector<std::string>& trajectory_names() {
   return n;
 }
 
-TrajectoryKind parse_trajectory(const std::string& name) {
-  if (name == "hover") return TrajectoryKind::kHover;
-  if (name == "figure8") return TrajectoryKind::kFigure8;
-  if (name == "circle") return TrajectoryKind::kCircle;
-  if (name == "lee2010") return TrajectoryKind::kLee2010;
-  throw std::invalid_argument("unknown trajectory '" + name +
-                              "' (known: hover, figure8, circle, lee2010)");
-}
-
 std::string trajectory_name(TrajectoryKind k) {
   return trajectory_names()[static_cast<int>(k)];
 }

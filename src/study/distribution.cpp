@@ -134,7 +134,6 @@ double truncated_standard(double al, double be, double u) {
 
 }  // namespace
 
-const char* dist_kind_name(DistKind kind) { return family(kind).name; }
 
 double Distribution::sample(double u, double nominal) const {
   // NaN maps to the lower clamp (std::clamp would propagate it).

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "quadmc/sim/metrics.hpp"
+#include "quadmc/sim/metric.hpp"
+#include "quadmc/sim/plant_info.hpp"
+#include "quadmc/sim/status.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/study/study_summary.hpp"
 

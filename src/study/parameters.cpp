@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include "quadmc/sim/plant_info.hpp"
+
 namespace quadmc {
 
 std::string trim(const std::string& s) {

@@ -18,8 +18,8 @@ std::vector<MetricColumn> metric_columns(PlantKind p) {
     if (info.width == 1) {
       cols.push_back({info.name, id, off});
     } else {
-      // smc2 has one adaptive gain: only its first element is defined.
-      const int w = p == PlantKind::kSmc2 ? 1 : info.width;
+      // Per-axis gains: only the plant's defined elements (one on smc2).
+      const int w = gain_width(p);
       for (int i = 0; i < w; ++i)
         cols.push_back({std::string(info.name) + axes[i], id, off + i});
     }

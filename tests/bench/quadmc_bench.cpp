@@ -6,8 +6,15 @@
 
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
-#include "quadmc/sim/quadrotor_loop.hpp"
+#include "quadmc/control/attitude/abs.hpp"
+#include "quadmc/control/attitude/asbs1.hpp"
+#include "quadmc/control/attitude/asbs2.hpp"
+#include "quadmc/control/attitude/bs.hpp"
+#include "quadmc/control/attitude/sbs.hpp"
+#include "quadmc/control/translational/robust_teel.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/controllers/cascade.hpp"
 
 namespace quadmc {
 namespace {
@@ -43,13 +50,13 @@ void BM_PlantDerivative(benchmark::State& st) {
 BENCHMARK(BM_PlantDerivative);
 
 // One closed-loop step (controller + 4 RK4 stages + metrics), measured over a 1 s run.
-template <AttitudeLaw AL>
+template <class AL>
 void BM_ClosedLoopStep(benchmark::State& st) {
   const Scenario sc = reference_case(1.0);
   std::uint64_t steps = 0;
   for (auto _ : st) {
     const SimulationResult r =
-        run_quadrotor<TranslationalLaw::kRobustTeel, AL>(sc, nullptr);
+        run_closed_loop<QuadrotorPlant, Cascade<translational::RobustTeel, AL>>(sc, nullptr);
     benchmark::DoNotOptimize(r.metrics);
     steps += r.steps;
   }
@@ -57,15 +64,15 @@ void BM_ClosedLoopStep(benchmark::State& st) {
   st.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, AttitudeLaw::kBs)
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Bs)
     ->Name("BM_ClosedLoopStep/rteel+bs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, AttitudeLaw::kAbs)
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Abs)
     ->Name("BM_ClosedLoopStep/rteel+abs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, AttitudeLaw::kSbs)
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Sbs)
     ->Name("BM_ClosedLoopStep/rteel+sbs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, AttitudeLaw::kAsbs1)
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Asbs1)
     ->Name("BM_ClosedLoopStep/rteel+asbs1");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, AttitudeLaw::kAsbs2)
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Asbs2)
     ->Name("BM_ClosedLoopStep/rteel+asbs2");
 
 // A whole 10 s hover through the public entry point (variant dispatch included).

@@ -6,7 +6,7 @@
 
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
-#include "quadmc/sim/rk4.hpp"
+#include "sim/rk4.hpp"
 
 namespace quadmc {
 namespace {

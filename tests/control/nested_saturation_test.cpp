@@ -1,11 +1,13 @@
 #include "quadmc/control/nested_saturation.hpp"
+#include "quadmc/control/translational/robust_teel.hpp"
+#include "quadmc/control/translational/teel.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <random>
 
-#include "quadmc/sim/rk4.hpp"
+#include "sim/rk4.hpp"
 
 namespace quadmc {
 namespace {
@@ -44,7 +46,7 @@ TEST(NestedSaturation, TeelLinearRegionReproducesTripleRootClosedForm) {
   using V3 = Eigen::Vector3d;
   const auto f = [&](double, const V3& x) {
     const double nu =
-        nested_saturation_x<TranslationalLaw::kTeel>(x[0], x[1], x[2], p.axis[0], p).nu;
+        nested_saturation_x<translational::Teel>(x[0], x[1], x[2], p.axis[0], p).nu;
     return V3(x[1], x[2], nu);
   };
   const double a = 0.1, b = 0.08, c = -0.05;  // y(0), well inside every linear region
@@ -68,8 +70,8 @@ TEST(NestedSaturation, TeelIsRobustLawWithZeroSlidingGains) {
   for (int i = 0; i < 100; ++i) {
     const double y1 = u(rng), y2 = u(rng), y3 = u(rng);
     EXPECT_DOUBLE_EQ(
-        nested_saturation<TranslationalLaw::kTeel>(y1, y2, y3, p.axis[0], p).nu,
-        nested_saturation<TranslationalLaw::kRobustTeel>(y1, y2, y3, p.axis[0], p).nu);
+        nested_saturation<translational::Teel>(y1, y2, y3, p.axis[0], p).nu,
+        nested_saturation<translational::RobustTeel>(y1, y2, y3, p.axis[0], p).nu);
   }
 }
 

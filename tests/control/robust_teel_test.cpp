@@ -7,6 +7,8 @@
 #include <random>
 
 #include "quadmc/control/nested_saturation.hpp"
+#include "quadmc/control/translational/robust_teel.hpp"
+#include "quadmc/control/translational/teel.hpp"
 #include "quadmc/sim/simulate.hpp"
 
 namespace quadmc {
@@ -59,10 +61,10 @@ TEST(RobustTeel, OutputIsBoundedByM3PlusK3ForEveryState) {
     p.switching.kind = static_cast<SwitchingKind>(trial % 3);
     std::uniform_real_distribution<double>& d = trial % 4 ? big : small;
     const double nu =
-        nested_saturation<TranslationalLaw::kRobustTeel>(d(rng), d(rng), d(rng), g, p).nu;
+        nested_saturation<translational::RobustTeel>(d(rng), d(rng), d(rng), g, p).nu;
     EXPECT_LE(std::fabs(nu), g.level[2].M + g.k[2] + 1e-12);
     const double nt =
-        nested_saturation<TranslationalLaw::kTeel>(d(rng), d(rng), d(rng), g, p).nu;
+        nested_saturation<translational::Teel>(d(rng), d(rng), d(rng), g, p).nu;
     EXPECT_LE(std::fabs(nt), g.level[2].M + 1e-12);
   }
 }

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "quadmc/math/rotation.hpp"
-#include "quadmc/sim/rk4.hpp"
+#include "sim/rk4.hpp"
 
 namespace quadmc {
 namespace {

@@ -1,7 +1,7 @@
 // Attitude-only plant and the five attitude laws (dissertation ch. 6-7, DESIGN section
 // 5).
 
-#include "quadmc/sim/attitude_loop.hpp"
+#include "sim/plants/attitude.hpp"
 
 #include <gtest/gtest.h>
 

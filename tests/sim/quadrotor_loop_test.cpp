@@ -1,6 +1,7 @@
-#include "quadmc/sim/quadrotor_loop.hpp"
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "quadmc/sim/simulate.hpp"
 

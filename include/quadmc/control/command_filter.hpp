@@ -9,34 +9,36 @@
 
 #include <Eigen/Core>
 
+#include "quadmc/control/command_filter_params.hpp"
+#include "quadmc/math/scalar.hpp"
+
 namespace quadmc {
 
-/// Filter constants. Defaults: wn = 20 rad/s, zeta = 1 (critically damped).
-struct CommandFilterParams {
-  double wn_rad_s{20.0};  ///< natural frequency [rad/s] (> 0)
-  double zeta{1.0};       ///< damping ratio (> 0)
-  void validate() const;  ///< throws std::invalid_argument naming gains.attitude.filter_*
-};
-
-/// Exact ZOH discretisation of the filter for N independent components.
+/// Exact ZOH discretisation of the filter for the two components (rho13d, rho23d).
 class CommandFilter {
  public:
-  using Vec = Eigen::Vector2d;  ///< the two filtered components (rho13d, rho23d)
-  struct State {
-    Vec x{Vec::Zero()};   ///< x_f
-    Vec xd{Vec::Zero()};  ///< x_f'
+  /// Filter state (per simulation), in scalar type S.
+  template <class S = double>
+  struct StateT {
+    Vec2<S> x{Vec2<S>::Zero()};   ///< x_f
+    Vec2<S> xd{Vec2<S>::Zero()};  ///< x_f'
   };
+  using State = StateT<double>;
+  using Vec = Eigen::Vector2d;
+
   CommandFilter() = default;
   /// Precomputes the transition over one control period dt [s].
   CommandFilter(const CommandFilterParams& p, double dt_s);
   /// Filter acceleration x_f'' for the current state and input.
-  Vec acceleration(const State& s, const Vec& u) const {
+  template <class S>
+  Vec2<S> acceleration(const StateT<S>& s, const Vec2<S>& u) const {
     return wn2_ * (u - s.x) - two_zeta_wn_ * s.xd;
   }
   /// Advances the state by one period with input u held.
-  void step(State& s, const Vec& u) const {
-    const Vec x = phi_(0, 0) * s.x + phi_(0, 1) * s.xd + gamma_(0) * u;
-    const Vec xd = phi_(1, 0) * s.x + phi_(1, 1) * s.xd + gamma_(1) * u;
+  template <class S>
+  void step(StateT<S>& s, const Vec2<S>& u) const {
+    const Vec2<S> x = phi_(0, 0) * s.x + phi_(0, 1) * s.xd + gamma_(0) * u;
+    const Vec2<S> xd = phi_(1, 0) * s.x + phi_(1, 1) * s.xd + gamma_(1) * u;
     s.x = x;
     s.xd = xd;
   }

@@ -10,11 +10,24 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "quadmc/math/scalar.hpp"
 
 namespace quadmc {
 
-/// Skew-symmetric matrix of w: hat(w) v = w x v.
-Eigen::Matrix3d hat(const Eigen::Vector3d& w);
+/// Skew-symmetric matrix of w: hat(w) v = w x v (any scalar type).
+template <class S>
+inline Mat3<S> hat(const Vec3<S>& w) {
+  Mat3<S> M;
+  M << S(0.0), -w.z(), w.y(),  //
+      w.z(), S(0.0), -w.x(),   //
+      -w.y(), w.x(), S(0.0);
+  return M;
+}
+/// Skew-symmetric matrix of w (doubles; accepts Eigen expressions).
+inline Eigen::Matrix3d hat(const Eigen::Vector3d& w) { return hat<double>(w); }
 
 /// Inverse of hat for a skew-symmetric matrix (uses the antisymmetric part).
 Eigen::Vector3d vee(const Eigen::Matrix3d& S);
@@ -36,6 +49,13 @@ Eigen::Vector3d quaternion_to_euler(const Eigen::Quaterniond& q);
 Eigen::Matrix3d euler_rate_matrix(const Eigen::Vector3d& euler);
 
 /// Wraps an angle [rad] to (-pi, pi].
-double wrap_angle(double a);
+inline double wrap_angle(double a) {
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  if (a > -kPi && a <= kPi) return a;
+  double r = std::fmod(a + kPi, kTwoPi);
+  if (r <= 0.0) r += kTwoPi;
+  return r - kPi;
+}
 
 }  // namespace quadmc

@@ -5,7 +5,7 @@
 /// A saturation function sigma with constants 0 < L <= M is continuous, non-decreasing,
 /// s sigma(s) > 0 for s != 0, sigma(s) = s for |s| <= L and |sigma(s)| <= M.
 
-#include <cmath>
+#include "quadmc/math/scalar.hpp"
 
 namespace quadmc {
 
@@ -23,20 +23,22 @@ struct SaturationLevel {
 };
 
 /// Evaluates sigma(s). Inline because it sits in the time-step loop.
-inline double saturate(double s, const SaturationLevel& lv, SaturationKind kind) {
-  const double a = std::fabs(s);
-  if (kind == SaturationKind::kHard) {
-    return a <= lv.M ? s : std::copysign(lv.M, s);
-  }
-  if (a <= lv.L) return s;
+template <class S>
+inline S saturate(const S& s, const SaturationLevel& lv, SaturationKind kind) {
+  const S a = qm::abs(s);
+  if (kind == SaturationKind::kHard) return qm::select(a <= lv.M, s, qm::copysign(lv.M, s));
   const double tau = lv.M - lv.L;
-  if (tau <= 0.0) return std::copysign(lv.M, s);
-  return std::copysign(lv.L + tau * (1.0 - std::exp(-(a - lv.L) / tau)), s);
+  if (tau <= 0.0) return qm::select(a <= lv.L, s, qm::copysign(lv.M, s));
+  return qm::select_lazy(
+      a <= lv.L, [&] { return s; },
+      [&] { return qm::copysign(lv.L + tau * (1.0 - qm::exp(-(a - lv.L) / tau)), s); });
 }
 
 /// True when |s| lies beyond the linear region of the level (L for exp, M for hard).
-inline bool beyond_linear(double s, const SaturationLevel& lv, SaturationKind kind) {
-  return std::fabs(s) > (kind == SaturationKind::kHard ? lv.M : lv.L);
+template <class S>
+inline qm::Mask<S> beyond_linear(const S& s, const SaturationLevel& lv,
+                                 SaturationKind kind) {
+  return qm::abs(s) > (kind == SaturationKind::kHard ? lv.M : lv.L);
 }
 
 }  // namespace quadmc

@@ -2,7 +2,7 @@
 /// @file
 /// Switching (signum-like) functions of the sliding-mode terms.
 
-#include <cmath>
+#include "quadmc/math/scalar.hpp"
 
 namespace quadmc {
 
@@ -20,17 +20,18 @@ struct Switching {
   double width{0.001};
 
   /// Evaluates sgn(s). Inline: it sits in the time-step loop.
-  double operator()(double s) const {
+  template <class S>
+  S operator()(const S& s) const {
     switch (kind) {
       case SwitchingKind::kTanh:
-        return std::tanh(s / width);
+        return qm::tanh(s / width);
       case SwitchingKind::kSat: {
-        const double r = s / width;
-        return r > 1.0 ? 1.0 : (r < -1.0 ? -1.0 : r);
+        const S r = s / width;
+        return qm::select(r > 1.0, S(1.0), qm::select(r < -1.0, S(-1.0), r));
       }
       case SwitchingKind::kSign:
       default:
-        return s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
+        return qm::select(s > 0.0, S(1.0), qm::select(s < 0.0, S(-1.0), S(0.0)));
     }
   }
 };

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <string>
 
+#include "quadmc/math/scalar.hpp"
+
 namespace quadmc {
 
 /// One three-axis sinusoidal disturbance. Plain data, thread safe to share.
@@ -33,13 +35,16 @@ struct SinusoidalDisturbance {
 };
 
 /// Disturbance values at the three distinct RK4 stage times t, t + h/2 and t + h.
-struct DisturbanceStages {
-  Eigen::Vector3d start, half, end;
+template <class S = double>
+struct DisturbanceStagesT {
+  Vec3<S> start, half, end;
 };
+using DisturbanceStages = DisturbanceStagesT<double>;
 
 /// Evaluates a SinusoidalDisturbance at the RK4 stage times of steps of length h with one
 /// sin/cos pair per axis per step: the values at t + h/2 and t + h follow from the angle
-/// addition formulas with cos/sin(w h/2) and cos/sin(w h) precomputed once.
+/// addition formulas with cos/sin(w h/2) and cos/sin(w h) precomputed once. Template on
+/// the scalar type of the time and the values (docs/design.md, scalar-templated kernels).
 class DisturbanceStepper {
  public:
   DisturbanceStepper() = default;
@@ -54,13 +59,15 @@ class DisturbanceStepper {
     }
   }
   /// Values at t, t + h/2, t + h. Allocation free.
-  DisturbanceStages at(double t) const {
-    DisturbanceStages s{d_.bias, d_.bias, d_.bias};
+  template <class S = double>
+  DisturbanceStagesT<S> at(const S& t) const {
+    const Vec3<S> b = d_.bias.template cast<S>();
+    DisturbanceStagesT<S> s{b, b, b};
     for (int i = 0; i < 3; ++i) {
       const double a = d_.amplitude[i];
       if (a == 0.0) continue;
-      const double ph = d_.frequency_rad_s[i] * t + d_.phase_rad[i];
-      const double sn = std::sin(ph), cs = std::cos(ph);
+      const S ph = d_.frequency_rad_s[i] * t + d_.phase_rad[i];
+      const S sn = qm::sin(ph), cs = qm::cos(ph);
       s.start[i] += a * sn;
       s.half[i] += a * (sn * ch_[i] + cs * sh_[i]);
       s.end[i] += a * (sn * cf_[i] + cs * sf_[i]);

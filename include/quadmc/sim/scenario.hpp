@@ -8,27 +8,25 @@
 #include <string>
 #include <vector>
 
-#include "quadmc/control/attitude_backstepping.hpp"
-#include "quadmc/control/command_filter.hpp"
-#include "quadmc/control/nested_saturation.hpp"
-#include "quadmc/control/smc.hpp"
+#include "quadmc/control/attitude_gains.hpp"
+#include "quadmc/control/command_filter_params.hpp"
+#include "quadmc/control/nested_saturation_params.hpp"
+#include "quadmc/control/smc_gains.hpp"
 #include "quadmc/model/disturbance.hpp"
 #include "quadmc/model/vehicle_params.hpp"
-#include "quadmc/sim/metrics.hpp"
+#include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/trajectory.hpp"
 
 namespace quadmc {
 
-/// Simulated plant (`scenario.plant`).
+/// Simulated plant (`scenario.plant`). The order is that of the plant rows of the
+/// variant registry (src/sim/registry.hpp), which names them.
 enum class PlantKind {
-  kQuadrotor,    ///< full rigid-body quadrotor (DESIGN section 2)
+  kQuadrotor,    ///< full rigid-body quadrotor (docs/design.md, "Plant")
   kIntegrator3,  ///< x1' = x2, x2' = x3, x3' = u + delta (dissertation 5.3)
   kAttitude,     ///< rotational dynamics only, Euler references (ch. 6-7)
   kSmc2,         ///< x'' = I sin x + delta + u (ch. 7 examples)
 };
-const std::vector<std::string>& plant_names();
-PlantKind parse_plant(const std::string& name);  ///< throws std::invalid_argument
-std::string plant_name(PlantKind p);
 
 /// Controller's nominal model (diagonal inertia, as the laws assume).
 struct NominalModel {
@@ -66,7 +64,7 @@ struct SimSettings {
   int trace_stride{1};                ///< record every n-th control sample in traces
 };
 
-/// Failure limits (DESIGN section 7).
+/// Failure limits (docs/design.md, "Closed loop").
 struct FailureLimits {
   double position_m{10.0};   ///< |e| above this: diverged
   double rate_rad_s{100.0};  ///< |w|_inf above this: diverged

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "quadmc/sim/metrics.hpp"
+#include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/status.hpp"
 
 namespace quadmc {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reference trajectories of the quadrotor (DESIGN section 3, dissertation 8.2), analytic
+/// Reference trajectories of the quadrotor (docs/design.md, "Reference trajectories"; dissertation 8.2), analytic
 /// in position, velocity and acceleration (inertial NED, z down) and in yaw.
 
 #include <Eigen/Core>
@@ -20,7 +20,6 @@ enum class TrajectoryKind {
 
 /// Names as the config spells them (`hover`, `figure8`, `circle`, `lee2010`).
 const std::vector<std::string>& trajectory_names();
-TrajectoryKind parse_trajectory(const std::string& name);  ///< throws invalid_argument
 std::string trajectory_name(TrajectoryKind k);
 
 /// Parameters of the reference (units in comments).

@@ -38,9 +38,6 @@ enum class DistKind {
   kChoice,       ///< choice(v1,...): the values are in Distribution::values
 };
 
-/// Name of a family as written in config text, without prefix (e.g. "truncnormal").
-const char* dist_kind_name(DistKind kind);
-
 /// A parsed distribution. Build it with parse_distribution(); a value-initialised
 /// Distribution is `fixed(0)`. Immutable after parsing, so concurrent const use from any
 /// number of threads is safe.

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "quadmc/sim/metrics.hpp"
+#include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/scenario.hpp"
 #include "quadmc/study/statistics.hpp"
 

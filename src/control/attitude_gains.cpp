@@ -1,25 +1,12 @@
-#include "quadmc/control/attitude_backstepping.hpp"
+#include "quadmc/control/attitude_gains.hpp"
+
+#include <cmath>
+#include <string>
 
 #include <sstream>
 #include <stdexcept>
 
 namespace quadmc {
-
-std::string attitude_law_name(AttitudeLaw l) {
-  switch (l) {
-    case AttitudeLaw::kBs:
-      return "bs";
-    case AttitudeLaw::kAbs:
-      return "abs";
-    case AttitudeLaw::kSbs:
-      return "sbs";
-    case AttitudeLaw::kAsbs1:
-      return "asbs1";
-    case AttitudeLaw::kAsbs2:
-      return "asbs2";
-  }
-  return "?";
-}
 
 void AttitudeGains::validate() const {
   auto fail = [](const std::string& key, double v, const char* what) {

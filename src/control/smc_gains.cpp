@@ -1,25 +1,11 @@
-#include "quadmc/control/smc.hpp"
+#include "quadmc/control/smc_gains.hpp"
+
+#include <cmath>
 
 #include <sstream>
 #include <stdexcept>
 
 namespace quadmc {
-
-std::string smc_law_name(SmcLaw l) {
-  switch (l) {
-    case SmcLaw::kSmc:
-      return "smc";
-    case SmcLaw::kAsmc1:
-      return "asmc1";
-    case SmcLaw::kAsmc2:
-      return "asmc2";
-    case SmcLaw::kSbs1:
-      return "sbs1";
-    case SmcLaw::kSbs2:
-      return "sbs2";
-  }
-  return "?";
-}
 
 void SmcGains::validate() const {
   auto fail = [](const char* key, double v, const char* what) {

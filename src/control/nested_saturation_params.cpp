@@ -1,4 +1,4 @@
-#include "quadmc/control/nested_saturation.hpp"
+#include "quadmc/control/nested_saturation_params.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -38,8 +38,5 @@ void NestedSaturationParams::validate() const {
   }
 }
 
-std::string translational_law_name(TranslationalLaw l) {
-  return l == TranslationalLaw::kTeel ? "teel" : "rteel";
-}
 
 }  // namespace quadmc

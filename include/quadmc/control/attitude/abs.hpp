@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// `abs`: adaptive backstepping with nonlinear damping (dissertation 6.5, (6.80)):
+///   u = u0 - a^ (.) phi - K (.) z2,  a^' = gamma z2 (.) phi,  phi = (q r, p r, p q),
+///   a^(0) = the nominal Coriolis coefficients.
+
+#include "quadmc/control/attitude_backstepping.hpp"
+
+namespace quadmc::attitude {
+
+struct Abs {
+  static constexpr const char* kName = "abs";
+  template <class S>
+  static Vec3<S> initial_gain(const AttitudeGains&, const Eigen::Vector3d& a_nominal) {
+    return a_nominal.template cast<S>();
+  }
+  template <class S>
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains& g,
+                         const Eigen::Vector3d&, const Vec3<S>& a_hat) {
+    return t.u0 - a_hat.cwiseProduct(t.regressor) - g.K.cwiseProduct(t.z2);
+  }
+  template <class S>
+  static void update(Vec3<S>& a_hat, const BacksteppingTermsT<S>& t,
+                     const AttitudeGains& g, double dt) {
+    a_hat += (dt * g.gamma) * t.z2.cwiseProduct(t.regressor);
+  }
+};
+
+}  // namespace quadmc::attitude

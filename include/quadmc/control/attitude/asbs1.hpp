@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// `asbs1`: adaptive sliding backstepping with Huang's law (dissertation 7.3.1, (7.18)):
+///   u = u0 - K^ (.) sgn(z2),  K^' = gamma |z2|  (never decreases),  K^(0) = K.
+
+#include "quadmc/control/adaptive_gain.hpp"
+#include "quadmc/control/attitude_backstepping.hpp"
+
+namespace quadmc::attitude {
+
+struct Asbs1 {
+  static constexpr const char* kName = "asbs1";
+  template <class S>
+  static Vec3<S> initial_gain(const AttitudeGains& g, const Eigen::Vector3d&) {
+    return g.K.template cast<S>();
+  }
+  template <class S>
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains& g,
+                         const Eigen::Vector3d& a_nominal, const Vec3<S>& K_hat) {
+    return sliding_attitude_command(t, g, a_nominal, K_hat);
+  }
+  template <class S>
+  static void update(Vec3<S>& K_hat, const BacksteppingTermsT<S>& t,
+                     const AttitudeGains& g, double dt) {
+    for (int i = 0; i < 3; ++i) huang_update(K_hat[i], t.z2[i], g.gamma, dt);
+  }
+};
+
+}  // namespace quadmc::attitude

@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// `bs`: integral backstepping with nominal model compensation (dissertation 6.2):
+///   u = u0 - f^(w),  f^ = a0 (.) (q r, p r, p q), a0 from the nominal inertia J0.
+
+#include <cmath>
+
+#include "quadmc/control/attitude_backstepping.hpp"
+
+namespace quadmc::attitude {
+
+struct Bs {
+  static constexpr const char* kName = "bs";
+  /// No adaptive gain: NaN (the gain metrics are then not defined).
+  template <class S>
+  static Vec3<S> initial_gain(const AttitudeGains&, const Eigen::Vector3d&) {
+    return Vec3<S>::Constant(S(NAN));
+  }
+  template <class S>
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains&,
+                         const Eigen::Vector3d& a_nominal, const Vec3<S>&) {
+    return t.u0 - a_nominal.cwiseProduct(t.regressor);
+  }
+  template <class S>
+  static void update(Vec3<S>&, const BacksteppingTermsT<S>&, const AttitudeGains&,
+                     double) {}
+};
+
+}  // namespace quadmc::attitude

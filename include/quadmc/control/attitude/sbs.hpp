@@ -1,0 +1,26 @@
+#pragma once
+/// @file
+/// `sbs`: sliding backstepping with a fixed gain (dissertation 7.4, second method; 7.5):
+///   u = u0 - K (.) sgn(z2).
+
+#include "quadmc/control/attitude_backstepping.hpp"
+
+namespace quadmc::attitude {
+
+struct Sbs {
+  static constexpr const char* kName = "sbs";
+  template <class S>
+  static Vec3<S> initial_gain(const AttitudeGains& g, const Eigen::Vector3d&) {
+    return g.K.template cast<S>();
+  }
+  template <class S>
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains& g,
+                         const Eigen::Vector3d& a_nominal, const Vec3<S>& K) {
+    return sliding_attitude_command(t, g, a_nominal, K);
+  }
+  template <class S>
+  static void update(Vec3<S>&, const BacksteppingTermsT<S>&, const AttitudeGains&,
+                     double) {}
+};
+
+}  // namespace quadmc::attitude

@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// The scalar vocabulary of the kernels (plant derivatives, laws, saturations, switching
+/// functions, disturbances, metric accumulation). Every kernel is a template on its
+/// scalar type `S` and uses only the functions of namespace `quadmc::qm` below for
+/// arithmetic beyond + - * /, and `qm::select` instead of a branch on a value of type S.
+/// This file instantiates them for `double` (the scalar engine); a batch type holding
+/// several samples (one per SIMD lane) provides the same functions in its own header, so
+/// the kernels need no change to run several samples per instruction (docs/design.md,
+/// "Scalar-templated kernels").
+///
+/// The double versions are exactly the <cmath> functions and the C++ conditional
+/// operator, so results are those of plain double code.
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace quadmc {
+
+/// Fixed-size vectors and matrices of a scalar type.
+template <class S>
+using Vec2 = Eigen::Matrix<S, 2, 1>;
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Vec4 = Eigen::Matrix<S, 4, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+
+namespace qm {
+
+/// Per-scalar-type facts: the type of a comparison result (`Mask`).
+template <class S>
+struct ScalarTraits;
+
+/// A plain double: comparisons give bool.
+template <>
+struct ScalarTraits<double> {
+  using Mask = bool;
+};
+
+/// The comparison-result type of S (bool for double).
+template <class S>
+using Mask = typename ScalarTraits<S>::Mask;
+
+/// `m ? a : b`, element by element for batch types.
+inline double select(bool m, double a, double b) { return m ? a : b; }
+
+/// `m ? a : b` on fixed-size Eigen objects of doubles (the whole object: one mask).
+template <class Derived>
+inline typename Derived::PlainObject select(bool m, const Eigen::MatrixBase<Derived>& a,
+                                            const Eigen::MatrixBase<Derived>& b) {
+  return m ? a.eval() : b.eval();
+}
+
+/// `m ? a() : b()` evaluating only the selected side for a scalar (a batch type
+/// evaluates both and blends): for branches that avoid an expensive function.
+template <class FA, class FB>
+inline double select_lazy(bool m, const FA& a, const FB& b) {
+  return m ? a() : b();
+}
+
+/// True when every lane of m is set (the mask itself for a scalar).
+inline bool all(bool m) { return m; }
+/// True when some lane of m is set.
+inline bool any(bool m) { return m; }
+
+/// Absolute value.
+inline double abs(double x) { return std::fabs(x); }
+/// |mag| with the sign of sgn.
+inline double copysign(double mag, double sgn) { return std::copysign(mag, sgn); }
+/// std::min semantics: `b < a ? b : a`.
+inline double min(double a, double b) { return b < a ? b : a; }
+/// std::max semantics: `a < b ? b : a`.
+inline double max(double a, double b) { return a < b ? b : a; }
+/// IEEE fmax: the other operand when one is NaN.
+inline double fmax(double a, double b) { return std::fmax(a, b); }
+/// Square root.
+inline double sqrt(double x) { return std::sqrt(x); }
+/// Sine [rad].
+inline double sin(double x) { return std::sin(x); }
+/// Cosine [rad].
+inline double cos(double x) { return std::cos(x); }
+/// Hyperbolic tangent.
+inline double tanh(double x) { return std::tanh(x); }
+/// Exponential.
+inline double exp(double x) { return std::exp(x); }
+/// Four-quadrant arctangent of y/x [rad].
+inline double atan2(double y, double x) { return std::atan2(y, x); }
+/// Not NaN and not infinite.
+inline bool isfinite(double x) { return std::isfinite(x); }
+/// NaN test.
+inline bool isnan(double x) { return std::isnan(x); }
+
+/// True when no coefficient of a fixed-size Eigen object of doubles is NaN or infinite.
+template <class Derived>
+inline bool all_finite(const Eigen::MatrixBase<Derived>& x) {
+  bool ok = true;
+  for (Eigen::Index i = 0; i < x.size(); ++i) ok = ok && std::isfinite(x.coeff(i));
+  return ok;
+}
+
+}  // namespace qm
+}  // namespace quadmc

@@ -1,0 +1,197 @@
+#pragma once
+// The full rigid-body quadrotor (docs/design.md, "Plant"; dissertation (3.41)-(3.44))
+// tracking a reference trajectory, as a plant of the closed-loop skeleton
+// (src/sim/closed_loop.hpp): quaternion attitude renormalised after every RK4 step,
+// sinusoidal force and torque disturbances at the stage times, the rotor mixer as its
+// actuator stage. Failures: |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s
+// (diverged), R33 <= 0 (overturned).
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+
+#include "../failure_message.hpp"
+#include "quadmc/control/attitude_backstepping.hpp"
+#include "quadmc/math/rotation.hpp"
+#include "quadmc/model/disturbance.hpp"
+#include "quadmc/model/quadrotor_dynamics.hpp"
+#include "quadmc/model/rotor_mixer.hpp"
+#include "quadmc/sim/metric.hpp"
+#include "quadmc/sim/metric_accumulator.hpp"
+#include "quadmc/sim/scenario.hpp"
+#include "quadmc/sim/simulation_result.hpp"
+#include "quadmc/sim/theory_checks.hpp"
+#include "quadmc/sim/trace.hpp"
+#include "quadmc/sim/trajectory.hpp"
+
+namespace quadmc {
+
+struct QuadrotorPlant {
+  static constexpr PlantKind kKind = PlantKind::kQuadrotor;
+  static constexpr const char* kName = "quadrotor";
+  static constexpr const char* kDefaultVariant = "rteel+asbs2";
+  static constexpr int kGainWidth = 3;  ///< defined elements of the gain_* metrics
+  using State = QuadrotorState::Vector;
+
+  /// Constants of one simulation: the true rigid body, mixer, disturbances, reference.
+  struct Model {
+    QuadrotorModel body;
+    bool use_mixer;
+    RotorMixer mixer;
+    DisturbanceStepper force, torque;
+    const TrajectoryParams& trajectory;
+    const FailureLimits& fail;
+    Model(const Scenario& sc, double h)
+        : body(sc.vehicle),
+          use_mixer(sc.vehicle.mixer),
+          mixer(use_mixer ? RotorMixer(sc.vehicle) : RotorMixer()),
+          force(sc.disturbance.force, h),
+          torque(sc.disturbance.torque, h),
+          trajectory(sc.trajectory),
+          fail(sc.fail) {}
+  };
+
+  /// What the loop, the metrics and the controller see at a control sample.
+  struct Output {
+    Eigen::Vector3d p, v, w;  ///< position, velocity (inertial), body rate
+    Eigen::Matrix3d R;        ///< R_IB
+    ReferencePoint ref;       ///< reference trajectory at t
+    Eigen::Vector3d e_p, e_v;  ///< tracking errors p - p_d, v - p_d'
+    double error;              ///< |e_p| [m]
+  };
+  /// Commanded wrench.
+  struct Command {
+    double thrust_n{0.0};
+    Eigen::Vector3d torque_nm{Eigen::Vector3d::Zero()};
+  };
+  /// Wrench after the actuator stage (rotor limits of the mixer).
+  struct Applied {
+    double thrust_n;
+    Eigen::Vector3d torque_nm;
+    Eigen::Vector4d rotor_n;  ///< rotor thrusts (NaN without the mixer)
+    bool clipped;
+  };
+  using Input = QuadrotorInput;
+  struct Columns {
+    int p, pr, v, eu, w, T, tau, rot;
+  };
+
+  static double hover_thrust(const Scenario& sc) { return sc.nominal.mass_kg * kGravity; }
+
+  static State initial_state(const Model&, const Scenario& sc) {
+    QuadrotorState s;
+    s.p() = sc.initial.position_m;
+    s.v() = sc.initial.velocity_m_s;
+    s.q() = euler_to_quaternion(sc.initial.euler_rad);
+    s.w() = sc.initial.omega_mode == OmegaInit::kValue ? sc.initial.omega_rad_s
+                                                       : Eigen::Vector3d::Zero();
+    if (sc.initial.omega_mode == OmegaInit::kReference) {
+      // Start on the reference rate: eta' = (0, 0, psi_d') with the filter at rest.
+      const ReferencePoint r0 = evaluate_trajectory(sc.trajectory, 0.0);
+      const AttitudeKinematics k0 = attitude_kinematics(s.R(), Eigen::Vector3d::Zero());
+      s.w() = solve_G(k0.G, Eigen::Vector3d(0.0, 0.0, r0.yaw_rate));
+    }
+    return s.x;
+  }
+
+  static Output output(const Model& m, const State& x, double t) {
+    Output y;
+    y.p = x.segment<3>(0);
+    y.v = x.segment<3>(3);
+    y.w = x.segment<3>(10);
+    y.R = Eigen::Map<const Eigen::Quaterniond>(x.data() + 6).toRotationMatrix();
+    y.ref = evaluate_trajectory(m.trajectory, t);
+    y.e_p = y.p - y.ref.p;
+    y.e_v = y.v - y.ref.v;
+    y.error = y.e_p.norm();
+    return y;
+  }
+
+  static bool check(const Model& m, const Output& y, double t, SimulationResult& res) {
+    const double rate = y.w.cwiseAbs().maxCoeff();
+    if (y.error > m.fail.position_m || rate > m.fail.rate_rad_s) {
+      res.fail(Status::kDiverged, t,
+               y.error > m.fail.position_m
+                   ? failure_message(
+                         "|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
+                         y.error, m.fail.position_m, t)
+                   : failure_message(
+                         "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s",
+                         rate, m.fail.rate_rad_s, t));
+      return true;
+    }
+    if (!(y.R(2, 2) > 0.0)) {
+      res.fail(Status::kOverturned, t,
+               failure_message("R33 = %.6g <= 0 at t = %.6g s", y.R(2, 2), t));
+      return true;
+    }
+    return false;
+  }
+
+  static Applied actuate(const Model& m, const Command& c) {
+    if (!m.use_mixer)
+      return {c.thrust_n, c.torque_nm, Eigen::Vector4d::Constant(NAN), false};
+    const MixedWrench mw = m.mixer.apply(c.thrust_n, c.torque_nm);
+    return {mw.thrust_n, mw.torque_nm, mw.rotor_thrust_n, mw.clipped};
+  }
+  static bool finite(const Applied& a) {
+    return std::isfinite(a.thrust_n) && qm::all_finite(a.torque_nm);
+  }
+
+  static std::array<Input, 3> stage_inputs(const Model& m, const Applied& a, double t) {
+    const DisturbanceStages f = m.force.at(t), q = m.torque.at(t);
+    return {Input{a.thrust_n, a.torque_nm, f.start, q.start},
+            Input{a.thrust_n, a.torque_nm, f.half, q.half},
+            Input{a.thrust_n, a.torque_nm, f.end, q.end}};
+  }
+  static State derivative(const Model& m, const State& x, const Input& in) {
+    return quadrotor_derivative(m.body, x, in);
+  }
+  static void project(State& x) {
+    Eigen::Map<Eigen::Quaterniond>(x.data() + 6).normalize();
+  }
+
+  static void observe(const Model&, const Output& y, const Applied& a,
+                      StepObservation& ob) {
+    ob.error = y.error;
+    ob.thrust = a.thrust_n;
+    ob.torque = a.torque_nm;
+    ob.rotor_clipped = a.clipped;
+    ob.r33 = y.R(2, 2);
+  }
+
+  static void declare(Trace& tr, const Model& m, Columns& c) {
+    c.p = tr.add_column("position", 3, "m");
+    c.pr = tr.add_column("position_ref", 3, "m");
+    c.v = tr.add_column("velocity", 3, "m/s");
+    c.eu = tr.add_column("euler", 3, "rad");
+    c.w = tr.add_column("omega", 3, "rad/s");
+    c.T = tr.add_column("thrust", 1, "N");
+    c.tau = tr.add_column("torque", 3, "N m");
+    if (m.use_mixer) c.rot = tr.add_column("rotor_thrust", 4, "N");
+  }
+  static void record(Trace& tr, const Columns& c, const Model& m, const Output& y,
+                     const Applied& a, double) {
+    tr.put(c.p, y.p);
+    tr.put(c.pr, y.ref.p);
+    tr.put(c.v, y.v);
+    tr.put(c.eu, rotation_to_euler(y.R));
+    tr.put(c.w, y.w);
+    tr.put(c.T, a.thrust_n);
+    tr.put(c.tau, a.torque_nm);
+    if (m.use_mixer) tr.put(c.rot, a.rotor_n);
+  }
+
+  static bool metric_applies(Metric) { return true; }
+  static const char* metric_unit(Metric m) { return metric_info(m).unit; }
+  /// Translational conditions on the three axes, the no-overturn proposition, the
+  /// discrete loop gains of the translational and attitude sliding terms.
+  static void theory_checks(const Scenario& sc, std::vector<TheoryCheck>& out) {
+    translational_theory_checks(sc, 3, out);
+    overturn_theory_check(sc, out);
+    translational_discrete_check(sc, 3, out);
+    attitude_discrete_check(sc, out);
+  }
+};
+
+}  // namespace quadmc

@@ -1,0 +1,101 @@
+#include "quadmc/study/config_file.hpp"
+
+#include <boost/program_options.hpp>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "quadmc/study/parameters.hpp"
+
+namespace po = boost::program_options;
+
+namespace quadmc {
+
+namespace {
+
+// Strips `;`/`#` comments (at line start or after whitespace) so that inline comments as
+// in DESIGN's examples work; Boost's parser only knows '#' comments.
+std::string strip_comments(const std::string& line) {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if ((line[i] == ';' || line[i] == '#') &&
+        (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+      return line.substr(0, i);
+    }
+  }
+  return line;
+}
+
+}  // namespace
+
+std::vector<ConfigEntry> read_ini_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError("cannot read config file '" + path + "': " + std::strerror(errno));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return read_ini_text(text.str(), path);
+}
+
+std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string& path) {
+  std::istringstream in(raw);
+  std::ostringstream cleaned;
+  std::string line;
+  while (std::getline(in, line)) cleaned << strip_comments(line) << "\n";
+  std::istringstream stream(cleaned.str());
+  po::options_description none;
+  po::parsed_options parsed(&none);
+  try {
+    parsed = po::parse_config_file(stream, none, /*allow_unregistered=*/true);
+  } catch (const po::error& e) {
+    throw ConfigError("config file '" + path + "': " + e.what());
+  }
+  // Line numbers for messages: find "key" lines again (first occurrence per key).
+  std::map<std::string, int> line_of;
+  {
+    std::istringstream again(cleaned.str());
+    std::string sec;
+    int n = 0;
+    while (std::getline(again, line)) {
+      ++n;
+      const std::string t = trim(line);
+      if (t.size() > 2 && t.front() == '[' && t.back() == ']') {
+        sec = trim(t.substr(1, t.size() - 2));
+        continue;
+      }
+      const auto eq = t.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string k = (sec.empty() ? "" : sec + ".") + trim(t.substr(0, eq));
+      if (!line_of.count(k)) line_of[k] = n;
+    }
+  }
+  std::vector<ConfigEntry> out;
+  std::map<std::string, int> seen;
+  for (const auto& opt : parsed.options) {
+    const std::string key = opt.string_key;
+    const std::string value = opt.value.empty() ? std::string() : opt.value.front();
+    const int ln = line_of.count(key) ? line_of[key] : 0;
+    const std::string origin = path + ":" + std::to_string(ln);
+    if (key.find('.') == std::string::npos) {
+      throw ConfigError("config file '" + origin + "': key '" + key +
+                        "' is outside any [section]");
+    }
+    if (seen.count(key)) {
+      throw ConfigError("config file '" + path + "': key '" + key + "' is given twice");
+    }
+    seen[key] = ln;
+    out.push_back({key, value, origin});
+  }
+  return out;
+}
+
+Config load_config(const std::string& path, const std::vector<std::string>& sets) {
+  std::vector<ConfigEntry> entries;
+  if (!path.empty()) entries = read_ini_file(path);
+  for (const auto& s : sets) entries.push_back(parse_set_argument(s));
+  return build_config(entries);
+}
+
+}  // namespace quadmc
