@@ -41,7 +41,8 @@ file(GLOB_RECURSE QUADMC_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/control/*.cpp
      ${CMAKE_SOURCE_DIR}/src/sim/*.cpp
      ${CMAKE_SOURCE_DIR}/src/study/*.cpp
-     ${CMAKE_SOURCE_DIR}/src/io/*.cpp)
+     ${CMAKE_SOURCE_DIR}/src/io/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/workflow/*.cpp)
 
 add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES})
 target_include_directories(quadmc_core PUBLIC

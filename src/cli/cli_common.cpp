@@ -1,18 +1,32 @@
 #include "cli_common.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
+#include <csignal>
 #include <iostream>
-#include <map>
-#include <sstream>
+
+#include "quadmc/io/h5.hpp"
+#include "quadmc/workflow/errors.hpp"
 
 
 namespace quadmc::cli {
+
+namespace {
+std::atomic<bool>* g_stop = nullptr;
+extern "C" void on_stop_signal(int) {
+  if (g_stop) g_stop->store(true);
+}
+}  // namespace
+
+StopOnSignal::StopOnSignal(std::atomic<bool>& flag) {
+  g_stop = &flag;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+StopOnSignal::~StopOnSignal() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  g_stop = nullptr;
+}
 
 std::string joined_command_line(int argc, char** argv) {
   std::string s;
@@ -25,26 +39,31 @@ std::string joined_command_line(int argc, char** argv) {
   return s;
 }
 
-bool file_exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
+int exit_code(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const CliError& c) {
+    return c.code;
+  } catch (const OutputError&) {
+    return kExitOutput;
+  } catch (const h5::Error&) {
+    return kExitOutput;
+  } catch (const Interrupted&) {
+    return kExitInterrupted;
+  } catch (...) {
+    return kExitInvalid;
+  }
 }
 
-void check_writable(const std::string& path) {
-  std::string dir = ".";
-  const auto slash = path.rfind('/');
-  if (slash != std::string::npos) dir = slash == 0 ? "/" : path.substr(0, slash);
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-    throw CliError{kExitOutput,
-                   "cannot write '" + path + "': directory '" + dir + "' does not exist"};
-  }
-  if (::access(dir.c_str(), W_OK) != 0) {
-    throw CliError{kExitOutput, "cannot write '" + path + "': directory '" + dir +
-                                    "' is not writable"};
-  }
-  if (file_exists(path) && ::access(path.c_str(), W_OK) != 0) {
-    throw CliError{kExitOutput, "cannot write '" + path + "': file is not writable"};
+std::string error_message(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const CliError& c) {
+    return c.message;
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+    return "";
   }
 }
 

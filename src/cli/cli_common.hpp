@@ -1,7 +1,8 @@
 #pragma once
-// Shared pieces of the quadmc subcommands: exit codes, config loading (the only place
-// that parses INI files, with Boost.Program_options), error reporting.
+// Shared pieces of the quadmc subcommands: exit codes and error reporting.
 
+#include <atomic>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -9,7 +10,7 @@
 
 namespace quadmc::cli {
 
-/// Exit codes (contract, DESIGN CLI section).
+/// Exit codes (contract; docs/design.md, "Command line").
 enum ExitCode : int {
   kExitOk = 0,
   kExitInvalid = 2,       ///< invalid command line or config
@@ -27,12 +28,21 @@ struct CliError {
 /// The command line as one string (for provenance).
 std::string joined_command_line(int argc, char** argv);
 
-/// Checks that `path` can be created (its directory exists and is writable) without
-/// leaving anything behind; throws CliError{kExitOutput}.
-void check_writable(const std::string& path);
+/// Exit code of an exception escaping a command: CliError its own, ConfigError (and any
+/// std::invalid_argument) 2, OutputError and h5::Error 3, Interrupted 130, others 2.
+int exit_code(const std::exception_ptr& e);
+/// Its message ("" for an unknown exception type).
+std::string error_message(const std::exception_ptr& e);
 
-/// True if a file exists at path.
-bool file_exists(const std::string& path);
+/// While alive, SIGINT and SIGTERM set `flag` (a session's stop flag); the default
+/// handlers come back at destruction.
+class StopOnSignal {
+ public:
+  explicit StopOnSignal(std::atomic<bool>& flag);
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+};
 
 /// Prints "quadmc <cmd>: error: msg" to stderr.
 void print_error(const std::string& cmd, const std::string& msg);

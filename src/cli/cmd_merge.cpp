@@ -1,216 +1,40 @@
-// quadmc merge: combine the shard files of one study into the full study file.
+// quadmc merge: combine the shard files of one study into the full study file
+// (workflow/merge.hpp does the work).
 
 #include <cstdio>
-#include <iostream>
-#include <map>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "quadmc/io/h5.hpp"
-#include "quadmc/io/study_writer.hpp"
-#include "quadmc/sim/simulate.hpp"
-#include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/merge.hpp"
 
 namespace quadmc::cli {
-
-namespace {
-
-struct Part {
-  std::string path, config, version, shard;
-  std::uint64_t seed{0}, n_samples{0}, index{0}, count{1}, begin{0}, end{0};
-  bool complete{false};
-  Throughput tp;
-};
-
-Part read_part(const std::string& path) {
-  Part p;
-  p.path = path;
-  try {
-    h5::File f = h5::File::open(path, false);
-    const H5::Group root = f.root();
-    if (!h5::has_attr(root, "shard_count") || !h5::has_attr(root, "config")) {
-      throw CliError{kExitInvalid, "'" + path + "' is not a quadmc study file"};
-    }
-    p.config = h5::get_attr_string(root, "config");
-    p.version = h5::get_attr_string(root, "quadmc_version");
-    p.seed = h5::get_attr_uint64(root, "seed");
-    p.n_samples = h5::get_attr_uint64(root, "n_samples");
-    p.index = h5::get_attr_uint64(root, "shard_index");
-    p.count = h5::get_attr_uint64(root, "shard_count");
-    p.begin = h5::get_attr_uint64(root, "shard_begin");
-    p.end = h5::get_attr_uint64(root, "shard_end");
-    std::int64_t c = 0;
-    root.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &c);
-    p.complete = c == 1;
-    p.tp.wall_time_s = h5::get_attr_double(root, "wall_time_s");
-    p.tp.cpu_time_s = h5::get_attr_double(root, "cpu_time_s");
-    p.tp.simulated_s = h5::get_attr_double(root, "simulated_s");
-    p.tp.sim_steps = h5::get_attr_uint64(root, "sim_steps");
-    p.tp.simulations = h5::get_attr_uint64(root, "simulations");
-  } catch (const h5::Error& e) {
-    throw CliError{kExitInvalid, e.what()};
-  }
-  p.shard = std::to_string(p.index) + "/" + std::to_string(p.count);
-  return p;
-}
-
-}  // namespace
 
 int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
   po::options_description desc(
       "usage: quadmc merge PART.h5... --out FILE [--force]\n"
       "\nCombines the shard files of one study (quadmc run --shard k/n) into the study "
-      "file\n"
-      "a single run would have written: checks that every part comes from the same\n"
-      "config, seed and quadmc version, is complete, and that the shards cover every "
-      "sample\n"
-      "exactly once (naming any missing or duplicated shard), then recomputes summaries "
-      "and\n"
-      "paired comparisons. A failed shard can be re-run alone and merged "
-      "again.\n\noptions");
-  std::vector<std::string> parts_paths;
-  std::string out;
-  bool force = false;
+      "file\na single run would have written: checks that every part comes from the "
+      "same\nconfig, seed and quadmc version, is complete, and that the shards cover "
+      "every sample\nexactly once (naming any missing or duplicated shard), then "
+      "recomputes summaries and\npaired comparisons. A failed shard can be re-run alone "
+      "and merged again.\n\noptions");
+  MergeRequest rq;
   desc.add_options()("help,h", "show this help")(
-      "out,o", po::value(&out), "merged output file")("force", po::bool_switch(&force),
-                                                      "overwrite FILE if it exists");
+      "out,o", po::value(&rq.out), "merged output file")(
+      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists");
   po::options_description hidden;
-  hidden.add_options()("parts", po::value(&parts_paths)->composing());
+  hidden.add_options()("parts", po::value(&rq.parts)->composing());
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"parts", -1}}, "merge", vm)) return kExitOk;
-  if (parts_paths.empty()) throw CliError{kExitInvalid, "no part files given"};
-  if (out.empty()) throw CliError{kExitInvalid, "--out FILE is required"};
-  for (const auto& p : parts_paths) {
-    if (p == out)
-      throw CliError{kExitInvalid, "--out '" + out + "' is also an input part"};
-    if (!file_exists(p)) throw CliError{kExitInvalid, "part '" + p + "' does not exist"};
-  }
-  if (file_exists(out) && !force) {
-    throw CliError{kExitOutput, "'" + out + "' exists; use --force to overwrite"};
-  }
-
-  std::vector<Part> parts;
-  for (const auto& p : parts_paths) parts.push_back(read_part(p));
-  const Part& first = parts.front();
-  for (const Part& p : parts) {
-    if (p.config != first.config) {
-      throw CliError{kExitInvalid, "'" + p.path + "' and '" + first.path +
-                                       "' come from different configs: " +
-                                       first_differing_line(first.config, p.config)};
-    }
-    if (p.seed != first.seed) {
-      throw CliError{kExitInvalid, "'" + p.path + "' has seed " + std::to_string(p.seed) +
-                                       ", '" + first.path + "' has " +
-                                       std::to_string(first.seed)};
-    }
-    if (p.version != first.version) {
-      throw CliError{kExitInvalid, "'" + p.path + "' was written by quadmc " + p.version +
-                                       ", '" + first.path + "' by " + first.version};
-    }
-    if (p.count != first.count) {
-      throw CliError{kExitInvalid, "'" + p.path + "' is shard " + p.shard + ", '" +
-                                       first.path + "' is shard " + first.shard +
-                                       ": different partitions"};
-    }
-    if (!p.complete) {
-      throw CliError{kExitInvalid,
-                     "'" + p.path + "' (shard " + p.shard +
-                         ") is incomplete; finish it with quadmc run STUDY.ini --shard " +
-                         p.shard + " --resume --out " + p.path};
-    }
-  }
-  std::map<std::uint64_t, const Part*> by_index;
-  for (const Part& p : parts) {
-    const auto [it, fresh] = by_index.emplace(p.index, &p);
-    if (!fresh) {
-      throw CliError{kExitInvalid, "shard " + p.shard + " given twice: '" +
-                                       it->second->path + "' and '" + p.path + "'"};
-    }
-  }
-  std::string missing;
-  for (std::uint64_t k = 0; k < first.count; ++k) {
-    if (by_index.count(k)) continue;
-    const Shard s = make_shard(k, first.count, first.n_samples);
-    missing += (missing.empty() ? "" : "; ") + s.label() + " (samples " +
-               std::to_string(s.begin) + ".." + std::to_string(s.end - 1) + ")";
-  }
-  if (!missing.empty()) throw CliError{kExitInvalid, "missing shards: " + missing};
-
-  // Rebuild the plan from the stored config; it generates the same samples.
-  StudyPlan plan;
-  try {
-    plan = make_plan(build_config(read_ini_text(first.config, first.path + ":config")));
-  } catch (const std::invalid_argument& e) {
-    throw CliError{kExitInvalid,
-                   "cannot rebuild the study from '" + first.path + "': " + e.what()};
-  }
-  const std::uint64_t N = plan.n_samples, P = plan.n_points();
-  StudyResults results;
-  results.reset(plan.variants.size(), P * N);
-  Throughput tp;
-  try {
-    for (const Part& part : parts) {
-      h5::File f = h5::File::open(part.path, false);
-      const H5::Group root = f.root();
-      for (std::size_t v = 0; v < plan.variants.size(); ++v) {
-        const H5::Group vg = root.openGroup("variants/" + plan.variants[v].name);
-        const auto st = h5::read_uint8(vg, "status");
-        const auto msg = h5::read_strings(vg, "messages");
-        VariantResults& vr = results.variants[v];
-        for (std::uint64_t p = 0; p < P; ++p) {
-          for (std::uint64_t i = part.begin; i < part.end; ++i) {
-            const std::uint64_t r = p * N + i;
-            if (st[r] == static_cast<std::uint8_t>(Status::kNotRun)) {
-              throw CliError{kExitInvalid, "'" + part.path + "' lacks sample " +
-                                               std::to_string(i) + " of variant " +
-                                               plan.variants[v].name};
-            }
-            vr.status[r] = st[r];
-            vr.messages[r] = msg[r];
-          }
-        }
-        for (int m = 0; m < kMetricCount; ++m) {
-          const Metric id = static_cast<Metric>(m);
-          if (!metric_applies(plan.config.scenario.plant, id)) continue;
-          const int w = metric_info(id).width, off = metric_offset(id);
-          const auto data =
-              h5::read_doubles(vg.openGroup("metrics"), metric_info(id).name);
-          for (std::uint64_t p = 0; p < P; ++p)
-            for (std::uint64_t i = part.begin; i < part.end; ++i)
-              for (int k = 0; k < w; ++k)
-                vr.metrics[(p * N + i) * kMetricSlots + off + k] =
-                    data[(p * N + i) * w + k];
-        }
-      }
-      tp.wall_time_s += part.tp.wall_time_s;
-      tp.cpu_time_s += part.tp.cpu_time_s;
-      tp.simulated_s += part.tp.simulated_s;
-      tp.sim_steps += part.tp.sim_steps;
-      tp.simulations += part.tp.simulations;
-    }
-    check_writable(out);
-    const SampleGenerator gen(plan);
-    // The merged file records the merge command but the parts' (identical) config text.
-    StudyWriter w = StudyWriter::create(
-        out, plan, gen, Provenance{joined_command_line(argc0, argv0), first.config});
-    w.write_block(results, 0, N);
-    for (const Part& part : parts) w.copy_traces_from(part.path);  // computed there
-    w.finish(results, tp, true);
-    std::string parts_list;
-    for (const auto& p : parts) parts_list += (parts_list.empty() ? "" : ",") + p.path;
-    w.set_root_attr("merged_from", parts_list);
-  } catch (const CliError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw CliError{kExitOutput, e.what()};
-  }
+  rq.command_line = joined_command_line(argc0, argv0);
+  const MergeReport r = merge_shards(rq);
   std::printf(
       "quadmc merge: %zu shards of %llu, %llu samples x %llu points x %zu variants -> "
       "%s\n",
-      parts.size(), static_cast<unsigned long long>(first.count),
-      static_cast<unsigned long long>(N), static_cast<unsigned long long>(P),
-      plan.variants.size(), out.c_str());
+      r.parts, static_cast<unsigned long long>(r.shard_count),
+      static_cast<unsigned long long>(r.n_samples),
+      static_cast<unsigned long long>(r.n_points), r.variants, r.out.c_str());
   return kExitOk;
 }
 

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/sim/plant_info.hpp"
+#include "quadmc/workflow/output_file.hpp"
 
 namespace quadmc::cli {
 
@@ -39,48 +40,10 @@ std::string rate_ci(const FailureStats& f) {
          fmt(f.ci.hi, "%.3f") + "]";
 }
 
-}  // namespace
-
-int cmd_summarize(int argc, char** argv) {
-  po::options_description desc(
-      "usage: quadmc summarize FILE.h5 [--metric M]... [--csv]\n"
-      "\nPer-variant table of a `quadmc run` file: samples ok, failure rate with its "
-      "Wilson\n"
-      "95% interval, median and p95 of the chosen metrics, and the paired difference to "
-      "the\n"
-      "reference variant (median with bootstrap 95% CI, win rate, Wilcoxon "
-      "p).\n\noptions");
-  std::string file;
-  std::vector<std::string> metrics;
-  bool csv = false;
-  desc.add_options()("help,h", "show this help")(
-      "metric,m", po::value(&metrics)->composing(),
-      "metric to show (repeatable; default pos_rms and pos_tail_max; gain_final etc. "
-      "expand to their _x/_y/_z columns)")("csv", po::bool_switch(&csv),
-                                           "comma-separated output for spreadsheets");
-  po::options_description hidden;
-  hidden.add_options()("file", po::value(&file));
-  po::variables_map vm;
-  if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
-    return kExitOk;
-  if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
-  if (!file_exists(file)) throw CliError{kExitInvalid, "'" + file + "' does not exist"};
-  StudyFileSummary s;
-  try {
-    s = read_study_summary(file);
-  } catch (const std::exception& e) {
-    throw CliError{kExitInvalid, e.what()};
-  }
-  if (!s.complete) {
-    throw CliError{kExitInvalid,
-                   "'" + file +
-                       "' is an incomplete study (interrupted or still running); "
-                       "finish it with quadmc run STUDY.ini --resume --out " +
-                       file};
-  }
-  // Resolve the metric columns.
-  const bool sweep = !s.sweep_names.empty();
-  const bool explicit_metrics = !metrics.empty();
+// Metric columns of the study's plant matching the --metric names (gain_final expands
+// to gain_final_x/_y/_z); default pos_rms and pos_tail_max.
+std::vector<std::string> resolve_columns(const StudyFileSummary& s,
+                                         std::vector<std::string> metrics) {
   if (metrics.empty()) metrics = {"pos_rms", "pos_tail_max"};
   const std::vector<MetricColumn> known = summary_columns(parse_plant(s.plant));
   std::vector<std::string> cols;
@@ -100,49 +63,59 @@ int cmd_summarize(int argc, char** argv) {
                                        s.plant + " (known: " + all_names + ")"};
     }
   }
-  const std::uint64_t P = s.n_points;
-  int lw = 0;  // width of the point-label column
-  for (std::uint64_t p = 0; p < P; ++p)
-    lw = std::max<int>(lw, static_cast<int>(s.point_label(p).size()));
+  return cols;
+}
 
-  if (csv) {
-    std::printf(
-        "variant,point,%smetric,n_ok,failure_rate,failure_ci_lo,failure_ci_hi,median,p95,"
-        "mean,diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p\n",
-        [&] {
-          static std::string h;
-          h.clear();
-          for (const auto& n : s.sweep_names) h += n + ",";
-          return h.c_str();
-        }());
-    for (std::size_t k = 0; k < s.variants.size(); ++k) {
-      const auto& v = s.v[k];
-      for (std::uint64_t p = 0; p < P; ++p) {
-        std::string pv;
-        for (std::size_t a = 0; a < s.sweep_names.size(); ++a) {
-          char b[32];
-          std::snprintf(b, sizeof b, "%.17g,", s.sweep_points[p][a]);
-          pv += b;
-        }
-        for (const auto& c : cols) {
-          const Summary* r = find_summary(v, p, c);
-          const PairedComparison* pc = find_cmp(v, p, c);
-          const PairedComparison z{};
-          const PairedComparison& q = pc ? *pc : z;
-          std::printf(
-              "%s,%llu,%s%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
-              "17g,"
-              "%.17g\n",
-              s.variants[k].c_str(), static_cast<unsigned long long>(p), pv.c_str(),
-              c.c_str(), r ? r->n : 0, v.failures[p].failure_rate, v.failures[p].ci.lo,
-              v.failures[p].ci.hi, r ? r->p50 : NAN, r ? r->p95 : NAN, r ? r->mean : NAN,
-              q.median_diff, q.ci_lo, q.ci_hi, q.win_rate, q.wilcoxon_p);
-        }
+// Width of the point-label column.
+int label_width(const StudyFileSummary& s) {
+  int lw = 0;
+  for (std::uint64_t p = 0; p < s.n_points; ++p)
+    lw = std::max<int>(lw, static_cast<int>(s.point_label(p).size()));
+  return lw;
+}
+
+// One CSV row per (variant, point, metric).
+void print_csv(const StudyFileSummary& s, const std::vector<std::string>& cols) {
+  const std::uint64_t P = s.n_points;
+  std::printf(
+      "variant,point,%smetric,n_ok,failure_rate,failure_ci_lo,failure_ci_hi,median,p95,"
+      "mean,diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p\n",
+      [&] {
+        static std::string h;
+        h.clear();
+        for (const auto& n : s.sweep_names) h += n + ",";
+        return h.c_str();
+      }());
+  for (std::size_t k = 0; k < s.variants.size(); ++k) {
+    const auto& v = s.v[k];
+    for (std::uint64_t p = 0; p < P; ++p) {
+      std::string pv;
+      for (std::size_t a = 0; a < s.sweep_names.size(); ++a) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.17g,", s.sweep_points[p][a]);
+        pv += b;
+      }
+      for (const auto& c : cols) {
+        const Summary* r = find_summary(v, p, c);
+        const PairedComparison* pc = find_cmp(v, p, c);
+        const PairedComparison z{};
+        const PairedComparison& q = pc ? *pc : z;
+        std::printf(
+            "%s,%llu,%s%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
+            "17g,"
+            "%.17g\n",
+            s.variants[k].c_str(), static_cast<unsigned long long>(p), pv.c_str(),
+            c.c_str(), r ? r->n : 0, v.failures[p].failure_rate, v.failures[p].ci.lo,
+            v.failures[p].ci.hi, r ? r->p50 : NAN, r ? r->p95 : NAN, r ? r->mean : NAN,
+            q.median_diff, q.ci_lo, q.ci_hi, q.win_rate, q.wilcoxon_p);
       }
     }
-    return kExitOk;
   }
+}
 
+void print_header(const StudyFileSummary& s) {
+  const std::uint64_t P = s.n_points;
+  const bool sweep = !s.sweep_names.empty();
   std::printf(
       "study %s: %llu samples (%s sampler, seed %llu)%s, plant %s, reference %s\n",
       s.name.c_str(), static_cast<unsigned long long>(s.n_samples), s.sampler.c_str(),
@@ -152,34 +125,42 @@ int cmd_summarize(int argc, char** argv) {
   std::printf("%llu simulations, %.3g closed-loop steps, wall %.1f s, CPU %.1f s\n\n",
               static_cast<unsigned long long>(s.simulations),
               static_cast<double>(s.sim_steps), s.wall_time_s, s.cpu_time_s);
+}
 
-  if (sweep && explicit_metrics) {
-    // Compact matrices: points x variants.
-    auto matrix = [&](const std::string& title, auto cell) {
-      std::printf("%s (rows: sweep points, columns: variants)\n", title.c_str());
-      std::printf("%-*s", std::max(lw, 5), "point");
-      for (const auto& n : s.variants) std::printf(" %22s", n.c_str());
+// Compact points x variants matrices of the failure rate and of each metric's median.
+void print_sweep_matrices(const StudyFileSummary& s, const std::vector<std::string>& cols) {
+  const std::uint64_t P = s.n_points;
+  const int lw = label_width(s);
+  // Compact matrices: points x variants.
+  auto matrix = [&](const std::string& title, auto cell) {
+    std::printf("%s (rows: sweep points, columns: variants)\n", title.c_str());
+    std::printf("%-*s", std::max(lw, 5), "point");
+    for (const auto& n : s.variants) std::printf(" %22s", n.c_str());
+    std::printf("\n");
+    for (std::uint64_t p = 0; p < P; ++p) {
+      std::printf("%-*s", std::max(lw, 5), s.point_label(p).c_str());
+      for (std::size_t k = 0; k < s.variants.size(); ++k)
+        std::printf(" %22s", cell(s.v[k], p).c_str());
       std::printf("\n");
-      for (std::uint64_t p = 0; p < P; ++p) {
-        std::printf("%-*s", std::max(lw, 5), s.point_label(p).c_str());
-        for (std::size_t k = 0; k < s.variants.size(); ++k)
-          std::printf(" %22s", cell(s.v[k], p).c_str());
-        std::printf("\n");
-      }
-      std::printf("\n");
-    };
-    matrix("failure rate [95% CI]",
-           [&](const auto& v, std::uint64_t p) { return rate_ci(v.failures[p]); });
-    for (const auto& c : cols) {
-      matrix("median " + c + " over successful samples",
-             [&](const auto& v, std::uint64_t p) {
-               const Summary* r = find_summary(v, p, c);
-               return r ? fmt(r->p50) : std::string("-");
-             });
     }
-    return kExitOk;
+    std::printf("\n");
+  };
+  matrix("failure rate [95% CI]",
+         [&](const auto& v, std::uint64_t p) { return rate_ci(v.failures[p]); });
+  for (const auto& c : cols) {
+    matrix("median " + c + " over successful samples",
+           [&](const auto& v, std::uint64_t p) {
+             const Summary* r = find_summary(v, p, c);
+             return r ? fmt(r->p50) : std::string("-");
+           });
   }
+}
 
+// The per-variant status table and, per metric, the summary and paired comparison.
+void print_tables(const StudyFileSummary& s, const std::vector<std::string>& cols) {
+  const std::uint64_t P = s.n_points;
+  const bool sweep = !s.sweep_names.empty();
+  const int lw = label_width(s);
   std::printf("%-14s %-*s %6s %6s %8s %10s %8s %9s %6s  %-22s\n", "variant", lw,
               sweep ? "point" : "", "runs", "ok", "diverged", "overturned", "singular",
               "nonfinite", "error", "failure rate [95% CI]");
@@ -221,6 +202,56 @@ int cmd_summarize(int argc, char** argv) {
                     r ? fmt(r->mean).c_str() : "-", diff.c_str(), win.c_str(),
                     pv.c_str());
       }
+    }
+  }
+}
+
+}  // namespace
+
+int cmd_summarize(int argc, char** argv) {
+  po::options_description desc(
+      "usage: quadmc summarize FILE.h5 [--metric M]... [--csv]\n"
+      "\nPer-variant table of a `quadmc run` file: samples ok, failure rate with its "
+      "Wilson\n95% interval, median and p95 of the chosen metrics, and the paired "
+      "difference to the\nreference variant (median with bootstrap 95% CI, win rate, "
+      "Wilcoxon p).\n\noptions");
+  std::string file;
+  std::vector<std::string> metrics;
+  bool csv = false;
+  desc.add_options()("help,h", "show this help")(
+      "metric,m", po::value(&metrics)->composing(),
+      "metric to show (repeatable; default pos_rms and pos_tail_max; gain_final etc. "
+      "expand to their _x/_y/_z columns)")("csv", po::bool_switch(&csv),
+                                           "comma-separated output for spreadsheets");
+  po::options_description hidden;
+  hidden.add_options()("file", po::value(&file));
+  po::variables_map vm;
+  if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
+    return kExitOk;
+  if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
+  if (!file_exists(file)) throw CliError{kExitInvalid, "'" + file + "' does not exist"};
+  StudyFileSummary s;
+  try {
+    s = read_study_summary(file);
+  } catch (const std::exception& e) {
+    throw CliError{kExitInvalid, e.what()};
+  }
+  if (!s.complete) {
+    throw CliError{kExitInvalid, "'" + file +
+                                     "' is an incomplete study (interrupted or still "
+                                     "running); finish it with quadmc run STUDY.ini "
+                                     "--resume --out " +
+                                     file};
+  }
+  const std::vector<std::string> cols = resolve_columns(s, metrics);
+  if (csv) {
+    print_csv(s, cols);
+  } else {
+    print_header(s);
+    if (!s.sweep_names.empty() && !metrics.empty()) {
+      print_sweep_matrices(s, cols);
+    } else {
+      print_tables(s, cols);
     }
   }
   return kExitOk;

@@ -75,12 +75,12 @@ int dispatch(int argc, char** argv) {
     if (cmd == "summarize") return cmd_summarize(sub_argc, sub_argv);
     if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
     if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
-  } catch (const CliError& e) {
-    if (mpi::rank() == 0) print_error(cmd, e.message);  // every rank fails alike
-    return e.code;
-  } catch (const std::exception& e) {
-    if (mpi::rank() == 0) print_error(cmd, e.what());
-    return kExitInvalid;
+  } catch (...) {
+    // Every rank fails alike; rank 0 alone says why.
+    const std::exception_ptr e = std::current_exception();
+    const std::string msg = error_message(e);
+    if (mpi::rank() == 0 && !msg.empty()) print_error(cmd, msg);
+    return exit_code(e);
   }
   std::cerr << "quadmc: unknown command '" << cmd << "'\n\n" << kUsage;
   return kExitInvalid;

@@ -1,5 +1,6 @@
 #include "mpi_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstdio>
@@ -240,29 +241,31 @@ void broadcast(int& value) {
 #endif
 }
 
-double reduce_sum(double v) {
-#ifdef QUADMC_HAVE_MPI
-  if (!g_started) return v;
-  double s = 0.0;
-  MPI_Reduce(&v, &s, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
-  return s;
-#else
-  return v;
-#endif
+void Agreement::broadcast() {
+  mpi::broadcast(code_);
+  if (code_ == 0) return;
+  if (error_) std::rethrow_exception(error_);
+  throw CliError{code_, ""};
 }
 
-bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
-                const Shard& shard, std::uint64_t block_samples, StudyResults& results,
-                StudyWriter& writer, const std::atomic<bool>* cancel,
-                const std::function<void(std::uint64_t, std::uint64_t)>& progress,
-                Totals& totals) {
+void Agreement::release_workers() {
+  if (distributed()) barrier();
+  if (error_) std::rethrow_exception(error_);
+}
+
+bool Distributor::run(const StudyPlan& plan, const SampleGenerator& gen, int threads,
+                      const Shard& shard, std::uint64_t block_samples,
+                      const StudyResults& results, const BlockSink& sink,
+                      const std::atomic<bool>* cancel) {
 #ifdef QUADMC_HAVE_MPI
   const std::uint64_t N = plan.n_samples, P = plan.n_points();
   const std::size_t V = plan.variants.size();
   const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
   const std::uint64_t first = shard.active() ? shard.begin : 0;
   const std::uint64_t last = shard.active() ? shard.end : N;
-  const std::uint64_t B = std::max<std::uint64_t>(1, block_samples);
+  // Several blocks per rank so the dynamic hand-out balances the load.
+  const std::uint64_t B = std::clamp<std::uint64_t>(
+      (last - first) / (8 * static_cast<std::uint64_t>(size())), 1, block_samples);
   // The work: every block with a not-yet-run item and its item flags, prepared up front
   // so that handing a block out never reads `results` while it is being updated.
   struct Block {
@@ -270,7 +273,6 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
     std::vector<std::vector<std::uint8_t>> todo;
   };
   std::deque<Block> queue;
-  std::uint64_t total = 0, done = 0;
   for (std::uint64_t i0 = first; i0 < last; i0 += B) {
     Block blk{i0, std::min(last, i0 + B), {}};
     const std::uint64_t nb = blk.i1 - blk.i0;
@@ -284,7 +286,6 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
             ++n;
           }
     if (n > 0) queue.push_back(std::move(blk));
-    total += n;
   }
   auto stopped = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
   std::mutex mu;  // guards queue and local_done
@@ -315,17 +316,9 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
     }
     local_running.store(false);
   });
-  auto store = [&](BlockResults& b, double cpu) {
-    store_block(b, N, results);
-    for (auto& [row, per_variant] : b.traces) writer.write_traces(row, per_variant);
-    writer.write_block(results, b.i0, b.i1);
-    totals.simulations += b.rows.simulations;
-    totals.sim_steps += b.rows.sim_steps;
-    totals.simulated_s += b.rows.simulated_s;
-    totals.cpu_s += cpu;  // CPU time of a remote rank (0 for rank 0's own blocks)
-    done += b.rows.simulations;
-    if (progress) progress(done, total);
-  };
+  // The session stores the block in `results` and writes it (CPU time of a remote rank;
+  // 0 for rank 0's own blocks, which the session measures with the whole process).
+  auto store = [&](BlockResults& b, double cpu) { sink(b, cpu); };
   int workers = size() - 1;
   std::vector<char> buf;
   auto send_next = [&](int dest) {
@@ -428,7 +421,7 @@ bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
   return true;
 #else
   (void)plan, (void)gen, (void)threads, (void)shard, (void)block_samples, (void)results,
-      (void)writer, (void)cancel, (void)progress, (void)totals;
+      (void)sink, (void)cancel;
   (void)put_block, (void)get_block, (void)cpu_seconds;
   return false;
 #endif

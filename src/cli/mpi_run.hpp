@@ -8,10 +8,11 @@
 #include <cstdint>
 #include <functional>
 
-#include "quadmc/io/study_writer.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
+#include "cli_common.hpp"
+#include "quadmc/workflow/study_session.hpp"
 
 namespace quadmc::cli::mpi {
 
@@ -30,26 +31,42 @@ inline bool distributed() { return size() > 1; }
 void barrier();
 /// Broadcasts an int from rank 0 to every rank.
 void broadcast(int& value);
-/// Sums a double / uint64 over the ranks onto rank 0.
-double reduce_sum(double v);
 
-/// Work done by the distributed run, counted over all ranks.
-struct Totals {
-  std::uint64_t simulations{0}, sim_steps{0};
-  double simulated_s{0.0};
-  double cpu_s{0.0};  ///< CPU seconds of the worker ranks (rank 0 measures its own)
+/// A step done on rank 0 whose failure every rank must learn (creating the output
+/// file, finishing it). run() keeps the exception; broadcast() tells every rank and
+/// rethrows it on rank 0 (a worker throws CliError with the same code and no message,
+/// which only rank 0 prints); release_workers() lets waiting workers exit (a barrier)
+/// before rethrowing, so no rank exits before rank 0 has finished the file.
+class Agreement {
+ public:
+  template <class F>
+  void run(F&& f) {
+    try {
+      f();
+    } catch (...) {
+      error_ = std::current_exception();
+      code_ = exit_code(error_);
+    }
+  }
+  void broadcast();
+  void release_workers();
+
+ private:
+  std::exception_ptr error_;
+  int code_{0};
 };
-
-/// Rank 0: hands out every not-yet-run block of [shard.begin, shard.end) to the workers
-/// on request and computes blocks itself on a second thread (with `threads` OpenMP
-/// threads); stores each finished block in `results` and writes it with `writer` (only
-/// this thread calls MPI and HDF5). Stops handing out work once *cancel is set. Returns
-/// true when every item ran.
-bool run_master(const StudyPlan& plan, const SampleGenerator& gen, int threads,
-                const Shard& shard, std::uint64_t block_samples, StudyResults& results,
-                StudyWriter& writer, const std::atomic<bool>* cancel,
-                const std::function<void(std::uint64_t, std::uint64_t)>& progress,
-                Totals& totals);
+/// Rank 0's side of an MPI run: hands out every not-yet-run block of the shard to the
+/// workers on request and computes blocks itself on a second thread (with the session's
+/// OpenMP threads); every finished block goes to the session's sink on this (main)
+/// thread, the only one that calls MPI and HDF5. Stops handing out work once *stop is
+/// set. Blocks with traced samples stay on rank 0, so time series never travel.
+class Distributor : public StudyDistributor {
+ public:
+  int ranks() const override { return size(); }
+  bool run(const StudyPlan& plan, const SampleGenerator& gen, int threads,
+           const Shard& shard, std::uint64_t block_samples, const StudyResults& done,
+           const BlockSink& sink, const std::atomic<bool>* stop) override;
+};
 
 /// Ranks > 0: runs the blocks rank 0 sends until told to stop.
 void run_worker(const StudyPlan& plan, const SampleGenerator& gen, int threads,

@@ -20,20 +20,24 @@ void StudyResults::reset(std::size_t n_variants, std::uint64_t rows) {
   }
 }
 
+SimulationResult simulate_sampled(const Scenario& sc, const Variant& v, Trace* trace) {
+  try {
+    sc.validate();
+  } catch (const std::invalid_argument& e) {
+    SimulationResult r;
+    r.status = Status::kError;
+    r.message = std::string("sampled scenario invalid: ") + e.what();
+    r.metrics.fill(NAN);
+    return r;
+  }
+  return simulate(sc, v, trace);
+}
+
 SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
                             const Variant& v, Trace* trace) {
   SimulationResult r;
   try {
-    const Scenario sc = gen.scenario(i, p);
-    try {
-      sc.validate();
-    } catch (const std::invalid_argument& e) {
-      r.status = Status::kError;
-      r.message = std::string("sampled scenario invalid: ") + e.what();
-      r.metrics.fill(NAN);
-      return r;
-    }
-    return simulate(sc, v, trace);
+    return simulate_sampled(gen.scenario(i, p), v, trace);
   } catch (const std::exception& e) {
     r.status = Status::kError;
     r.message = e.what();

@@ -91,8 +91,11 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt);
 
-/// Runs sample i of sweep point p with variant v exactly as run_study does (used by
-/// `simulate --sample`).
+/// Simulates a sampled scenario as a study does: a scenario that violates a constraint
+/// (e.g. a negative sampled mass) gives status error with the reason, else simulate().
+SimulationResult simulate_sampled(const Scenario& sc, const Variant& v, Trace* trace);
+
+/// Runs sample i of sweep point p with variant v exactly as run_study does.
 SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
                             const Variant& v, Trace* trace);
 

@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// The study workflow as a library (docs/design.md, "Study session"): build the plan,
+/// create or resume the output file (or one shard of it), run the remaining (sample,
+/// variant) items block by block in this process or through a distributor (MPI), and
+/// finish the file with its summaries. Every front end drives a study through a
+/// StudySession: the CLI (`quadmc run`) only parses options and prints.
+///
+///   StudySession s(request);      // plan; throws ConfigError; touches no file
+///   s.open();                     // create / resume the file; ConfigError, OutputError
+///   s.run();                      // or s.run(distributor); polls s.stop_flag()
+///   StudyReport r = s.finish();   // summaries when complete; OutputError
+///
+/// Single-threaded use of one session (its simulations run on OpenMP threads).
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quadmc/io/study_writer.hpp"
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/shard.hpp"
+#include "quadmc/study/study_plan.hpp"
+
+namespace quadmc {
+
+/// What a front end asks for (the options of `quadmc run`).
+struct StudyRequest {
+  std::string config;                 ///< STUDY.ini
+  std::vector<std::string> sets;      ///< `section.key=value` overrides, in order
+  std::optional<long> samples;        ///< overrides study.samples (>= 1)
+  std::optional<std::string> seed;    ///< overrides study.seed
+  /// Output file; empty: results/<study.name>[.shard-k-of-n].h5.
+  std::string out;
+  /// kCreate refuses an existing file, kResume finishes one, kForce overwrites one.
+  enum class Mode { kCreate, kResume, kForce } mode{Mode::kCreate};
+  std::string shard;              ///< "k/n" (job arrays) or empty
+  int threads{0};                 ///< OpenMP threads, >= 1; 0: all cores
+  std::uint64_t stop_after{0};    ///< testing aid: stop after this many simulations
+  std::string command_line;       ///< provenance (root attribute command_line)
+};
+
+/// What one invocation did.
+struct StudyReport {
+  std::string out;             ///< the study file
+  bool complete{false};        ///< every item of the (shard's) samples ran
+  Throughput throughput;       ///< this invocation, every rank
+  std::uint64_t not_run{0};    ///< items left when not complete
+  std::uint64_t errors{0};     ///< simulations with status error
+  int threads{1};              ///< OpenMP threads per rank
+  int ranks{1};                ///< MPI ranks (1 without a distributor)
+  /// The one-line throughput summary ("quadmc run: N simulations, ... -> FILE").
+  std::string brief() const;
+};
+
+/// Called with each finished block and the CPU seconds it cost on another rank (0 for
+/// work done in this process); on the session's thread.
+using BlockSink = std::function<void(BlockResults&, double remote_cpu_s)>;
+
+/// Distribution of a study's blocks over processes (the MPI master of the CLI).
+class StudyDistributor {
+ public:
+  virtual ~StudyDistributor() = default;
+  /// Number of processes taking part.
+  virtual int ranks() const = 0;
+  /// Runs every not-yet-run item (per `done`) of the shard's samples in blocks of at most
+  /// `block_samples` samples and hands each finished block to `sink` on the calling
+  /// thread; hands out no more work once *stop is set. Returns true when every item
+  /// ran. Throws std::runtime_error when a block cannot be stored.
+  virtual bool run(const StudyPlan& plan, const SampleGenerator& gen, int threads,
+                   const Shard& shard, std::uint64_t block_samples,
+                   const StudyResults& done, const BlockSink& sink,
+                   const std::atomic<bool>* stop) = 0;
+};
+
+/// One study run (see the file comment).
+class StudySession {
+ public:
+  /// Builds the plan from the request. Throws ConfigError naming the key and the value
+  /// for invalid input; creates no file.
+  explicit StudySession(const StudyRequest& request);
+  ~StudySession();
+  StudySession(const StudySession&) = delete;  ///< holds a file and a stop flag
+  StudySession& operator=(const StudySession&) = delete;
+
+  const StudyPlan& plan() const { return *plan_; }
+  const SampleGenerator& generator() const { return *gen_; }
+  /// Non-fatal problems of the config (e.g. a value a [sample] entry replaces).
+  const std::vector<std::string>& warnings() const { return plan_->warnings; }
+  const std::string& output() const { return out_; }
+  const Shard& shard() const { return shard_; }
+  int threads() const { return threads_; }
+
+  /// Called from the session's thread at most every ~0.2 s: (done, total) simulations.
+  void set_progress(std::function<void(std::uint64_t, std::uint64_t)> f) {
+    progress_ = std::move(f);
+  }
+  /// Setting this flag (a signal handler may) stops the run after the simulations in
+  /// flight; their results are written and the file stays resumable.
+  std::atomic<bool>& stop_flag() { return stop_; }
+
+  /// Creates the output file (or resumes it). Throws ConfigError for a --resume that
+  /// does not fit the file (message names the difference) and OutputError when the file
+  /// exists without kResume/kForce or cannot be written. Leaves a refused file untouched.
+  void open();
+  /// Runs the remaining items in this process (OpenMP), writing every block. Returns
+  /// true when complete, false when stopped.
+  bool run();
+  /// Runs them through a distributor (MPI), this process writing every block.
+  bool run(StudyDistributor& distributor);
+  /// Adds this invocation's throughput to the file, writes the summaries, failures and
+  /// comparisons when complete, and reports. Throws OutputError when a block or the
+  /// summaries could not be written.
+  StudyReport finish();
+
+ private:
+  void start_clock();
+  void write_block(const std::map<std::uint64_t, std::vector<Trace>>& traces,
+                   std::uint64_t i0, std::uint64_t i1);
+  std::uint64_t remaining() const;
+
+  StudyRequest request_;
+  std::unique_ptr<StudyPlan> plan_;
+  std::unique_ptr<SampleGenerator> gen_;
+  Shard shard_;
+  std::string out_;
+  int threads_{1};
+  int ranks_{1};
+  std::optional<StudyWriter> writer_;
+  StudyResults results_;
+  std::function<void(std::uint64_t, std::uint64_t)> progress_;
+  std::atomic<bool> stop_{false};
+  bool complete_{false};
+  std::string write_error_;
+  double wall0_{0.0}, cpu0_{0.0}, remote_cpu_{0.0};
+};
+
+/// CPU seconds of this process (all threads).
+double process_cpu_seconds();
+
+}  // namespace quadmc

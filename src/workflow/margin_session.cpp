@@ -1,0 +1,211 @@
+#include "quadmc/workflow/margin_session.hpp"
+
+#include <omp.h>
+
+#include <cstdio>
+
+#include "quadmc/io/h5.hpp"
+#include "quadmc/io/provenance.hpp"
+#include "quadmc/study/config_file.hpp"
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/study_summary.hpp"
+#include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
+
+namespace quadmc {
+
+namespace {
+
+std::string g4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// Sets every element the key addresses (one element, or all three of a list key).
+void set_all(Scenario& sc, const ParamRef& ref, double x) {
+  if (ref.element >= 0 || ref.def->kind == ParamKind::kReal) {
+    set_param_value(sc, ref, std::max(ref.element, 0), x);
+  } else {
+    for (int e = 0; e < 3; ++e) set_param_value(sc, ref, e, x);
+  }
+}
+
+}  // namespace
+
+MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
+  const std::string& key = rq.parameter;
+  if (key.empty()) throw ConfigError("--parameter KEY is required");
+  if (rq.range.empty()) throw ConfigError("--range LO,HI is required");
+  if (rq.criterion.empty()) throw ConfigError("--criterion EXPR is required");
+  std::vector<std::string> sets = rq.sets;
+  if (rq.samples) {
+    if (*rq.samples < 1)
+      throw ConfigError("--samples " + std::to_string(*rq.samples) + " must be >= 1");
+    sets.push_back("study.samples=" + std::to_string(*rq.samples));
+  }
+  if (rq.threads < 0 || rq.threads > 1024)
+    throw ConfigError("--threads " + std::to_string(rq.threads) + " must be in [1, 1024]");
+  threads_ = rq.threads > 0 ? rq.threads : omp_get_num_procs();
+  try {
+    plan_ = make_plan(load_config(rq.config, sets));
+    if (plan_.sweep.active()) {
+      throw ConfigError(
+          "margin varies --parameter itself: remove the [sweep] section from '" +
+          rq.config + "'");
+    }
+    const auto r = find_param(key);
+    if (!r) {
+      const std::string s = nearest(key, all_param_spellings());
+      throw ConfigError("--parameter '" + key + "' is not a config key" +
+                        (s.empty() ? "" : "; did you mean '" + s + "'?"));
+    }
+    if (!r->def->numeric()) throw ConfigError("--parameter '" + key + "' is not numeric");
+    param_ = *r;
+    const auto parts = split_list(rq.range);
+    if (parts.size() != 2) throw ConfigError("--range '" + rq.range + "' must be LO,HI");
+    lo_ = parse_real("--range", parts[0]);
+    hi_ = parse_real("--range", parts[1]);
+    if (!(lo_ < hi_)) throw ConfigError("--range '" + rq.range + "': LO must be below HI");
+    if (rq.tol && !(*rq.tol > 0.0)) throw ConfigError("--tol " + g4(*rq.tol) + " must be > 0");
+    tol_ = rq.tol ? *rq.tol : (hi_ - lo_) / 64.0;
+    criterion_ = parse_criterion(rq.criterion, plan_.config.scenario.plant);
+    for (const SampledParam& sp : plan_.params) {
+      if (params_overlap(*sp.ref.def,
+                         sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element,
+                         *param_.def, param_.element) &&
+          !sp.dist.is_scale()) {
+        throw ConfigError("'sample." + sp.name + "' overrides --parameter " + key +
+                          "; sample it only with a scale_* distribution");
+      }
+    }
+    // Both range ends must give a valid scenario.
+    for (double x : {lo_, hi_}) {
+      Scenario sc = plan_.config.scenario;
+      set_all(sc, param_, x);
+      try {
+        sc.validate();
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError("--range end " + g4(x) + " for " + key +
+                          " is invalid: " + e.what());
+      }
+    }
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  out_ = rq.out;
+}
+
+void MarginSession::check_output() {
+  if (out_.empty()) out_ = default_output_path(plan_.config.study.name + "_margin");
+  if (file_exists(out_) && !request_.force)
+    throw OutputError("'" + out_ + "' exists; use --force to overwrite");
+  check_writable(out_);
+}
+
+MarginEvaluation MarginSession::evaluate(const StudyPlan& one, double x) {
+  StudyPlan ep = one;
+  ep.sweep = SweepPlan{};
+  ep.sweep.axes.push_back({param_, param_.name(), {x}});
+  ep.sweep.points = {{x}};
+  const SampleGenerator gen(ep);
+  const std::uint64_t N = plan_.n_samples;
+  StudyResults r;
+  r.reset(1, N);
+  RunnerOptions opt;
+  opt.threads = threads_;
+  opt.cancel = &stop_;
+  if (!run_study(ep, gen, r, opt)) throw Interrupted("interrupted");
+  simulations_ += r.simulations;
+  MarginEvaluation e;
+  e.value = x;
+  const auto& vr = r.variants[0];
+  e.statistic = criterion_statistic(criterion_, plan_.config.scenario.plant,
+                                    vr.status.data(), vr.metrics.data(), N);
+  e.holds = criterion_.holds(e.statistic);
+  const FailureStats f = failure_stats(vr.status.data(), N);
+  e.n_run = f.n_run;
+  e.n_failed = f.n_run - f.counts[0];
+  e.failure_ci = f.ci;
+  return e;
+}
+
+std::vector<MarginResult> MarginSession::run() {
+  std::vector<MarginResult> results;
+  for (const Variant& v : plan_.variants) {
+    StudyPlan one = plan_;
+    one.variants = {v};
+    one.reference = 0;
+    one.config.study.traces = 0;
+    results.push_back(bisect_margin(
+        [&](double x) {
+          const MarginEvaluation e = evaluate(one, x);
+          if (on_evaluation_) on_evaluation_(v.name, e);
+          return e;
+        },
+        lo_, hi_, tol_));
+  }
+  return results;
+}
+
+void MarginSession::write(const std::vector<MarginResult>& results) const {
+  try {
+    const std::string tmp = out_ + ".partial";
+    {
+      h5::File f = h5::File::create(tmp);
+      H5::Group root = f.root();
+      write_provenance(root,
+                       Provenance{request_.command_line, plan_.config.resolved_ini()});
+      h5::set_attr(root, "study_name", plan_.config.study.name);
+      h5::set_attr(root, "parameter", param_.name());
+      h5::set_attr(root, "range_lo", lo_);
+      h5::set_attr(root, "range_hi", hi_);
+      h5::set_attr(root, "tol", tol_);
+      h5::set_attr(root, "criterion", criterion_.text);
+      h5::set_attr(root, "n_samples", static_cast<std::uint64_t>(plan_.n_samples));
+      h5::set_attr(root, "simulations", simulations_);
+      std::string vn;
+      for (const auto& v : plan_.variants) vn += (vn.empty() ? "" : ",") + v.name;
+      h5::set_attr(root, "variants", vn);
+      for (std::size_t v = 0; v < results.size(); ++v) {
+        const MarginResult& m = results[v];
+        const bool found = m.outcome == MarginResult::Outcome::kFound;
+        H5::Group g = h5::ensure_group(root, "margin/" + plan_.variants[v].name);
+        h5::set_attr(g, "outcome", std::string(m.outcome_name()));
+        h5::set_attr(g, "margin", m.margin);
+        h5::set_attr(g, "bracket_lo", found ? m.lo.value : NAN);
+        h5::set_attr(g, "bracket_hi", found ? m.hi.value : NAN);
+        std::vector<double> val, stat, rate, clo, chi;
+        std::vector<std::uint8_t> holds;
+        std::vector<std::uint64_t> nrun;
+        for (const auto& e : m.evaluations) {
+          val.push_back(e.value);
+          stat.push_back(e.statistic);
+          holds.push_back(e.holds ? 1 : 0);
+          rate.push_back(e.failure_rate());
+          clo.push_back(e.failure_ci.lo);
+          chi.push_back(e.failure_ci.hi);
+          nrun.push_back(e.n_run);
+        }
+        h5::write_doubles(g, "value", val);
+        h5::write_doubles(g, "statistic", stat);
+        h5::write_uint8(g, "holds", holds);
+        h5::write_doubles(g, "failure_rate", rate);
+        h5::write_doubles(g, "failure_ci_lo", clo);
+        h5::write_doubles(g, "failure_ci_hi", chi);
+        h5::write_uint64(g, "n_run", nrun);
+      }
+      f.flush();
+    }
+    if (std::rename(tmp.c_str(), out_.c_str()) != 0)
+      throw OutputError("cannot rename " + tmp);
+  } catch (const OutputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw OutputError(e.what());
+  }
+}
+
+}  // namespace quadmc

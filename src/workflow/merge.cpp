@@ -1,0 +1,187 @@
+#include "quadmc/workflow/merge.hpp"
+
+#include <map>
+
+#include "quadmc/io/h5.hpp"
+#include "quadmc/io/study_writer.hpp"
+#include "quadmc/sim/plant_info.hpp"
+#include "quadmc/study/config_file.hpp"
+#include "quadmc/study/parameters.hpp"
+#include "quadmc/study/shard.hpp"
+#include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
+
+namespace quadmc {
+
+namespace {
+
+// The root attributes of one shard file.
+struct Part {
+  std::string path, config, version, shard;
+  std::uint64_t seed{0}, n_samples{0}, index{0}, count{1}, begin{0}, end{0};
+  bool complete{false};
+  Throughput tp;
+};
+
+Part read_part(const std::string& path) {
+  Part p;
+  p.path = path;
+  try {
+    h5::File f = h5::File::open(path, false);
+    const H5::Group root = f.root();
+    if (!h5::has_attr(root, "shard_count") || !h5::has_attr(root, "config"))
+      throw ConfigError("'" + path + "' is not a quadmc study file");
+    p.config = h5::get_attr_string(root, "config");
+    p.version = h5::get_attr_string(root, "quadmc_version");
+    p.seed = h5::get_attr_uint64(root, "seed");
+    p.n_samples = h5::get_attr_uint64(root, "n_samples");
+    p.index = h5::get_attr_uint64(root, "shard_index");
+    p.count = h5::get_attr_uint64(root, "shard_count");
+    p.begin = h5::get_attr_uint64(root, "shard_begin");
+    p.end = h5::get_attr_uint64(root, "shard_end");
+    std::int64_t c = 0;
+    root.openAttribute("complete").read(H5::PredType::NATIVE_INT64, &c);
+    p.complete = c == 1;
+    p.tp.wall_time_s = h5::get_attr_double(root, "wall_time_s");
+    p.tp.cpu_time_s = h5::get_attr_double(root, "cpu_time_s");
+    p.tp.simulated_s = h5::get_attr_double(root, "simulated_s");
+    p.tp.sim_steps = h5::get_attr_uint64(root, "sim_steps");
+    p.tp.simulations = h5::get_attr_uint64(root, "simulations");
+  } catch (const h5::Error& e) {
+    throw ConfigError(e.what());
+  }
+  p.shard = std::to_string(p.index) + "/" + std::to_string(p.count);
+  return p;
+}
+
+// Refuses parts that do not form one complete study.
+void check_parts(const std::vector<Part>& parts) {
+  const Part& first = parts.front();
+  for (const Part& p : parts) {
+    if (p.config != first.config)
+      throw ConfigError("'" + p.path + "' and '" + first.path +
+                        "' come from different configs: " +
+                        first_differing_line(first.config, p.config));
+    if (p.seed != first.seed)
+      throw ConfigError("'" + p.path + "' has seed " + std::to_string(p.seed) + ", '" +
+                        first.path + "' has " + std::to_string(first.seed));
+    if (p.version != first.version)
+      throw ConfigError("'" + p.path + "' was written by quadmc " + p.version + ", '" +
+                        first.path + "' by " + first.version);
+    if (p.count != first.count)
+      throw ConfigError("'" + p.path + "' is shard " + p.shard + ", '" + first.path +
+                        "' is shard " + first.shard + ": different partitions");
+    if (!p.complete)
+      throw ConfigError("'" + p.path + "' (shard " + p.shard +
+                        ") is incomplete; finish it with quadmc run STUDY.ini --shard " +
+                        p.shard + " --resume --out " + p.path);
+  }
+  std::map<std::uint64_t, const Part*> by_index;
+  for (const Part& p : parts) {
+    const auto [it, fresh] = by_index.emplace(p.index, &p);
+    if (!fresh)
+      throw ConfigError("shard " + p.shard + " given twice: '" + it->second->path +
+                        "' and '" + p.path + "'");
+  }
+  std::string missing;
+  for (std::uint64_t k = 0; k < first.count; ++k) {
+    if (by_index.count(k)) continue;
+    const Shard s = make_shard(k, first.count, first.n_samples);
+    missing += (missing.empty() ? "" : "; ") + s.label() + " (samples " +
+               std::to_string(s.begin) + ".." + std::to_string(s.end - 1) + ")";
+  }
+  if (!missing.empty()) throw ConfigError("missing shards: " + missing);
+}
+
+// Reads the rows of one part (its samples, every point) into `results`.
+void read_rows(const Part& part, const StudyPlan& plan, StudyResults& results) {
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  h5::File f = h5::File::open(part.path, false);
+  const H5::Group root = f.root();
+  for (std::size_t v = 0; v < plan.variants.size(); ++v) {
+    const H5::Group vg = root.openGroup("variants/" + plan.variants[v].name);
+    const auto st = h5::read_uint8(vg, "status");
+    const auto msg = h5::read_strings(vg, "messages");
+    VariantResults& vr = results.variants[v];
+    for (std::uint64_t p = 0; p < P; ++p) {
+      for (std::uint64_t i = part.begin; i < part.end; ++i) {
+        const std::uint64_t r = p * N + i;
+        if (st[r] == static_cast<std::uint8_t>(Status::kNotRun))
+          throw ConfigError("'" + part.path + "' lacks sample " + std::to_string(i) +
+                            " of variant " + plan.variants[v].name);
+        vr.status[r] = st[r];
+        vr.messages[r] = msg[r];
+      }
+    }
+    for (int m = 0; m < kMetricCount; ++m) {
+      const Metric id = static_cast<Metric>(m);
+      if (!metric_applies(plan.config.scenario.plant, id)) continue;
+      const int w = metric_info(id).width, off = metric_offset(id);
+      const auto data = h5::read_doubles(vg.openGroup("metrics"), metric_info(id).name);
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = part.begin; i < part.end; ++i)
+          for (int k = 0; k < w; ++k)
+            vr.metrics[(p * N + i) * kMetricSlots + off + k] = data[(p * N + i) * w + k];
+    }
+  }
+}
+
+}  // namespace
+
+MergeReport merge_shards(const MergeRequest& rq) {
+  if (rq.parts.empty()) throw ConfigError("no part files given");
+  if (rq.out.empty()) throw ConfigError("--out FILE is required");
+  for (const auto& p : rq.parts) {
+    if (p == rq.out) throw ConfigError("--out '" + rq.out + "' is also an input part");
+    if (!file_exists(p)) throw ConfigError("part '" + p + "' does not exist");
+  }
+  if (file_exists(rq.out) && !rq.force)
+    throw OutputError("'" + rq.out + "' exists; use --force to overwrite");
+
+  std::vector<Part> parts;
+  for (const auto& p : rq.parts) parts.push_back(read_part(p));
+  check_parts(parts);
+  const Part& first = parts.front();
+  // Rebuild the plan from the stored config; it generates the same samples.
+  StudyPlan plan;
+  try {
+    plan = make_plan(build_config(read_ini_text(first.config, first.path + ":config")));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("cannot rebuild the study from '" + first.path + "': " + e.what());
+  }
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  StudyResults results;
+  results.reset(plan.variants.size(), P * N);
+  Throughput tp;
+  try {
+    for (const Part& part : parts) {
+      read_rows(part, plan, results);
+      tp.wall_time_s += part.tp.wall_time_s;
+      tp.cpu_time_s += part.tp.cpu_time_s;
+      tp.simulated_s += part.tp.simulated_s;
+      tp.sim_steps += part.tp.sim_steps;
+      tp.simulations += part.tp.simulations;
+    }
+    check_writable(rq.out);
+    const SampleGenerator gen(plan);
+    // The merged file records the merge command but the parts' (identical) config text.
+    StudyWriter w =
+        StudyWriter::create(rq.out, plan, gen, Provenance{rq.command_line, first.config});
+    w.write_block(results, 0, N);
+    for (const Part& part : parts) w.copy_traces_from(part.path);  // computed there
+    w.finish(results, tp, true);
+    std::string parts_list;
+    for (const auto& p : parts) parts_list += (parts_list.empty() ? "" : ",") + p.path;
+    w.set_root_attr("merged_from", parts_list);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const OutputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw OutputError(e.what());
+  }
+  return {parts.size(), first.count, N, P, plan.variants.size(), rq.out};
+}
+
+}  // namespace quadmc

@@ -1,0 +1,92 @@
+#include "quadmc/workflow/simulation_case.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "quadmc/io/simulation_writer.hpp"
+#include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/config_file.hpp"
+#include "quadmc/study/parameters.hpp"
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/errors.hpp"
+
+namespace quadmc {
+
+SimulationCase::SimulationCase(const SimulationRequest& rq) : request_(rq) {
+  config_ = load_config(rq.config, rq.sets);
+  std::string name = rq.variant;
+  if (name.empty()) {
+    name = config_.study.variants.empty() ? default_variant(config_.scenario.plant)
+                                          : config_.study.variants.front();
+  }
+  try {
+    variant_ = parse_variant(config_.scenario.plant, name);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--variant: ") + e.what());
+  }
+  if (rq.point && !rq.sample)
+    throw ConfigError("--point needs --sample (it picks the sweep point of a study sample)");
+  scenario_ = config_.scenario;
+  if (rq.sample) {
+    // Replay: the scenario of sample i is a pure function of (config, seed, i, sampler).
+    Config cfg = config_;
+    if (cfg.study.variants.empty()) cfg.study.variants = {variant_.name};
+    StudyPlan plan;
+    try {
+      plan = make_plan(cfg);
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+    const long i = *rq.sample, p = rq.point.value_or(0);
+    if (i < 0 || static_cast<std::uint64_t>(i) >= plan.n_samples)
+      throw ConfigError("--sample " + std::to_string(i) + " is outside [0, " +
+                        std::to_string(plan.n_samples) + ") (study.samples)");
+    if (p < 0 || static_cast<std::uint64_t>(p) >= plan.n_points())
+      throw ConfigError("--point " + std::to_string(p) + " is outside [0, " +
+                        std::to_string(plan.n_points()) + ") (sweep points)");
+    const SampleGenerator gen(plan);
+    scenario_ = gen.scenario(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p));
+  }
+}
+
+void SimulationCase::run() {
+  trace_ = Trace{};
+  trace_.stride = config_.scenario.sim.trace_stride;
+  const auto t0 = std::chrono::steady_clock::now();
+  result_ = request_.sample ? simulate_sampled(scenario_, variant_, &trace_)
+                            : simulate(scenario_, variant_, &trace_);
+  wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double SimulationCase::final_error() const {
+  auto last = [&](const char* name) -> const double* {
+    const TraceColumn* c = trace_.find(name);
+    return c && !c->data.empty() ? c->data.data() + c->data.size() - c->width : nullptr;
+  };
+  if (const double* p = last("position")) {
+    const double* r = last("position_ref");
+    return std::sqrt(std::pow(p[0] - r[0], 2) + std::pow(p[1] - r[1], 2) +
+                     std::pow(p[2] - r[2], 2));
+  }
+  if (const double* x = last("x")) return std::fabs(x[0]);
+  if (const double* e = last("euler")) {
+    const double* r = last("euler_ref");
+    return std::sqrt(std::pow(e[0] - r[0], 2) + std::pow(e[1] - r[1], 2) +
+                     std::pow(e[2] - r[2], 2));
+  }
+  return NAN;
+}
+
+void SimulationCase::write(const std::string& path) const {
+  try {
+    write_simulation(path, Provenance{request_.command_line, config_.resolved_ini()},
+                     config_.scenario.plant, variant_.name, result_, trace_);
+  } catch (const std::exception& e) {
+    throw OutputError(e.what());
+  }
+}
+
+}  // namespace quadmc
