@@ -48,6 +48,9 @@ add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES})
 target_include_directories(quadmc_core PUBLIC
   ${CMAKE_SOURCE_DIR}/include
   ${CMAKE_BINARY_DIR}/generated)
+# Internal headers of the library (src/: HDF5 wrapper, closed-loop skeleton, plants,
+# controllers) are included as "io/h5.hpp", "sim/closed_loop.hpp", ...
+target_include_directories(quadmc_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(quadmc_core PUBLIC
@@ -57,6 +60,7 @@ target_link_libraries(quadmc_core PUBLIC
 file(GLOB QUADMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(quadmc ${QUADMC_CLI_SOURCES})
 target_link_libraries(quadmc PRIVATE quadmc_core Boost::program_options)
+target_include_directories(quadmc PRIVATE ${CMAKE_SOURCE_DIR}/src)
 if(QUADMC_MPI STREQUAL "ON")
   find_package(MPI REQUIRED COMPONENTS CXX)
 elseif(QUADMC_MPI STREQUAL "AUTO")

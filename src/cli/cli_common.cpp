@@ -3,7 +3,7 @@
 #include <csignal>
 #include <iostream>
 
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 #include "quadmc/workflow/errors.hpp"
 
 

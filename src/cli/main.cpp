@@ -8,7 +8,7 @@
 #include "commands.hpp"
 #include "mpi_run.hpp"
 #include "quadmc/build_info.hpp"
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "quadmc/io/provenance.hpp"
+#include "io/provenance_attrs.hpp"
 
 #include <ctime>
 

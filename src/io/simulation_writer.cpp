@@ -1,5 +1,8 @@
 #include "quadmc/io/simulation_writer.hpp"
 
+#include "io/h5.hpp"
+#include "io/provenance_attrs.hpp"
+
 #include <cstdio>
 #include <stdexcept>
 
@@ -7,6 +10,9 @@
 
 namespace quadmc {
 
+namespace {
+
+// The applicable metrics of plant p as datasets of group g (scalars, or 3-vectors).
 void write_metric_datasets(const H5::Group& g, PlantKind p, const MetricValues& m) {
   for (int i = 0; i < kMetricCount; ++i) {
     const Metric id = static_cast<Metric>(i);
@@ -19,6 +25,8 @@ void write_metric_datasets(const H5::Group& g, PlantKind p, const MetricValues& 
     h5::set_attr(ds, "definition", std::string(info.doc));
   }
 }
+
+}  // namespace
 
 void write_simulation(const std::string& path, const Provenance& prov, PlantKind plant,
                       const std::string& variant, const SimulationResult& r,

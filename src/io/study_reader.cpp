@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "quadmc/io/h5.hpp"
-#include "quadmc/io/study_records.hpp"
+#include "io/h5.hpp"
+#include "io/study_records.hpp"
 #include "quadmc/study/parameters.hpp"
 
 namespace quadmc {

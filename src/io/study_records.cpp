@@ -1,4 +1,4 @@
-#include "quadmc/io/study_records.hpp"
+#include "io/study_records.hpp"
 
 #include <cstring>
 

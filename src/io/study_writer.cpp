@@ -1,12 +1,32 @@
 #include "quadmc/io/study_writer.hpp"
 
+#include "io/h5.hpp"
+#include "io/provenance_attrs.hpp"
+
 #include <stdexcept>
 
-#include "quadmc/io/study_records.hpp"
+#include "io/study_records.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/study_summary.hpp"
 
 namespace quadmc {
+
+/// The open file, the plan it belongs to and the open result datasets.
+struct StudyWriter::Impl {
+  h5::File file;
+  const StudyPlan* plan;
+  struct VariantSets {
+    H5::DataSet status, messages;
+    std::vector<std::pair<H5::DataSet, int>> metrics;  // dataset, metric id
+  };
+  std::vector<VariantSets> sets;
+  void open_datasets();
+};
+
+StudyWriter::StudyWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+StudyWriter::~StudyWriter() = default;
+StudyWriter::StudyWriter(StudyWriter&&) noexcept = default;
+StudyWriter& StudyWriter::operator=(StudyWriter&&) noexcept = default;
 
 namespace {
 
@@ -66,8 +86,8 @@ std::string trace_path(const StudyPlan& plan, const std::string& v, std::uint64_
 StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
                                 const SampleGenerator& gen, const Provenance& prov,
                                 const Shard& shard) {
-  StudyWriter w(h5::File::create(path), plan);
-  H5::Group root = w.file_.root();
+  StudyWriter w(std::make_unique<Impl>(Impl{h5::File::create(path), &plan, {}}));
+  H5::Group root = w.impl_->file.root();
   write_provenance(root, prov);
   h5::set_attr(root, "study_name", plan.config.study.name);
   h5::set_attr(root, "plant", plant_name(plan.config.scenario.plant));
@@ -148,7 +168,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
   const double nan = NAN;
   const PlantKind plant = plan.config.scenario.plant;
   for (const auto& v : plan.variants) {
-    H5::Group vg = variant_group(w.file_, v.name);
+    H5::Group vg = variant_group(w.impl_->file, v.name);
     H5::DataSet st =
         h5::create_filled_nd(vg, "status", H5::PredType::NATIVE_UINT8,
                              result_dims(plan, 1), &not_run, result_chunk(plan, 1));
@@ -170,26 +190,26 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
       h5::set_attr(ds, "definition", std::string(info.doc));
     }
   }
-  w.open_datasets();
-  w.file_.flush();
+  w.impl_->open_datasets();
+  w.impl_->file.flush();
   return w;
 }
 
-void StudyWriter::open_datasets() {
+void StudyWriter::Impl::open_datasets() {
   guarded("cannot open study datasets", [&] {
-    sets_.clear();
-    for (const auto& v : plan_->variants) {
-      H5::Group vg = variant_group(file_, v.name);
+    sets.clear();
+    for (const auto& v : plan->variants) {
+      H5::Group vg = variant_group(file, v.name);
       VariantSets s;
       s.status = vg.openDataSet("status");
       s.messages = vg.openDataSet("messages");
       H5::Group mg = vg.openGroup("metrics");
       for (int m = 0; m < kMetricCount; ++m) {
         const Metric id = static_cast<Metric>(m);
-        if (!metric_applies(plan_->config.scenario.plant, id)) continue;
+        if (!metric_applies(plan->config.scenario.plant, id)) continue;
         s.metrics.emplace_back(mg.openDataSet(metric_info(id).name), m);
       }
-      sets_.push_back(std::move(s));
+      sets.push_back(std::move(s));
     }
     return 0;
   });
@@ -228,16 +248,16 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
       }
     }
   }
-  StudyWriter w(h5::File::open(path, true), plan);
-  H5::Group root = w.file_.root();
-  w.open_datasets();
+  StudyWriter w(std::make_unique<Impl>(Impl{h5::File::open(path, true), &plan, {}}));
+  H5::Group root = w.impl_->file.root();
+  w.impl_->open_datasets();
   const std::uint64_t rows = plan.n_points() * plan.n_samples;
   results.reset(plan.variants.size(), rows);
   for (std::size_t v = 0; v < plan.variants.size(); ++v) {
-    H5::Group vg = variant_group(w.file_, plan.variants[v].name);
+    H5::Group vg = variant_group(w.impl_->file, plan.variants[v].name);
     results.variants[v].status = h5::read_uint8(vg, "status");
     results.variants[v].messages = h5::read_strings(vg, "messages");
-    for (const auto& [ds, m] : w.sets_[v].metrics) {
+    for (const auto& [ds, m] : w.impl_->sets[v].metrics) {
       const Metric id = static_cast<Metric>(m);
       const MetricInfo& info = metric_info(id);
       const std::vector<double> data =
@@ -258,10 +278,10 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
 
 void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint64_t i1) {
   const hsize_t n = i1 - i0;
-  const std::uint64_t N = plan_->n_samples, P = plan_->n_points();
-  const bool sweep = plan_->sweep.active();
+  const std::uint64_t N = impl_->plan->n_samples, P = impl_->plan->n_points();
+  const bool sweep = impl_->plan->sweep.active();
   std::vector<double> buf;
-  for (std::size_t v = 0; v < sets_.size(); ++v) {
+  for (std::size_t v = 0; v < impl_->sets.size(); ++v) {
     const VariantResults& vr = r.variants[v];
     for (std::uint64_t p = 0; p < P; ++p) {
       const std::uint64_t row0 = p * N + i0;
@@ -279,10 +299,10 @@ void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint
         if (w > 1) c.push_back(static_cast<hsize_t>(w));
         return c;
       };
-      h5::write_slab(sets_[v].status, H5::PredType::NATIVE_UINT8, start(false), count(1),
+      h5::write_slab(impl_->sets[v].status, H5::PredType::NATIVE_UINT8, start(false), count(1),
                      vr.status.data() + row0);
-      h5::write_strings(sets_[v].messages, row0, vr.messages, row0, n);
-      for (const auto& [ds, m] : sets_[v].metrics) {
+      h5::write_strings(impl_->sets[v].messages, row0, vr.messages, row0, n);
+      for (const auto& [ds, m] : impl_->sets[v].metrics) {
         const Metric id = static_cast<Metric>(m);
         const int w = metric_info(id).width, off = metric_offset(id);
         buf.resize(n * static_cast<std::size_t>(w));
@@ -294,18 +314,18 @@ void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint
       }
     }
   }
-  file_.flush();
+  impl_->file.flush();
 }
 
 void StudyWriter::write_traces(std::uint64_t row, const std::vector<Trace>& per_variant) {
-  for (std::size_t v = 0; v < per_variant.size() && v < plan_->variants.size(); ++v) {
+  for (std::size_t v = 0; v < per_variant.size() && v < impl_->plan->variants.size(); ++v) {
     const Trace& tr = per_variant[v];
     if (tr.columns().empty() || tr.rows() == 0) continue;
-    const std::string path = trace_path(*plan_, plan_->variants[v].name, row);
+    const std::string path = trace_path(*impl_->plan, impl_->plan->variants[v].name, row);
     const auto slash = path.rfind('/');
-    h5::remove_if_exists(h5::ensure_group(file_.root(), path.substr(0, slash)),
+    h5::remove_if_exists(h5::ensure_group(impl_->file.root(), path.substr(0, slash)),
                          path.substr(slash + 1));
-    H5::Group g = h5::ensure_group(file_.root(), path);
+    H5::Group g = h5::ensure_group(impl_->file.root(), path);
     const std::size_t rows = tr.rows();
     for (const auto& c : tr.columns()) {
       H5::DataSet ds =
@@ -341,19 +361,19 @@ void StudyWriter::copy_traces_from(const std::string& path) {
   h5::File src = h5::File::open(path, false);
   if (!h5::exists(src.root(), "traces")) return;
   guarded("cannot copy traces", [&] {
-    H5::Group to = h5::ensure_group(file_.root(), "traces");
+    H5::Group to = h5::ensure_group(impl_->file.root(), "traces");
     copy_trace_groups(src.root().openGroup("traces"), to, path + ":/traces");
     return 0;
   });
 }
 
 void StudyWriter::set_root_attr(const std::string& name, const std::string& value) {
-  h5::set_attr(file_.root(), name, value);
-  file_.flush();
+  h5::set_attr(impl_->file.root(), name, value);
+  impl_->file.flush();
 }
 
 void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool complete) {
-  H5::Group root = file_.root();
+  H5::Group root = impl_->file.root();
   h5::set_attr(root, "wall_time_s",
                h5::get_attr_double(root, "wall_time_s") + t.wall_time_s);
   h5::set_attr(root, "cpu_time_s",
@@ -364,19 +384,19 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
   h5::set_attr(root, "simulations",
                h5::get_attr_uint64(root, "simulations") + t.simulations);
   if (!complete) {
-    file_.flush();
+    impl_->file.flush();
     return;
   }
-  const PlantKind plant = plan_->config.scenario.plant;
-  const std::uint64_t N = plan_->n_samples, P = plan_->n_points();
-  const bool sweep = plan_->sweep.active();
-  const std::size_t ref = plan_->reference;
+  const PlantKind plant = impl_->plan->config.scenario.plant;
+  const std::uint64_t N = impl_->plan->n_samples, P = impl_->plan->n_points();
+  const bool sweep = impl_->plan->sweep.active();
+  const std::size_t ref = impl_->plan->reference;
   guarded("cannot write summaries", [&] {
     h5::remove_if_exists(root, "comparison");
-    for (std::size_t v = 0; v < plan_->variants.size(); ++v) {
-      const std::string& name = plan_->variants[v].name;
+    for (std::size_t v = 0; v < impl_->plan->variants.size(); ++v) {
+      const std::string& name = impl_->plan->variants[v].name;
       const VariantResults& vr = r.variants[v];
-      H5::Group vg = variant_group(file_, name);
+      H5::Group vg = variant_group(impl_->file, name);
       // Summary table: one row per (point, metric).
       std::vector<SummaryRecord> rec;
       std::string om;
@@ -460,7 +480,7 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       // Paired comparison against the reference, per point.
       if (v == ref) continue;
       H5::Group cg = h5::ensure_group(root, "comparison/" + name);
-      h5::set_attr(cg, "reference", plan_->variants[ref].name);
+      h5::set_attr(cg, "reference", impl_->plan->variants[ref].name);
       h5::set_attr(cg, "definition",
                    std::string("d = variant - reference on samples where both are ok; "
                                "median_diff with percentile-bootstrap 95% CI; win_rate = "
@@ -472,7 +492,7 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
         const auto cmp = comparison_rows(
             plant, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
             rr.status.data() + p * N, rr.metrics.data() + p * N * kMetricSlots, N,
-            plan_->seed + 7919 * v + 104729 * p);
+            impl_->plan->seed + 7919 * v + 104729 * p);
         for (const auto& c : cmp) {
           auto& vec = by_metric[c.metric];
           if (vec.empty()) vec.assign(P, ComparisonRecord{0, NAN, NAN, NAN, NAN, NAN});
@@ -495,7 +515,7 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
     return 0;
   });
   h5::set_attr(root, "complete", static_cast<std::int64_t>(1));
-  file_.flush();
+  impl_->file.flush();
 }
 
 }  // namespace quadmc

@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "quadmc/io/h5.hpp"
-#include "quadmc/io/provenance.hpp"
+#include "io/h5.hpp"
+#include "io/provenance_attrs.hpp"
 #include "quadmc/study/config_file.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/study_summary.hpp"

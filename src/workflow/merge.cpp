@@ -2,7 +2,7 @@
 
 #include <map>
 
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/config_file.hpp"

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "io/h5.hpp"
 #include "quadmc/study/config_file.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/workflow/errors.hpp"

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 #include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 

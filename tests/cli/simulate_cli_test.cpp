@@ -6,7 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 #include "support/run_command.hpp"
 
 namespace quadmc {

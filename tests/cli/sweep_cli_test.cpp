@@ -6,7 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "quadmc/io/h5.hpp"
+#include "io/h5.hpp"
 #include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 

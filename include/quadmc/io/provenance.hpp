@@ -5,8 +5,6 @@
 
 #include <string>
 
-#include "quadmc/io/h5.hpp"
-
 namespace quadmc {
 
 /// Provenance of a result file.
@@ -17,8 +15,5 @@ struct Provenance {
 
 /// Current UTC time as ISO 8601 (e.g. 2026-12-12T16:20:00Z).
 std::string utc_now_iso8601();
-
-/// Writes quadmc_version, git_commit, created_utc, command_line and config on `obj`.
-void write_provenance(const H5::H5Object& obj, const Provenance& p);
 
 }  // namespace quadmc

@@ -18,8 +18,4 @@ void write_simulation(const std::string& path, const Provenance& prov, PlantKind
                       const std::string& variant, const SimulationResult& r,
                       const Trace& trace);
 
-/// Writes the applicable metrics of plant p as datasets of group g (scalars, or
-/// 3-vectors).
-void write_metric_datasets(const H5::Group& g, PlantKind p, const MetricValues& m);
-
 }  // namespace quadmc

@@ -21,10 +21,10 @@
 /// Single-threaded use only.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "quadmc/io/h5.hpp"
 #include "quadmc/io/provenance.hpp"
 #include "quadmc/sim/trace.hpp"
 #include "quadmc/study/runner.hpp"
@@ -42,7 +42,7 @@ struct Throughput {
   double simulated_s{0.0};
 };
 
-/// Writer of one study file.
+/// Writer of one study file (the HDF5 details live in the implementation).
 class StudyWriter {
  public:
   /// Creates `path` (truncating): provenance, /samples, and all-not-run result datasets.
@@ -67,16 +67,14 @@ class StudyWriter {
   /// summaries, failures and comparisons and sets complete = 1. Flushes.
   void finish(const StudyResults& r, const Throughput& t, bool complete);
 
+ ~StudyWriter();
+  StudyWriter(StudyWriter&&) noexcept;
+  StudyWriter& operator=(StudyWriter&&) noexcept;
+
  private:
-  StudyWriter(h5::File f, const StudyPlan& plan) : file_(std::move(f)), plan_(&plan) {}
-  void open_datasets();
-  h5::File file_;
-  const StudyPlan* plan_;
-  struct VariantSets {
-    H5::DataSet status, messages;
-    std::vector<std::pair<H5::DataSet, int>> metrics;  // dataset, metric id
-  };
-  std::vector<VariantSets> sets_;
+  struct Impl;
+  explicit StudyWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace quadmc

@@ -1,0 +1,12 @@
+#pragma once
+// The provenance root attributes of a result file (internal: HDF5 types).
+
+#include "io/h5.hpp"
+#include "quadmc/io/provenance.hpp"
+
+namespace quadmc {
+
+/// Writes quadmc_version, git_commit, created_utc, command_line and config on `obj`.
+void write_provenance(const H5::H5Object& obj, const Provenance& p);
+
+}  // namespace quadmc
