@@ -167,10 +167,13 @@ TEST(RunCli, BadInputCorpusIsRefusedWithoutTouchingFiles) {
         d.path);
     EXPECT_EQ(r.code, c.code) << c.args << " | " << c.setup << "\n" << r.err;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
+    // One line, the error: no partial output, no progress, no HDF5 error stack.
+    EXPECT_EQ(r.err.rfind("quadmc run: error: ", 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
     EXPECT_FALSE(std::filesystem::exists(d.file("o.h5"))) << c.args;
     EXPECT_FALSE(std::filesystem::exists(d.file("results"))) << c.args;
   }
-  EXPECT_GE(cases.size(), 15u);
   EXPECT_EQ(run_command(exe() + " run missing.ini --out o.h5", d.path).code, 2);
 
   // An existing file is never overwritten without --resume or --force, nor touched by a

@@ -129,18 +129,35 @@ TEST(MarginCli, PrintsMarginsAndWritesThemRefusesBadInput) {
             std::string::npos)
       << r.out;
   h5::File f = h5::File::open(d.file("m.h5"), false);
+  double margin[2];
+  int k = 0;
   for (const char* v : {"rteel+asbs2", "teel+sbs"}) {
     const H5::Group g = f.root().openGroup(std::string("margin/") + v);
-    const std::string outcome = h5::get_attr_string(g, "outcome");
-    EXPECT_TRUE(outcome == "found" || outcome == "holds_everywhere" ||
-                outcome == "fails_everywhere");
-    if (outcome == "found") {
-      EXPECT_LE(
-          h5::get_attr_double(g, "bracket_hi") - h5::get_attr_double(g, "bracket_lo"),
-          0.5);
+    // Both laws fail somewhere in [0, 12] and hold without disturbance.
+    EXPECT_EQ(h5::get_attr_string(g, "outcome"), "found") << v;
+    const double lo = h5::get_attr_double(g, "bracket_lo"),
+                 hi = h5::get_attr_double(g, "bracket_hi");
+    EXPECT_LE(hi - lo, 0.5) << v;
+    EXPECT_EQ(h5::get_attr_double(g, "margin"), lo) << v;
+    // The bisection's record: both range ends first, then the midpoints; the
+    // criterion holds at the margin and fails at the upper bracket end.
+    const auto value = h5::read_doubles(g, "value");
+    const auto holds = h5::read_uint8(g, "holds");
+    const auto rate = h5::read_doubles(g, "failure_rate");
+    ASSERT_GE(value.size(), 3u);
+    EXPECT_EQ(value[0], 0.0);
+    EXPECT_EQ(value[1], 12.0);
+    EXPECT_EQ(holds[0], 1);
+    EXPECT_EQ(holds[1], 0);
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      EXPECT_EQ(holds[i] == 1, rate[i] <= 0.2) << v << " " << value[i];
+      if (value[i] == lo) EXPECT_EQ(holds[i], 1);
+      if (value[i] == hi) EXPECT_EQ(holds[i], 0);
     }
-    EXPECT_GE(h5::read_doubles(g, "value").size(), 2u);
+    margin[k++] = lo;
   }
+  // The robust law tolerates a larger force disturbance than Teel's.
+  EXPECT_GT(margin[0], margin[1] + 1.0);
   struct Bad {
     std::string args, needle;
   };

@@ -1,9 +1,11 @@
-// The README's config reference documents every key the registry accepts, so the docs
-// cannot silently fall behind the code.
+// The README's config reference documents every key the registry accepts, in its own
+// section, so the docs cannot silently fall behind the code.
 
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "quadmc/study/parameters.hpp"
@@ -11,24 +13,50 @@
 namespace quadmc {
 namespace {
 
-TEST(ReadmeKeys, EveryConfigKeyIsDocumented) {
+// "section.key" of every key in the README's config reference table: the first column
+// names the section (empty: as the row above), the second lists the keys in backticks.
+std::set<std::string> documented_keys(const std::string& readme) {
+  const auto at = readme.find("## Config reference");
+  EXPECT_NE(at, std::string::npos);
+  const auto end = readme.find("\n## ", at + 1);
+  std::istringstream in(readme.substr(at, end - at));
+  std::set<std::string> keys;
+  std::string line, section;
+  const std::regex tick("`([^`]+)`");
+  while (std::getline(in, line)) {
+    if (line.rfind("| ", 0) != 0) continue;
+    const auto c1 = line.find('|', 1), c2 = line.find('|', c1 + 1);
+    if (c1 == std::string::npos || c2 == std::string::npos) continue;
+    const std::string first = line.substr(1, c1 - 1), second = line.substr(c1 + 1, c2 - c1 - 1);
+    std::smatch m;
+    if (std::regex_search(first, m, tick)) section = m[1];
+    for (auto it = std::sregex_iterator(second.begin(), second.end(), tick);
+         it != std::sregex_iterator(); ++it)
+      keys.insert(section + "." + (*it)[1].str());
+  }
+  return keys;
+}
+
+TEST(ReadmeKeys, EveryConfigKeyIsDocumentedInItsSection) {
   std::ifstream in(std::string(QUADMC_SOURCE_DIR) + "/README.md");
   ASSERT_TRUE(in) << "README.md not found";
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string readme = ss.str();
-  const auto at = readme.find("## Config reference");
-  ASSERT_NE(at, std::string::npos);
-  const std::string ref = readme.substr(at);
+  const std::set<std::string> keys = documented_keys(ss.str());
+  ASSERT_GT(keys.size(), 30u);
   for (const auto& d : scenario_params()) {
     // The per-axis translational overrides are documented as the range `M_x` ... `K_z`.
     const bool per_axis = d.section == "gains.translational" && d.name.size() == 3 &&
                           d.name[1] == '_';
-    if (per_axis) continue;
-    EXPECT_NE(ref.find("`" + d.name + "`"), std::string::npos)
-        << d.key() << " is not in the README's config reference";
+    const std::string key = per_axis ? "gains.translational.M_x" : d.key();
+    EXPECT_TRUE(keys.count(key)) << key << " is not in the README's config reference";
   }
-  EXPECT_NE(ref.find("`M_x` … `K_z`"), std::string::npos);
+  EXPECT_TRUE(keys.count("gains.translational.K_z"));
+  // And nothing documented that the reader would refuse.
+  for (const auto& k : keys) {
+    if (k == "gains.translational.K_z") continue;
+    EXPECT_TRUE(find_param(k).has_value()) << k << " is documented but not a key";
+  }
 }
 
 }  // namespace

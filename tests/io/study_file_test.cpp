@@ -1,0 +1,187 @@
+// The study file: writer and reader agree on every record (rows, summaries, failures,
+// comparisons, throughput), an incomplete file says so and resumes with the rows it
+// holds, and a resume that does not fit the file is refused without touching it.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "io/h5.hpp"
+#include "quadmc/io/study_reader.hpp"
+#include "quadmc/io/study_writer.hpp"
+#include "quadmc/study/config.hpp"
+#include "quadmc/study/statistics.hpp"
+#include "support/run_command.hpp"
+
+namespace quadmc {
+namespace {
+
+constexpr std::uint64_t kN = 12;
+
+StudyPlan plan_of(const std::string& seed = "3") {
+  return make_plan(build_config({
+      {"study.name", "io", "t"},
+      {"study.samples", std::to_string(kN), "t"},
+      {"study.seed", seed, "t"},
+      {"study.variants", "rteel+sbs, teel+sbs", "t"},
+      {"study.reference", "teel+sbs", "t"},
+      {"scenario.duration_s", "1", "t"},
+      {"sample.vehicle.mass", "scale_uniform(0.8, 1.2)", "t"},
+  }));
+}
+
+// Synthetic results: variant 0 has pos_rms = 0.1 + 0.01 i (i < 9 ok, then diverged),
+// variant 1 (the reference) 0.2 + 0.01 i, all ok; gains per axis.
+StudyResults synthetic(const StudyPlan& plan) {
+  StudyResults r;
+  r.reset(plan.variants.size(), kN);
+  for (std::size_t v = 0; v < 2; ++v) {
+    for (std::uint64_t i = 0; i < kN; ++i) {
+      const bool ok = v == 1 || i < 9;
+      r.variants[v].status[i] =
+          static_cast<std::uint8_t>(ok ? Status::kOk : Status::kDiverged);
+      r.variants[v].messages[i] = ok ? "" : "diverged at " + std::to_string(i);
+      double* m = r.variants[v].metrics.data() + i * kMetricSlots;
+      m[metric_offset(Metric::kPosRms)] = (v ? 0.2 : 0.1) + 0.01 * i;
+      m[metric_offset(Metric::kPosMax)] = 1.0 + i;
+      for (int k = 0; k < 3; ++k) m[metric_offset(Metric::kGainFinal) + k] = 5.0 + k + i;
+      m[metric_offset(Metric::kFailTime)] = ok ? NAN : 0.5;
+    }
+  }
+  r.sim_steps = 1234;
+  r.simulations = 2 * kN;
+  r.simulated_s = 20.5;
+  return r;
+}
+
+Provenance prov(const StudyPlan& plan) { return {"quadmc run io.ini", plan.config.resolved_ini()}; }
+
+TEST(StudyFile, WriterAndReaderAgreeOnEveryRecord) {
+  test::TempDir d;
+  const StudyPlan plan = plan_of();
+  const SampleGenerator gen(plan);
+  const StudyResults r = synthetic(plan);
+  {
+    StudyWriter w = StudyWriter::create(d.file("s.h5"), plan, gen, prov(plan));
+    w.write_block(r, 0, kN);
+    w.finish(r, Throughput{2.0, 3.0, r.sim_steps, r.simulations, r.simulated_s}, true);
+  }
+  const StudyFileSummary s = read_study_summary(d.file("s.h5"));
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.name, "io");
+  EXPECT_EQ(s.plant, "quadrotor");
+  EXPECT_EQ(s.reference, "teel+sbs");
+  EXPECT_EQ(s.variants, (std::vector<std::string>{"rteel+sbs", "teel+sbs"}));
+  EXPECT_EQ(s.n_samples, kN);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_EQ(s.sim_steps, 1234u);
+  EXPECT_EQ(s.simulations, 2 * kN);
+  EXPECT_EQ(s.wall_time_s, 2.0);
+  EXPECT_EQ(s.cpu_time_s, 3.0);
+  // Failures: 3 of 12 diverged for variant 0, with the Wilson interval.
+  const FailureStats& f = s.v[0].failures[0];
+  EXPECT_EQ(f.n_run, kN);
+  EXPECT_EQ(f.counts[0], 9u);
+  EXPECT_EQ(f.counts[1], 3u);
+  EXPECT_DOUBLE_EQ(f.failure_rate, 0.25);
+  const Interval wi = wilson_interval(3, kN);
+  EXPECT_EQ(f.ci.lo, wi.lo);
+  EXPECT_EQ(f.ci.hi, wi.hi);
+  // Summary rows: over the successful samples only.
+  std::vector<double> ok;
+  for (std::uint64_t i = 0; i < 9; ++i) ok.push_back(0.1 + 0.01 * i);
+  const Summary expect = summarize(ok);
+  const Summary& got = s.v[0].summary.at({0, "pos_rms"});
+  EXPECT_EQ(got.n, 9u);
+  EXPECT_EQ(got.mean, expect.mean);
+  EXPECT_EQ(got.p50, expect.p50);
+  EXPECT_EQ(got.p95, expect.p95);
+  EXPECT_EQ(got.mean_ci_hi, expect.mean_ci_hi);
+  EXPECT_EQ(s.v[0].summary.at({0, "gain_final_z"}).max, 7.0 + 8);
+  // The paired comparison on the 9 pairs where both are ok: d = -0.1 on every pair.
+  const PairedComparison& c = s.v[0].comparison.at({0, "pos_rms"});
+  EXPECT_EQ(c.n, 9u);
+  EXPECT_NEAR(c.median_diff, -0.1, 1e-15);
+  EXPECT_EQ(c.win_rate, 1.0);
+  EXPECT_TRUE(s.v[1].comparison.empty());  // the reference has none
+  // Rows read back bit for bit; the failure list names the failed samples.
+  h5::File file = h5::File::open(d.file("s.h5"), false);
+  const H5::Group vg = file.root().openGroup("variants/rteel+sbs");
+  EXPECT_EQ(h5::read_uint8(vg, "status"), r.variants[0].status);
+  EXPECT_EQ(h5::read_strings(vg, "messages"), r.variants[0].messages);
+  const auto rms = h5::read_doubles(vg.openGroup("metrics"), "pos_rms");
+  for (std::uint64_t i = 0; i < kN; ++i)
+    EXPECT_EQ(rms[i], r.variants[0].metrics[i * kMetricSlots]);
+  EXPECT_EQ(h5::read_uint64(vg.openGroup("failures"), "sample"),
+            (std::vector<std::uint64_t>{9, 10, 11}));
+  EXPECT_EQ(h5::read_strings(vg.openGroup("failures"), "message")[1], "diverged at 10");
+}
+
+TEST(StudyFile, IncompleteFileResumesWithItsRowsAndAddsThroughput) {
+  test::TempDir d;
+  const StudyPlan plan = plan_of();
+  const SampleGenerator gen(plan);
+  StudyResults r = synthetic(plan);
+  StudyResults half = r;
+  for (auto& v : half.variants)
+    for (std::uint64_t i = 6; i < kN; ++i)
+      v.status[i] = static_cast<std::uint8_t>(Status::kNotRun);
+  {
+    StudyWriter w = StudyWriter::create(d.file("s.h5"), plan, gen, prov(plan));
+    w.write_block(half, 0, 6);
+    w.finish(half, Throughput{1.0, 1.5, 100, 12, 6.0}, false);
+  }
+  EXPECT_FALSE(read_study_summary(d.file("s.h5")).complete);
+  StudyResults loaded;
+  StudyWriter w = StudyWriter::resume(d.file("s.h5"), plan, loaded);
+  for (std::size_t v = 0; v < 2; ++v) {
+    for (std::uint64_t i = 0; i < kN; ++i) {
+      EXPECT_EQ(loaded.variants[v].status[i], half.variants[v].status[i]) << v << i;
+      if (i < 6) {
+        EXPECT_EQ(std::memcmp(loaded.variants[v].metrics.data() + i * kMetricSlots,
+                              r.variants[v].metrics.data() + i * kMetricSlots,
+                              kMetricSlots * sizeof(double)),
+                  0);
+        EXPECT_EQ(loaded.variants[v].messages[i], r.variants[v].messages[i]);
+      }
+    }
+  }
+  w.write_block(r, 6, kN);
+  w.finish(r, Throughput{1.0, 2.5, 200, 12, 6.0}, true);
+  const StudyFileSummary s = read_study_summary(d.file("s.h5"));
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.wall_time_s, 2.0);  // the invocations add up
+  EXPECT_EQ(s.cpu_time_s, 4.0);
+  EXPECT_EQ(s.sim_steps, 300u);
+  EXPECT_EQ(s.simulations, 24u);
+  EXPECT_EQ(s.v[0].failures[0].counts[1], 3u);
+}
+
+TEST(StudyFile, ResumeOfAnotherConfigOrShardIsRefusedUntouched) {
+  test::TempDir d;
+  const StudyPlan plan = plan_of();
+  const SampleGenerator gen(plan);
+  const StudyResults r = synthetic(plan);
+  {
+    StudyWriter w = StudyWriter::create(d.file("s.h5"), plan, gen, prov(plan));
+    w.write_block(r, 0, kN);
+    w.finish(r, Throughput{}, false);
+  }
+  const std::string before = test::slurp(d.file("s.h5"));
+  StudyResults loaded;
+  try {
+    StudyWriter::resume(d.file("s.h5"), plan_of("4"), loaded);
+    FAIL() << "a different seed was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'seed = 3' vs 'seed = 4'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(StudyWriter::resume(d.file("s.h5"), plan, loaded, make_shard(1, 2, kN)),
+               ConfigError);
+  EXPECT_EQ(test::slurp(d.file("s.h5")), before);
+}
+
+}  // namespace
+}  // namespace quadmc
