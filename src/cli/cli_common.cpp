@@ -6,7 +6,6 @@
 #include "io/h5.hpp"
 #include "quadmc/workflow/errors.hpp"
 
-
 namespace quadmc::cli {
 
 namespace {

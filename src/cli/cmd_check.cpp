@@ -5,9 +5,9 @@
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "quadmc/sim/theory_checks.hpp"
 #include "quadmc/sim/variant.hpp"
 #include "quadmc/study/study_plan.hpp"
-#include "quadmc/sim/theory_checks.hpp"
 
 namespace quadmc::cli {
 

@@ -43,14 +43,15 @@ bool parse_margin(int argc, char** argv, MarginRequest& rq, bool& quiet) {
       "parameter", po::value(&rq.parameter),
       "numeric config key to vary, e.g. disturbance.force.amplitude")(
       "range", po::value(&rq.range), "LO,HI")("criterion", po::value(&rq.criterion),
-                                               "criterion that must hold")(
+                                              "criterion that must hold")(
       "tol", po::value(&tol), "bracket width to stop at (default (HI - LO) / 64)")(
       "samples,n", po::value(&samples),
       "samples per evaluation (overrides study.samples)")(
       "threads,j", po::value(&threads), "OpenMP threads (default: all cores)")(
       "out,o", po::value(&rq.out), "output HDF5 file (default results/<name>_margin.h5)")(
-      "set", po::value(&rq.sets)->composing(), "override a config key: section.key=value")(
-      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists")(
+      "set", po::value(&rq.sets)->composing(),
+      "override a config key: section.key=value")("force", po::bool_switch(&rq.force),
+                                                  "overwrite FILE if it exists")(
       "quiet,q", po::bool_switch(&quiet), "no per-evaluation progress lines");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&rq.config));
@@ -81,7 +82,8 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
     switch (r.outcome) {
       case MarginResult::Outcome::kFound:
         margin = g4(r.margin);
-        bracket = "[" + g4(r.lo.value) + ", " + g4(r.hi.value) + "]";
+        bracket = "[";  // appended piecewise: GCC 12 warns (-Wrestrict) on "[" + s
+        bracket += g4(r.lo.value) + ", " + g4(r.hi.value) + "]";
         at_lo = rate_ci(r.lo);
         at_hi = rate_ci(r.hi);
         break;
@@ -95,9 +97,9 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
         at_lo = rate_ci(r.lo);
         break;
     }
-    std::printf("%-14s %-34s %-22s %-30s %-30s %5zu\n",
-                m.plan().variants[v].name.c_str(), margin.c_str(), bracket.c_str(),
-                at_lo.c_str(), at_hi.c_str(), r.evaluations.size());
+    std::printf("%-14s %-34s %-22s %-30s %-30s %5zu\n", m.plan().variants[v].name.c_str(),
+                margin.c_str(), bracket.c_str(), at_lo.c_str(), at_hi.c_str(),
+                r.evaluations.size());
   }
 }
 

@@ -20,8 +20,8 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
       "recomputes summaries and\npaired comparisons. A failed shard can be re-run alone "
       "and merged again.\n\noptions");
   MergeRequest rq;
-  desc.add_options()("help,h", "show this help")(
-      "out,o", po::value(&rq.out), "merged output file")(
+  desc.add_options()("help,h", "show this help")("out,o", po::value(&rq.out),
+                                                 "merged output file")(
       "force", po::bool_switch(&rq.force), "overwrite FILE if it exists");
   po::options_description hidden;
   hidden.add_options()("parts", po::value(&rq.parts)->composing());

@@ -83,7 +83,8 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
       "threads,j", po::value(&threads), "OpenMP threads (default: all cores)")(
       "seed", po::value(&seed), "master seed (overrides study.seed)")(
       "out,o", po::value(&rq.out), "output HDF5 file (default results/<study.name>.h5)")(
-      "set", po::value(&rq.sets)->composing(), "override a config key: section.key=value")(
+      "set", po::value(&rq.sets)->composing(),
+      "override a config key: section.key=value")(
       "shard", po::value(&rq.shard),
       "run only shard k/n of the samples (job arrays; combine with quadmc merge)")(
       "resume", po::bool_switch(&resume), "finish an interrupted study in FILE")(
@@ -129,7 +130,8 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   setup.broadcast();
 
   StopOnSignal signals(session.stop_flag());
-  if (master && !quiet && ::isatty(STDERR_FILENO)) session.set_progress(progress_printer());
+  if (master && !quiet && ::isatty(STDERR_FILENO))
+    session.set_progress(progress_printer());
   if (distributed && !master) {
     mpi::run_worker(session.plan(), session.generator(), session.threads(),
                     &session.stop_flag());

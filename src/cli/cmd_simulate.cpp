@@ -1,5 +1,5 @@
-// quadmc simulate: one closed-loop simulation written to HDF5 (workflow/simulation_case.hpp
-// does the work).
+// quadmc simulate: one closed-loop simulation written to HDF5
+// (workflow/simulation_case.hpp does the work).
 
 #include <cstdio>
 

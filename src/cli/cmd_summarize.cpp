@@ -128,7 +128,8 @@ void print_header(const StudyFileSummary& s) {
 }
 
 // Compact points x variants matrices of the failure rate and of each metric's median.
-void print_sweep_matrices(const StudyFileSummary& s, const std::vector<std::string>& cols) {
+void print_sweep_matrices(const StudyFileSummary& s,
+                          const std::vector<std::string>& cols) {
   const std::uint64_t P = s.n_points;
   const int lw = label_width(s);
   // Compact matrices: points x variants.

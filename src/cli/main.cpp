@@ -6,9 +6,9 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "io/h5.hpp"
 #include "mpi_run.hpp"
 #include "quadmc/build_info.hpp"
-#include "io/h5.hpp"
 
 namespace {
 

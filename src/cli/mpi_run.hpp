@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <functional>
 
+#include "cli_common.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
-#include "cli_common.hpp"
 #include "quadmc/workflow/study_session.hpp"
 
 namespace quadmc::cli::mpi {

@@ -1,10 +1,9 @@
 #include "quadmc/control/attitude_gains.hpp"
 
 #include <cmath>
-#include <string>
-
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace quadmc {
 

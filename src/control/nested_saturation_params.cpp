@@ -38,5 +38,4 @@ void NestedSaturationParams::validate() const {
   }
 }
 
-
 }  // namespace quadmc

@@ -1,7 +1,6 @@
 #include "quadmc/control/smc_gains.hpp"
 
 #include <cmath>
-
 #include <sstream>
 #include <stdexcept>
 

@@ -1,7 +1,6 @@
-#include "io/provenance_attrs.hpp"
-
 #include <ctime>
 
+#include "io/provenance_attrs.hpp"
 #include "quadmc/build_info.hpp"
 
 namespace quadmc {

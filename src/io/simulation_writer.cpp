@@ -1,11 +1,10 @@
 #include "quadmc/io/simulation_writer.hpp"
 
-#include "io/h5.hpp"
-#include "io/provenance_attrs.hpp"
-
 #include <cstdio>
 #include <stdexcept>
 
+#include "io/h5.hpp"
+#include "io/provenance_attrs.hpp"
 #include "quadmc/sim/simulate.hpp"
 
 namespace quadmc {

@@ -1,10 +1,9 @@
 #include "quadmc/io/study_writer.hpp"
 
-#include "io/h5.hpp"
-#include "io/provenance_attrs.hpp"
-
 #include <stdexcept>
 
+#include "io/h5.hpp"
+#include "io/provenance_attrs.hpp"
 #include "io/study_records.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/study_summary.hpp"
@@ -299,8 +298,8 @@ void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint
         if (w > 1) c.push_back(static_cast<hsize_t>(w));
         return c;
       };
-      h5::write_slab(impl_->sets[v].status, H5::PredType::NATIVE_UINT8, start(false), count(1),
-                     vr.status.data() + row0);
+      h5::write_slab(impl_->sets[v].status, H5::PredType::NATIVE_UINT8, start(false),
+                     count(1), vr.status.data() + row0);
       h5::write_strings(impl_->sets[v].messages, row0, vr.messages, row0, n);
       for (const auto& [ds, m] : impl_->sets[v].metrics) {
         const Metric id = static_cast<Metric>(m);
@@ -318,7 +317,8 @@ void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint
 }
 
 void StudyWriter::write_traces(std::uint64_t row, const std::vector<Trace>& per_variant) {
-  for (std::size_t v = 0; v < per_variant.size() && v < impl_->plan->variants.size(); ++v) {
+  for (std::size_t v = 0; v < per_variant.size() && v < impl_->plan->variants.size();
+       ++v) {
     const Trace& tr = per_variant[v];
     if (tr.columns().empty() || tr.rows() == 0) continue;
     const std::string path = trace_path(*impl_->plan, impl_->plan->variants[v].name, row);

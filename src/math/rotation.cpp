@@ -47,5 +47,4 @@ Eigen::Matrix3d euler_rate_matrix(const Eigen::Vector3d& euler) {
   return P;
 }
 
-
 }  // namespace quadmc

@@ -10,9 +10,10 @@
 // Plant concept (src/sim/plants/*.hpp):
 //   static constexpr PlantKind kKind;                       the scenario.plant it is
 //   using State = Eigen::Matrix<double, n, 1>;              integrated state
-//   struct Model { Model(const Scenario&, double h); };     constants, disturbance steppers
-//   struct Output;                                          what is observed at a sample
-//   using Command; struct Applied; struct Input;            controller command, applied
+//   struct Model { Model(const Scenario&, double h); };     constants, disturbance
+//   steppers struct Output;                                          what is observed at
+//   a sample using Command; struct Applied; struct Input;            controller command,
+//   applied
 //                                                           input (after the actuator
 //                                                           stage), input at an RK4 stage
 //   struct Columns;                                         trace column ids

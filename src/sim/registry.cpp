@@ -47,6 +47,9 @@ template <class... A, class... B>
 constexpr TypeList<A..., B...> operator+(TypeList<A...>, TypeList<B...>) {
   return {};
 }
+// The types of two lists, in order (e.g. a product row plus standalone controllers).
+template <class A, class B>
+using Concat = decltype(A{} + B{});
 // TypeList<C<L>...> for a list L.
 template <template <class> class C, class L>
 struct EachOf;
@@ -71,8 +74,8 @@ struct ProductOf<C, TypeList<A...>, L2> {
 // ---- the table ----------------------------------------------------------------------
 
 using TranslationalLaws = TypeList<translational::Teel, translational::RobustTeel>;
-using AttitudeLaws = TypeList<attitude::Bs, attitude::Abs, attitude::Sbs,
-                              attitude::Asbs1, attitude::Asbs2>;
+using AttitudeLaws = TypeList<attitude::Bs, attitude::Abs, attitude::Sbs, attitude::Asbs1,
+                              attitude::Asbs2>;
 using SmcLaws = TypeList<smc2::Smc, smc2::Asmc1, smc2::Asmc2, smc2::Sbs1, smc2::Sbs2>;
 
 template <class Plant, class Controllers>
@@ -107,14 +110,11 @@ struct PlantEntry {
 template <class Plant, class... C>
 struct PlantRow<Plant, TypeList<C...>> {
   static PlantEntry entry() {
-    return {Plant::kKind,
-            Plant::kName,
-            Plant::kDefaultVariant,
-            Plant::kGainWidth,
-            &Plant::metric_applies,
-            &Plant::metric_unit,
-            &Plant::theory_checks,
-            {VariantEntry{C::name(), &run_closed_loop<Plant, C>}...}};
+    return {
+        Plant::kKind,           Plant::kName,
+        Plant::kDefaultVariant, Plant::kGainWidth,
+        &Plant::metric_applies, &Plant::metric_unit,
+        &Plant::theory_checks,  {VariantEntry{C::name(), &run_closed_loop<Plant, C>}...}};
   }
 };
 
@@ -132,9 +132,7 @@ const std::vector<PlantEntry>& registry() {
   return rows;
 }
 
-const PlantEntry& row(PlantKind p) {
-  return registry().at(static_cast<std::size_t>(p));
-}
+const PlantEntry& row(PlantKind p) { return registry().at(static_cast<std::size_t>(p)); }
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -164,8 +162,8 @@ const std::vector<std::string>& plant_names() {
 PlantKind parse_plant(const std::string& name) {
   for (const PlantEntry& e : registry())
     if (e.name == name) return e.kind;
-  throw std::invalid_argument("unknown plant '" + name + "' (known: " +
-                              join(plant_names()) + ")");
+  throw std::invalid_argument("unknown plant '" + name +
+                              "' (known: " + join(plant_names()) + ")");
 }
 
 std::string plant_name(PlantKind p) { return row(p).name; }
@@ -185,8 +183,8 @@ Variant parse_variant(PlantKind plant, const std::string& name) {
   for (std::size_t i = 0; i < vs.size(); ++i)
     if (vs[i].name == name) return {plant, name, i};
   throw std::invalid_argument("unknown variant '" + name + "' for plant " +
-                              plant_name(plant) + " (valid: " +
-                              join(variant_names(plant)) + ")");
+                              plant_name(plant) +
+                              " (valid: " + join(variant_names(plant)) + ")");
 }
 
 std::vector<TheoryCheck> check_theory(const Scenario& sc) {

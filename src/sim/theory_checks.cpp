@@ -124,14 +124,13 @@ void overturn_theory_check(const Scenario& sc, std::vector<TheoryCheck>& out) {
 }
 
 void translational_discrete_check(const Scenario& sc, int n_axes,
-                                std::vector<TheoryCheck>& out) {
+                                  std::vector<TheoryCheck>& out) {
   if (sc.translational.switching.kind == SwitchingKind::kSign) return;
   // Discrete loop gain of the outer sliding term k3 sgn(y3) on e_v' = nu: with
   // tanh/sat of width w its slope is k3/w, so one period changes y3 by ~k3 dt/w times
   // itself; beyond 1 the loop alternates sign every sample (Nyquist-rate chattering).
   double k3 = 0.0;
-  for (int a = 0; a < n_axes; ++a)
-    k3 = std::max(k3, sc.translational.axis[a].k[2]);
+  for (int a = 0; a < n_axes; ++a) k3 = std::max(k3, sc.translational.axis[a].k[2]);
   const double r = k3 * sc.dt() / sc.translational.switching.width;
   const bool ok = r < 1.0;
   std::ostringstream os;

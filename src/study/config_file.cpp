@@ -16,7 +16,7 @@ namespace quadmc {
 namespace {
 
 // Strips `;`/`#` comments (at line start or after whitespace) so that inline comments as
-// in DESIGN's examples work; Boost's parser only knows '#' comments.
+// in the documented examples work; Boost's parser only knows '#' comments.
 std::string strip_comments(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     if ((line[i] == ';' || line[i] == '#') &&

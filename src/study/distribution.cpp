@@ -134,7 +134,6 @@ double truncated_standard(double al, double be, double u) {
 
 }  // namespace
 
-
 double Distribution::sample(double u, double nominal) const {
   // NaN maps to the lower clamp (std::clamp would propagate it).
   u = (u >= kUMin) ? std::min(u, kUMax) : kUMin;

@@ -45,7 +45,8 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
     sets.push_back("study.samples=" + std::to_string(*rq.samples));
   }
   if (rq.threads < 0 || rq.threads > 1024)
-    throw ConfigError("--threads " + std::to_string(rq.threads) + " must be in [1, 1024]");
+    throw ConfigError("--threads " + std::to_string(rq.threads) +
+                      " must be in [1, 1024]");
   threads_ = rq.threads > 0 ? rq.threads : omp_get_num_procs();
   try {
     plan_ = make_plan(load_config(rq.config, sets));
@@ -66,8 +67,10 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
     if (parts.size() != 2) throw ConfigError("--range '" + rq.range + "' must be LO,HI");
     lo_ = parse_real("--range", parts[0]);
     hi_ = parse_real("--range", parts[1]);
-    if (!(lo_ < hi_)) throw ConfigError("--range '" + rq.range + "': LO must be below HI");
-    if (rq.tol && !(*rq.tol > 0.0)) throw ConfigError("--tol " + g4(*rq.tol) + " must be > 0");
+    if (!(lo_ < hi_))
+      throw ConfigError("--range '" + rq.range + "': LO must be below HI");
+    if (rq.tol && !(*rq.tol > 0.0))
+      throw ConfigError("--tol " + g4(*rq.tol) + " must be > 0");
     tol_ = rq.tol ? *rq.tol : (hi_ - lo_) / 64.0;
     criterion_ = parse_criterion(rq.criterion, plan_.config.scenario.plant);
     for (const SampledParam& sp : plan_.params) {

@@ -26,7 +26,8 @@ SimulationCase::SimulationCase(const SimulationRequest& rq) : request_(rq) {
     throw ConfigError(std::string("--variant: ") + e.what());
   }
   if (rq.point && !rq.sample)
-    throw ConfigError("--point needs --sample (it picks the sweep point of a study sample)");
+    throw ConfigError(
+        "--point needs --sample (it picks the sweep point of a study sample)");
   scenario_ = config_.scenario;
   if (rq.sample) {
     // Replay: the scenario of sample i is a pure function of (config, seed, i, sampler).
@@ -48,7 +49,8 @@ SimulationCase::SimulationCase(const SimulationRequest& rq) : request_(rq) {
       throw ConfigError("--point " + std::to_string(p) + " is outside [0, " +
                         std::to_string(plan.n_points()) + ") (sweep points)");
     const SampleGenerator gen(plan);
-    scenario_ = gen.scenario(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p));
+    scenario_ =
+        gen.scenario(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p));
   }
 }
 

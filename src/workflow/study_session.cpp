@@ -35,10 +35,9 @@ double process_cpu_seconds() {
 
 std::string StudyReport::brief() const {
   const Throughput& t = throughput;
-  const std::string where =
-      ranks > 1 ? std::to_string(ranks) + " MPI ranks x " + std::to_string(threads) +
-                      " threads"
-                : std::to_string(threads) + " threads";
+  const std::string where = ranks > 1 ? std::to_string(ranks) + " MPI ranks x " +
+                                            std::to_string(threads) + " threads"
+                                      : std::to_string(threads) + " threads";
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "quadmc run: %llu simulations, %.4g simulated s, wall %.3f s, CPU %.3f "
@@ -79,11 +78,11 @@ StudySession::~StudySession() = default;
 
 void StudySession::open() {
   if (out_.empty()) {
-    out_ = default_output_path(
-        plan_->config.study.name +
-        (shard_.active() ? ".shard-" + std::to_string(shard_.index) + "-of-" +
-                               std::to_string(shard_.count)
-                         : std::string()));
+    out_ =
+        default_output_path(plan_->config.study.name +
+                            (shard_.active() ? ".shard-" + std::to_string(shard_.index) +
+                                                   "-of-" + std::to_string(shard_.count)
+                                             : std::string()));
   }
   const bool resume = request_.mode == StudyRequest::Mode::kResume;
   const bool exists = file_exists(out_);
@@ -129,7 +128,8 @@ bool StudySession::run() {
   start_clock();
   RunnerOptions opt;
   opt.threads = threads_;
-  opt.block_samples = std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(threads_));
+  opt.block_samples =
+      std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(threads_));
   opt.cancel = &stop_;
   opt.stop_after = request_.stop_after;
   if (shard_.active()) {
@@ -176,9 +176,10 @@ bool StudySession::run(StudyDistributor& distributor) {
     if (progress_) progress_(done, total);
   };
   try {
-    complete_ = distributor.run(*plan_, *gen_, threads_, shard_,
-                                std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(threads_)),
-                                results_, sink, &stop_);
+    complete_ = distributor.run(
+        *plan_, *gen_, threads_, shard_,
+        std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(threads_)), results_,
+        sink, &stop_);
   } catch (const std::exception& e) {
     write_error_ = e.what();
     complete_ = false;

@@ -4,14 +4,14 @@
 
 #include <benchmark/benchmark.h>
 
-#include "quadmc/math/rotation.hpp"
-#include "quadmc/model/quadrotor_dynamics.hpp"
 #include "quadmc/control/attitude/abs.hpp"
 #include "quadmc/control/attitude/asbs1.hpp"
 #include "quadmc/control/attitude/asbs2.hpp"
 #include "quadmc/control/attitude/bs.hpp"
 #include "quadmc/control/attitude/sbs.hpp"
 #include "quadmc/control/translational/robust_teel.hpp"
+#include "quadmc/math/rotation.hpp"
+#include "quadmc/model/quadrotor_dynamics.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/controllers/cascade.hpp"
@@ -56,7 +56,8 @@ void BM_ClosedLoopStep(benchmark::State& st) {
   std::uint64_t steps = 0;
   for (auto _ : st) {
     const SimulationResult r =
-        run_closed_loop<QuadrotorPlant, Cascade<translational::RobustTeel, AL>>(sc, nullptr);
+        run_closed_loop<QuadrotorPlant, Cascade<translational::RobustTeel, AL>>(sc,
+                                                                                nullptr);
     benchmark::DoNotOptimize(r.metrics);
     steps += r.steps;
   }
@@ -64,12 +65,9 @@ void BM_ClosedLoopStep(benchmark::State& st) {
   st.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Bs)
-    ->Name("BM_ClosedLoopStep/rteel+bs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Abs)
-    ->Name("BM_ClosedLoopStep/rteel+abs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Sbs)
-    ->Name("BM_ClosedLoopStep/rteel+sbs");
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Bs)->Name("BM_ClosedLoopStep/rteel+bs");
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Abs)->Name("BM_ClosedLoopStep/rteel+abs");
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Sbs)->Name("BM_ClosedLoopStep/rteel+sbs");
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Asbs1)
     ->Name("BM_ClosedLoopStep/rteel+asbs1");
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Asbs2)

@@ -51,7 +51,7 @@ TEST(AttitudeBackstepping, DeterminantOfGIsCosSquaredPhi) {
     const double c2 = std::cos(e.x()) * std::cos(e.x());
     EXPECT_NEAR(k.G.determinant(), c2, 1e-12);
     EXPECT_NEAR(k.det_G, c2, 1e-12);
-    // G agrees with the Euler-angle form of DESIGN section 5.
+    // G agrees with the Euler-angle form of docs/design.md, "Attitude laws".
     EXPECT_NEAR(k.G(2, 1), std::sin(e.x()) / std::cos(e.y()), 1e-12);
     EXPECT_NEAR(k.G(2, 2), std::cos(e.x()) / std::cos(e.y()), 1e-12);
   }

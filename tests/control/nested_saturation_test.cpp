@@ -1,12 +1,12 @@
 #include "quadmc/control/nested_saturation.hpp"
-#include "quadmc/control/translational/robust_teel.hpp"
-#include "quadmc/control/translational/teel.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <random>
 
+#include "quadmc/control/translational/robust_teel.hpp"
+#include "quadmc/control/translational/teel.hpp"
 #include "sim/rk4.hpp"
 
 namespace quadmc {

@@ -2,12 +2,13 @@
 // triple integrator: boundedness, disturbance rejection against Teel, the erratum of the
 // printed sign, and the sliding band of y3.
 
+#include "quadmc/control/translational/robust_teel.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "quadmc/control/nested_saturation.hpp"
-#include "quadmc/control/translational/robust_teel.hpp"
 #include "quadmc/control/translational/teel.hpp"
 #include "quadmc/sim/simulate.hpp"
 

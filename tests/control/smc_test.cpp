@@ -3,6 +3,8 @@
 // each adaptive step, the boundary-layer band of s, the closed-form response of sbs1,
 // and the identity of (7.35) with plain SMC (7.12).
 
+#include "quadmc/control/smc2/smc.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +16,6 @@
 #include "quadmc/control/smc2/asmc2.hpp"
 #include "quadmc/control/smc2/sbs1.hpp"
 #include "quadmc/control/smc2/sbs2.hpp"
-#include "quadmc/control/smc2/smc.hpp"
 #include "quadmc/sim/simulate.hpp"
 
 namespace quadmc {

@@ -56,7 +56,9 @@ StudyResults synthetic(const StudyPlan& plan) {
   return r;
 }
 
-Provenance prov(const StudyPlan& plan) { return {"quadmc run io.ini", plan.config.resolved_ini()}; }
+Provenance prov(const StudyPlan& plan) {
+  return {"quadmc run io.ini", plan.config.resolved_ini()};
+}
 
 TEST(StudyFile, WriterAndReaderAgreeOnEveryRecord) {
   test::TempDir d;

@@ -1,11 +1,10 @@
-// Attitude-only plant and the five attitude laws (dissertation ch. 6-7, DESIGN section
-// 5).
-
-#include "sim/plants/attitude.hpp"
+// Attitude-only plant and the five attitude laws (dissertation ch. 6-7,
+// docs/design.md, "Attitude laws").
 
 #include <gtest/gtest.h>
 
 #include "quadmc/sim/simulate.hpp"
+#include "sim/plants/attitude.hpp"
 
 namespace quadmc {
 namespace {

@@ -14,7 +14,7 @@ namespace quadmc {
 namespace {
 
 constexpr double kDt = 0.1, kDuration = 1.0, kHover = 6.0;  // m0 g of thrust_l2
-constexpr int kSamples = 11;                                 // t = 0, 0.1, ..., 1.0
+constexpr int kSamples = 11;                                // t = 0, 0.1, ..., 1.0
 
 double metric(const MetricValues& v, Metric m, int i = 0) {
   return v[metric_offset(m) + i];
@@ -22,16 +22,17 @@ double metric(const MetricValues& v, Metric m, int i = 0) {
 
 // A sequence with every observed quantity varying from sample to sample.
 struct Sequence {
-  std::vector<double> e{0.30, 0.02, 0.20, 0.04, 0.01, 0.06, 0.03, 0.02, 0.01, 0.005, 0.001};
+  std::vector<double> e{0.30, 0.02, 0.20, 0.04,  0.01, 0.06,
+                        0.03, 0.02, 0.01, 0.005, 0.001};
   std::vector<double> yaw{0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.02, 0.01, -0.03, 0.0, 0.04};
   std::vector<double> att{0.2, 0.1, 0.15, 0.05, 0.0, 0.1, 0.02, 0.03, 0.01, 0.0, 0.02};
   std::vector<double> thrust{6.0, 7.5, 5.0, 6.2, 6.1, 8.0, 5.9, 6.0, 6.3, 6.0, 5.8};
   std::vector<Eigen::Vector3d> torque;
   std::vector<Eigen::Vector3d> gain;
-  std::vector<bool> clipped{false, true, false, false, true, true, false, false, false,
-                            false, false};
-  std::vector<bool> nu_sat{true, true, true, false, false, false, false, true, false,
-                           false, false};
+  std::vector<bool> clipped{false, true,  false, false, true, true,
+                            false, false, false, false, false};
+  std::vector<bool> nu_sat{true,  true, true,  false, false, false,
+                           false, true, false, false, false};
   std::vector<double> r33{1.0, 0.99, 0.95, 0.97, 0.98, 0.9, 0.99, 1.0, 1.0, 0.99, 1.0};
   Sequence() {
     for (int k = 0; k < kSamples; ++k) {

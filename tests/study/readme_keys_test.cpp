@@ -27,7 +27,8 @@ std::set<std::string> documented_keys(const std::string& readme) {
     if (line.rfind("| ", 0) != 0) continue;
     const auto c1 = line.find('|', 1), c2 = line.find('|', c1 + 1);
     if (c1 == std::string::npos || c2 == std::string::npos) continue;
-    const std::string first = line.substr(1, c1 - 1), second = line.substr(c1 + 1, c2 - c1 - 1);
+    const std::string first = line.substr(1, c1 - 1),
+                      second = line.substr(c1 + 1, c2 - c1 - 1);
     std::smatch m;
     if (std::regex_search(first, m, tick)) section = m[1];
     for (auto it = std::sregex_iterator(second.begin(), second.end(), tick);
@@ -46,8 +47,8 @@ TEST(ReadmeKeys, EveryConfigKeyIsDocumentedInItsSection) {
   ASSERT_GT(keys.size(), 30u);
   for (const auto& d : scenario_params()) {
     // The per-axis translational overrides are documented as the range `M_x` ... `K_z`.
-    const bool per_axis = d.section == "gains.translational" && d.name.size() == 3 &&
-                          d.name[1] == '_';
+    const bool per_axis =
+        d.section == "gains.translational" && d.name.size() == 3 && d.name[1] == '_';
     const std::string key = per_axis ? "gains.translational.M_x" : d.key();
     EXPECT_TRUE(keys.count(key)) << key << " is not in the README's config reference";
   }

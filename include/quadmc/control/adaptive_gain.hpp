@@ -24,7 +24,8 @@ template <class S>
 inline void plestan_update(S& K, const S& s, double gamma, double epsilon, double mu,
                            double dt) {
   const S a = qm::abs(s);
-  const S direction = qm::select(a > epsilon, S(1.0), qm::select(a < epsilon, S(-1.0), S(0.0)));
+  const S direction =
+      qm::select(a > epsilon, S(1.0), qm::select(a < epsilon, S(-1.0), S(0.0)));
   const S rate = qm::select(K > mu, S(gamma * a * direction), S(mu));
   K = qm::fmax(K + dt * rate, S(mu));
 }

@@ -18,9 +18,9 @@ struct AttitudeGains {
   Eigen::Vector3d lambda3{1.0, 6.0, 1.0};   ///< L3 [1/s] (may be 0)
   /// K: damping (abs) [1/s], gain (sbs) and K^(0) (asbs1/asbs2) [rad/s^2].
   Eigen::Vector3d K{5.0, 5.0, 5.0};
-  double gamma{5.0};    ///< adaptation rate
-  double mu{0.01};      ///< asbs2 lower bound of K^ [rad/s^2]
-  double epsilon{0.1};  ///< asbs2 boundary |z2| = eps [rad/s]
+  double gamma{5.0};                                ///< adaptation rate
+  double mu{0.01};                                  ///< asbs2 lower bound of K^ [rad/s^2]
+  double epsilon{0.1};                              ///< asbs2 boundary |z2| = eps [rad/s]
   Switching switching{SwitchingKind::kTanh, 0.05};  ///< sgn of the sliding terms
   bool model_compensation{false};  ///< sliding variants: also subtract f^(w)
   /// Throws std::invalid_argument naming `gains.attitude.<key>`.

@@ -18,8 +18,8 @@ namespace quadmc {
 /// Output of a law on one axis.
 template <class S = double>
 struct NestedSaturationOutput {
-  S nu;                               ///< virtual control (acceleration units)
-  qm::Mask<S> outer_beyond_linear;    ///< sigma3's argument beyond its linear region
+  S nu;                             ///< virtual control (acceleration units)
+  qm::Mask<S> outer_beyond_linear;  ///< sigma3's argument beyond its linear region
 };
 
 /// Evaluates law `Law` on one axis in the y coordinates.

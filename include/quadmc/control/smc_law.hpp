@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Common part of the sliding-mode laws of the dissertation's second-order example
-/// (ch. 7), x'' = I sin x + delta(t) + u: the sliding variable s = x' + lambda x. A law is
-/// a type (control/smc2/*.hpp) with
+/// (ch. 7), x'' = I sin x + delta(t) + u: the sliding variable s = x' + lambda x. A law
+/// is a type (control/smc2/*.hpp) with
 ///   static constexpr const char* kName;
 ///   template <class S> static S command(gains, gain, x1, x2);
 ///   template <class S> static void update(S& gain, gains, s, dt);

@@ -17,12 +17,12 @@ namespace quadmc {
 /// Command of the translational law at one control sample.
 template <class S = double>
 struct TranslationalCommand {
-  Vec3<S> nu;                    ///< virtual control [m/s^2], inertial
-  Vec3<S> F;                     ///< g e3 - p_d'' - nu [m/s^2]
-  Vec3<S> b3d;                   ///< desired third column of R_IB (unit)
-  S thrust_n;                    ///< T = m0 |F| [N]
-  qm::Mask<S> singular;          ///< |F| ~ 0: b3d undefined
-  qm::Mask<S> outer_saturated;   ///< sigma3 beyond its linear region on any axis
+  Vec3<S> nu;                   ///< virtual control [m/s^2], inertial
+  Vec3<S> F;                    ///< g e3 - p_d'' - nu [m/s^2]
+  Vec3<S> b3d;                  ///< desired third column of R_IB (unit)
+  S thrust_n;                   ///< T = m0 |F| [N]
+  qm::Mask<S> singular;         ///< |F| ~ 0: b3d undefined
+  qm::Mask<S> outer_saturated;  ///< sigma3 beyond its linear region on any axis
 };
 
 /// Evaluates the law. Pure; inline for the time-step loop.

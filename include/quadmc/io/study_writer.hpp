@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// HDF5 file of a `quadmc run` study (contract: DESIGN section 10):
+/// HDF5 file of a `quadmc run` study (contract: docs/design.md, "File layout"):
 ///   /                               provenance + seed, sampler, n_samples, throughput,
 ///                                   plant, study_name, variants, reference, complete
 ///   /samples/index, /samples/seed   uint64 (N)
@@ -67,7 +67,7 @@ class StudyWriter {
   /// summaries, failures and comparisons and sets complete = 1. Flushes.
   void finish(const StudyResults& r, const Throughput& t, bool complete);
 
- ~StudyWriter();
+  ~StudyWriter();
   StudyWriter(StudyWriter&&) noexcept;
   StudyWriter& operator=(StudyWriter&&) noexcept;
 

@@ -26,7 +26,8 @@ struct SaturationLevel {
 template <class S>
 inline S saturate(const S& s, const SaturationLevel& lv, SaturationKind kind) {
   const S a = qm::abs(s);
-  if (kind == SaturationKind::kHard) return qm::select(a <= lv.M, s, qm::copysign(lv.M, s));
+  if (kind == SaturationKind::kHard)
+    return qm::select(a <= lv.M, s, qm::copysign(lv.M, s));
   const double tau = lv.M - lv.L;
   if (tau <= 0.0) return qm::select(a <= lv.L, s, qm::copysign(lv.M, s));
   return qm::select_lazy(

@@ -29,7 +29,7 @@ struct QuadrotorModel {
 /// Applied inputs held over one integration step plus the disturbances at the stage time.
 template <class S = double>
 struct QuadrotorInputT {
-  S thrust_n{0.0};                    ///< Total thrust T [N] along -b3.
+  S thrust_n{0.0};                       ///< Total thrust T [N] along -b3.
   Vec3<S> torque_nm{Vec3<S>::Zero()};    ///< Body torque tau [N m].
   Vec3<S> force_dist{Vec3<S>::Zero()};   ///< Delta_F [m/s^2], inertial.
   Vec3<S> torque_dist{Vec3<S>::Zero()};  ///< Delta_tau [rad/s^2], body.

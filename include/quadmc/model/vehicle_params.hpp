@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Rigid-body parameters of a quadrotor and the named presets of DESIGN section 2.
+/// Rigid-body parameters of a quadrotor and the named presets (docs/design.md, "Plant").
 
 #include <Eigen/Core>
 #include <string>

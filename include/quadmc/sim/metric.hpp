@@ -53,9 +53,10 @@ using MetricValues = std::array<double, kMetricSlots>;
 
 /// Settings of the metric definitions (`[metrics]`).
 struct MetricSettings {
-  double tail_fraction{0.25};  ///< Tail window of pos_tail_max, fraction of the run (0, 1].
-  double settle_tol_m{0.05};   ///< Tolerance of settle_time_s (units of the error).
-  void validate() const;       ///< Throws std::invalid_argument naming `metrics.<key>`.
+  double tail_fraction{
+      0.25};  ///< Tail window of pos_tail_max, fraction of the run (0, 1].
+  double settle_tol_m{0.05};  ///< Tolerance of settle_time_s (units of the error).
+  void validate() const;      ///< Throws std::invalid_argument naming `metrics.<key>`.
 };
 
 }  // namespace quadmc

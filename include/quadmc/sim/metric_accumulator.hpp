@@ -23,11 +23,11 @@ struct StepObservationT {
   S yaw_error{NAN};        ///< psi - psi_d wrapped [rad]
   S att_error{NAN};        ///< |b3 - b3d|
   S thrust{NAN};           ///< applied thrust [N]
-  Vec3<S> torque{Vec3<S>::Zero()};           ///< applied torque [N m] (u on small plants)
-  qm::Mask<S> rotor_clipped{false};          ///< any rotor clipped by the mixer
-  qm::Mask<S> nu_saturated{false};           ///< outer saturation beyond its linear region
-  Vec3<S> gain{Vec3<S>::Constant(S(NAN))};   ///< K-hat or a-hat per axis
-  S r33{NAN};                                ///< R33 of the attitude
+  Vec3<S> torque{Vec3<S>::Zero()};          ///< applied torque [N m] (u on small plants)
+  qm::Mask<S> rotor_clipped{false};         ///< any rotor clipped by the mixer
+  qm::Mask<S> nu_saturated{false};          ///< outer saturation beyond its linear region
+  Vec3<S> gain{Vec3<S>::Constant(S(NAN))};  ///< K-hat or a-hat per axis
+  S r33{NAN};                               ///< R33 of the attitude
 };
 using StepObservation = StepObservationT<double>;
 

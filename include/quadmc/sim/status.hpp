@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Simulation outcome codes (contract, stored as uint8 in HDF5; DESIGN section 7).
+/// Simulation outcome codes (contract, stored as uint8 in HDF5; docs/design.md, "Closed
+/// loop").
 
 #include <cstdint>
 #include <string>

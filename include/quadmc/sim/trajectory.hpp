@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Reference trajectories of the quadrotor (docs/design.md, "Reference trajectories"; dissertation 8.2), analytic
-/// in position, velocity and acceleration (inertial NED, z down) and in yaw.
+/// Reference trajectories of the quadrotor (docs/design.md, "Reference trajectories";
+/// dissertation 8.2), analytic in position, velocity and acceleration (inertial NED, z
+/// down) and in yaw.
 
 #include <Eigen/Core>
 #include <string>

@@ -18,7 +18,7 @@ namespace quadmc {
 /// A parsed variant of one plant.
 struct Variant {
   PlantKind plant{PlantKind::kQuadrotor};
-  std::string name;     ///< canonical contract name
+  std::string name;      ///< canonical contract name
   std::size_t index{0};  ///< position among the plant's variants in the registry
 };
 

@@ -19,7 +19,7 @@ struct ConfigEntry {
   std::string origin;  ///< e.g. "study.ini:12" or "--set"
 };
 
-/// `[study]` settings (contract; DESIGN section 8).
+/// `[study]` settings (contract; docs/design.md, "Study configuration").
 struct StudySettings {
   std::string name{"study"};          ///< study name (default output results/<name>.h5)
   long samples{100};                  ///< number of sampled cases N

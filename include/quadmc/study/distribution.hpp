@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Distributions of sampled parameters (contract: DESIGN section 8), parsed from the text
-/// of a `[sample]` entry, e.g. `vehicle.mass = scale_uniform(0.8, 1.2)`.
+/// Distributions of sampled parameters (contract: docs/design.md, "Study configuration"),
+/// parsed from the text of a `[sample]` entry, e.g. `vehicle.mass =
+/// scale_uniform(0.8, 1.2)`.
 ///
 /// Text forms (whitespace is allowed anywhere between tokens):
 ///

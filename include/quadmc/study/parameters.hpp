@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// Registry of every scenario configuration key (contract: DESIGN section 8). One table
-/// drives INI parsing, `--set` overrides, sampling (`[sample]`), sweeps, the resolved
-/// config text stored in result files, and `quadmc list`.
+/// Registry of every scenario configuration key (contract: docs/design.md, "Study
+/// configuration"). One table drives INI parsing, `--set` overrides, sampling
+/// (`[sample]`), sweeps, the resolved config text stored in result files, and `quadmc
+/// list`.
 ///
 /// A key is `section.name` (e.g. `vehicle.mass`, `gains.translational.M`). List keys hold
 /// three values (a scalar fills every entry); an element is addressed by a suffix:

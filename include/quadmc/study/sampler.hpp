@@ -1,10 +1,11 @@
 #pragma once
 /// @file
-/// Samplers of the unit hypercube for Monte Carlo studies (contract: DESIGN section 8):
-/// `random` (counter-based pseudo-random), `lhs` (Latin hypercube) and `sobol` (Boost's
-/// Sobol sequence with a random digital shift). Sample i's point is a pure function of
-/// (sampler, master seed, i, dims) — and of N for `lhs` — so it does not depend on the
-/// thread count, the shard, or the order in which samples are evaluated.
+/// Samplers of the unit hypercube for Monte Carlo studies (contract: docs/design.md,
+/// "Study configuration"): `random` (counter-based pseudo-random), `lhs` (Latin
+/// hypercube) and `sobol` (Boost's Sobol sequence with a random digital shift). Sample
+/// i's point is a pure function of (sampler, master seed, i, dims) — and of N for `lhs` —
+/// so it does not depend on the thread count, the shard, or the order in which samples
+/// are evaluated.
 ///
 /// Every generator here is integer arithmetic on 64-bit words (splitmix64 mixing), so the
 /// points are bit-identical on every platform and compiler; no std:: distribution is

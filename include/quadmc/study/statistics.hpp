@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Statistics of a Monte Carlo study (DESIGN section 10: `/variants/<v>/summary`,
+/// Statistics of a Monte Carlo study (docs/design.md, "File layout":
+/// `/variants/<v>/summary`,
 /// `/variants/<v>/failures`, `/comparison/<v>/<m>`): descriptive summaries, binomial
 /// confidence intervals, paired comparisons against the reference variant and rank
 /// correlation.

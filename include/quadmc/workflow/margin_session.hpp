@@ -56,7 +56,8 @@ class MarginSession {
   std::uint64_t simulations() const { return simulations_; }
 
   /// Called after every evaluation with the variant name.
-  void set_on_evaluation(std::function<void(const std::string&, const MarginEvaluation&)> f) {
+  void set_on_evaluation(
+      std::function<void(const std::string&, const MarginEvaluation&)> f) {
     on_evaluation_ = std::move(f);
   }
   /// Setting the flag stops the search (run() then throws Interrupted).

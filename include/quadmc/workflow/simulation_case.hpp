@@ -23,10 +23,10 @@ namespace quadmc {
 struct SimulationRequest {
   std::string config;             ///< CONFIG.ini (empty: built-in defaults)
   std::vector<std::string> sets;  ///< `section.key=value` overrides
-  std::string variant;            ///< empty: study.variants' first, else the plant's default
-  std::optional<long> sample;     ///< replay sample i of the study
-  std::optional<long> point;      ///< with `sample`: the sweep point (default 0)
-  std::string command_line;       ///< provenance
+  std::string variant;         ///< empty: study.variants' first, else the plant's default
+  std::optional<long> sample;  ///< replay sample i of the study
+  std::optional<long> point;   ///< with `sample`: the sweep point (default 0)
+  std::string command_line;    ///< provenance
 };
 
 /// One simulation case (see the file comment).

@@ -31,29 +31,29 @@ namespace quadmc {
 
 /// What a front end asks for (the options of `quadmc run`).
 struct StudyRequest {
-  std::string config;                 ///< STUDY.ini
-  std::vector<std::string> sets;      ///< `section.key=value` overrides, in order
-  std::optional<long> samples;        ///< overrides study.samples (>= 1)
-  std::optional<std::string> seed;    ///< overrides study.seed
+  std::string config;               ///< STUDY.ini
+  std::vector<std::string> sets;    ///< `section.key=value` overrides, in order
+  std::optional<long> samples;      ///< overrides study.samples (>= 1)
+  std::optional<std::string> seed;  ///< overrides study.seed
   /// Output file; empty: results/<study.name>[.shard-k-of-n].h5.
   std::string out;
   /// kCreate refuses an existing file, kResume finishes one, kForce overwrites one.
   enum class Mode { kCreate, kResume, kForce } mode{Mode::kCreate};
-  std::string shard;              ///< "k/n" (job arrays) or empty
-  int threads{0};                 ///< OpenMP threads, >= 1; 0: all cores
-  std::uint64_t stop_after{0};    ///< testing aid: stop after this many simulations
-  std::string command_line;       ///< provenance (root attribute command_line)
+  std::string shard;            ///< "k/n" (job arrays) or empty
+  int threads{0};               ///< OpenMP threads, >= 1; 0: all cores
+  std::uint64_t stop_after{0};  ///< testing aid: stop after this many simulations
+  std::string command_line;     ///< provenance (root attribute command_line)
 };
 
 /// What one invocation did.
 struct StudyReport {
-  std::string out;             ///< the study file
-  bool complete{false};        ///< every item of the (shard's) samples ran
-  Throughput throughput;       ///< this invocation, every rank
-  std::uint64_t not_run{0};    ///< items left when not complete
-  std::uint64_t errors{0};     ///< simulations with status error
-  int threads{1};              ///< OpenMP threads per rank
-  int ranks{1};                ///< MPI ranks (1 without a distributor)
+  std::string out;           ///< the study file
+  bool complete{false};      ///< every item of the (shard's) samples ran
+  Throughput throughput;     ///< this invocation, every rank
+  std::uint64_t not_run{0};  ///< items left when not complete
+  std::uint64_t errors{0};   ///< simulations with status error
+  int threads{1};            ///< OpenMP threads per rank
+  int ranks{1};              ///< MPI ranks (1 without a distributor)
   /// The one-line throughput summary ("quadmc run: N simulations, ... -> FILE").
   std::string brief() const;
 };

@@ -23,8 +23,8 @@ struct Cascade {
   struct Params {
     const NestedSaturationParams& translational;
     const AttitudeGains& attitude;
-    double m0;                ///< nominal mass [kg]
-    Eigen::Vector3d J0, a0;   ///< nominal inertia (diagonal) and Coriolis coefficients
+    double m0;               ///< nominal mass [kg]
+    Eigen::Vector3d J0, a0;  ///< nominal inertia (diagonal) and Coriolis coefficients
     CommandFilter filter;
     double dt;
     explicit Params(const Scenario& sc)
@@ -37,8 +37,8 @@ struct Cascade {
           dt(sc.dt()) {}
   };
   struct State {
-    Eigen::Vector3d chi{Eigen::Vector3d::Zero()};  ///< integral of e_p
-    CommandFilter::State filter;                   ///< b3d filter (x, y components)
+    Eigen::Vector3d chi{Eigen::Vector3d::Zero()};      ///< integral of e_p
+    CommandFilter::State filter;                       ///< b3d filter (x, y components)
     Eigen::Vector3d att_chi{Eigen::Vector3d::Zero()};  ///< integral of the attitude e
     Eigen::Vector3d gain;  ///< attitude law state: K^, a^, K or NaN
   };
@@ -60,13 +60,14 @@ struct Cascade {
   }
   /// The filter starts at rest on the first commanded b3d.
   static void start(const Params& p, State& s, const Plant::Output& y) {
-    s.filter.x = translational_command<TL>(p.translational, p.m0, s.chi, y.e_p, y.e_v,
-                                           y.ref.a)
-                     .b3d.template head<2>();
+    s.filter.x =
+        translational_command<TL>(p.translational, p.m0, s.chi, y.e_p, y.e_v, y.ref.a)
+            .b3d.template head<2>();
   }
   static void command(const Params& p, const State& s, const Plant::Output& y,
                       Output& out) {
-    out.tc = translational_command<TL>(p.translational, p.m0, s.chi, y.e_p, y.e_v, y.ref.a);
+    out.tc =
+        translational_command<TL>(p.translational, p.m0, s.chi, y.e_p, y.e_v, y.ref.a);
     if (out.tc.singular) {
       out.singular = "b3d undefined: |g e3 - a_d - nu| = 0";
       return;
@@ -93,7 +94,8 @@ struct Cascade {
     ob.nu_saturated = out.tc.outer_saturated;
     ob.gain = s.gain;
   }
-  static void update(const Params& p, State& s, const Plant::Output& y, const Output& out) {
+  static void update(const Params& p, State& s, const Plant::Output& y,
+                     const Output& out) {
     s.chi += p.dt * y.e_p;
     p.filter.step(s.filter, out.b3d_xy);
     s.att_chi += p.dt * out.bt.e;

@@ -42,11 +42,12 @@ struct SmcRegulator {
     out.command = L::command(p.gains, st.gain, in.x[0], in.x[1]);
     out.s = smc_surface(p.gains, in.x[0], in.x[1]);
   }
-  static void observe(const Params&, const State& st, const Plant::Output&,
-                      const Output&, StepObservation& ob) {
+  static void observe(const Params&, const State& st, const Plant::Output&, const Output&,
+                      StepObservation& ob) {
     ob.gain = Eigen::Vector3d(st.gain, NAN, NAN);
   }
-  static void update(const Params& p, State& st, const Plant::Output&, const Output& out) {
+  static void update(const Params& p, State& st, const Plant::Output&,
+                     const Output& out) {
     L::update(st.gain, p.gains, out.s, p.dt);
   }
 

@@ -53,9 +53,9 @@ struct QuadrotorPlant {
 
   /// What the loop, the metrics and the controller see at a control sample.
   struct Output {
-    Eigen::Vector3d p, v, w;  ///< position, velocity (inertial), body rate
-    Eigen::Matrix3d R;        ///< R_IB
-    ReferencePoint ref;       ///< reference trajectory at t
+    Eigen::Vector3d p, v, w;   ///< position, velocity (inertial), body rate
+    Eigen::Matrix3d R;         ///< R_IB
+    ReferencePoint ref;        ///< reference trajectory at t
     Eigen::Vector3d e_p, e_v;  ///< tracking errors p - p_d, v - p_d'
     double error;              ///< |e_p| [m]
   };
@@ -110,14 +110,14 @@ struct QuadrotorPlant {
   static bool check(const Model& m, const Output& y, double t, SimulationResult& res) {
     const double rate = y.w.cwiseAbs().maxCoeff();
     if (y.error > m.fail.position_m || rate > m.fail.rate_rad_s) {
-      res.fail(Status::kDiverged, t,
-               y.error > m.fail.position_m
-                   ? failure_message(
-                         "|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
-                         y.error, m.fail.position_m, t)
-                   : failure_message(
-                         "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s",
-                         rate, m.fail.rate_rad_s, t));
+      res.fail(
+          Status::kDiverged, t,
+          y.error > m.fail.position_m
+              ? failure_message("|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
+                                y.error, m.fail.position_m, t)
+              : failure_message(
+                    "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s", rate,
+                    m.fail.rate_rad_s, t));
       return true;
     }
     if (!(y.R(2, 2) > 0.0)) {

@@ -42,7 +42,8 @@ struct ScalarInputPlant {
 
   static double hover_thrust(const Scenario&) { return 0.0; }
   static Output output(const BaseModel&, const State& x, double) { return {x}; }
-  static bool check(const BaseModel& m, const Output& y, double t, SimulationResult& res) {
+  static bool check(const BaseModel& m, const Output& y, double t,
+                    SimulationResult& res) {
     if (std::fabs(y.x[0]) > m.fail.position_m) {
       res.fail(Status::kDiverged, t,
                failure_message("|x1| = %.6g > fail.position_m = %.6g at t = %.6g s",

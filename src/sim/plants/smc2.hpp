@@ -46,9 +46,8 @@ struct Smc2Plant : ScalarInputPlant<2> {
   static bool metric_applies(Metric m) {
     return m == Metric::kPosRms || m == Metric::kPosMax || m == Metric::kPosTailMax ||
            m == Metric::kSettleTime || m == Metric::kTorqueMax ||
-           m == Metric::kEffortL2 || m == Metric::kTorqueTv ||
-           m == Metric::kGainFinal || m == Metric::kGainMax || m == Metric::kGainMean ||
-           m == Metric::kFailTime;
+           m == Metric::kEffortL2 || m == Metric::kTorqueTv || m == Metric::kGainFinal ||
+           m == Metric::kGainMax || m == Metric::kGainMean || m == Metric::kFailTime;
   }
   static void theory_checks(const Scenario&, std::vector<TheoryCheck>&) {}
 };
