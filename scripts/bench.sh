@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds Release and measures speed: the Google Benchmark programs (plant derivative, one
-# closed-loop step per attitude law with rteel, a whole 10 s hover) and the reference study
-# experiments/bench64.ini with 1 and 2 threads (wall-time speedup), plus peak memory for
-# two simulated durations. Prints the targets of the performance issue and whether each
-# is met. Extra arguments go to the benchmark binary (e.g. --benchmark_filter=Hover).
+# closed-loop step per attitude law with rteel, a whole 10 s hover), the reference study
+# experiments/bench64.ini with 1 and 2 threads (wall-time speedup), peak memory for two
+# simulated durations, and the per-simulation overhead of short simulations (20 000
+# ten-step runs on the quadrotor and on integrator3, one thread). Prints the targets of the
+# performance issues and whether each is met. Extra arguments go to the benchmark binary
+# (e.g. --benchmark_filter=Hover).
 set -euo pipefail
 source "$(dirname "$0")/setup_env.sh"
 quadmc_install_deps
@@ -31,6 +33,16 @@ read -r w1 m1 < "$T/time_t1"
 read -r w2 m2 < "$T/time_t2"
 read -r ws ms < "$T/time_short"
 
+# Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
+# wall and CPU seconds cover the simulations (and their file writing), not the set-up.
+short() {  # config variant label
+  "$Q" run "$1" --samples 20000 --threads 1 --set "study.variants=$2" \
+    --set scenario.duration_s=0.01 --out "$T/short_$3.h5" --force --quiet > "$T/short_$3.txt"
+  sed -E 's/.* ([0-9]+) simulations.*wall ([0-9.]+) s, CPU ([0-9.]+) s.*/\1 \2 \3/' "$T/short_$3.txt"
+}
+read -r nq wq cq < <(short experiments/bench64.ini rteel+asbs2 quad)
+read -r ni wi ci < <(short experiments/figures/fig5_5.ini rteel int3)
+
 steps=$(grep -E '^BM_ClosedLoopStep/rteel\+asbs2' "$T/bench.txt" | grep -oE 'steps_per_s=[0-9.]+[kMG]?' | cut -d= -f2)
 speedup=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.2f", a / b }')
 echo
@@ -38,4 +50,11 @@ echo "== targets"
 echo "single thread rteel+asbs2 hover, 1 kHz, RK4 1 substep: ${steps} closed-loop steps/s (target >= 1M)"
 echo "quadmc run, 64 samples: 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x (target >= 1.7x)"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
+awk -v n="$nq" -v w="$wq" -v c="$cq" -v s="$steps" 'BEGIN {
+  sub(/M$/, "e6", s); step = 1 / s;  # seconds per closed-loop step
+  printf "short simulations, quadrotor rteel+asbs2 (%d x 10 steps, 1 thread): %.0f per CPU-second, %.0f per wall-second; %.1f us CPU, %.1f us wall per simulation, of which %.1f us CPU / %.1f us wall beyond its steps (target <= 10 / 15; all %d in <= 0.3 s wall: %s)\n",
+    n, n / c, n / w, 1e6 * c / n, 1e6 * w / n, 1e6 * (c / n - 10 * step), 1e6 * (w / n - 10 * step), n, (w <= 0.3 ? "met" : "NOT met") }'
+awk -v n="$ni" -v w="$wi" -v c="$ci" 'BEGIN {
+  printf "short simulations, integrator3 rteel (%d x 10 steps, 1 thread): %.0f per CPU-second, %.0f per wall-second; %.1f us CPU, %.1f us wall per simulation\n",
+    n, n / c, n / w, 1e6 * c / n, 1e6 * w / n }'
 awk -v s="$speedup" 'BEGIN { exit !(s >= 1.7) }' && echo "speedup target: met" || echo "speedup target: NOT met"

@@ -7,7 +7,7 @@ QUADMC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 QUADMC_BUILD="${QUADMC_BUILD:-$QUADMC_ROOT/build}"
 
 QUADMC_PACKAGES=(
-  g++ cmake make pkg-config
+  g++ cmake make git time
   libeigen3-dev libhdf5-dev hdf5-tools
   libboost-dev libboost-program-options-dev
   libgtest-dev libbenchmark-dev

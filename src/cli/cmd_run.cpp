@@ -70,6 +70,7 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
   po::options_description desc(
       "usage: quadmc run STUDY.ini [--samples N] [--threads T] [--seed S] [--out FILE]\n"
       "                  [--set section.key=value]... [--resume | --force] [--quiet]\n"
+      "                  [--shard k/n] [--flush-interval S]\n"
       "\nRuns every study.variants entry on every sampled case (paired: the same "
       "sampled\nplant, disturbance and initial state for every variant) and writes "
       "statuses,\nmetrics, summaries and paired comparisons to FILE (default "
@@ -89,11 +90,16 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
       "run only shard k/n of the samples (job arrays; combine with quadmc merge)")(
       "resume", po::bool_switch(&resume), "finish an interrupted study in FILE")(
       "force", po::bool_switch(&force), "overwrite FILE if it exists")(
-      "quiet,q", po::bool_switch(&quiet), "no progress display");
+      "flush-interval", po::value(&rq.flush_interval_s)->default_value(1.0, "1"),
+      "write and flush finished rows at most every this many seconds (a crash loses at "
+      "most this much work; 0: after every block)")("quiet,q", po::bool_switch(&quiet),
+                                                    "no progress display");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&rq.config))(
       "debug-stop-after", po::value(&rq.stop_after),
-      "testing aid: act as if interrupted after this many simulations");
+      "testing aid: act as if interrupted after this many simulations")(
+      "debug-crash-after", po::value(&rq.crash_after),
+      "testing aid: exit at once (137, no flush) after this many simulations");
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "run", vm)) return false;
   if (rq.config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};
@@ -102,6 +108,10 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
   if (vm.count("threads") && (threads < 1 || threads > 1024))
     throw CliError{kExitInvalid,
                    "--threads " + std::to_string(threads) + " must be in [1, 1024]"};
+  if (!(rq.flush_interval_s >= 0.0 && rq.flush_interval_s < 1e9))
+    throw CliError{kExitInvalid, "--flush-interval " +
+                                     std::to_string(rq.flush_interval_s) +
+                                     " must be a number of seconds >= 0"};
   if (vm.count("samples")) rq.samples = samples;
   if (vm.count("seed")) rq.seed = seed;
   rq.threads = static_cast<int>(threads);

@@ -313,8 +313,9 @@ void StudyWriter::write_block(const StudyResults& r, std::uint64_t i0, std::uint
       }
     }
   }
-  impl_->file.flush();
 }
+
+void StudyWriter::flush() { impl_->file.flush(); }
 
 void StudyWriter::write_traces(std::uint64_t row, const std::vector<Trace>& per_variant) {
   for (std::size_t v = 0; v < per_variant.size() && v < impl_->plan->variants.size();

@@ -5,7 +5,7 @@
 
 namespace quadmc {
 
-void SinusoidalDisturbance::validate(const std::string& prefix) const {
+void SinusoidalDisturbance::validate(const char* prefix) const {
   const char axis[3] = {'x', 'y', 'z'};
   auto fail = [&](const char* field, int i, double v, const char* what) {
     std::ostringstream os;

@@ -22,7 +22,7 @@ void NominalModel::validate() const {
 
 namespace {
 
-void check(bool ok, const std::string& key, double v, const char* what) {
+void check(bool ok, const char* key, double v, const char* what) {
   if (ok) return;
   std::ostringstream os;
   os << key << " = " << v << " violates " << what;

@@ -37,7 +37,9 @@ SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::ui
                             const Variant& v, Trace* trace) {
   SimulationResult r;
   try {
-    return simulate_sampled(gen.scenario(i, p), v, trace);
+    thread_local Scenario sc;  // reused: no allocation per sample
+    gen.fill_scenario(i, p, sc);
+    return simulate_sampled(sc, v, trace);
   } catch (const std::exception& e) {
     r.status = Status::kError;
     r.message = e.what();

@@ -151,10 +151,41 @@ StudyPlan make_plan(const Config& cfg) {
 SampleGenerator::SampleGenerator(const StudyPlan& plan)
     : plan_(&plan),
       sampler_(plan.sampler_kind, plan.seed, plan.n_samples,
-               static_cast<int>(plan.params.size())) {}
+               static_cast<int>(plan.params.size())) {
+  const std::uint64_t P = std::min<std::uint64_t>(plan.n_points(), kCachedPoints);
+  points_.reserve(P);
+  for (std::uint64_t p = 0; p < P; ++p)
+    points_.push_back(apply_sweep_point(plan.config.scenario, plan.sweep, p));
+}
 
 Scenario SampleGenerator::point_scenario(std::uint64_t p) const {
+  if (p < points_.size()) return points_[p];
   return apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
+}
+
+void SampleGenerator::fill_scenario(std::uint64_t i, std::uint64_t p,
+                                    Scenario& out) const {
+  // The nominal values are those of the point before any sampled value is applied: a
+  // scale_* distribution multiplies them (as values() does).
+  const Scenario* nominal = nullptr;
+  if (p < points_.size()) {
+    nominal = &points_[p];
+  } else {
+    thread_local Scenario point;
+    point = apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
+    nominal = &point;
+  }
+  out = *nominal;
+  const std::size_t d = plan_->params.size();
+  if (d == 0) return;
+  thread_local std::vector<double> u;  // grows once per thread
+  if (u.size() < d) u.resize(d);
+  sampler_.point(i, u.data());
+  for (std::size_t j = 0; j < d; ++j) {
+    const SampledParam& sp = plan_->params[j];
+    set_param_value(out, sp.ref, sp.element,
+                    sp.dist.sample(u[j], get_param(*nominal, sp.ref, sp.element)));
+  }
 }
 
 std::vector<double> SampleGenerator::values(std::uint64_t i, std::uint64_t p) const {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 
 #include "io/h5.hpp"
@@ -115,13 +116,38 @@ void StudySession::open() {
 void StudySession::start_clock() {
   wall0_ = wall_seconds();
   cpu0_ = process_cpu_seconds();
+  last_flush_ = wall0_;
 }
 
-void StudySession::write_block(const std::map<std::uint64_t, std::vector<Trace>>& traces,
-                               std::uint64_t i0, std::uint64_t i1) {
-  // Traces first: a crash in between leaves rows not_run, which --resume re-traces.
-  for (const auto& [row, per_variant] : traces) writer_->write_traces(row, per_variant);
-  writer_->write_block(results_, i0, i1);
+void StudySession::finished_block(std::uint64_t i0, std::uint64_t i1,
+                                  std::map<std::uint64_t, std::vector<Trace>>& traces) {
+  if (!write_error_.empty()) return;
+  if (!pending_rows_.empty() && pending_rows_.back().second == i0) {
+    pending_rows_.back().second = i1;  // blocks of one process arrive in sample order
+  } else {
+    pending_rows_.emplace_back(i0, i1);
+  }
+  pending_traces_.merge(traces);
+  if (wall_seconds() - last_flush_ >= request_.flush_interval_s) flush_pending();
+  if (request_.crash_after > 0 && results_.simulations >= request_.crash_after)
+    std::_Exit(137);
+}
+
+void StudySession::flush_pending() {
+  if (!write_error_.empty() || !writer_) return;
+  try {
+    // Traces first: a crash in between leaves rows not_run, which --resume re-traces.
+    for (const auto& [row, per_variant] : pending_traces_)
+      writer_->write_traces(row, per_variant);
+    for (const auto& [i0, i1] : pending_rows_) writer_->write_block(results_, i0, i1);
+    writer_->flush();
+  } catch (const std::exception& e) {
+    write_error_ = e.what();
+    stop_.store(true);  // results can no longer be stored
+  }
+  pending_traces_.clear();
+  pending_rows_.clear();
+  last_flush_ = wall_seconds();
 }
 
 bool StudySession::run() {
@@ -139,15 +165,10 @@ bool StudySession::run() {
   opt.progress = progress_;
   opt.on_block = [&](std::uint64_t i0, std::uint64_t i1,
                      std::map<std::uint64_t, std::vector<Trace>>& traces) {
-    if (!write_error_.empty()) return;
-    try {
-      write_block(traces, i0, i1);
-    } catch (const std::exception& e) {
-      write_error_ = e.what();
-      stop_.store(true);  // results can no longer be stored
-    }
+    finished_block(i0, i1, traces);
   };
   complete_ = run_study(*plan_, *gen_, results_, opt);
+  flush_pending();
   return complete_;
 }
 
@@ -170,7 +191,8 @@ bool StudySession::run(StudyDistributor& distributor) {
   std::uint64_t done = 0;
   const BlockSink sink = [&](BlockResults& b, double remote_cpu_s) {
     store_block(b, N, results_);
-    write_block(b.traces, b.i0, b.i1);
+    finished_block(b.i0, b.i1, b.traces);
+    if (!write_error_.empty()) throw std::runtime_error(write_error_);
     remote_cpu_ += remote_cpu_s;
     done += b.rows.simulations;
     if (progress_) progress_(done, total);
@@ -181,9 +203,10 @@ bool StudySession::run(StudyDistributor& distributor) {
         std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(threads_)), results_,
         sink, &stop_);
   } catch (const std::exception& e) {
-    write_error_ = e.what();
+    if (write_error_.empty()) write_error_ = e.what();
     complete_ = false;
   }
+  flush_pending();
   return complete_;
 }
 

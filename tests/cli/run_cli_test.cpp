@@ -219,6 +219,51 @@ TEST(RunCli, InterruptedRunResumesToIdenticalDatasets) {
   EXPECT_TRUE(test::differing(a, b).empty()) << test::differing(a, b).front();
 }
 
+// A crash loses at most the rows since the last flush: with a long flush interval
+// nothing reaches the file, with 0 every finished block does; --resume completes both to
+// the datasets of an uninterrupted run.
+TEST(RunCli, CrashLosesOnlyUnflushedRowsAndResumes) {
+  TempDir d;
+  for (const char* interval : {"1000", "0"}) {
+    const std::string out = std::string("crash") + interval + ".h5";
+    // One thread, blocks of 64 samples: 200 samples give several blocks before the
+    // crash after 400 of the 600 simulations.
+    const std::string args = " run " + smoke() +
+                             " --samples 200 --set scenario.duration_s=0.2 "
+                             "--set study.traces=0 --threads 1 -q --out " +
+                             out + " --flush-interval " + interval;
+    const auto c = run_command(exe() + args + " --debug-crash-after 400", d.path);
+    ASSERT_EQ(c.code, 137) << c.err;
+    std::size_t not_run = 0, rows = 0;
+    {
+      h5::File f = h5::File::open(d.file(out), false);
+      const auto st =
+          h5::read_uint8(f.root().openGroup("variants/rteel+asbs2"), "status");
+      rows = st.size();
+      not_run = static_cast<std::size_t>(std::count(st.begin(), st.end(), 255));
+    }
+    if (std::string(interval) == "0") {
+      EXPECT_LT(not_run, rows);  // the finished blocks were flushed
+      EXPECT_GT(not_run, 0u);
+    } else {
+      EXPECT_EQ(not_run, rows);  // nothing was flushed yet
+    }
+    const auto r = run_command(exe() + args + " --resume", d.path);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(run_command(exe() + " run " + smoke() +
+                              " --samples 200 --set scenario.duration_s=0.2 "
+                              "--set study.traces=0 --threads 2 -q --out ref.h5 --force",
+                          d.path)
+                  .code,
+              0);
+    const auto a = test::dataset_digest(d.file("ref.h5")),
+               b = test::dataset_digest(d.file(out));
+    EXPECT_GT(a.size(), 50u);
+    EXPECT_TRUE(test::differing(a, b).empty())
+        << interval << ": " << test::differing(a, b).front();
+  }
+}
+
 TEST(RunCli, SigintFlushesExits130AndResumes) {
   TempDir d;
   // Long enough (a few seconds) that the signal arrives mid-run.

@@ -9,6 +9,10 @@
 #include <new>
 
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/config.hpp"
+#include "quadmc/study/parameters.hpp"
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/study_plan.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -78,6 +82,39 @@ TEST(Allocation, TracedSimulationAllocatesOnlyUpFront) {
   EXPECT_EQ(short_run, long_run);  // columns reserved once, no growth per step
   EXPECT_GT(long_run, 0);
   EXPECT_EQ(b.rows(), 5001u);
+}
+
+// A study's per-sample path (scenario from the sampled values, validation, simulation,
+// metrics, result) allocates nothing once each thread has run one sample.
+TEST(Allocation, StudySamplePathAllocatesNothingPerSample) {
+  const StudyPlan plan = make_plan(build_config({
+      {"study.samples", "40", "t"},
+      {"study.sampler", "lhs", "t"},
+      {"study.variants", "rteel+asbs2, teel+sbs", "t"},
+      {"scenario.duration_s", "0.01", "t"},
+      {"sample.vehicle.mass", "scale_uniform(0.8, 1.2)", "t"},
+      {"sample.vehicle.inertia_xx", "scale_uniform(0.5, 1.5)", "t"},
+      {"sample.disturbance.force.amplitude", "uniform(0, 2)", "t"},
+      {"sample.disturbance.torque.frequency", "loguniform(0.1, 10)", "t"},
+      {"sample.gains.translational.K", "scale_normal(1, 0.1)", "t"},
+      {"sweep.vehicle.inertia_scale", "0.5, 2", "t"},
+  }));
+  const SampleGenerator gen(plan);
+  run_sample(gen, 0, 0, plan.variants[0], nullptr);  // this thread's buffers
+  const long before = g_allocations.load();
+  for (std::uint64_t i = 1; i < 40; ++i)
+    for (std::uint64_t p = 0; p < 2; ++p)
+      for (const Variant& v : plan.variants) {
+        const SimulationResult r = run_sample(gen, i, p, v, nullptr);
+        EXPECT_EQ(r.status, Status::kOk) << r.message;
+      }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  // The allocation-free path gives the same scenario as the general one.
+  Scenario sc;
+  for (std::uint64_t i : {0u, 17u, 39u}) {
+    gen.fill_scenario(i, 1, sc);
+    EXPECT_EQ(scenario_to_ini(sc), scenario_to_ini(gen.scenario(i, 1))) << i;
+  }
 }
 
 }  // namespace

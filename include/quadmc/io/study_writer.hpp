@@ -16,8 +16,10 @@
 ///   /traces/<v>/<sample>/...        time series of the first study.traces samples
 /// A shard file (`run --shard k/n`) has the same layout with only its samples' rows
 /// filled, and root attributes shard_index, shard_count, shard_begin, shard_end.
-/// Result rows are written block by block in sample order and flushed, so a crash loses
-/// at most the block in flight; `complete` is 1 only after the summaries are written.
+/// Result rows are written in ranges of samples and flushed by the caller (the study
+/// session flushes at most every --flush-interval seconds), so a crash loses
+/// at most the rows since the last flush; `complete` is 1 only after the summaries are
+/// written.
 /// Single-threaded use only.
 
 #include <cstdint>
@@ -55,8 +57,11 @@ class StudyWriter {
   static StudyWriter resume(const std::string& path, const StudyPlan& plan,
                             StudyResults& results, const Shard& shard = Shard{});
 
-  /// Writes result rows [i0, i1) of every variant and flushes.
+  /// Writes result rows [i0, i1) of every variant (every sweep point); flush() makes them
+  /// durable.
   void write_block(const StudyResults& r, std::uint64_t i0, std::uint64_t i1);
+  /// Flushes everything written so far to the file.
+  void flush();
   /// Writes the traces of sample i (one per variant; empty traces are skipped).
   void write_traces(std::uint64_t i, const std::vector<Trace>& per_variant);
   /// Copies every /traces group of another study file (merge of shards).

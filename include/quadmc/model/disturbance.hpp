@@ -31,7 +31,7 @@ struct SinusoidalDisturbance {
   /// Upper bound of |d_i(t)| over all t, per axis.
   Eigen::Vector3d bound() const { return amplitude.cwiseAbs() + bias.cwiseAbs(); }
   /// Throws std::invalid_argument naming `prefix`.field on non-finite or negative values.
-  void validate(const std::string& prefix) const;
+  void validate(const char* prefix) const;
 };
 
 /// Disturbance values at the three distinct RK4 stage times t, t + h/2 and t + h.

@@ -40,7 +40,7 @@ struct StudyResults {
 /// Execution options.
 struct RunnerOptions {
   int threads{1};                    ///< OpenMP threads (>= 1)
-  std::uint64_t block_samples{256};  ///< samples per block (results flushed per block)
+  std::uint64_t block_samples{256};  ///< samples per block (handed to on_block)
   const std::atomic<bool>* cancel{nullptr};  ///< set (e.g. by SIGINT) to stop early
   /// Called from the calling thread, at most every ~0.2 s: (done, total) simulations.
   std::function<void(std::uint64_t, std::uint64_t)> progress;

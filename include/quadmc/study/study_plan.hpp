@@ -68,12 +68,18 @@ class SampleGenerator {
   }
   /// Nominal scenario of sweep point p (the swept values applied, nothing sampled).
   Scenario point_scenario(std::uint64_t p) const;
+  /// The scenario of sample i at sweep point p, written into `out` (not validated):
+  /// the same values as scenario(i, p), without heap allocation once `out` and this
+  /// thread have been used (the study runner's per-sample path). Thread safe.
+  void fill_scenario(std::uint64_t i, std::uint64_t p, Scenario& out) const;
   /// Per-sample generator seed (replayable), stored in /samples/seed.
   std::uint64_t seed_of(std::uint64_t i) const { return sample_seed(plan_->seed, i); }
 
  private:
   const StudyPlan* plan_;
   Sampler sampler_;
+  std::vector<Scenario> points_;  ///< point_scenario(p) of the first kCachedPoints points
+  static constexpr std::uint64_t kCachedPoints = 4096;
 };
 
 }  // namespace quadmc

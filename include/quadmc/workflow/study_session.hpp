@@ -42,7 +42,13 @@ struct StudyRequest {
   std::string shard;            ///< "k/n" (job arrays) or empty
   int threads{0};               ///< OpenMP threads, >= 1; 0: all cores
   std::uint64_t stop_after{0};  ///< testing aid: stop after this many simulations
-  std::string command_line;     ///< provenance (root attribute command_line)
+  /// Testing aid: end the process at once (exit 137, no flush, as kill -9 would) once
+  /// this many simulations are done.
+  std::uint64_t crash_after{0};
+  /// Finished rows are written and flushed at most this often [s] (and at the end and on
+  /// a stop request); a crash loses at most this much work. 0: after every block.
+  double flush_interval_s{1.0};
+  std::string command_line;  ///< provenance (root attribute command_line)
 };
 
 /// What one invocation did.
@@ -120,8 +126,11 @@ class StudySession {
 
  private:
   void start_clock();
-  void write_block(const std::map<std::uint64_t, std::vector<Trace>>& traces,
-                   std::uint64_t i0, std::uint64_t i1);
+  /// Queues the finished samples [i0, i1) and their traces; writes and flushes every
+  /// queued row when the flush interval has passed (or `force`).
+  void finished_block(std::uint64_t i0, std::uint64_t i1,
+                      std::map<std::uint64_t, std::vector<Trace>>& traces);
+  void flush_pending();
   std::uint64_t remaining() const;
 
   StudyRequest request_;
@@ -138,6 +147,10 @@ class StudySession {
   bool complete_{false};
   std::string write_error_;
   double wall0_{0.0}, cpu0_{0.0}, remote_cpu_{0.0};
+  // Rows finished but not yet written: sample ranges [i0, i1) (every point), traces.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> pending_rows_;
+  std::map<std::uint64_t, std::vector<Trace>> pending_traces_;
+  double last_flush_{0.0};
 };
 
 /// CPU seconds of this process (all threads).
