@@ -21,6 +21,9 @@ bool parse_args(int argc, char** argv, const po::options_description& desc,
     throw CliError{kExitInvalid,
                    std::string(e.what()) + " (see quadmc " + cmd + " --help)"};
   }
+  // An empty --out (e.g. an unset shell variable) is a mistake, not "the default".
+  if (vm.count("out") && vm["out"].as<std::string>().empty())
+    throw CliError{kExitInvalid, "--out '' is empty: give the output file name"};
   if (vm.count("help")) {
     std::cout << desc << "\n";
     return false;

@@ -9,22 +9,28 @@
 namespace quadmc::cli {
 
 namespace {
-std::atomic<bool>* g_stop = nullptr;
+// The flag a signal sets (a lock-free atomic pointer: safe to read in a handler).
+std::atomic<std::atomic<bool>*> g_stop{nullptr};
 extern "C" void on_stop_signal(int) {
-  if (g_stop) g_stop->store(true);
+  if (std::atomic<bool>* f = g_stop.load()) f->store(true);
 }
 }  // namespace
 
 StopOnSignal::StopOnSignal(std::atomic<bool>& flag) {
-  g_stop = &flag;
+  g_stop.store(&flag);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+}
+
+void StopOnSignal::retarget(std::atomic<bool>& flag) {
+  std::atomic<bool>* old = g_stop.exchange(&flag);
+  if (old && old->load()) flag.store(true);  // a signal that arrived before the switch
 }
 
 StopOnSignal::~StopOnSignal() {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  g_stop = nullptr;
+  g_stop.store(nullptr);
 }
 
 std::string joined_command_line(int argc, char** argv) {
@@ -47,6 +53,8 @@ int exit_code(const std::exception_ptr& e) {
     return kExitOutput;
   } catch (const h5::Error&) {
     return kExitOutput;
+  } catch (const H5::Exception&) {
+    return kExitOutput;
   } catch (const Interrupted&) {
     return kExitInterrupted;
   } catch (...) {
@@ -59,15 +67,13 @@ std::string error_message(const std::exception_ptr& e) {
     std::rethrow_exception(e);
   } catch (const CliError& c) {
     return c.message;
-  } catch (const std::exception& x) {
-    return x.what();
   } catch (...) {
-    return "";
+    return h5::current_exception_message();
   }
 }
 
 void print_error(const std::string& cmd, const std::string& msg) {
-  std::cerr << "quadmc " << cmd << ": error: " << msg << std::endl;
+  std::cerr << "quadmc " << cmd << ": error: " << shorten_quoted(msg) << std::endl;
 }
 
 }  // namespace quadmc::cli

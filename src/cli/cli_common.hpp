@@ -40,6 +40,8 @@ class StopOnSignal {
  public:
   explicit StopOnSignal(std::atomic<bool>& flag);
   ~StopOnSignal();
+  /// Signals now set `flag` (which inherits a signal that arrived before).
+  void retarget(std::atomic<bool>& flag);
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
 };

@@ -101,6 +101,12 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
                 margin.c_str(), bracket.c_str(), at_lo.c_str(), at_hi.c_str(),
                 r.evaluations.size());
   }
+  for (std::size_t v = 0; v < results.size(); ++v)
+    if (results[v].stopped_early)
+      std::printf(
+          "note: %s stopped after %zu evaluations, before the bracket reached the "
+          "tolerance\n",
+          m.plan().variants[v].name.c_str(), results[v].evaluations.size());
 }
 
 }  // namespace
@@ -110,7 +116,10 @@ int cmd_margin(int argc, char** argv, int argc0, char** argv0) {
   bool quiet = false;
   if (!parse_margin(argc, argv, rq, quiet)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
+  std::atomic<bool> early_stop{false};
+  StopOnSignal signals(early_stop);  // from the start: a stop leaves no file behind
   MarginSession m(rq);
+  signals.retarget(m.stop_flag());
   for (const auto& w : m.warnings())
     std::fprintf(stderr, "quadmc margin: warning: %s\n", w.c_str());
   m.check_output();
@@ -125,11 +134,7 @@ int cmd_margin(int argc, char** argv, int argc0, char** argv0) {
                    g4(e.statistic).c_str(), e.holds ? "holds" : "fails");
     });
   }
-  std::vector<MarginResult> results;
-  {
-    const StopOnSignal signals(m.stop_flag());
-    results = m.run();
-  }
+  const std::vector<MarginResult> results = m.run();
   print_margins(m, results);
   m.write(results);
   std::printf("-> %s\n", m.output().c_str());

@@ -28,6 +28,9 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"parts", -1}}, "merge", vm)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
+  std::atomic<bool> stop{false};
+  const StopOnSignal signals(stop);
+  rq.stop = &stop;
   const MergeReport r = merge_shards(rq);
   std::printf(
       "quadmc merge: %zu shards of %llu, %llu samples x %llu points x %zu variants -> "

@@ -4,7 +4,9 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 
 #include "cli_args.hpp"
@@ -66,7 +68,8 @@ std::string resume_command(int argc0, char** argv0, bool out_given,
 }
 
 // Options of `quadmc run` into a request; false after --help.
-bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_given) {
+bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_given,
+               std::string& signal_at) {
   po::options_description desc(
       "usage: quadmc run STUDY.ini [--samples N] [--threads T] [--seed S] [--out FILE]\n"
       "                  [--set section.key=value]... [--resume | --force] [--quiet]\n"
@@ -99,7 +102,9 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
       "debug-stop-after", po::value(&rq.stop_after),
       "testing aid: act as if interrupted after this many simulations")(
       "debug-crash-after", po::value(&rq.crash_after),
-      "testing aid: exit at once (137, no flush) after this many simulations");
+      "testing aid: exit at once (137, no flush) after this many simulations")(
+      "debug-signal-at", po::value(&signal_at),
+      "testing aid: raise SIGINT at 'setup' (after the file is created) or 'finish'");
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "run", vm)) return false;
   if (rq.config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};
@@ -122,24 +127,67 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
   return true;
 }
 
+// Prints the throughput line and what the run left; the exit code.
+int report_run(const StudyReport& report, bool stopped, int argc0, char** argv0,
+               bool out_given) {
+  std::printf("%s\n", report.brief().c_str());
+  if (!report.complete) {
+    std::fprintf(stderr,
+                 "quadmc run: interrupted; %llu simulations not run yet. Results so far "
+                 "are in '%s'; finish with:\n  %s\n",
+                 static_cast<unsigned long long>(report.not_run), report.partial.c_str(),
+                 resume_command(argc0, argv0, out_given, report.out).c_str());
+    return kExitInterrupted;
+  }
+  if (stopped) {
+    std::fprintf(
+        stderr,
+        "quadmc run: interrupted while writing the summaries; they were finished "
+        "first: '%s' is complete\n",
+        report.out.c_str());
+    return kExitInterrupted;
+  }
+  if (report.errors > 0) {
+    std::fprintf(stderr,
+                 "quadmc run: %llu simulations raised an internal error (status error); "
+                 "see /variants/<v>/failures/message in '%s'\n",
+                 static_cast<unsigned long long>(report.errors), report.out.c_str());
+    return kExitSimError;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   StudyRequest rq;
   bool quiet = false, out_given = false;
-  if (!parse_run(argc, argv, rq, quiet, out_given)) return kExitOk;
+  std::string signal_at;  // testing aid: raise SIGINT at "setup" or "finish"
+  if (!parse_run(argc, argv, rq, quiet, out_given, signal_at)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
+  // Signals are handled from the start: a stop during set-up leaves no file behind.
+  std::atomic<bool> early_stop{false};
+  StopOnSignal signals(early_stop);
   StudySession session(rq);
+  signals.retarget(session.stop_flag());
   const bool master = mpi::rank() == 0, distributed = mpi::distributed();
   if (master)
     for (const auto& w : session.warnings())
       std::fprintf(stderr, "quadmc run: warning: %s\n", w.c_str());
   // Only rank 0 touches the output file; every rank learns whether it could.
   mpi::Agreement setup;
-  if (master) setup.run([&] { session.open(); });
+  if (master)
+    setup.run([&] {
+      session.open();
+      if (signal_at == "setup") std::raise(SIGINT);
+    });
   setup.broadcast();
-
-  StopOnSignal signals(session.stop_flag());
+  if (!distributed && session.stop_flag().load()) {
+    session.discard();
+    throw CliError{kExitInterrupted,
+                   "interrupted during set-up, before any simulation; '" +
+                       session.output() + "' was not written"};
+  }
   if (master && !quiet && ::isatty(STDERR_FILENO))
     session.set_progress(progress_printer());
   if (distributed && !master) {
@@ -158,26 +206,11 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       session.run();
     }
     if (!quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
-    report = session.finish();
+    if (signal_at == "finish") std::raise(SIGINT);
+    report = session.finish();  // a signal now lets it finish the file first
   });
   done.release_workers();
-  std::printf("%s\n", report.brief().c_str());
-  if (!report.complete) {
-    std::fprintf(stderr,
-                 "quadmc run: interrupted; %llu simulations not run yet. Results so far "
-                 "are in '%s'; finish with:\n  %s\n",
-                 static_cast<unsigned long long>(report.not_run), report.out.c_str(),
-                 resume_command(argc0, argv0, out_given, report.out).c_str());
-    return kExitInterrupted;
-  }
-  if (report.errors > 0) {
-    std::fprintf(stderr,
-                 "quadmc run: %llu simulations raised an internal error (status error); "
-                 "see /variants/<v>/failures/message in '%s'\n",
-                 static_cast<unsigned long long>(report.errors), report.out.c_str());
-    return kExitSimError;
-  }
-  return kExitOk;
+  return report_run(report, session.stop_flag().load(), argc0, argv0, out_given);
 }
 
 }  // namespace quadmc::cli

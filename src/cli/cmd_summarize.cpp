@@ -230,7 +230,17 @@ int cmd_summarize(int argc, char** argv) {
   if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
     return kExitOk;
   if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
-  if (!file_exists(file)) throw CliError{kExitInvalid, "'" + file + "' does not exist"};
+  if (!file_exists(file)) {
+    if (!file_exists(partial_path(file)))
+      throw CliError{kExitInvalid, "'" + file + "' does not exist"};
+    check_not_being_written(partial_path(file));  // "in use by pid N" while running
+    throw CliError{kExitInvalid, "'" + file + "' does not exist yet: '" +
+                                     partial_path(file) +
+                                     "' holds an interrupted study; finish it with "
+                                     "quadmc run STUDY.ini --resume --out " +
+                                     file};
+  }
+  check_not_being_written(file);
   StudyFileSummary s;
   try {
     s = read_study_summary(file);

@@ -1,5 +1,8 @@
 // quadmc: Monte Carlo robustness studies of quadrotor trajectory-tracking controllers.
 
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -30,6 +33,7 @@ const char* kUsage =
     "\n"
     "  quadmc <command> --help   shows the options of a command\n"
     "  quadmc --version          prints the version\n"
+    "  --verbose (with any command) also prints HDF5's own error messages\n"
     "\n"
     "exit codes: 0 done, 2 invalid input, 3 output not writable, 4 internal simulation\n"
     "error, 130 interrupted\n";
@@ -37,12 +41,57 @@ const char* kUsage =
 
 int dispatch(int argc, char** argv);
 
+// Drops the lines the HDF5 C++ destructors print when closing fails ("DataSet::~DataSet -
+// H5Dclose failed") after an error quadmc reports itself; forwards everything else.
+class Hdf5NoiseFilter : public std::streambuf {
+ public:
+  explicit Hdf5NoiseFilter(std::streambuf* out) : out_(out) {}
+
+ protected:
+  int overflow(int c) override {
+    if (c == traits_type::eof()) return traits_type::not_eof(c);
+    line_ += static_cast<char>(c);
+    if (c == '\n') flush_line();
+    return c;
+  }
+  // std::cerr is unit-buffered: it syncs after every insertion, mid-line. A line is
+  // judged and forwarded only once complete (the rest at destruction).
+  int sync() override { return out_->pubsync(); }
+
+ public:
+  ~Hdf5NoiseFilter() override { flush_line(); }
+
+ private:
+  void flush_line() {
+    const bool noise = line_.find("::~") != std::string::npos &&
+                       line_.find(" failed") != std::string::npos;
+    if (!noise) out_->sputn(line_.data(), static_cast<std::streamsize>(line_.size()));
+    line_.clear();
+  }
+  std::streambuf* out_;
+  std::string line_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) must fail a write with EFBIG, reported as exit 3, not
+  // kill the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::streambuf* const err = std::cerr.rdbuf();
+  Hdf5NoiseFilter filter(err);
+  std::cerr.rdbuf(&filter);
   quadmc::cli::mpi::init(&argc, &argv);
   const int code = dispatch(argc, argv);
   quadmc::cli::mpi::finalize();
+  std::cerr.flush();
+  std::cerr.rdbuf(err);  // the filter ends with main
+  if (code == quadmc::cli::kExitOutput) {
+    // After a failed write (disk full) HDF5 still holds the file it could not close and
+    // crashes closing it again at exit: leave without running its clean-up.
+    std::fflush(stdout);
+    std::_Exit(code);
+  }
   return code;
 }
 
@@ -50,7 +99,16 @@ namespace {
 
 int dispatch(int argc, char** argv) {
   using namespace quadmc::cli;
-  quadmc::h5::silence_errors();
+  // --verbose (anywhere) keeps HDF5's own error stack on stderr.
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--verbose") != 0) continue;
+    verbose = true;
+    for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+    --argc;
+    --i;
+  }
+  if (!verbose) quadmc::h5::silence_errors();
   if (argc < 2) {
     std::cerr << kUsage;
     return kExitInvalid;

@@ -1,13 +1,31 @@
 #include "io/h5.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+namespace {
+
+// HDF5 1.10 flocks every file it opens, which conflicts with the lock quadmc takes on an
+// output while writing it (workflow/output_file.hpp, OutputLock) and, worse, truncates a
+// file before it finds the lock taken. HDF5 reads this variable once, when the library
+// initialises, so it is set by a static initializer, before main and any HDF5 call.
+[[maybe_unused]] const bool kHdf5LockingOff = [] {
+  ::setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  return true;
+}();
+
+}  // namespace
 
 namespace quadmc::h5 {
 
 namespace {
 
+// Call before any other HDF5 call: every API call clears the error stack.
 [[noreturn]] void rethrow(const H5::Exception& e, const std::string& what) {
-  throw Error(what + ": " + e.getDetailMsg());
+  const std::string detail = error_stack_detail();
+  throw Error(what + ": " + e.getDetailMsg() +
+              (detail.empty() ? "" : " (" + detail + ")"));
 }
 
 H5::DSetCreatPropList chunked(int rank, const hsize_t* chunk) {
@@ -42,9 +60,55 @@ H5::DataSet write_1d(const H5::Group& g, const std::string& name,
 
 void silence_errors() { H5::Exception::dontPrint(); }
 
+std::string error_stack_detail() {
+  std::vector<std::string> descs;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        if (e && e->desc && *e->desc)
+          static_cast<std::vector<std::string>*>(data)->push_back(e->desc);
+        return 0;
+      },
+      &descs);
+  // A system call's failure says "..., errno = 28, error message = 'No space left on
+  // device', ...": that is what a user needs.
+  for (const std::string& d : descs) {
+    const auto m = d.find("error message = '");
+    if (m == std::string::npos) continue;
+    const auto b = m + 17, e = d.find('\'', b);
+    return d.substr(b, e == std::string::npos ? std::string::npos : e - b);
+  }
+  // Otherwise the innermost message, on one line.
+  std::string out = descs.empty() ? "" : descs.back();
+  for (char& c : out)
+    if (c == '\n') c = ' ';
+  return out;
+}
+
+std::string current_exception_message() {
+  try {
+    throw;
+  } catch (const H5::Exception& e) {
+    const std::string detail = error_stack_detail();
+    return e.getDetailMsg() + (detail.empty() ? "" : " (" + detail + ")");
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
+
+void File::flush() const {
+  try {
+    file_.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot flush '" + path_ + "'");
+  }
+}
+
 File File::create(const std::string& path) {
   try {
-    return File(H5::H5File(path, H5F_ACC_TRUNC));
+    return File(H5::H5File(path, H5F_ACC_TRUNC), path);
   } catch (const H5::Exception& e) {
     rethrow(e, "cannot create HDF5 file '" + path + "'");
   }
@@ -52,7 +116,7 @@ File File::create(const std::string& path) {
 
 File File::open(const std::string& path, bool writable) {
   try {
-    return File(H5::H5File(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY));
+    return File(H5::H5File(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY), path);
   } catch (const H5::Exception& e) {
     rethrow(e, "cannot open HDF5 file '" + path + "'");
   }
@@ -317,15 +381,18 @@ void write_rows(const H5::DataSet& ds, const H5::DataType& type, std::size_t row
 
 H5::DataSet create_filled_nd(const H5::Group& g, const std::string& name,
                              const H5::DataType& type, const std::vector<hsize_t>& dims,
-                             const void* fill, const std::vector<hsize_t>& chunk) {
+                             const void* fill, const std::vector<hsize_t>& chunk,
+                             bool compress) {
   try {
     H5::DSetCreatPropList p;
     bool empty = false;
     for (hsize_t d : dims) empty = empty || d == 0;
     if (!empty) {
       p.setChunk(static_cast<int>(chunk.size()), chunk.data());
-      p.setShuffle();
-      p.setDeflate(4);
+      if (compress) {
+        p.setShuffle();
+        p.setDeflate(4);
+      }
     }
     if (fill) {
       p.setFillValue(type, fill);

@@ -23,6 +23,15 @@ class Error : public std::runtime_error {
 /// Silences HDF5's automatic error stack printing (call once at start-up).
 void silence_errors();
 
+/// The innermost messages of HDF5's current error stack, e.g. "file write failed: ...
+/// errno = 28, error message = 'No space left on device'" ("" when empty).
+std::string error_stack_detail();
+
+/// Message of the exception in flight, for any type the HDF5 C++ API or quadmc throws
+/// (H5::Exception does not derive from std::exception): its text plus the HDF5 detail.
+/// Call only inside a catch block.
+std::string current_exception_message();
+
 /// An open HDF5 file (closed on destruction).
 class File {
  public:
@@ -31,12 +40,15 @@ class File {
   /// Opens an existing file read-only or read-write; throws Error.
   static File open(const std::string& path, bool writable);
   H5::Group root() const { return file_.openGroup("/"); }
-  void flush() const { file_.flush(H5F_SCOPE_GLOBAL); }
+  /// Writes everything to disk; throws Error (e.g. the disk is full).
+  void flush() const;
   H5::H5File& raw() { return file_; }
+  const std::string& path() const { return path_; }
 
  private:
-  explicit File(H5::H5File f) : file_(std::move(f)) {}
+  File(H5::H5File f, std::string path) : file_(std::move(f)), path_(std::move(path)) {}
   H5::H5File file_;
+  std::string path_;
 };
 
 /// Opens or creates the group at `path` (slash-separated, relative to parent).
@@ -79,9 +91,12 @@ H5::DataSet create_filled(const H5::Group& g, const std::string& name,
 void write_rows(const H5::DataSet& ds, const H5::DataType& type, std::size_t row0,
                 std::size_t n, std::size_t cols, const void* data);
 /// N-dimensional versions: dims of the dataset; chunk along the first dimension(s).
+/// `compress` = false leaves out shuffle + deflate (for data that does not compress, such
+/// as sampled values: deflate would cost more time than it saves space).
 H5::DataSet create_filled_nd(const H5::Group& g, const std::string& name,
                              const H5::DataType& type, const std::vector<hsize_t>& dims,
-                             const void* fill, const std::vector<hsize_t>& chunk);
+                             const void* fill, const std::vector<hsize_t>& chunk,
+                             bool compress = true);
 /// Writes the hyperslab [start, start + count) from contiguous memory.
 void write_slab(const H5::DataSet& ds, const H5::DataType& type,
                 const std::vector<hsize_t>& start, const std::vector<hsize_t>& count,

@@ -1,5 +1,6 @@
 #include "quadmc/io/study_writer.hpp"
 
+#include <iostream>
 #include <stdexcept>
 
 #include "io/h5.hpp"
@@ -23,7 +24,14 @@ struct StudyWriter::Impl {
 };
 
 StudyWriter::StudyWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-StudyWriter::~StudyWriter() = default;
+StudyWriter::~StudyWriter() {
+  // The HDF5 C++ destructors print "H5Dclose failed" lines to std::cerr when closing
+  // fails (e.g. the disk is full); the failure has been reported by then: keep quiet.
+  std::streambuf* saved = std::cerr.rdbuf(nullptr);
+  impl_.reset();
+  std::cerr.rdbuf(saved);
+  std::cerr.clear();
+}
 StudyWriter::StudyWriter(StudyWriter&&) noexcept = default;
 StudyWriter& StudyWriter::operator=(StudyWriter&&) noexcept = default;
 
@@ -80,6 +88,69 @@ std::string trace_path(const StudyPlan& plan, const std::string& v, std::uint64_
   return "traces/" + v + "/p" + std::to_string(row / N) + "/" + std::to_string(row % N);
 }
 
+// /samples: index, per-sample seed and every sampled value, a pure function of (seed, i,
+// sampler), written up front in blocks of samples computed in parallel, so set-up memory
+// stays O(block) and set-up time O(N / threads) beyond the result rows.
+void write_samples(const H5::Group& root, const StudyPlan& plan,
+                   const SampleGenerator& gen) {
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  const std::size_t D = plan.params.size();
+  H5::Group sg = h5::ensure_group(root, "samples");
+  const hsize_t chunk = std::min<hsize_t>(std::max<hsize_t>(N, 1), 65536);
+  H5::DataSet index = h5::create_filled_nd(sg, "index", H5::PredType::NATIVE_UINT64, {N},
+                                           nullptr, {chunk});
+  // Seeds and sampled values are random bits: stored uncompressed (deflate would cost
+  // most of the set-up time and save about a tenth of their size).
+  H5::DataSet seed = h5::create_filled_nd(sg, "seed", H5::PredType::NATIVE_UINT64, {N},
+                                          nullptr, {chunk}, false);
+  std::vector<bool> per_point(D);
+  std::vector<H5::DataSet> sets;
+  for (std::size_t j = 0; j < D; ++j) {
+    per_point[j] = point_dependent(plan, plan.params[j]);
+    H5::DataSet ds =
+        per_point[j]
+            ? h5::create_filled_nd(sg, plan.params[j].name, H5::PredType::NATIVE_DOUBLE,
+                                   {P, N}, nullptr, {1, chunk}, false)
+            : h5::create_filled_nd(sg, plan.params[j].name, H5::PredType::NATIVE_DOUBLE,
+                                   {N}, nullptr, {chunk}, false);
+    h5::set_attr(ds, "distribution", plan.params[j].dist.text());
+    h5::set_attr(ds, "unit", plan.params[j].ref.def->unit);
+    sets.push_back(ds);
+  }
+  bool any_per_point = false;
+  for (bool b : per_point) any_per_point = any_per_point || b;
+  constexpr std::uint64_t kBlock = 65536;
+  std::vector<double> values(std::min<std::uint64_t>(N, kBlock) * D), column;
+  std::vector<std::uint64_t> words;
+  for (std::uint64_t p = 0; p < (any_per_point ? P : 1); ++p) {
+    for (std::uint64_t i0 = 0; i0 < N; i0 += kBlock) {
+      const std::uint64_t n = std::min(kBlock, N - i0);
+      const long ln = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+      for (long k = 0; k < ln; ++k)
+        gen.values(i0 + static_cast<std::uint64_t>(k), p,
+                   values.data() + static_cast<std::size_t>(k) * D);
+      column.resize(n);
+      for (std::size_t j = 0; j < D; ++j) {
+        if (p > 0 && !per_point[j]) continue;
+        for (std::uint64_t k = 0; k < n; ++k) column[k] = values[k * D + j];
+        if (per_point[j]) {
+          h5::write_slab(sets[j], H5::PredType::NATIVE_DOUBLE, {p, i0}, {1, n},
+                         column.data());
+        } else {
+          h5::write_slab(sets[j], H5::PredType::NATIVE_DOUBLE, {i0}, {n}, column.data());
+        }
+      }
+      if (p > 0) continue;
+      words.resize(n);
+      for (std::uint64_t k = 0; k < n; ++k) words[k] = i0 + k;
+      h5::write_slab(index, H5::PredType::NATIVE_UINT64, {i0}, {n}, words.data());
+      for (std::uint64_t k = 0; k < n; ++k) words[k] = gen.seed_of(i0 + k);
+      h5::write_slab(seed, H5::PredType::NATIVE_UINT64, {i0}, {n}, words.data());
+    }
+  }
+}
+
 }  // namespace
 
 StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
@@ -128,40 +199,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
     h5::set_attr(pt, "columns", cols);
   }
 
-  // Samples: a pure function of (seed, i, sampler), written up front.
-  H5::Group sg = h5::ensure_group(root, "samples");
-  std::vector<std::uint64_t> idx(N), seeds(N);
-  for (std::uint64_t i = 0; i < N; ++i) {
-    idx[i] = i;
-    seeds[i] = gen.seed_of(i);
-  }
-  h5::write_uint64(sg, "index", idx);
-  h5::write_uint64(sg, "seed", seeds);
-  std::vector<bool> per_point(plan.params.size());
-  for (std::size_t j = 0; j < plan.params.size(); ++j)
-    per_point[j] = point_dependent(plan, plan.params[j]);
-  std::vector<std::vector<double>> cols(plan.params.size());
-  for (std::size_t j = 0; j < plan.params.size(); ++j)
-    cols[j].resize(per_point[j] ? P * N : N);
-  for (std::uint64_t p = 0; p < P; ++p) {
-    for (std::uint64_t i = 0; i < N; ++i) {
-      const std::vector<double> v = gen.values(i, p);
-      for (std::size_t j = 0; j < v.size(); ++j) {
-        if (per_point[j]) {
-          cols[j][p * N + i] = v[j];
-        } else if (p == 0) {
-          cols[j][i] = v[j];
-        }
-      }
-    }
-  }
-  for (std::size_t j = 0; j < plan.params.size(); ++j) {
-    H5::DataSet ds =
-        per_point[j] ? h5::write_doubles(sg, plan.params[j].name, cols[j].data(), P, N)
-                     : h5::write_doubles(sg, plan.params[j].name, cols[j]);
-    h5::set_attr(ds, "distribution", plan.params[j].dist.text());
-    h5::set_attr(ds, "unit", plan.params[j].ref.def->unit);
-  }
+  write_samples(w.impl_->file.root(), plan, gen);
 
   const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
   const double nan = NAN;
@@ -373,17 +411,24 @@ void StudyWriter::set_root_attr(const std::string& name, const std::string& valu
   impl_->file.flush();
 }
 
-void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool complete) {
+void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool complete,
+                         const WorkCount* totals) {
   H5::Group root = impl_->file.root();
   h5::set_attr(root, "wall_time_s",
                h5::get_attr_double(root, "wall_time_s") + t.wall_time_s);
   h5::set_attr(root, "cpu_time_s",
                h5::get_attr_double(root, "cpu_time_s") + t.cpu_time_s);
-  h5::set_attr(root, "simulated_s",
-               h5::get_attr_double(root, "simulated_s") + t.simulated_s);
-  h5::set_attr(root, "sim_steps", h5::get_attr_uint64(root, "sim_steps") + t.sim_steps);
-  h5::set_attr(root, "simulations",
-               h5::get_attr_uint64(root, "simulations") + t.simulations);
+  if (totals) {
+    h5::set_attr(root, "simulated_s", totals->simulated_s);
+    h5::set_attr(root, "sim_steps", totals->sim_steps);
+    h5::set_attr(root, "simulations", totals->simulations);
+  } else {
+    h5::set_attr(root, "simulated_s",
+                 h5::get_attr_double(root, "simulated_s") + t.simulated_s);
+    h5::set_attr(root, "sim_steps", h5::get_attr_uint64(root, "sim_steps") + t.sim_steps);
+    h5::set_attr(root, "simulations",
+                 h5::get_attr_uint64(root, "simulations") + t.simulations);
+  }
   if (!complete) {
     impl_->file.flush();
     return;

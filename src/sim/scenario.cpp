@@ -40,6 +40,12 @@ void Scenario::validate() const {
         "1 <= substeps <= 1000");
   check(sim.duration_s * sim.controller_rate_hz <= 1e9, "scenario.duration_s",
         sim.duration_s, "duration_s * controller_rate_hz <= 1e9 steps");
+  // At least one control period, and not one longer than the run (it would simulate
+  // past duration_s).
+  check(sim.duration_s * sim.controller_rate_hz >= 1.0, "scenario.duration_s",
+        sim.duration_s,
+        "duration_s >= one control period 1 / scenario.controller_rate_hz (a run needs "
+        "at least one control step)");
   check(std::isfinite(sim.smc2_I), "scenario.smc2_I", sim.smc2_I, "finite");
   check(sim.trace_stride >= 1, "output.trace_stride", sim.trace_stride,
         "trace_stride >= 1");

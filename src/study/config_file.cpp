@@ -1,5 +1,8 @@
 #include "quadmc/study/config_file.hpp"
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cerrno>
 #include <cstring>
@@ -30,6 +33,9 @@ std::string strip_comments(const std::string& line) {
 }  // namespace
 
 std::vector<ConfigEntry> read_ini_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw ConfigError("config file '" + path + "' is a directory, not an INI file");
   std::ifstream in(path);
   if (!in) {
     throw ConfigError("cannot read config file '" + path + "': " + std::strerror(errno));
@@ -40,6 +46,15 @@ std::vector<ConfigEntry> read_ini_file(const std::string& path) {
 }
 
 std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string& path) {
+  if (const auto nul = raw.find('\0'); nul != std::string::npos) {
+    const auto line =
+        1 + std::count(raw.begin(), raw.begin() + static_cast<long>(nul), '\n');
+    const auto bol = raw.rfind('\n', nul);
+    const auto col = nul - (bol == std::string::npos ? 0 : bol + 1) + 1;
+    throw ConfigError("config file '" + path + ":" + std::to_string(line) +
+                      "' has a NUL byte (\\0) at column " + std::to_string(col) +
+                      ": not a text file?");
+  }
   std::istringstream in(raw);
   std::ostringstream cleaned;
   std::string line;

@@ -138,7 +138,7 @@ const char* MarginResult::outcome_name() const {
 }
 
 MarginResult bisect_margin(const std::function<MarginEvaluation(double)>& eval, double lo,
-                           double hi, double tol) {
+                           double hi, double tol, int max_evaluations) {
   MarginResult r;
   MarginEvaluation a = eval(lo);
   r.evaluations.push_back(a);
@@ -156,7 +156,13 @@ MarginResult bisect_margin(const std::function<MarginEvaluation(double)>& eval, 
     return r;
   }
   while (b.value - a.value > tol) {
-    const MarginEvaluation m = eval(0.5 * (a.value + b.value));
+    const double mid = 0.5 * (a.value + b.value);
+    if (static_cast<int>(r.evaluations.size()) >= max_evaluations || !(mid > a.value) ||
+        !(mid < b.value)) {
+      r.stopped_early = true;
+      break;
+    }
+    const MarginEvaluation m = eval(mid);
     r.evaluations.push_back(m);
     (m.holds ? a : b) = m;
   }

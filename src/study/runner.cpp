@@ -151,6 +151,41 @@ void store_block(const BlockResults& block, std::uint64_t n_samples,
   results.simulated_s += block.rows.simulated_s;
 }
 
+WorkCount count_work(const StudyPlan& plan, const SampleGenerator& gen,
+                     const StudyResults& results) {
+  WorkCount w;
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  const int fail_slot = metric_offset(Metric::kFailTime);
+  Scenario sc;
+  for (std::uint64_t p = 0; p < P; ++p) {
+    for (std::uint64_t i = 0; i < N; ++i) {
+      bool any = false;
+      for (const auto& vr : results.variants)
+        any = any || vr.status[p * N + i] != static_cast<std::uint8_t>(Status::kNotRun);
+      if (!any) continue;
+      gen.fill_scenario(i, p, sc);
+      const double dt = sc.dt();
+      for (const auto& vr : results.variants) {
+        const std::uint8_t s = vr.status[p * N + i];
+        if (s == static_cast<std::uint8_t>(Status::kNotRun)) continue;
+        ++w.simulations;
+        std::uint64_t steps = 0;
+        if (s == static_cast<std::uint8_t>(Status::kOk)) {
+          steps = static_cast<std::uint64_t>(sc.steps());
+        } else if (s != static_cast<std::uint8_t>(Status::kError)) {
+          // A failure at t = k dt stops before step k: k steps were simulated.
+          const double ft = vr.metrics[(p * N + i) * kMetricSlots + fail_slot];
+          if (std::isfinite(ft) && ft > 0.0)
+            steps = static_cast<std::uint64_t>(std::llround(ft / dt));
+        }
+        w.sim_steps += steps;
+        w.simulated_s += static_cast<double>(steps) * dt;
+      }
+    }
+  }
+  return w;
+}
+
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt) {
   const std::uint64_t N = plan.n_samples;

@@ -156,6 +156,12 @@ SampleGenerator::SampleGenerator(const StudyPlan& plan)
   points_.reserve(P);
   for (std::uint64_t p = 0; p < P; ++p)
     points_.push_back(apply_sweep_point(plan.config.scenario, plan.sweep, p));
+  const std::size_t d = plan.params.size();
+  nominal_.resize(P * d);
+  for (std::uint64_t p = 0; p < P; ++p)
+    for (std::size_t j = 0; j < d; ++j)
+      nominal_[p * d + j] =
+          get_param(points_[p], plan.params[j].ref, plan.params[j].element);
 }
 
 Scenario SampleGenerator::point_scenario(std::uint64_t p) const {
@@ -165,40 +171,48 @@ Scenario SampleGenerator::point_scenario(std::uint64_t p) const {
 
 void SampleGenerator::fill_scenario(std::uint64_t i, std::uint64_t p,
                                     Scenario& out) const {
-  // The nominal values are those of the point before any sampled value is applied: a
-  // scale_* distribution multiplies them (as values() does).
-  const Scenario* nominal = nullptr;
   if (p < points_.size()) {
-    nominal = &points_[p];
+    out = points_[p];
   } else {
-    thread_local Scenario point;
-    point = apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
-    nominal = &point;
+    out = apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
   }
-  out = *nominal;
+  const std::size_t d = plan_->params.size();
+  if (d == 0) return;
+  thread_local std::vector<double> v;  // grows once per thread
+  if (v.size() < d) v.resize(d);
+  values(i, p, v.data());
+  for (std::size_t j = 0; j < d; ++j) {
+    const SampledParam& sp = plan_->params[j];
+    set_param_value(out, sp.ref, sp.element, v[j]);
+  }
+}
+
+std::vector<double> SampleGenerator::values(std::uint64_t i, std::uint64_t p) const {
+  std::vector<double> v(plan_->params.size());
+  values(i, p, v.data());
+  return v;
+}
+
+void SampleGenerator::values(std::uint64_t i, std::uint64_t p, double* out) const {
   const std::size_t d = plan_->params.size();
   if (d == 0) return;
   thread_local std::vector<double> u;  // grows once per thread
   if (u.size() < d) u.resize(d);
   sampler_.point(i, u.data());
+  // The nominal values are those of the point before any sampled value is applied: a
+  // scale_* distribution multiplies them.
+  if (p < points_.size()) {
+    const double* nominal = nominal_.data() + p * d;
+    for (std::size_t j = 0; j < d; ++j)
+      out[j] = plan_->params[j].dist.sample(u[j], nominal[j]);
+    return;
+  }
+  thread_local Scenario point;
+  point = apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
   for (std::size_t j = 0; j < d; ++j) {
     const SampledParam& sp = plan_->params[j];
-    set_param_value(out, sp.ref, sp.element,
-                    sp.dist.sample(u[j], get_param(*nominal, sp.ref, sp.element)));
+    out[j] = sp.dist.sample(u[j], get_param(point, sp.ref, sp.element));
   }
-}
-
-std::vector<double> SampleGenerator::values(std::uint64_t i, std::uint64_t p) const {
-  const std::size_t d = plan_->params.size();
-  std::vector<double> u(d), v(d);
-  if (d > 0) sampler_.point(i, u.data());
-  const Scenario nominal = point_scenario(p);
-  for (std::size_t j = 0; j < d; ++j) {
-    const SampledParam& p = plan_->params[j];
-    const double nom = get_param(nominal, p.ref, p.element);
-    v[j] = p.dist.sample(u[j], nom);
-  }
-  return v;
 }
 
 Scenario SampleGenerator::scenario(const std::vector<double>& values,

@@ -72,6 +72,12 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
     if (rq.tol && !(*rq.tol > 0.0))
       throw ConfigError("--tol " + g4(*rq.tol) + " must be > 0");
     tol_ = rq.tol ? *rq.tol : (hi_ - lo_) / 64.0;
+    const double floor = (hi_ - lo_) * kMarginTolFloor;
+    if (tol_ < floor) {
+      plan_.warnings.push_back("--tol " + g4(tol_) + " is below " + g4(kMarginTolFloor) +
+                               " of the range; using " + g4(floor));
+      tol_ = floor;
+    }
     criterion_ = parse_criterion(rq.criterion, plan_.config.scenario.plant);
     for (const SampledParam& sp : plan_.params) {
       if (params_overlap(*sp.ref.def,
@@ -103,9 +109,18 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
 
 void MarginSession::check_output() {
   if (out_.empty()) out_ = default_output_path(plan_.config.study.name + "_margin");
+  if (same_file(out_, request_.config))
+    throw ConfigError("--out '" + out_ + "' is the config file '" + request_.config +
+                      "'");
   if (file_exists(out_) && !request_.force)
     throw OutputError("'" + out_ + "' exists; use --force to overwrite");
   check_writable(out_);
+  lock_ = std::make_unique<OutputLock>(partial_path(out_));
+}
+
+MarginSession::~MarginSession() {
+  // An unfinished search leaves no file: it is rerun from the start.
+  if (lock_) std::remove(partial_path(out_).c_str());
 }
 
 MarginEvaluation MarginSession::evaluate(const StudyPlan& one, double x) {
@@ -153,9 +168,9 @@ std::vector<MarginResult> MarginSession::run() {
   return results;
 }
 
-void MarginSession::write(const std::vector<MarginResult>& results) const {
+void MarginSession::write(const std::vector<MarginResult>& results) {
   try {
-    const std::string tmp = out_ + ".partial";
+    const std::string tmp = partial_path(out_);
     {
       h5::File f = h5::File::create(tmp);
       H5::Group root = f.root();
@@ -166,6 +181,8 @@ void MarginSession::write(const std::vector<MarginResult>& results) const {
       h5::set_attr(root, "range_lo", lo_);
       h5::set_attr(root, "range_hi", hi_);
       h5::set_attr(root, "tol", tol_);
+      h5::set_attr(root, "max_evaluations",
+                   static_cast<std::uint64_t>(kMarginMaxEvaluations));
       h5::set_attr(root, "criterion", criterion_.text);
       h5::set_attr(root, "n_samples", static_cast<std::uint64_t>(plan_.n_samples));
       h5::set_attr(root, "simulations", simulations_);
@@ -180,6 +197,7 @@ void MarginSession::write(const std::vector<MarginResult>& results) const {
         h5::set_attr(g, "margin", m.margin);
         h5::set_attr(g, "bracket_lo", found ? m.lo.value : NAN);
         h5::set_attr(g, "bracket_hi", found ? m.hi.value : NAN);
+        h5::set_attr(g, "stopped_early", static_cast<std::uint64_t>(m.stopped_early));
         std::vector<double> val, stat, rate, clo, chi;
         std::vector<std::uint8_t> holds;
         std::vector<std::uint64_t> nrun;
@@ -204,10 +222,11 @@ void MarginSession::write(const std::vector<MarginResult>& results) const {
     }
     if (std::rename(tmp.c_str(), out_.c_str()) != 0)
       throw OutputError("cannot rename " + tmp);
+    lock_.reset();  // committed
   } catch (const OutputError&) {
     throw;
-  } catch (const std::exception& e) {
-    throw OutputError(e.what());
+  } catch (...) {
+    throw OutputError(h5::current_exception_message());
   }
 }
 

@@ -1,5 +1,6 @@
 #include "quadmc/workflow/merge.hpp"
 
+#include <cstdio>
 #include <map>
 
 #include "io/h5.hpp"
@@ -19,6 +20,7 @@ namespace {
 // The root attributes of one shard file.
 struct Part {
   std::string path, config, version, shard;
+  std::string final_path;  ///< the name given (path may be its .partial)
   std::uint64_t seed{0}, n_samples{0}, index{0}, count{1}, begin{0}, end{0};
   bool complete{false};
   Throughput tp;
@@ -72,10 +74,16 @@ void check_parts(const std::vector<Part>& parts) {
     if (p.count != first.count)
       throw ConfigError("'" + p.path + "' is shard " + p.shard + ", '" + first.path +
                         "' is shard " + first.shard + ": different partitions");
-    if (!p.complete)
+    if (!p.complete) {
+      std::string out = p.final_path.empty() ? p.path : p.final_path;
+      const std::string sfx = ".partial";
+      if (out.size() > sfx.size() &&
+          out.compare(out.size() - sfx.size(), sfx.size(), sfx) == 0)
+        out.resize(out.size() - sfx.size());
       throw ConfigError("'" + p.path + "' (shard " + p.shard +
                         ") is incomplete; finish it with quadmc run STUDY.ini --shard " +
-                        p.shard + " --resume --out " + p.path);
+                        p.shard + " --resume --out " + out);
+    }
   }
   std::map<std::uint64_t, const Part*> by_index;
   for (const Part& p : parts) {
@@ -133,14 +141,24 @@ MergeReport merge_shards(const MergeRequest& rq) {
   if (rq.parts.empty()) throw ConfigError("no part files given");
   if (rq.out.empty()) throw ConfigError("--out FILE is required");
   for (const auto& p : rq.parts) {
-    if (p == rq.out) throw ConfigError("--out '" + rq.out + "' is also an input part");
-    if (!file_exists(p)) throw ConfigError("part '" + p + "' does not exist");
+    if (p == rq.out || same_file(p, rq.out) || same_file(p, partial_path(rq.out)))
+      throw ConfigError("--out '" + rq.out + "' is also the input part '" + p + "'");
+    if (!file_exists(p) && !file_exists(partial_path(p)))
+      throw ConfigError("part '" + p + "' does not exist");
   }
   if (file_exists(rq.out) && !rq.force)
     throw OutputError("'" + rq.out + "' exists; use --force to overwrite");
 
   std::vector<Part> parts;
-  for (const auto& p : rq.parts) parts.push_back(read_part(p));
+  for (const auto& p : rq.parts) {
+    // An unfinished shard is still its .partial file (or being written).
+    const bool unfinished = !file_exists(p);
+    const std::string path = unfinished ? partial_path(p) : p;
+    check_not_being_written(path);
+    parts.push_back(read_part(path));
+    if (unfinished) parts.back().complete = false;
+    parts.back().final_path = p;
+  }
   check_parts(parts);
   const Part& first = parts.front();
   // Rebuild the plan from the stored config; it generates the same samples.
@@ -154,8 +172,10 @@ MergeReport merge_shards(const MergeRequest& rq) {
   StudyResults results;
   results.reset(plan.variants.size(), P * N);
   Throughput tp;
+  const std::string partial = partial_path(rq.out);
   try {
     for (const Part& part : parts) {
+      if (rq.stop && rq.stop->load()) throw Interrupted("interrupted; no file written");
       read_rows(part, plan, results);
       tp.wall_time_s += part.tp.wall_time_s;
       tp.cpu_time_s += part.tp.cpu_time_s;
@@ -164,22 +184,36 @@ MergeReport merge_shards(const MergeRequest& rq) {
       tp.simulations += part.tp.simulations;
     }
     check_writable(rq.out);
+    // Written as FILE.partial under a lock and renamed when complete.
+    const OutputLock lock(partial);
     const SampleGenerator gen(plan);
-    // The merged file records the merge command but the parts' (identical) config text.
-    StudyWriter w =
-        StudyWriter::create(rq.out, plan, gen, Provenance{rq.command_line, first.config});
-    w.write_block(results, 0, N);
-    for (const Part& part : parts) w.copy_traces_from(part.path);  // computed there
-    w.finish(results, tp, true);
-    std::string parts_list;
-    for (const auto& p : parts) parts_list += (parts_list.empty() ? "" : ",") + p.path;
-    w.set_root_attr("merged_from", parts_list);
+    {  // closed before the rename
+      // The merged file records the merge command but the parts' (identical) config text.
+      StudyWriter w = StudyWriter::create(partial, plan, gen,
+                                          Provenance{rq.command_line, first.config});
+      w.write_block(results, 0, N);
+      for (const Part& part : parts) w.copy_traces_from(part.path);  // computed there
+      const WorkCount totals = count_work(plan, gen, results);
+      w.finish(results, tp, true, &totals);
+      std::string parts_list;
+      for (const auto& p : parts) parts_list += (parts_list.empty() ? "" : ",") + p.path;
+      w.set_root_attr("merged_from", parts_list);
+    }
+    if (rq.stop && rq.stop->load()) throw Interrupted("interrupted; no file written");
+    if (std::rename(partial.c_str(), rq.out.c_str()) != 0)
+      throw OutputError("cannot rename '" + partial + "' to '" + rq.out + "'");
   } catch (const ConfigError&) {
     throw;
-  } catch (const OutputError&) {
+  } catch (const Interrupted&) {
+    std::remove(partial.c_str());
     throw;
-  } catch (const std::exception& e) {
-    throw OutputError(e.what());
+  } catch (const OutputError& e) {
+    if (std::string(e.what()).find("in use") == std::string::npos)
+      std::remove(partial.c_str());  // a failed merge leaves no half-written file
+    throw;
+  } catch (...) {
+    std::remove(partial.c_str());
+    throw OutputError(h5::current_exception_message());
   }
   return {parts.size(), first.count, N, P, plan.variants.size(), rq.out};
 }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "io/h5.hpp"
 #include "quadmc/io/simulation_writer.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/config_file.hpp"
@@ -86,8 +87,8 @@ void SimulationCase::write(const std::string& path) const {
   try {
     write_simulation(path, Provenance{request_.command_line, config_.resolved_ini()},
                      config_.scenario.plant, variant_.name, result_, trace_);
-  } catch (const std::exception& e) {
-    throw OutputError(e.what());
+  } catch (...) {
+    throw OutputError(h5::current_exception_message());
   }
 }
 

@@ -1,12 +1,16 @@
 #include "quadmc/workflow/study_session.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
+#include <filesystem>
 
 #include "io/h5.hpp"
 #include "quadmc/study/config_file.hpp"
@@ -25,6 +29,29 @@ double wall_seconds() {
 }
 
 constexpr std::uint8_t kNotRun = static_cast<std::uint8_t>(Status::kNotRun);
+
+// A study keeps every result row in memory (status, metrics, message): refuse one that
+// cannot fit instead of failing after a long set-up.
+void check_memory(const StudyPlan& plan) {
+  const double rows = static_cast<double>(plan.n_points()) *
+                      static_cast<double>(plan.n_samples) *
+                      static_cast<double>(plan.variants.size());
+  const double bytes = rows * static_cast<double>(kStudyRowBytes);
+  const double mem = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                     static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (mem > 0 && bytes > 0.8 * mem) {
+    char buf[400];
+    std::snprintf(
+        buf, sizeof buf,
+        "study.samples = %llu x %llu sweep point(s) x %zu variant(s) = %.4g result "
+        "rows need %.1f GB of memory (%zu bytes each), more than 80 %% of this "
+        "machine's %.1f GB: run fewer samples, points or variants",
+        static_cast<unsigned long long>(plan.n_samples),
+        static_cast<unsigned long long>(plan.n_points()), plan.variants.size(), rows,
+        bytes / 1e9, kStudyRowBytes, mem / 1e9);
+    throw ConfigError(buf);
+  }
+}
 
 }  // namespace
 
@@ -71,6 +98,7 @@ StudySession::StudySession(const StudyRequest& request) : request_(request) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
+  check_memory(*plan_);
   gen_ = std::make_unique<SampleGenerator>(*plan_);
   out_ = request.out;
 }
@@ -85,32 +113,70 @@ void StudySession::open() {
                                                    "-of-" + std::to_string(shard_.count)
                                              : std::string()));
   }
+  partial_ = partial_path(out_);
+  if (same_file(out_, request_.config) || same_file(partial_, request_.config))
+    throw ConfigError("--out '" + out_ + "' is the config file '" + request_.config +
+                      "'");
   const bool resume = request_.mode == StudyRequest::Mode::kResume;
-  const bool exists = file_exists(out_);
-  if (exists && request_.mode == StudyRequest::Mode::kCreate) {
-    throw OutputError("'" + out_ +
-                      "' exists; use --resume to finish it or --force to overwrite");
+  const bool exists = file_exists(out_), interrupted = file_exists(partial_);
+  if (request_.mode == StudyRequest::Mode::kCreate) {
+    if (exists)
+      throw OutputError("'" + out_ +
+                        "' exists; use --resume to finish it or --force to overwrite");
+    if (interrupted) {
+      const OutputLock probe(partial_);  // "in use by pid N" while another run writes it
+      throw OutputError("'" + partial_ +
+                        "' holds an unfinished run of this output; use " +
+                        "--resume to finish it or --force to start over");
+    }
   }
-  if (resume && !exists) throw ConfigError("--resume: '" + out_ + "' does not exist");
+  if (resume && !exists && !interrupted)
+    throw ConfigError("--resume: '" + out_ + "' does not exist");
   check_writable(out_);
+  // The study is written to FILE.partial under an exclusive lock and renamed over FILE
+  // when complete: a previous FILE stays intact until then, a second writer is refused.
+  lock_ = std::make_unique<OutputLock>(partial_);
   results_.reset(plan_->variants.size(), plan_->n_points() * plan_->n_samples);
+  bool copied = false;
   try {
     if (resume) {
-      writer_.emplace(StudyWriter::resume(out_, *plan_, results_, shard_));
+      if (!interrupted) {  // a complete (or older, unrenamed) FILE: continue a copy
+        std::filesystem::copy_file(out_, partial_,
+                                   std::filesystem::copy_options::overwrite_existing);
+        copied = true;
+      }
+      writer_.emplace(StudyWriter::resume(partial_, *plan_, results_, shard_));
     } else {
       writer_.emplace(StudyWriter::create(
-          out_, *plan_, *gen_,
+          partial_, *plan_, *gen_,
           Provenance{request_.command_line, plan_->config.resolved_ini()}, shard_));
     }
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const h5::Error& e) {
-    // An unreadable file given to --resume is bad input; otherwise the output failed.
-    if (resume) throw ConfigError(e.what());
-    throw OutputError(e.what());
-  } catch (const std::exception& e) {
-    throw OutputError(e.what());
+  } catch (...) {
+    // A refused resume leaves the files as they were.
+    if (copied || lock_->created()) std::remove(partial_.c_str());
+    lock_.reset();
+    try {
+      throw;
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const h5::Error& e) {
+      // An unreadable file given to --resume is bad input; otherwise the output failed.
+      if (resume) throw ConfigError(e.what());
+      throw OutputError(e.what());
+    } catch (const std::filesystem::filesystem_error& e) {
+      throw OutputError(std::string("cannot copy '") + out_ +
+                        "' to resume it: " + e.what());
+    } catch (...) {
+      throw OutputError(h5::current_exception_message());
+    }
   }
+}
+
+void StudySession::discard() {
+  writer_.reset();
+  if (lock_ && request_.mode != StudyRequest::Mode::kResume)
+    std::remove(partial_.c_str());
+  lock_.reset();
 }
 
 void StudySession::start_clock() {
@@ -141,8 +207,8 @@ void StudySession::flush_pending() {
       writer_->write_traces(row, per_variant);
     for (const auto& [i0, i1] : pending_rows_) writer_->write_block(results_, i0, i1);
     writer_->flush();
-  } catch (const std::exception& e) {
-    write_error_ = e.what();
+  } catch (...) {
+    write_error_ = h5::current_exception_message();
     stop_.store(true);  // results can no longer be stored
   }
   pending_traces_.clear();
@@ -202,8 +268,8 @@ bool StudySession::run(StudyDistributor& distributor) {
         *plan_, *gen_, threads_, shard_,
         std::max<std::uint64_t>(64, 16 * static_cast<std::uint64_t>(threads_)), results_,
         sink, &stop_);
-  } catch (const std::exception& e) {
-    if (write_error_.empty()) write_error_ = e.what();
+  } catch (...) {
+    if (write_error_.empty()) write_error_ = h5::current_exception_message();
     complete_ = false;
   }
   flush_pending();
@@ -223,10 +289,20 @@ StudyReport StudySession::finish() {
   tp.simulated_s = results_.simulated_s;
   if (!write_error_.empty()) throw OutputError(write_error_);
   try {
-    writer_->finish(results_, tp, complete_);
-  } catch (const std::exception& e) {
-    throw OutputError(e.what());
+    // The file's work counters from its rows: right even after a killed invocation.
+    const WorkCount totals = count_work(*plan_, *gen_, results_);
+    writer_->finish(results_, tp, complete_, &totals);
+    writer_.reset();  // closes the file
+    if (complete_ && std::rename(partial_.c_str(), out_.c_str()) != 0)
+      throw OutputError("cannot rename '" + partial_ + "' to '" + out_ +
+                        "': " + std::strerror(errno));
+  } catch (const OutputError&) {
+    throw;
+  } catch (...) {
+    throw OutputError(h5::current_exception_message());
   }
+  lock_.reset();  // a complete study is FILE; an incomplete one stays FILE.partial
+  r.partial = partial_;
   r.complete = complete_;
   r.not_run = complete_ ? 0 : remaining();
   for (const auto& v : results_.variants)

@@ -199,12 +199,18 @@ TEST(RunCli, InterruptedRunResumesToIdenticalDatasets) {
       d.path);
   ASSERT_EQ(r.code, 130) << r.err;
   EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
-  // An interrupted file says so and is refused by summarize.
-  const auto s = run_command(exe() + " summarize part.h5", d.path);
+  // The unfinished study is part.h5.partial; part.h5 exists only once complete, and
+  // summarize points at the resume for either name.
+  EXPECT_FALSE(std::filesystem::exists(d.file("part.h5")));
+  auto s = run_command(exe() + " summarize part.h5", d.path);
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("holds an interrupted study"), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("--resume --out part.h5"), std::string::npos) << s.err;
+  s = run_command(exe() + " summarize part.h5.partial", d.path);
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("incomplete"), std::string::npos) << s.err;
   {
-    h5::File f = h5::File::open(d.file("part.h5"), false);
+    h5::File f = h5::File::open(d.file("part.h5.partial"), false);
     const auto st = h5::read_uint8(f.root().openGroup("variants/rteel+asbs2"), "status");
     EXPECT_NE(std::count(st.begin(), st.end(), 255), 0);
   }
@@ -236,7 +242,7 @@ TEST(RunCli, CrashLosesOnlyUnflushedRowsAndResumes) {
     ASSERT_EQ(c.code, 137) << c.err;
     std::size_t not_run = 0, rows = 0;
     {
-      h5::File f = h5::File::open(d.file(out), false);
+      h5::File f = h5::File::open(d.file(out + ".partial"), false);
       const auto st =
           h5::read_uint8(f.root().openGroup("variants/rteel+asbs2"), "status");
       rows = st.size();
@@ -258,6 +264,16 @@ TEST(RunCli, CrashLosesOnlyUnflushedRowsAndResumes) {
               0);
     const auto a = test::dataset_digest(d.file("ref.h5")),
                b = test::dataset_digest(d.file(out));
+    // The work counters count the crashed invocation's rows too (recomputed from rows).
+    {
+      h5::File fa = h5::File::open(d.file("ref.h5"), false),
+               fb = h5::File::open(d.file(out), false);
+      for (const char* attr : {"simulations", "sim_steps"})
+        EXPECT_EQ(h5::get_attr_uint64(fb.root(), attr),
+                  h5::get_attr_uint64(fa.root(), attr))
+            << attr;
+      EXPECT_EQ(h5::get_attr_uint64(fb.root(), "simulations"), 600u);
+    }
     EXPECT_GT(a.size(), 50u);
     EXPECT_TRUE(test::differing(a, b).empty())
         << interval << ": " << test::differing(a, b).front();

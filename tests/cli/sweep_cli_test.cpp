@@ -151,8 +151,12 @@ TEST(MarginCli, PrintsMarginsAndWritesThemRefusesBadInput) {
     EXPECT_EQ(holds[1], 0);
     for (std::size_t i = 0; i < value.size(); ++i) {
       EXPECT_EQ(holds[i] == 1, rate[i] <= 0.2) << v << " " << value[i];
-      if (value[i] == lo) EXPECT_EQ(holds[i], 1);
-      if (value[i] == hi) EXPECT_EQ(holds[i], 0);
+      if (value[i] == lo) {
+        EXPECT_EQ(holds[i], 1);
+      }
+      if (value[i] == hi) {
+        EXPECT_EQ(holds[i], 0);
+      }
     }
     margin[k++] = lo;
   }

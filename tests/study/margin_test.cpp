@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "quadmc/study/parameters.hpp"
 
 namespace quadmc {
@@ -94,6 +96,33 @@ TEST(Margin, FailedSamplesCountAsWorstValue) {
   const Criterion lo = parse_criterion("min(pos_rms) >= 0", PlantKind::kQuadrotor);
   EXPECT_EQ(criterion_statistic(lo, PlantKind::kQuadrotor, st.data(), m.data(), 4),
             -INFINITY);
+}
+
+TEST(Margin, BisectionEndsAtTheEvaluationLimitOrWhereDoublesStopHalving) {
+  auto holds_below = [](double threshold) {
+    return [threshold](double x) {
+      MarginEvaluation e;
+      e.value = x;
+      e.holds = x < threshold;
+      return e;
+    };
+  };
+  // A tolerance no double bracket can reach: the midpoint stops moving after ~54
+  // halvings.
+  MarginResult r = bisect_margin(holds_below(0.3), 0.0, 1.0, 1e-300, 1000);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_LT(r.evaluations.size(), 70u);
+  EXPECT_LT(r.lo.value, 0.3);  // holds
+  EXPECT_GE(r.hi.value, 0.3);  // fails
+  EXPECT_EQ(std::nextafter(r.lo.value, 1.0), r.hi.value);
+  // The evaluation limit.
+  r = bisect_margin(holds_below(0.3), 0.0, 1.0, 1e-300, 10);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_EQ(r.evaluations.size(), 10u);
+  // An ordinary search is not "stopped early".
+  r = bisect_margin(holds_below(0.3), 0.0, 1.0, 0.01);
+  EXPECT_FALSE(r.stopped_early);
+  EXPECT_LE(r.hi.value - r.lo.value, 0.01);
 }
 
 }  // namespace

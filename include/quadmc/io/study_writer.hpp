@@ -70,7 +70,10 @@ class StudyWriter {
   void set_root_attr(const std::string& name, const std::string& value);
   /// Adds this invocation's throughput to the file's totals; when `complete`, writes
   /// summaries, failures and comparisons and sets complete = 1. Flushes.
-  void finish(const StudyResults& r, const Throughput& t, bool complete);
+  /// With `totals`, the file's simulations / sim_steps / simulated_s become those counts
+  /// of all its rows (count_work) instead of growing by this invocation's.
+  void finish(const StudyResults& r, const Throughput& t, bool complete,
+              const WorkCount* totals = nullptr);
 
   ~StudyWriter();
   StudyWriter(StudyWriter&&) noexcept;

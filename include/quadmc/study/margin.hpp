@@ -59,14 +59,25 @@ struct MarginResult {
   double margin{NAN};       ///< largest value verified to hold (kFound, kHoldsEverywhere)
   MarginEvaluation lo, hi;  ///< bracket ends: lo holds, hi fails (kFound)
   std::vector<MarginEvaluation> evaluations;  ///< in evaluation order
+  /// The search stopped at max_evaluations (or where doubles cannot halve the bracket)
+  /// before the bracket was as narrow as the tolerance.
+  bool stopped_early{false};
   const char* outcome_name() const;
 };
+
+/// Tolerance floor of a margin search relative to the range: a requested tolerance
+/// below (hi - lo) * kMarginTolFloor is raised to it.
+inline constexpr double kMarginTolFloor = 1e-6;
+/// Most evaluations of one margin search (2 ends + bisections).
+inline constexpr int kMarginMaxEvaluations = 64;
 
 /// Bisection for the largest x in [lo, hi] where eval(x).holds, assuming the criterion
 /// holds below a threshold and fails above it: evaluates both ends first (reporting
 /// "holds everywhere" / "fails everywhere" instead of a number), then halves the bracket
-/// until its width is <= tol. Preconditions: lo < hi, tol > 0.
+/// until its width is <= tol, at most `max_evaluations` evaluations in all, and never
+/// past the point where the midpoint equals an end. Preconditions: lo < hi, tol > 0.
 MarginResult bisect_margin(const std::function<MarginEvaluation(double)>& eval, double lo,
-                           double hi, double tol);
+                           double hi, double tol,
+                           int max_evaluations = kMarginMaxEvaluations);
 
 }  // namespace quadmc

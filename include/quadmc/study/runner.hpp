@@ -39,8 +39,8 @@ struct StudyResults {
 
 /// Execution options.
 struct RunnerOptions {
-  int threads{1};                    ///< OpenMP threads (>= 1)
-  std::uint64_t block_samples{256};  ///< samples per block (handed to on_block)
+  int threads{1};                            ///< OpenMP threads (>= 1)
+  std::uint64_t block_samples{256};          ///< samples per block (handed to on_block)
   const std::atomic<bool>* cancel{nullptr};  ///< set (e.g. by SIGINT) to stop early
   /// Called from the calling thread, at most every ~0.2 s: (done, total) simulations.
   std::function<void(std::uint64_t, std::uint64_t)> progress;
@@ -90,6 +90,17 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
 /// items stay `not_run`). on_block receives traces keyed by row p N + i.
 bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& results,
                const RunnerOptions& opt);
+
+/// Work represented by the rows that ran (status other than not_run): simulations, their
+/// closed-loop steps and simulated seconds, recomputed from the statuses and failure
+/// times with each sample's scenario (so a study finished after a crash counts the work
+/// of every invocation, the killed ones included). Status error counts no steps.
+struct WorkCount {
+  std::uint64_t simulations{0}, sim_steps{0};
+  double simulated_s{0.0};
+};
+WorkCount count_work(const StudyPlan& plan, const SampleGenerator& gen,
+                     const StudyResults& results);
 
 /// Simulates a sampled scenario as a study does: a scenario that violates a constraint
 /// (e.g. a negative sampled mass) gives status error with the reason, else simulate().

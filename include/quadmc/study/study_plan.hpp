@@ -60,6 +60,9 @@ class SampleGenerator {
   /// Sampled values of sample i at sweep point p (one per plan.params entry; a scale_*
   /// distribution on a swept parameter multiplies that point's value). Thread safe.
   std::vector<double> values(std::uint64_t i, std::uint64_t p = 0) const;
+  /// The same values written to out[0 .. plan.params.size()), without heap allocation
+  /// once this thread has been used. Thread safe.
+  void values(std::uint64_t i, std::uint64_t p, double* out) const;
   /// Scenario of sweep point p with the given sampled values applied (not validated).
   Scenario scenario(const std::vector<double>& values, std::uint64_t p = 0) const;
   /// Convenience: scenario of sample i at sweep point p.
@@ -79,6 +82,7 @@ class SampleGenerator {
   const StudyPlan* plan_;
   Sampler sampler_;
   std::vector<Scenario> points_;  ///< point_scenario(p) of the first kCachedPoints points
+  std::vector<double> nominal_;   ///< their nominal value of each sampled dimension
   static constexpr std::uint64_t kCachedPoints = 4096;
 };
 

@@ -4,6 +4,7 @@
 /// command line or config: exit code 2, study/parameters.hpp).
 
 #include <stdexcept>
+#include <string>
 
 namespace quadmc {
 
@@ -19,5 +20,10 @@ class Interrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// A message with every single-quoted part longer than `max_chars` (a user's value or
+/// key echoed back) shortened to its beginning, "...(N characters)..." and its end, so an
+/// error about a huge value stays readable.
+std::string shorten_quoted(const std::string& message, std::size_t max_chars = 200);
 
 }  // namespace quadmc

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "quadmc/study/margin.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/output_file.hpp"
 
 namespace quadmc {
 
@@ -63,12 +65,15 @@ class MarginSession {
   /// Setting the flag stops the search (run() then throws Interrupted).
   std::atomic<bool>& stop_flag() { return stop_; }
 
-  /// Throws OutputError when the output exists without `force` or cannot be written.
+  /// Throws OutputError when the output exists without `force`, is being written by
+  /// another process or cannot be written; takes the output's lock (the file is written
+  /// as FILE.partial and renamed by write()).
   void check_output();
+  ~MarginSession();
   /// The searches, in variant order.
   std::vector<MarginResult> run();
   /// Writes the file (temporary name, then renamed); throws OutputError.
-  void write(const std::vector<MarginResult>& results) const;
+  void write(const std::vector<MarginResult>& results);
 
  private:
   MarginEvaluation evaluate(const StudyPlan& one_variant, double x);
@@ -80,6 +85,7 @@ class MarginSession {
   double lo_{0.0}, hi_{0.0}, tol_{0.0};
   int threads_{1};
   std::string out_;
+  std::unique_ptr<OutputLock> lock_;
   std::uint64_t simulations_{0};
   std::atomic<bool> stop_{false};
   std::function<void(const std::string&, const MarginEvaluation&)> on_evaluation_;

@@ -6,6 +6,7 @@
 /// the shards cover every sample exactly once (naming any missing or duplicated shard),
 /// then recomputes summaries and paired comparisons and copies the traces.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@ struct MergeRequest {
   std::string out;                 ///< merged file (required)
   bool force{false};               ///< overwrite an existing `out`
   std::string command_line;        ///< provenance
+  /// When set (a signal handler may set it), the merge stops between parts: Interrupted,
+  /// no output left behind.
+  const std::atomic<bool>* stop{nullptr};
 };
 
 /// What was merged.

@@ -26,8 +26,15 @@
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/output_file.hpp"
 
 namespace quadmc {
+
+/// Memory of one result row (point, sample, variant) of a study: status, metrics and the
+/// message string. A study whose rows need more than 80 % of the machine's memory is
+/// refused (ConfigError) before any set-up.
+inline constexpr std::size_t kStudyRowBytes =
+    1 + kMetricSlots * sizeof(double) + sizeof(std::string);
 
 /// What a front end asks for (the options of `quadmc run`).
 struct StudyRequest {
@@ -53,7 +60,8 @@ struct StudyRequest {
 
 /// What one invocation did.
 struct StudyReport {
-  std::string out;           ///< the study file
+  std::string out;           ///< the study file (once complete)
+  std::string partial;       ///< where it is while incomplete: out + ".partial"
   bool complete{false};      ///< every item of the (shard's) samples ran
   Throughput throughput;     ///< this invocation, every rank
   std::uint64_t not_run{0};  ///< items left when not complete
@@ -110,10 +118,16 @@ class StudySession {
   /// flight; their results are written and the file stays resumable.
   std::atomic<bool>& stop_flag() { return stop_; }
 
-  /// Creates the output file (or resumes it). Throws ConfigError for a --resume that
-  /// does not fit the file (message names the difference) and OutputError when the file
-  /// exists without kResume/kForce or cannot be written. Leaves a refused file untouched.
+  /// Creates the output (or resumes it). The study is written to FILE.partial under an
+  /// exclusive lock and renamed over FILE when complete (a previous FILE stays intact
+  /// until then); --resume continues FILE.partial (or a copy of FILE). Throws
+  /// ConfigError for a --resume that does not fit the file (message names the
+  /// difference) and OutputError when FILE exists without kResume/kForce, another
+  /// process writes it ("in use by pid N") or it cannot be written. Leaves a refused
+  /// file untouched.
   void open();
+  /// Removes the output this session created (a stop before any simulation ran).
+  void discard();
   /// Runs the remaining items in this process (OpenMP), writing every block. Returns
   /// true when complete, false when stopped.
   bool run();
@@ -140,6 +154,8 @@ class StudySession {
   std::string out_;
   int threads_{1};
   int ranks_{1};
+  std::string partial_;
+  std::unique_ptr<OutputLock> lock_;
   std::optional<StudyWriter> writer_;
   StudyResults results_;
   std::function<void(std::uint64_t, std::uint64_t)> progress_;
