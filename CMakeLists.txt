@@ -15,8 +15,21 @@ option(QUADMC_BUILD_BENCHMARKS "Build the Google Benchmark programs (not run by 
 set(QUADMC_MPI "AUTO" CACHE STRING "MPI execution of quadmc run: AUTO (if found), ON or OFF")
 set_property(CACHE QUADMC_MPI PROPERTY STRINGS AUTO ON OFF)
 
+option(QUADMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+option(QUADMC_FUZZ "Build the libFuzzer harnesses of tests/fuzz with clang (scripts/fuzz.sh)" OFF)
+
 # Determinism and NaN detection need IEEE semantics: never -ffast-math.
 add_compile_options(-Wall -Wextra -fno-fast-math)
+if(QUADMC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(QUADMC_FUZZ)
+  # Coverage for the library; the harnesses link the fuzzer's main (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
@@ -76,7 +89,9 @@ else()
   message(STATUS "quadmc: building without MPI")
 endif()
 
-if(QUADMC_BUILD_TESTS)
+if(QUADMC_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(QUADMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

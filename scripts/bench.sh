@@ -3,7 +3,8 @@
 # closed-loop step per attitude law with rteel, a whole 10 s hover), the reference study
 # experiments/bench64.ini with 1 and 2 threads (wall-time speedup), peak memory for two
 # simulated durations, and the per-simulation overhead of short simulations (20 000
-# ten-step runs on the quadrotor and on integrator3, one thread). Prints the targets of the
+# ten-step runs on the quadrotor and on integrator3, one thread), the set-up cost per
+# sample (sampling, /samples, result rows) of a 1e6-sample study. Prints the targets of the
 # performance issues and whether each is met. Extra arguments go to the benchmark binary
 # (e.g. --benchmark_filter=Hover).
 set -euo pipefail
@@ -43,6 +44,20 @@ short() {  # config variant label
 read -r nq wq cq < <(short experiments/bench64.ini rteel+asbs2 quad)
 read -r ni wi ci < <(short experiments/figures/fig5_5.ini rteel int3)
 
+# Set-up cost per sample (sampling, /samples written, result rows allocated): runs stopped
+# right after set-up for 1e5 and 1e6 samples; the rows' memory is what a second variant
+# adds. Time is shown including the row (a second variant's time is too noisy to split).
+setup() {  # samples variants label -> "wall_s peak_kb"
+  /usr/bin/time -f "%e %M" -o "$T/setup_$3" "$Q" run experiments/ci_smoke.ini \
+    --samples "$1" --set study.sampler=random --set "study.variants=$2" \
+    --set study.reference=rteel+asbs2 --set study.traces=0 --threads 1 \
+    --out "$T/setup_$3.h5" --force --quiet --debug-signal-at setup 2>/dev/null || true
+  tail -n 1 "$T/setup_$3"
+}
+read -r sw0 sm0 < <(setup 100000 rteel+asbs2 small)
+read -r sw1 sm1 < <(setup 1000000 rteel+asbs2 one)
+read -r _ sm2 < <(setup 1000000 rteel+asbs2,teel+asbs2 two)
+
 steps=$(grep -E '^BM_ClosedLoopStep/rteel\+asbs2' "$T/bench.txt" | grep -oE 'steps_per_s=[0-9.]+[kMG]?' | cut -d= -f2)
 speedup=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.2f", a / b }')
 echo
@@ -57,4 +72,8 @@ awk -v n="$nq" -v w="$wq" -v c="$cq" -v s="$steps" 'BEGIN {
 awk -v n="$ni" -v w="$wi" -v c="$ci" 'BEGIN {
   printf "short simulations, integrator3 rteel (%d x 10 steps, 1 thread): %.0f per CPU-second, %.0f per wall-second; %.1f us CPU, %.1f us wall per simulation\n",
     n, n / c, n / w, 1e6 * c / n, 1e6 * w / n }'
+awk -v w0="$sw0" -v w1="$sw1" -v m0="$sm0" -v m1="$sm1" -v m2="$sm2" 'BEGIN {
+  n = 900000; rm = (m2 - m1) * 1024 / 1e6; t = 1e6 * (w1 - w0) / n;
+  printf "set-up of 1e6 samples (random sampler, 1 variant, 1 thread): %.2f s, %.0f MB peak; per sample: %.0f B beyond its result row of %.0f B (target <= 100 B: %s), %.2f us including its row (target <= 1 us beyond the row: %s)\n",
+    w1, m1 / 1024, (m1 - m0) * 1024 / n - rm, rm, ((m1 - m0) * 1024 / n - rm <= 100 ? "met" : "NOT met"), t, (t <= 1 ? "met" : "not shown") }'
 awk -v s="$speedup" 'BEGIN { exit !(s >= 1.7) }' && echo "speedup target: met" || echo "speedup target: NOT met"

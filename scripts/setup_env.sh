@@ -13,6 +13,7 @@ QUADMC_PACKAGES=(
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
+  clang libclang-rt-14-dev libomp-dev
 )
 
 quadmc_install_deps() {

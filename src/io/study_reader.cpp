@@ -1,6 +1,7 @@
 #include "quadmc/io/study_reader.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 #include "io/h5.hpp"
 #include "io/study_records.hpp"
@@ -18,7 +19,9 @@ std::string StudyFileSummary::point_label(std::uint64_t p) const {
   return s;
 }
 
-StudyFileSummary read_study_summary(const std::string& path) {
+namespace {
+
+StudyFileSummary read_summary(const std::string& path) {
   StudyFileSummary s;
   s.path = path;
   h5::File f = h5::File::open(path, false);
@@ -36,6 +39,13 @@ StudyFileSummary read_study_summary(const std::string& path) {
   s.variants = split_list(h5::get_attr_string(root, "variants"));
   s.n_samples = h5::get_attr_uint64(root, "n_samples");
   s.n_points = h5::has_attr(root, "n_points") ? h5::get_attr_uint64(root, "n_points") : 1;
+  // The sizes below come from the file: check them before indexing with them.
+  auto bad = [&](const std::string& what) {
+    return h5::Error("'" + path + "' is not a consistent study file: " + what);
+  };
+  if (s.n_points < 1 || s.n_points > 100000)
+    throw bad("n_points = " + std::to_string(s.n_points));
+  if (s.variants.empty() || s.variants.front().empty()) throw bad("no variants");
   s.seed = h5::get_attr_uint64(root, "seed");
   s.sim_steps = h5::get_attr_uint64(root, "sim_steps");
   s.simulations = h5::get_attr_uint64(root, "simulations");
@@ -51,8 +61,15 @@ StudyFileSummary read_study_summary(const std::string& path) {
     std::vector<hsize_t> dims;
     const auto table = h5::read_doubles(swg, "point", &dims);
     const std::size_t K = s.sweep_names.size();
+    if (table.size() != s.n_points * K)
+      throw bad("/sweep/point holds " + std::to_string(table.size()) + " values for " +
+                std::to_string(s.n_points) + " points x " + std::to_string(K) +
+                " columns");
     for (std::uint64_t p = 0; p < s.n_points; ++p)
       s.sweep_points.emplace_back(table.begin() + p * K, table.begin() + (p + 1) * K);
+  }
+  if (!h5::exists(root, "sweep") && s.n_points != 1) {
+    throw bad("n_points = " + std::to_string(s.n_points) + " without a /sweep group");
   }
   if (!s.complete) return s;
   try {
@@ -65,6 +82,11 @@ StudyFileSummary read_study_summary(const std::string& path) {
       const auto rate = h5::read_doubles(fg, "failure_rate");
       const auto lo = h5::read_doubles(fg, "failure_ci_lo");
       const auto hi = h5::read_doubles(fg, "failure_ci_hi");
+      const std::uint64_t P = s.n_points;
+      if (n_run.size() != P || counts.size() != 7 * P || rate.size() != P ||
+          lo.size() != P || hi.size() != P)
+        throw bad("the failure statistics of " + name +
+                  " do not have one entry per point");
       for (std::uint64_t p = 0; p < s.n_points; ++p) {
         FailureStats fs;
         for (std::size_t k = 0; k < 7; ++k) fs.counts[k] = counts[p * 7 + k];
@@ -79,7 +101,8 @@ StudyFileSummary read_study_summary(const std::string& path) {
       std::vector<SummaryRecord> rec(static_cast<std::size_t>(n));
       if (n > 0) sd.read(rec.data(), summary_record_type());
       for (const auto& r : rec)
-        v.summary[{r.point, std::string(r.metric)}] = from_record(r);
+        v.summary[{r.point, std::string(r.metric, strnlen(r.metric, sizeof r.metric))}] =
+            from_record(r);
       if (name != s.reference && root.nameExists("comparison/" + name)) {
         const H5::Group cg = root.openGroup("comparison/" + name);
         for (const auto& m : h5::members(cg)) {
@@ -97,6 +120,16 @@ StudyFileSummary read_study_summary(const std::string& path) {
     throw h5::Error("cannot read study summaries of '" + path + "': " + e.getDetailMsg());
   }
   return s;
+}
+
+}  // namespace
+
+StudyFileSummary read_study_summary(const std::string& path) {
+  try {
+    return read_summary(path);
+  } catch (const H5::Exception& e) {
+    throw h5::Error("'" + path + "' is not a readable study file: " + e.getDetailMsg());
+  }
 }
 
 }  // namespace quadmc

@@ -60,6 +60,14 @@
 #include "quadmc/sim/trace.hpp"
 #include "rk4.hpp"
 
+// Sanitizer builds check correctness, not speed: flattening the instrumented loop makes
+// the registry's translation unit take many minutes to compile.
+#if defined(__SANITIZE_ADDRESS__) || defined(QUADMC_NO_FLATTEN)
+#define QUADMC_FLATTEN
+#else
+#define QUADMC_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace quadmc {
 
 /// Runs one simulation of `sc` with plant P under controller C. `trace` (optional)
@@ -69,7 +77,7 @@ namespace quadmc {
 /// loop would be; without it GCC calls some of the small per-step functions out of line
 /// (measured: 2-5 % more instructions per step).
 template <class P, class C>
-[[gnu::flatten]] SimulationResult run_closed_loop(const Scenario& sc, Trace* trace) {
+QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace) {
   static_assert(std::is_same_v<typename C::Plant, P>, "controller drives another plant");
   const double dt = sc.dt();
   const long n = sc.steps();

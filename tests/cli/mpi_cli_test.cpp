@@ -72,14 +72,18 @@ TEST(MpiCli, SigtermFlushesAndResumeCompletes) {
 #else
   TempDir d;
   d.write("long.ini",
-          "[study]\nsamples = 800\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
-          "[scenario]\nduration_s = 10\n[sample]\ndisturbance.force.amplitude = "
-          "uniform(0, 2)\n");
-  // A batch scheduler signals every task: SIGTERM to both ranks mid-run.
-  const auto r = run_command("(" + kMpirun + " -np 2 " + exe() +
-                                 " run long.ini --out p.h5 -q & pid=$!; sleep 1.2; "
-                                 "pkill -TERM -P $pid; wait $pid; exit 0)",
-                             d.path);
+          "[study]\nsamples = " + std::string(test::kSanitized ? "30" : "300") +
+              "\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
+              "[scenario]\nduration_s = 10\n[sample]\ndisturbance.force.amplitude = "
+              "uniform(0, 2)\n");
+  // A batch scheduler signals every task: SIGTERM to both ranks mid-run (0.3 s after the
+  // output file appears, so past set-up on any build).
+  const auto r =
+      run_command("(" + kMpirun + " -np 2 " + exe() +
+                      " run long.ini --out p.h5 -q --flush-interval 0.1 & "
+                      "pid=$!; while [ ! -e p.h5.partial ]; do sleep 0.02; "
+                      "done; sleep 0.3; pkill -TERM -P $pid; wait $pid; exit 0)",
+                  d.path);
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.out << r.err;
   EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
   ASSERT_EQ(

@@ -10,8 +10,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 #include <thread>
 
+#include "quadmc/workflow/study_session.hpp"
 #include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 
@@ -28,22 +30,28 @@ bool exists(const std::string& p) { return std::filesystem::exists(p); }
 
 // A study of a few seconds on one thread.
 const char* kLong =
-    "[study]\nname = long\nsamples = 300\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
-    "[scenario]\nduration_s = 8\n[sample]\ndisturbance.force.amplitude = uniform(0, 2)\n";
+    "[study]\nname = long\nsamples = 100\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
+    "[scenario]\nduration_s = 4\n[sample]\ndisturbance.force.amplitude = uniform(0, 2)\n";
 
 TEST(OutputSafety, SecondWriterIsRefusedAndThePreviousFileStaysIntact) {
   TempDir d;
   d.write("long.ini", kLong);
   ASSERT_EQ(run_command(exe() + " run " + smoke() + " --out s.h5 -q", d.path).code, 0);
   const std::string prior = test::slurp(d.file("s.h5"));
-  // Writer A in the background; wait until it holds the lock on s.h5.partial.
+  // Writer A in the background; once it holds the lock on s.h5.partial it is stopped
+  // (SIGSTOP) while B tries, so the test does not depend on A's speed.
   const std::string a =
       "(" + exe() +
-      " run long.ini --force --out s.h5 -q --threads 1; echo $? > a.code) &";
+      " run long.ini --force --out s.h5 -q --threads 1 & echo $! > a.pid; "
+      "wait $!; echo $? > a.code) &";
   ASSERT_EQ(std::system(("cd '" + d.path + "' && " + a).c_str()), 0);
-  for (int i = 0; i < 100 && !exists(d.file("s.h5.partial")); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (int i = 0; i < 6000 && !exists(d.file("s.h5.partial")); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 6000 && test::slurp(d.file("a.pid")).empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const std::string pid = test::slurp(d.file("a.pid"));
+  ASSERT_FALSE(pid.empty());
+  ASSERT_EQ(std::system(("kill -STOP " + pid).c_str()), 0);
   ASSERT_TRUE(exists(d.file("s.h5.partial")));
   const auto b = run_command(exe() + " run long.ini --force --out s.h5 -q", d.path);
   EXPECT_EQ(b.code, 3) << b.err;
@@ -54,16 +62,16 @@ TEST(OutputSafety, SecondWriterIsRefusedAndThePreviousFileStaysIntact) {
   EXPECT_NE(r.err.find("in use by pid"), std::string::npos) << r.err;
   EXPECT_EQ(test::slurp(d.file("s.h5")), prior);
   EXPECT_EQ(run_command(exe() + " summarize s.h5 -m pos_rms", d.path).code, 0);
-  for (int i = 0; i < 600 && !exists(d.file("a.code")); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(std::system(("kill -CONT " + pid).c_str()), 0);
+  for (int i = 0; i < 60000 && test::slurp(d.file("a.code")).empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(test::slurp(d.file("a.code")), "0\n");
   // A's study replaced the previous one, complete and readable.
   EXPECT_FALSE(exists(d.file("s.h5.partial")));
   EXPECT_NE(test::slurp(d.file("s.h5")), prior);
   const auto s = run_command(exe() + " summarize s.h5", d.path);
   EXPECT_EQ(s.code, 0) << s.err;
-  EXPECT_NE(s.out.find("study long: 300 samples"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("study long: 100 samples"), std::string::npos) << s.out;
 }
 
 TEST(OutputSafety, FullDiskAndFileSizeLimitAreExit3AndKeepThePreviousFile) {
@@ -139,9 +147,13 @@ TEST(OutputSafety, SignalsAtSetUpAndFinishEndCleanly) {
   EXPECT_EQ(run_command(exe() + " summarize f.h5", d.path).code, 0);
   // A real SIGTERM in the middle of a run: exit 130, resumable (as SIGINT in
   // run_cli_test).
-  d.write("long.ini", kLong);
+  // A study of minutes; the signal comes 1 s after the file appears (well past set-up).
+  d.write("huge.ini",
+          "[study]\nname = huge\nsamples = 3000\nseed = 3\nvariants = rteel+asbs2\n"
+          "[scenario]\nduration_s = 20\n");
   r = run_command("(" + exe() +
-                      " run long.ini --out l.h5 -q --threads 2 & pid=$!; sleep 0.7; "
+                      " run huge.ini --out l.h5 -q --threads 2 & pid=$!; "
+                      "while [ ! -e l.h5.partial ]; do sleep 0.05; done; sleep 1; "
                       "kill -TERM $pid; wait $pid)",
                   d.path);
   EXPECT_EQ(r.code, 130) << r.err;
@@ -229,6 +241,53 @@ TEST(OutputSafety, BadInputIsRefusedWithExit2) {
     EXPECT_LT(r.err.size(), 600u) << c.args.substr(0, 80);
   }
   EXPECT_FALSE(exists(d.file("o.h5")));
+}
+
+// Set-up memory is linear in the samples with a small constant: beyond the result rows
+// (kStudyRowBytes each, one per sample and variant) at most 100 bytes per sample with the
+// random sampler; lhs adds its permutations, 4 bytes per sampled dimension. Measured as
+// the peak resident memory of runs stopped right after set-up (file created, samples
+// written, rows allocated) for N0 and N samples with one variant and N with two: the
+// second variant costs the rows of N samples, the rest is the per-sample cost. N0 and N
+// are both above the 65536-sample block of the samples writer, so fixed buffers cancel.
+TEST(OutputSafety, SetUpMemoryPerSampleBeyondTheRowsIsSmall) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and redzones change the peak";
+#else
+  TempDir d;
+  const auto peak_kb = [&](long samples, const char* sampler, const char* variants) {
+    const auto r = run_command("/usr/bin/time -f %M -o rss.txt " + exe() + " run " +
+                                   smoke() + " --samples " + std::to_string(samples) +
+                                   " --set study.sampler=" + sampler +
+                                   " --set study.variants=" + variants +
+                                   " --set study.reference=rteel+asbs2 --set "
+                                   "study.traces=0 --out m.h5 -q "
+                                   "--debug-signal-at setup",
+                               d.path);
+    EXPECT_EQ(r.code, 130) << r.err;
+    // time(1) writes "Command exited with non-zero status 130" first, the peak last.
+    std::string t = test::slurp(d.file("rss.txt"));
+    while (!t.empty() && t.back() == '\n') t.pop_back();
+    return std::stod(t.substr(t.rfind('\n') + 1));
+  };
+  const long n0 = 100000, n = 400000;
+  const char* v1 = "rteel+asbs2";
+  const char* v2 = "rteel+asbs2,teel+asbs2";
+  const double small = peak_kb(n0, "random", v1), one = peak_kb(n, "random", v1),
+               two = peak_kb(n, "random", v2);
+  const double row_bytes = (two - one) * 1024 / n;
+  const double per_sample = (one - small) * 1024 / (n - n0) - row_bytes;
+  // The rows are what kStudyRowBytes says (the memory limit relies on it) ...
+  EXPECT_NEAR(row_bytes, static_cast<double>(kStudyRowBytes), 0.1 * kStudyRowBytes);
+  // ... and the rest of a sample's set-up is small.
+  EXPECT_LE(per_sample, 100.0) << "rows " << row_bytes << " B";
+  // lhs: 4 bytes per dimension more (ci_smoke samples 16 scalar dimensions).
+  const double lhs = (peak_kb(n, "lhs", v1) - peak_kb(n0, "lhs", v1)) * 1024 / (n - n0) -
+                     row_bytes - per_sample;
+  EXPECT_NEAR(lhs, 4.0 * 16, 8.0);
+  RecordProperty("set_up_bytes_per_sample_beyond_rows", std::to_string(per_sample));
+  RecordProperty("lhs_bytes_per_sample", std::to_string(lhs));
+#endif
 }
 
 }  // namespace

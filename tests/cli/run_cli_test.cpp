@@ -282,17 +282,20 @@ TEST(RunCli, CrashLosesOnlyUnflushedRowsAndResumes) {
 
 TEST(RunCli, SigintFlushesExits130AndResumes) {
   TempDir d;
-  // Long enough (a few seconds) that the signal arrives mid-run.
-  d.write(
-      "long.ini",
-      "[study]\nname = long\nsamples = 400\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
-      "[scenario]\nduration_s = 10\n[sample]\ndisturbance.force.amplitude = uniform(0, "
-      "2)\n");
-  const auto r =
-      run_command("(" + exe() +
-                      " run long.ini --out p.h5 -q --threads 2 & pid=$!; sleep 0.6; "
-                      "kill -INT $pid; wait $pid)",
-                  d.path);
+  // About a second of work in a Release build (a tenth of the samples under ASan); the
+  // signal comes 0.3 s after the output file appears (set-up is done by then), so it
+  // lands mid-run on any build.
+  d.write("long.ini", "[study]\nname = long\nsamples = " +
+                          std::string(test::kSanitized ? "24" : "240") +
+                          "\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
+                          "[scenario]\nduration_s = 10\n"
+                          "[sample]\ndisturbance.force.amplitude = uniform(0, 2)\n");
+  const auto r = run_command(
+      "(" + exe() +
+          " run long.ini --out p.h5 -q --threads 2 --flush-interval 0.1 & pid=$!; "
+          "while [ ! -e p.h5.partial ]; do sleep 0.02; done; sleep 0.3; "
+          "kill -INT $pid; wait $pid)",
+      d.path);
   ASSERT_EQ(r.code, 130) << r.out << r.err;
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   ASSERT_EQ(run_command(exe() + " run long.ini --out p.h5 -q --resume", d.path).code, 0);

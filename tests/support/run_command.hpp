@@ -54,4 +54,12 @@ struct TempDir {
 
 inline std::string exe() { return std::string("'") + QUADMC_EXE + "'"; }
 
+/// Whether this build (and so the quadmc binary it tests) runs under AddressSanitizer,
+/// 10-30 times slower: tests that interrupt a run mid-way use smaller studies there.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 }  // namespace quadmc::test

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of tests/fuzz (clang, AddressSanitizer, UBSan) and runs
+# each for FUZZ_SECONDS seconds (default 30) on a copy of its seed corpus: the INI/config
+# reader, the distribution parser and the study-file reader. A crash, leak, undefined
+# behaviour or broken property fails the run; the input that caused it is kept in
+# build-fuzz/artifacts.
+set -euo pipefail
+source "$(dirname "$0")/setup_env.sh"
+quadmc_install_deps
+B="${QUADMC_FUZZ_BUILD:-$QUADMC_ROOT/build-fuzz}"
+S="${FUZZ_SECONDS:-30}"
+CC=clang CXX=clang++ cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_FLAGS=-g1 -DQUADMC_FUZZ=ON -DQUADMC_MPI=OFF >/dev/null
+cmake --build "$B" -j"$(nproc)" --target fuzz_config fuzz_distribution fuzz_study_reader
+T="$(mktemp -d)"
+trap 'rm -rf "$T"' EXIT
+mkdir -p "$B/artifacts"
+export LSAN_OPTIONS="suppressions=$QUADMC_ROOT/tests/sanitize/lsan.supp:print_suppressions=0"
+for name in config distribution study_reader; do
+  mkdir -p "$T/$name"
+  cp "$QUADMC_ROOT/tests/fuzz/corpus/$name/"* "$T/$name/"
+  echo "== fuzz_$name, ${S} s"
+  if ! "$B/tests/fuzz/fuzz_$name" -max_total_time="$S" -timeout=20 -rss_limit_mb=2048 \
+      -print_final_stats=1 -artifact_prefix="$B/artifacts/$name-" "$T/$name" \
+      > "$T/$name.log" 2>&1; then
+    tail -n 40 "$T/$name.log"
+    echo "fuzz_$name FAILED (input kept in $B/artifacts)" >&2
+    exit 1
+  fi
+  grep -E '^(#[0-9]+ *DONE|stat::number_of_executed_units|stat::new_units_added)' "$T/$name.log" || true
+done
+echo "fuzz: every harness ran ${S} s without a failure"

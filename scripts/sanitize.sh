@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Builds an AddressSanitizer + UndefinedBehaviorSanitizer tree (build-asan) and runs the
+# whole test suite in it: any memory error, leak or undefined behaviour fails the run.
+# Open MPI's own leaks are suppressed (tests/sanitize/lsan.supp), nothing of quadmc is.
+set -euo pipefail
+source "$(dirname "$0")/setup_env.sh"
+quadmc_install_deps
+B="${QUADMC_ASAN_BUILD:-$QUADMC_ROOT/build-asan}"
+cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 \
+  -DQUADMC_SANITIZE=ON -DQUADMC_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$B" -j"$(nproc)"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+# The slow unwinder gives full stacks through Open MPI's libraries (the fast one stops in
+# code built without frame pointers, and the suppressions could not match); Open MPI's
+# components stay loaded until exit so their frames have names.
+export LSAN_OPTIONS="suppressions=$QUADMC_ROOT/tests/sanitize/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0"
+export OMPI_MCA_mca_base_component_disable_dlclose=1
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir "$B" --output-on-failure -j"$(nproc)"
