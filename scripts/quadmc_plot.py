@@ -347,7 +347,7 @@ class Study:
                 sweep_mode = _text(f["sweep"].attrs.get("mode", ""))
                 for c in sweep_columns:
                     if c in f["sweep"]:
-                        sweep_units[c] = _text(f["sweep"][c].attrs.get("unit", ""))
+                        sweep_units[c] = _text(f["sweep"][c].attrs.get("units", f["sweep"][c].attrs.get("unit", "")))
             if "n_points" in attrs:
                 P = int(attrs["n_points"])
             else:

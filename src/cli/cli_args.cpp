@@ -1,5 +1,6 @@
 #include "cli_args.hpp"
 
+#include <cstring>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -14,12 +15,37 @@ bool parse_args(int argc, char** argv, const po::options_description& desc,
   all.add(desc).add(hidden);
   po::positional_options_description pos;
   for (const auto& [name, count] : positional) pos.add(name, count);
+  const std::string see = std::string(" (see quadmc ") + cmd + " --help)";
   try {
     po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
     po::notify(vm);
-  } catch (const po::error& e) {
+  } catch (const po::too_many_positional_options_error&) {
+    // The Hydra habit: `quadmc run STUDY.ini scenario.duration_s=1`.
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const bool after_option = i > 1 && argv[i - 1][0] == '-' &&
+                                std::string(argv[i - 1]).find('=') == std::string::npos;
+      if (!a.empty() && a[0] != '-' && a.find('=') != std::string::npos &&
+          !after_option) {
+        throw CliError{kExitInvalid, "'" + a + "' is not a file: settings are given as " +
+                                         "--set " + a + see};
+      }
+    }
     throw CliError{kExitInvalid,
-                   std::string(e.what()) + " (see quadmc " + cmd + " --help)"};
+                   "too many positional arguments (files) on the command line" + see};
+  } catch (const po::error_with_option_name& e) {
+    // Boost expands "%canonical_option%"-style placeholders in its message in a loop that
+    // never ends when the user's text contains one; do not call what() then.
+    for (int i = 1; i < argc; ++i) {
+      if (std::strchr(argv[i], '%') != nullptr) {
+        throw CliError{kExitInvalid, "invalid option or value for '" +
+                                         e.get_option_name() + "' (at argument '" +
+                                         argv[i] + "')" + see};
+      }
+    }
+    throw CliError{kExitInvalid, std::string(e.what()) + see};
+  } catch (const po::error& e) {
+    throw CliError{kExitInvalid, std::string(e.what()) + see};
   }
   // An empty --out (e.g. an unset shell variable) is a mistake, not "the default".
   if (vm.count("out") && vm["out"].as<std::string>().empty())

@@ -5,14 +5,18 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/config.hpp"
+#include "quadmc/study/distribution.hpp"
 #include "quadmc/study/parameters.hpp"
+#include "quadmc/study/sampler.hpp"
 
 namespace quadmc::cli {
 
 int cmd_list(int argc, char** argv) {
   if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
     std::cout << "usage: quadmc list\n\nPrints plants, trajectories, variants, metrics, "
-                 "vehicle presets and every config key with its default.\n";
+                 "vehicle presets, samplers, distributions and every config key with its "
+                 "default.\n";
     return kExitOk;
   }
   std::cout << "plants and their variants:\n";
@@ -31,7 +35,24 @@ int cmd_list(int argc, char** argv) {
     std::printf("  %-16s %-10s %s%s\n", m.name, m.unit, m.doc,
                 m.width == 3 ? " (3 values)" : "");
   }
-  std::cout << "\nconfig keys (default value; lists take 1 or 3 values):\n";
+  std::cout << "\nsamplers:";
+  for (const auto& n : sampler_names()) std::cout << " " << n;
+  std::cout
+      << "\ndistributions ([sample] values; each also as scale_NAME(...), a factor on "
+         "the key's value):\n ";
+  for (const auto& d : distribution_signatures()) std::cout << " " << d;
+  std::cout << "\n\n[study] and [sweep] settings (default value):\n";
+  for (const SettingKey& k : setting_keys()) {
+    std::printf("  %-38s = %-22s  %s\n", k.key.c_str(), k.default_value.c_str(),
+                k.doc.c_str());
+  }
+  std::cout
+      << "\n[sample] KEY = DISTRIBUTION   draws any numeric key below (or one element, "
+         "KEY_x) per sample\n"
+         "[sweep]  KEY = VALUES         a list 'a, b, c', linspace(a, b, n) or "
+         "logspace(a, b, n) of any numeric key below (or element)\n";
+  std::cout << "\nconfig keys (default value; lists take 1 or 3 values, one element is "
+               "KEY_x, KEY_y, KEY_z or KEY_1, KEY_2, KEY_3):\n";
   const Scenario def;
   for (const auto& d : scenario_params()) {
     std::string val;
@@ -50,7 +71,7 @@ int cmd_list(int argc, char** argv) {
         extra += (i ? "|" : "") + d.choices[i];
       extra += "]";
     }
-    std::printf("  %-38s = %-22s %s%s%s\n", d.key().c_str(), val.c_str(), d.doc.c_str(),
+    std::printf("  %-38s = %-22s  %s%s%s\n", d.key().c_str(), val.c_str(), d.doc.c_str(),
                 d.unit.empty() ? "" : (" [" + d.unit + "]").c_str(), extra.c_str());
   }
   return kExitOk;

@@ -2,7 +2,11 @@
 // The search is a MarginSession (workflow/margin_session.hpp); this file parses the
 // options and prints the table.
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
@@ -74,8 +78,11 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
       m.parameter().name().c_str(), g4(m.lo()).c_str(), g4(m.hi()).c_str(),
       m.criterion().text.c_str(), static_cast<unsigned long long>(m.plan().n_samples),
       g4(m.tol()).c_str());
-  std::printf("%-14s %-34s %-22s %-30s %-30s %5s\n", "variant", "margin", "bracket",
-              "failure rate at lo [95% CI]", "failure rate at hi [95% CI]", "evals");
+  // Columns as wide as their widest cell (a margin of "3.125" is not padded to fit
+  // ">= 10 (holds in the whole range)" unless a row holds one).
+  std::vector<std::array<std::string, 6>> rows{{"variant", "margin", "bracket",
+                                                "failure rate at lo [95% CI]",
+                                                "failure rate at hi [95% CI]", "evals"}};
   for (std::size_t v = 0; v < results.size(); ++v) {
     const MarginResult& r = results[v];
     std::string margin, bracket, at_lo, at_hi;
@@ -97,9 +104,20 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
         at_lo = rate_ci(r.lo);
         break;
     }
-    std::printf("%-14s %-34s %-22s %-30s %-30s %5zu\n", m.plan().variants[v].name.c_str(),
-                margin.c_str(), bracket.c_str(), at_lo.c_str(), at_hi.c_str(),
-                r.evaluations.size());
+    rows.push_back({m.plan().variants[v].name, margin, bracket, at_lo, at_hi,
+                    std::to_string(r.evaluations.size())});
+  }
+  std::array<std::size_t, 6> width{};
+  for (const auto& row : rows)
+    for (std::size_t c = 0; c < row.size(); ++c)
+      width[c] = std::max(width[c], row[c].size());
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const std::string pad(width[c] - row[c].size(), ' ');
+      line += c + 1 < row.size() ? row[c] + pad + "  " : pad + row[c];  // evals right
+    }
+    std::printf("%s\n", line.c_str());
   }
   for (std::size_t v = 0; v < results.size(); ++v)
     if (results[v].stopped_early)

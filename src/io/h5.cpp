@@ -193,6 +193,19 @@ void set_attr(const H5::H5Object& obj, const std::string& name, std::uint64_t va
   }
 }
 
+void set_attr(const H5::H5Object& obj, const std::string& name,
+              const std::vector<std::uint64_t>& values) {
+  try {
+    const hsize_t n[1] = {values.size()};
+    if (obj.attrExists(name)) obj.removeAttr(name);
+    H5::Attribute a =
+        obj.createAttribute(name, H5::PredType::NATIVE_UINT64, H5::DataSpace(1, n));
+    if (!values.empty()) a.write(H5::PredType::NATIVE_UINT64, values.data());
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write attribute '" + name + "'");
+  }
+}
+
 void set_attr(const H5::H5Object& obj, const std::string& name, std::int64_t value) {
   try {
     fresh_attr(obj, name, H5::PredType::NATIVE_INT64)

@@ -61,6 +61,9 @@ void set_attr(const H5::H5Object& obj, const std::string& name, const std::strin
 void set_attr(const H5::H5Object& obj, const std::string& name, double value);
 void set_attr(const H5::H5Object& obj, const std::string& name, std::uint64_t value);
 void set_attr(const H5::H5Object& obj, const std::string& name, std::int64_t value);
+/// A one-dimensional uint64 attribute.
+void set_attr(const H5::H5Object& obj, const std::string& name,
+              const std::vector<std::uint64_t>& values);
 std::string get_attr_string(const H5::H5Object& obj, const std::string& name);
 double get_attr_double(const H5::H5Object& obj, const std::string& name);
 std::uint64_t get_attr_uint64(const H5::H5Object& obj, const std::string& name);

@@ -12,7 +12,8 @@ namespace quadmc {
 namespace {
 
 // The applicable metrics of plant p as datasets of group g (scalars, or 3-vectors).
-void write_metric_datasets(const H5::Group& g, PlantKind p, const MetricValues& m) {
+void write_metric_datasets(const H5::Group& g, const Variant& v, const MetricValues& m) {
+  const PlantKind p = v.plant;
   for (int i = 0; i < kMetricCount; ++i) {
     const Metric id = static_cast<Metric>(i);
     if (!metric_applies(p, id)) continue;
@@ -20,7 +21,7 @@ void write_metric_datasets(const H5::Group& g, PlantKind p, const MetricValues& 
     H5::DataSet ds = info.width == 1
                          ? h5::write_scalar(g, info.name, m[metric_offset(id)])
                          : h5::write_doubles(g, info.name, &m[metric_offset(id)], 3, 0);
-    h5::set_attr(ds, "units", std::string(metric_unit(p, id)));
+    h5::set_attr(ds, "units", std::string(metric_unit(v, id)));
     h5::set_attr(ds, "definition", std::string(info.doc));
   }
 }
@@ -46,7 +47,8 @@ void write_simulation(const std::string& path, const Provenance& prov, PlantKind
     h5::set_attr(st, "meaning",
                  std::string("0 ok, 1 diverged, 2 overturned, 3 singular, "
                              "4 nonfinite, 5 error, 255 not_run"));
-    write_metric_datasets(h5::ensure_group(root, "metrics"), plant, r.metrics);
+    write_metric_datasets(h5::ensure_group(root, "metrics"),
+                          parse_variant(plant, variant), r.metrics);
     H5::Group tg = h5::ensure_group(root, "trace");
     const std::size_t rows = trace.rows();
     for (const auto& c : trace.columns()) {

@@ -98,11 +98,25 @@ StudyFileSummary read_summary(const std::string& path) {
       H5::DataSet sd = vg.openDataSet("summary");
       hsize_t n = 0;
       sd.getSpace().getSimpleExtentDims(&n);
-      std::vector<SummaryRecord> rec(static_cast<std::size_t>(n));
-      if (n > 0) sd.read(rec.data(), summary_record_type());
-      for (const auto& r : rec)
-        v.summary[{r.point, std::string(r.metric, strnlen(r.metric, sizeof r.metric))}] =
-            from_record(r);
+      const H5::CompType ft = sd.getCompType();
+      const bool fixed =
+          !ft.getMemberStrType(ft.getMemberIndex("metric")).isVariableStr();
+      if (fixed) {  // written by quadmc 0.1
+        std::vector<LegacySummaryRecord> rec(static_cast<std::size_t>(n));
+        if (n > 0) sd.read(rec.data(), legacy_summary_record_type());
+        for (const auto& r : rec) {
+          v.summary[{r.point,
+                     std::string(r.metric, strnlen(r.metric, sizeof r.metric))}] =
+              from_record(from_legacy(r));
+        }
+      } else {
+        std::vector<SummaryRecord> rec(static_cast<std::size_t>(n));
+        const H5::CompType mt = summary_record_type();
+        if (n > 0) sd.read(rec.data(), mt);
+        for (const auto& r : rec)
+          v.summary[{r.point, std::string(r.metric ? r.metric : "")}] = from_record(r);
+        if (n > 0) H5::DataSet::vlenReclaim(rec.data(), mt, sd.getSpace());
+      }
       if (name != s.reference && root.nameExists("comparison/" + name)) {
         const H5::Group cg = root.openGroup("comparison/" + name);
         for (const auto& m : h5::members(cg)) {

@@ -4,14 +4,17 @@
 
 namespace quadmc {
 
-H5::CompType summary_record_type() {
-  H5::CompType t(sizeof(SummaryRecord));
-  t.insertMember("point", HOFFSET(SummaryRecord, point), H5::PredType::NATIVE_UINT64);
-  t.insertMember("metric", HOFFSET(SummaryRecord, metric),
-                 H5::StrType(H5::PredType::C_S1, 40));
-  t.insertMember("n_ok", HOFFSET(SummaryRecord, n_ok), H5::PredType::NATIVE_UINT64);
+namespace {
+
+// The members of both summary layouts, `metric` of the given string type.
+template <class Record>
+H5::CompType summary_type(const H5::StrType& metric_type) {
+  H5::CompType t(sizeof(Record));
+  t.insertMember("point", HOFFSET(Record, point), H5::PredType::NATIVE_UINT64);
+  t.insertMember("metric", HOFFSET(Record, metric), metric_type);
+  t.insertMember("n_ok", HOFFSET(Record, n_ok), H5::PredType::NATIVE_UINT64);
 #define QUADMC_FIELD(f) \
-  t.insertMember(#f, HOFFSET(SummaryRecord, f), H5::PredType::NATIVE_DOUBLE)
+  t.insertMember(#f, HOFFSET(Record, f), H5::PredType::NATIVE_DOUBLE)
   QUADMC_FIELD(mean);
   QUADMC_FIELD(std);
   QUADMC_FIELD(min);
@@ -26,6 +29,16 @@ H5::CompType summary_record_type() {
   QUADMC_FIELD(mean_ci_hi);
 #undef QUADMC_FIELD
   return t;
+}
+
+}  // namespace
+
+H5::CompType summary_record_type() {
+  return summary_type<SummaryRecord>(H5::StrType(H5::PredType::C_S1, H5T_VARIABLE));
+}
+
+H5::CompType legacy_summary_record_type() {
+  return summary_type<LegacySummaryRecord>(H5::StrType(H5::PredType::C_S1, 40));
 }
 
 H5::CompType comparison_record_type() {
@@ -46,7 +59,7 @@ SummaryRecord to_record(std::uint64_t point, const std::string& metric,
                         const Summary& s) {
   SummaryRecord x{};
   x.point = point;
-  std::strncpy(x.metric, metric.c_str(), sizeof x.metric - 1);
+  x.metric = metric.c_str();
   x.n_ok = s.n;
   x.mean = s.mean;
   x.std = s.std;
@@ -79,6 +92,11 @@ Summary from_record(const SummaryRecord& r) {
   x.mean_ci_lo = r.mean_ci_lo;
   x.mean_ci_hi = r.mean_ci_hi;
   return x;
+}
+
+SummaryRecord from_legacy(const LegacySummaryRecord& r) {
+  return {r.point, nullptr, r.n_ok, r.mean, r.std, r.min,        r.p05,       r.p25,
+          r.p50,   r.p75,   r.p95,  r.p99,  r.max, r.mean_ci_lo, r.mean_ci_hi};
 }
 
 ComparisonRecord to_record(const PairedComparison& c) {

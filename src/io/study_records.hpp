@@ -12,8 +12,18 @@
 
 namespace quadmc {
 
-/// One row of /variants/<v>/summary (point = sweep point, 0 without a sweep).
+/// One row of /variants/<v>/summary (point = sweep point, 0 without a sweep). `metric`
+/// is a variable-length string: written from a string that outlives the write, read
+/// as memory HDF5 allocates (release with DataSet::vlenReclaim).
 struct SummaryRecord {
+  std::uint64_t point;
+  const char* metric;
+  std::uint64_t n_ok;
+  double mean, std, min, p05, p25, p50, p75, p95, p99, max, mean_ci_lo, mean_ci_hi;
+};
+
+/// The row as quadmc 0.1 wrote it (metric a fixed 40-byte string), still read.
+struct LegacySummaryRecord {
   std::uint64_t point;
   char metric[40];
   std::uint64_t n_ok;
@@ -28,11 +38,15 @@ struct ComparisonRecord {
 
 /// HDF5 types of the records.
 H5::CompType summary_record_type();
+H5::CompType legacy_summary_record_type();
 H5::CompType comparison_record_type();
 
 /// Conversions.
+/// `metric` must outlive every use of the record.
 SummaryRecord to_record(std::uint64_t point, const std::string& metric, const Summary& s);
 Summary from_record(const SummaryRecord& r);
+/// Converts a 0.1 row; `metric` is left null (read it from the legacy row).
+SummaryRecord from_legacy(const LegacySummaryRecord& r);
 ComparisonRecord to_record(const PairedComparison& c);
 PairedComparison from_record(const ComparisonRecord& r);
 

@@ -1,5 +1,6 @@
 #include "quadmc/io/study_writer.hpp"
 
+#include <deque>
 #include <iostream>
 #include <stdexcept>
 
@@ -114,7 +115,7 @@ void write_samples(const H5::Group& root, const StudyPlan& plan,
             : h5::create_filled_nd(sg, plan.params[j].name, H5::PredType::NATIVE_DOUBLE,
                                    {N}, nullptr, {chunk}, false);
     h5::set_attr(ds, "distribution", plan.params[j].dist.text());
-    h5::set_attr(ds, "unit", plan.params[j].ref.def->unit);
+    h5::set_attr(ds, "units", plan.params[j].ref.def->unit);
     sets.push_back(ds);
   }
   bool any_per_point = false;
@@ -192,7 +193,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
       std::vector<double> col(P);
       for (std::uint64_t p = 0; p < P; ++p) col[p] = plan.sweep.points[p][a];
       H5::DataSet ds = h5::write_doubles(swg, ax.name, col);
-      h5::set_attr(ds, "unit", ax.param.def->unit);
+      h5::set_attr(ds, "units", ax.param.def->unit);
     }
     H5::DataSet pt =
         h5::write_doubles(swg, "point", table.data(), P, plan.sweep.axes.size());
@@ -223,7 +224,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
       H5::DataSet ds = h5::create_filled_nd(mg, info.name, H5::PredType::NATIVE_DOUBLE,
                                             result_dims(plan, info.width), &nan,
                                             result_chunk(plan, info.width));
-      h5::set_attr(ds, "units", std::string(metric_unit(plant, id)));
+      h5::set_attr(ds, "units", std::string(metric_unit(v, id)));
       h5::set_attr(ds, "definition", std::string(info.doc));
     }
   }
@@ -445,13 +446,17 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       H5::Group vg = variant_group(impl_->file, name);
       // Summary table: one row per (point, metric).
       std::vector<SummaryRecord> rec;
+      std::deque<std::string> names;  // the records point into these
       std::string om;
       for (std::uint64_t p = 0; p < P; ++p) {
         std::vector<std::string> omitted;
         const auto rows =
             summary_rows(plant, vr.status.data() + p * N,
                          vr.metrics.data() + p * N * kMetricSlots, N, &omitted);
-        for (const auto& row : rows) rec.push_back(to_record(p, row.metric, row.s));
+        for (const auto& row : rows) {
+          names.push_back(row.metric);
+          rec.push_back(to_record(p, names.back(), row.s));
+        }
         for (const auto& o : omitted) {
           if (!om.empty()) om += ',';
           if (sweep) {
@@ -533,7 +538,10 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
                                "fraction with variant < reference (ties 1/2); two-sided "
                                "Wilcoxon signed-rank p"));
       const VariantResults& rr = r.variants[ref];
+      h5::set_attr(cg, "bootstrap_resamples",
+                   static_cast<std::uint64_t>(kBootstrapResamples));
       std::map<std::string, std::vector<ComparisonRecord>> by_metric;
+      std::map<std::string, std::vector<std::uint64_t>> seeds;
       for (std::uint64_t p = 0; p < P; ++p) {
         const auto cmp = comparison_rows(
             plant, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
@@ -543,6 +551,9 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
           auto& vec = by_metric[c.metric];
           if (vec.empty()) vec.assign(P, ComparisonRecord{0, NAN, NAN, NAN, NAN, NAN});
           vec[p] = to_record(c.c);
+          auto& sd = seeds[c.metric];
+          if (sd.empty()) sd.assign(P, 0);
+          sd[p] = c.bootstrap_seed;
         }
       }
       for (const auto& [metric, vec] : by_metric) {
@@ -550,11 +561,13 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
           H5::DataSet ds = cg.createDataSet(metric, comparison_record_type(),
                                             H5::DataSpace(H5S_SCALAR));
           ds.write(vec.data(), comparison_record_type());
+          h5::set_attr(ds, "bootstrap_seed", seeds[metric][0]);
         } else {
           const hsize_t d[1] = {P};
           H5::DataSet ds =
               cg.createDataSet(metric, comparison_record_type(), H5::DataSpace(1, d));
           ds.write(vec.data(), comparison_record_type());
+          h5::set_attr(ds, "bootstrap_seed", seeds[metric]);  // one per sweep point
         }
       }
     }

@@ -25,9 +25,9 @@ constexpr MetricInfo kInfo[kMetricCount] = {
     {"sat_fraction", 1, "1", "fraction of samples with any rotor clipped (mixer on)"},
     {"nu_sat_fraction", 1, "1",
      "fraction of samples with sigma3 beyond its linear region"},
-    {"gain_final", 3, "gain", "final K-hat (or a-hat for abs) per axis"},
-    {"gain_max", 3, "gain", "max K-hat (or a-hat) per axis"},
-    {"gain_mean", 3, "gain", "mean K-hat (or a-hat) per axis"},
+    {"gain_final", 3, "per law", "final K-hat [rad/s^2] (a-hat [1] for abs) per axis"},
+    {"gain_max", 3, "per law", "max K-hat [rad/s^2] (a-hat [1] for abs) per axis"},
+    {"gain_mean", 3, "per law", "mean K-hat [rad/s^2] (a-hat [1] for abs) per axis"},
     {"r33_min", 1, "1", "min R33 (overturn margin)"},
     {"fail_time_s", 1, "s", "time of failure, NaN when ok"},
 };

@@ -8,6 +8,7 @@
 //
 // This is the only translation unit that instantiates the closed loop.
 
+#include <cctype>
 #include <exception>
 #include <stdexcept>
 
@@ -33,6 +34,7 @@
 #include "quadmc/control/translational/robust_teel.hpp"
 #include "quadmc/control/translational/teel.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/sim/suggestion.hpp"
 #include "quadmc/sim/theory_checks.hpp"
 
 namespace quadmc {
@@ -95,6 +97,7 @@ using RunFn = SimulationResult (*)(const Scenario&, Trace*);
 struct VariantEntry {
   std::string name;
   RunFn run;
+  const char* gain_unit;
 };
 
 struct PlantEntry {
@@ -110,11 +113,14 @@ struct PlantEntry {
 template <class Plant, class... C>
 struct PlantRow<Plant, TypeList<C...>> {
   static PlantEntry entry() {
-    return {
-        Plant::kKind,           Plant::kName,
-        Plant::kDefaultVariant, Plant::kGainWidth,
-        &Plant::metric_applies, &Plant::metric_unit,
-        &Plant::theory_checks,  {VariantEntry{C::name(), &run_closed_loop<Plant, C>}...}};
+    return {Plant::kKind,
+            Plant::kName,
+            Plant::kDefaultVariant,
+            Plant::kGainWidth,
+            &Plant::metric_applies,
+            &Plant::metric_unit,
+            &Plant::theory_checks,
+            {VariantEntry{C::name(), &run_closed_loop<Plant, C>, C::gain_unit()}...}};
   }
 };
 
@@ -162,14 +168,21 @@ const std::vector<std::string>& plant_names() {
 PlantKind parse_plant(const std::string& name) {
   for (const PlantEntry& e : registry())
     if (e.name == name) return e.kind;
-  throw std::invalid_argument("unknown plant '" + name +
-                              "' (known: " + join(plant_names()) + ")");
+  throw std::invalid_argument("unknown plant '" + name + "'" +
+                              did_you_mean(nearest_all(name, plant_names())) +
+                              " (known: " + join(plant_names()) + ")");
 }
 
 std::string plant_name(PlantKind p) { return row(p).name; }
 std::string default_variant(PlantKind p) { return row(p).default_variant; }
 bool metric_applies(PlantKind p, Metric m) { return row(p).applies(m); }
 const char* metric_unit(PlantKind p, Metric m) { return row(p).unit(m); }
+
+const char* metric_unit(const Variant& v, Metric m) {
+  const bool gain =
+      m == Metric::kGainFinal || m == Metric::kGainMax || m == Metric::kGainMean;
+  return gain ? row(v.plant).variants.at(v.index).gain_unit : row(v.plant).unit(m);
+}
 int gain_width(PlantKind p) { return row(p).gain_width; }
 
 std::vector<std::string> variant_names(PlantKind plant) {
@@ -182,8 +195,34 @@ Variant parse_variant(PlantKind plant, const std::string& name) {
   const auto& vs = row(plant).variants;
   for (std::size_t i = 0; i < vs.size(); ++i)
     if (vs[i].name == name) return {plant, name, i};
+  // A suggestion: the same name with '_', '-' or ' ' for '+' and in lower case, else the
+  // nearest name of this plant, else the plant the name belongs to.
+  std::string normal = name;
+  for (char& c : normal) {
+    if (c == '_' || c == '-' || c == ' ') c = '+';
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  std::vector<std::string> close;
+  for (const std::string& v : variant_names(plant)) {
+    if (v.size() > normal.size() &&
+        v.compare(v.size() - normal.size(), normal.size(), normal) == 0 &&
+        v[v.size() - normal.size() - 1] == '+') {
+      close.push_back(v);  // "asbs2" -> "teel+asbs2", "rteel+asbs2"
+    }
+  }
+  if (close.empty()) close = nearest_all(normal, variant_names(plant));
+  std::string hint = did_you_mean(close);
+  for (const PlantEntry& other : registry()) {
+    for (const VariantEntry& v : other.variants) {
+      if (other.kind != plant && v.name == normal) {
+        hint += (hint.empty() ? "; '" : " '") + v.name +
+                "' alone is a variant of plant " + other.name +
+                " (scenario.plant = " + other.name + ")";
+      }
+    }
+  }
   throw std::invalid_argument("unknown variant '" + name + "' for plant " +
-                              plant_name(plant) +
+                              plant_name(plant) + hint +
                               " (valid: " + join(variant_names(plant)) + ")");
 }
 

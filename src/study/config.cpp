@@ -6,12 +6,39 @@
 #include <map>
 #include <sstream>
 
+#include "quadmc/study/sampler.hpp"
+
 namespace quadmc {
 
+const std::vector<SettingKey>& setting_keys() {
+  static const std::vector<SettingKey> k = [] {
+    const StudySettings d;
+    std::string samplers;
+    for (const auto& n : sampler_names()) samplers += (samplers.empty() ? "" : "|") + n;
+    return std::vector<SettingKey>{
+        {"study.name", d.name,
+         "study name; default output results/<name>.h5 [letters, digits, - _ .]"},
+        {"study.samples", std::to_string(d.samples), "number of sampled cases N"},
+        {"study.seed", std::to_string(d.seed), "master seed (non-negative integer)"},
+        {"study.sampler", d.sampler, "sampler of the [sample] keys [" + samplers + "]"},
+        {"study.variants", "(required)", "comma-separated variants run on every sample"},
+        {"study.reference", "(first variant)", "baseline of the paired comparisons"},
+        {"study.traces", std::to_string(d.traces),
+         "samples whose full time series are stored (at most study.samples)"},
+        {"sweep.mode", "grid",
+         "grid: every combination of the [sweep] lists; zip: the lists in step"},
+    };
+  }();
+  return k;
+}
+
 const std::vector<std::string>& study_keys() {
-  static const std::vector<std::string> k{
-      "study.name",     "study.samples",   "study.seed",  "study.sampler",
-      "study.variants", "study.reference", "study.traces"};
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> names;
+    for (const auto& s : setting_keys())
+      if (s.key.rfind("study.", 0) == 0) names.push_back(s.key);
+    return names;
+  }();
   return k;
 }
 
@@ -57,12 +84,7 @@ void apply_study(StudySettings& st, bool& has_variants, const ConfigEntry& e) {
     }
     st.seed = v;
   } else if (k == "sampler") {
-    const std::string t = trim(e.value);
-    if (t != "random" && t != "lhs" && t != "sobol") {
-      throw ConfigError("config key 'study.sampler': unknown sampler '" + t +
-                        "' (valid: random, lhs, sobol)");
-    }
-    st.sampler = t;
+    st.sampler = sampler_name(parse_sampler(e.value));
   } else if (k == "variants") {
     st.variants.clear();
     has_variants = false;
@@ -89,11 +111,10 @@ void apply_study(StudySettings& st, bool& has_variants, const ConfigEntry& e) {
 std::string unknown_key_message(const std::string& key, const std::string& origin) {
   std::vector<std::string> cands = all_param_spellings();
   cands.insert(cands.end(), study_keys().begin(), study_keys().end());
+  cands.emplace_back("sweep.mode");
   std::string msg = "unknown config key '" + key + "'";
   if (!origin.empty()) msg += " (" + origin + ")";
-  const std::string s = nearest(key, cands);
-  if (!s.empty()) msg += "; did you mean '" + s + "'?";
-  return msg;
+  return msg + did_you_mean(suggest_keys(key, cands));
 }
 
 ParamRef resolve_numeric(const std::string& section, const ConfigEntry& e) {
@@ -101,8 +122,7 @@ ParamRef resolve_numeric(const std::string& section, const ConfigEntry& e) {
   const auto ref = find_param(pkey);
   if (!ref) {
     std::string msg = "config key '" + e.key + "': '" + pkey + "' is not a parameter";
-    const std::string s = nearest(pkey, all_param_spellings());
-    if (!s.empty()) msg += "; did you mean '" + section + "." + s + "'?";
+    msg += did_you_mean(suggest_keys(pkey, all_param_spellings()), section + ".");
     throw ConfigError(msg + " (" + e.origin + ")");
   }
   const bool numeric = ref->def->numeric() || (ref->def->kind == ParamKind::kOmega);

@@ -18,12 +18,14 @@ namespace quadmc {
 
 namespace {
 
-// Strips `;`/`#` comments (at line start or after whitespace) so that inline comments as
-// in the documented examples work; Boost's parser only knows '#' comments.
+// Strips `;`/`#` comments (at line start, after whitespace or right after the '=') so
+// that inline comments as in the documented examples work; Boost's parser only knows '#'
+// comments. "key =; note" is key with an empty value, as "key = ; note" (which is how the
+// resolved config would print it back; found by tests/fuzz/fuzz_config).
 std::string strip_comments(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     if ((line[i] == ';' || line[i] == '#') &&
-        (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+        (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t' || line[i - 1] == '=')) {
       return line.substr(0, i);
     }
   }
@@ -58,14 +60,38 @@ std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string
   std::istringstream in(raw);
   std::ostringstream cleaned;
   std::string line;
-  while (std::getline(in, line)) cleaned << strip_comments(line) << "\n";
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string kept = strip_comments(line);
+    // Every line is blank, a [section] or key = value. Checked here, with the line
+    // number, before Boost sees the text: Boost's own message substitutes the offending
+    // line into a "%invalid_line%" template in a loop, which never ends when the line
+    // itself contains that placeholder (found by tests/fuzz/fuzz_config).
+    const std::string t = trim(kept);
+    const bool section = t.size() >= 2 && t.front() == '[' && t.back() == ']';
+    if (!t.empty() && !section && t.find('=') == std::string::npos) {
+      throw ConfigError("config file '" + path + ":" + std::to_string(line_no) +
+                        "': line '" + t +
+                        "' is not 'key = value', a [section] or a comment");
+    }
+    if (!t.empty() && !section && trim(t.substr(0, t.find('='))).empty()) {
+      throw ConfigError("config file '" + path + ":" + std::to_string(line_no) +
+                        "': line '" + t + "' has no key before '='");
+    }
+    cleaned << kept << "\n";
+  }
   std::istringstream stream(cleaned.str());
   po::options_description none;
   po::parsed_options parsed(&none);
   try {
     parsed = po::parse_config_file(stream, none, /*allow_unregistered=*/true);
-  } catch (const po::error& e) {
-    throw ConfigError("config file '" + path + "': " + e.what());
+  } catch (const po::invalid_config_file_syntax& e) {
+    // tokens() is the raw line; what() would expand placeholders (see above).
+    throw ConfigError("config file '" + path + "': line '" + e.tokens() +
+                      "' could not be read as 'key = value' or a [section]");
+  } catch (const po::error&) {
+    throw ConfigError("config file '" + path + "' could not be parsed as INI");
   }
   // Line numbers for messages: find "key" lines again (first occurrence per key).
   std::map<std::string, int> line_of;

@@ -193,6 +193,12 @@ std::string Distribution::text() const {
   return out;
 }
 
+std::vector<std::string> distribution_signatures() {
+  std::vector<std::string> out;
+  for (const auto& f : kFamilies) out.push_back(std::string(f.name) + f.signature);
+  return out;
+}
+
 Distribution parse_distribution(const std::string& key, const std::string& text) {
   const std::string t = trim(text);
   if (t.empty()) {
@@ -241,7 +247,13 @@ Distribution parse_distribution(const std::string& key, const std::string& text)
     fail(key, t, "expected '(' after '" + name + "', e.g. " + name + fam->signature);
   }
   const std::size_t close = t.find(')', pos + 1);
-  if (close == std::string::npos) fail(key, t, "missing ')'");
+  if (close == std::string::npos) {
+    fail(key, t,
+         "missing ')'" + std::string(t.find(',') == std::string::npos
+                                         ? " (in an INI file ';' or '#' after a space "
+                                           "starts a comment: separate parameters by ',')"
+                                         : ""));
+  }
   const std::string rest = trim(t.substr(close + 1));
   if (!rest.empty()) fail(key, t, "unexpected text '" + rest + "' after ')'");
 
@@ -252,10 +264,14 @@ Distribution parse_distribution(const std::string& key, const std::string& text)
   if (fam->arity < 0) {
     if (args.empty()) fail(key, t, "choice needs at least one value");
   } else if (static_cast<int>(args.size()) != fam->arity) {
+    const bool semicolon = inner.find(';') != std::string::npos;
     fail(key, t,
          name + " takes " + std::to_string(fam->arity) +
              (fam->arity == 1 ? " parameter " : " parameters ") + fam->signature +
-             ", got " + std::to_string(args.size()));
+             ", got " + std::to_string(args.size()) +
+             (semicolon ? " (parameters are separated by ',', not ';'; in an INI file "
+                          "';' after a space starts a comment)"
+                        : ""));
   }
 
   std::vector<double> v(args.size());

@@ -182,8 +182,8 @@ ParamDef choice(const char* section, const char* name, const char* doc,
     }
     std::string all;
     for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
-    throw ConfigError("config key '" + key + "': unknown value '" + t +
-                      "' (valid: " + all + ")");
+    throw ConfigError("config key '" + key + "': unknown value '" + t + "'" +
+                      did_you_mean(nearest_all(t, names)) + " (valid: " + all + ")");
   };
   d.get_text = [ref, names](const Scenario& s) {
     return names[static_cast<std::size_t>(ref(const_cast<Scenario&>(s)))];
@@ -498,20 +498,6 @@ std::vector<ParamDef> build() {
   return P;
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 }  // namespace
 
 const std::vector<ParamDef>& scenario_params() {
@@ -565,21 +551,6 @@ std::vector<std::string> all_param_spellings() {
     }
   }
   return out;
-}
-
-std::string nearest(const std::string& key, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t bd = static_cast<std::size_t>(-1);
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(key, c);
-    if (d < bd) {
-      bd = d;
-      best = c;
-    }
-  }
-  // Accept suggestions within roughly a third of the key's length.
-  if (bd > std::max<std::size_t>(3, key.size() / 3)) return "";
-  return best;
 }
 
 void set_param(Scenario& sc, const ParamRef& ref, const std::string& value) {

@@ -82,11 +82,19 @@ std::uint64_t bounded(SplitMix64& rng, std::uint64_t bound) {
 
 SamplerKind parse_sampler(const std::string& name) {
   const std::string t = trim(name);
-  if (t == "random") return SamplerKind::kRandom;
-  if (t == "lhs") return SamplerKind::kLhs;
-  if (t == "sobol") return SamplerKind::kSobol;
+  const auto& names = sampler_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (t == names[i]) return static_cast<SamplerKind>(i);
   throw ConfigError("config key 'study.sampler': '" + t +
-                    "' is not a sampler (expected random, lhs or sobol)");
+                    "' is not a sampler (expected random, lhs or sobol)" +
+                    did_you_mean(nearest_all(t, sampler_names())));
+}
+
+const std::vector<std::string>& sampler_names() {
+  static const std::vector<std::string> n{sampler_name(SamplerKind::kRandom),
+                                          sampler_name(SamplerKind::kLhs),
+                                          sampler_name(SamplerKind::kSobol)};
+  return n;
 }
 
 const char* sampler_name(SamplerKind kind) {

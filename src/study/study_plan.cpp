@@ -49,8 +49,11 @@ StudyPlan make_plan(const Config& cfg) {
     plan.reference = static_cast<std::size_t>(it - st.variants.begin());
   }
   if (st.traces > st.samples) {
-    throw ConfigError("config key 'study.traces' = " + std::to_string(st.traces) +
-                      " exceeds study.samples = " + std::to_string(st.samples));
+    // A quick run (--samples 2 on a study with traces = 3) records every sample's trace.
+    plan.warnings.push_back("study.traces = " + std::to_string(st.traces) +
+                            " exceeds study.samples = " + std::to_string(st.samples) +
+                            ": recording " + std::to_string(st.samples) + " traces");
+    plan.config.study.traces = st.samples;
   }
   plan.sampler_kind = parse_sampler(st.sampler);
   plan.n_samples = static_cast<std::uint64_t>(st.samples);

@@ -87,9 +87,10 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
       a.push_back(metrics[i * kMetricSlots + c.slot]);
       r.push_back(ref_metrics[i * kMetricSlots + c.slot]);
     }
-    const PairedComparison pc = compare_paired(a, r, sample_seed(seed, 1000003u + k));
+    const std::uint64_t boot_seed = sample_seed(seed, 1000003u + k);
+    const PairedComparison pc = compare_paired(a, r, boot_seed, kBootstrapResamples);
     if (pc.n < 2) continue;  // as for summary rows: no statistics from a single pair
-    rows.push_back({c.name, pc});
+    rows.push_back({c.name, pc, boot_seed});
   }
   return rows;
 }

@@ -1,5 +1,6 @@
 #include "quadmc/study/sweep.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -55,6 +56,18 @@ std::vector<double> parse_sweep_values(const std::string& key, const std::string
       v.push_back(k == 0 ? a : (k == n - 1 ? b : std::exp(la + (lb - la) * k / (n - 1))));
     }
     return v;
+  }
+  // A call other than linspace/logspace: most likely a distribution put under [sweep].
+  if (const auto open = t.find('('); open != std::string::npos && open > 0 &&
+                                     std::isalpha(static_cast<unsigned char>(t[0]))) {
+    const std::string name = trim(t.substr(0, open));
+    throw ConfigError(
+        "config key '" + key + "': '" + t +
+        "' is not a sweep value: a [sweep] key takes a list of numbers "
+        "'a, b, c', linspace(a, b, n) or logspace(a, b, n)" +
+        (name == "linspace" || name == "logspace"
+             ? std::string()
+             : "; to draw '" + name + "(...)' per sample, put it in [sample]"));
   }
   for (const auto& item : split_list(t)) {
     if (item.empty()) {

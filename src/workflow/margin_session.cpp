@@ -57,9 +57,8 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
     }
     const auto r = find_param(key);
     if (!r) {
-      const std::string s = nearest(key, all_param_spellings());
       throw ConfigError("--parameter '" + key + "' is not a config key" +
-                        (s.empty() ? "" : "; did you mean '" + s + "'?"));
+                        did_you_mean(suggest_keys(key, all_param_spellings())));
     }
     if (!r->def->numeric()) throw ConfigError("--parameter '" + key + "' is not numeric");
     param_ = *r;

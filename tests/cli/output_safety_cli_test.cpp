@@ -21,11 +21,11 @@ namespace quadmc {
 namespace {
 
 using test::exe;
+using test::kSmoke;
 using test::run_command;
+using test::smoke;
 using test::TempDir;
 
-const std::string kSmoke = std::string(QUADMC_SOURCE_DIR) + "/experiments/ci_smoke.ini";
-std::string smoke() { return "'" + kSmoke + "'"; }
 bool exists(const std::string& p) { return std::filesystem::exists(p); }
 
 // A study of a few seconds on one thread.

@@ -16,12 +16,10 @@ namespace quadmc {
 namespace {
 
 using test::exe;
+using test::kSmoke;
 using test::run_command;
+using test::smoke;
 using test::TempDir;
-
-const std::string kSmoke = std::string(QUADMC_SOURCE_DIR) + "/experiments/ci_smoke.ini";
-
-std::string smoke() { return "'" + kSmoke + "'"; }
 
 std::string file_bytes(const std::string& path) { return test::slurp(path); }
 
@@ -141,7 +139,7 @@ TEST(RunCli, BadInputCorpusIsRefusedWithoutTouchingFiles) {
       {"", "--set study.sampler=quasi", 2, "quasi"},
       {"", "--set study.variants=rteel+foo", 2, "rteel+foo"},
       {"", "--set study.reference=teel+bs", 2, "study.reference"},
-      {"", "--set study.traces=99", 2, "study.traces"},
+      {"", "--set study.traces=-1", 2, "study.traces"},
       {"", "--set study.sampels=10", 2, "did you mean 'study.samples'"},
       {"", "--set 'sample.vehicle.mass=uniform(2,1)'", 2, "uniform(2,1)"},
       {"", "--set 'sample.vehicle.mass=normal(0,-1)'", 2, "normal(0,-1)"},

@@ -60,5 +60,45 @@ TEST(ReadmeKeys, EveryConfigKeyIsDocumentedInItsSection) {
   }
 }
 
+std::string read_source(const std::string& rel) {
+  std::ifstream in(std::string(QUADMC_SOURCE_DIR) + "/" + rel);
+  EXPECT_TRUE(in) << rel << " not found";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The README's set-up section lists exactly the packages scripts/setup_env.sh installs.
+TEST(ReadmeKeys, SetUpSectionListsEveryInstalledPackage) {
+  const std::string env = read_source("scripts/setup_env.sh");
+  const auto a = env.find("QUADMC_PACKAGES=(");
+  ASSERT_NE(a, std::string::npos);
+  std::istringstream in(env.substr(a + 17, env.find(')', a) - a - 17));
+  std::set<std::string> installed, listed;
+  for (std::string w; in >> w;) installed.insert(w);
+  ASSERT_GT(installed.size(), 10u);
+  const std::string readme = read_source("README.md");
+  const auto m = readme.find("<!-- packages:");
+  ASSERT_NE(m, std::string::npos);
+  const auto open = readme.find('`', m), close = readme.find('`', open + 1);
+  std::istringstream list(readme.substr(open + 1, close - open - 1));
+  for (std::string w; list >> w;) listed.insert(w);
+  EXPECT_EQ(listed, installed);
+}
+
+// The demo's time is quoted in the README and in experiments/default.ini; both say the
+// same (scripts/demo.sh prints the measured time).
+TEST(ReadmeKeys, DemoTimeAgreesBetweenReadmeAndStudyFile) {
+  const std::regex readme_time(
+      "about\\s+(\\d+) s on 2 cores \\(`scripts/demo.sh` prints");
+  const std::regex ini_time("About (\\d+) s on 2 cores\\n; \\(scripts/demo.sh prints");
+  std::smatch a, b;
+  const std::string readme = read_source("README.md");
+  const std::string ini = read_source("experiments/default.ini");
+  ASSERT_TRUE(std::regex_search(readme, a, readme_time));
+  ASSERT_TRUE(std::regex_search(ini, b, ini_time));
+  EXPECT_EQ(a[1].str(), b[1].str());
+}
+
 }  // namespace
 }  // namespace quadmc

@@ -54,6 +54,11 @@ struct TempDir {
 
 inline std::string exe() { return std::string("'") + QUADMC_EXE + "'"; }
 
+/// experiments/ci_smoke.ini: its path, and quoted for a command line.
+inline const std::string kSmoke =
+    std::string(QUADMC_SOURCE_DIR) + "/experiments/ci_smoke.ini";
+inline std::string smoke() { return "'" + kSmoke + "'"; }
+
 /// Whether this build (and so the quadmc binary it tests) runs under AddressSanitizer,
 /// 10-30 times slower: tests that interrupt a run mid-way use smaller studies there.
 #if defined(__SANITIZE_ADDRESS__)

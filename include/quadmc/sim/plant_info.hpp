@@ -24,7 +24,8 @@ std::string default_variant(PlantKind p);
 bool metric_applies(PlantKind p, Metric m);
 /// Unit of metric m on plant p: the tracking error is a position [m] on the quadrotor,
 /// Euler angles [rad] on the attitude plant and the dimensionless state x1 on the small
-/// example plants, whose input u is dimensionless too.
+/// example plants, whose input u is dimensionless too. The gain metrics' unit depends on
+/// the law: this gives "per law"; use metric_unit(const Variant&, Metric) (variant.hpp).
 const char* metric_unit(PlantKind p, Metric m);
 /// Number of defined elements of the per-axis gain_* metrics on plant p (3, or 1 for
 /// the single adaptive gain of smc2).

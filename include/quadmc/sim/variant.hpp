@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/sim/scenario.hpp"
 
@@ -27,5 +28,10 @@ struct Variant {
 Variant parse_variant(PlantKind plant, const std::string& name);
 /// All valid variant names of a plant, in registry order.
 std::vector<std::string> variant_names(PlantKind plant);
+
+/// Unit of metric `m` for variant `v`: that of the plant (metric_unit(PlantKind,
+/// Metric)), except the gain metrics, which take the unit of the law's gain (rad/s^2 for
+/// K-hat of sbs/asbs1/asbs2, "1" for a-hat of abs and for the dimensionless smc2 plant).
+const char* metric_unit(const Variant& v, Metric m);
 
 }  // namespace quadmc

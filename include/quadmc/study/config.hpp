@@ -69,7 +69,19 @@ ConfigEntry parse_set_argument(const std::string& arg);
 /// result files written by a different config).
 std::string first_differing_line(const std::string& a, const std::string& b);
 
-/// Known `[study]` keys (for suggestions and `quadmc list`).
+/// A setting the reader accepts besides the scenario parameters: a `[study]` key or
+/// `sweep.mode`, with its default and documentation (`quadmc list`).
+struct SettingKey {
+  std::string key;            ///< e.g. "study.samples"
+  std::string default_value;  ///< as `quadmc list` prints it
+  std::string doc;
+};
+
+/// Every `[study]` key and `sweep.mode`, in documentation order; build_config() refuses
+/// any other `study.*` key.
+const std::vector<SettingKey>& setting_keys();
+
+/// The `study.*` names of setting_keys() (for suggestions).
 const std::vector<std::string>& study_keys();
 
 }  // namespace quadmc

@@ -80,4 +80,8 @@ struct Distribution {
 /// must be > 0"). Thread safe.
 Distribution parse_distribution(const std::string& key, const std::string& text);
 
+/// Every distribution family as written in a config, e.g. "uniform(a, b)", in the order
+/// of the table above (`quadmc list`); each also takes the `scale_` prefix.
+std::vector<std::string> distribution_signatures();
+
 }  // namespace quadmc

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "quadmc/sim/scenario.hpp"
+#include "quadmc/sim/suggestion.hpp"
 
 namespace quadmc {
 
@@ -79,9 +80,6 @@ bool params_overlap(const ParamDef& a, int element_a, const ParamDef& b, int ele
 
 /// Every valid spelling (keys and element keys), for suggestions and `quadmc list`.
 std::vector<std::string> all_param_spellings();
-
-/// Closest candidate by edit distance (empty if none is reasonably close).
-std::string nearest(const std::string& key, const std::vector<std::string>& candidates);
 
 /// Sets a key from config text; throws ConfigError naming key and value.
 void set_param(Scenario& sc, const ParamRef& ref, const std::string& value);

@@ -31,6 +31,9 @@ SamplerKind parse_sampler(const std::string& name);
 /// Config spelling of a sampler: "random", "lhs" or "sobol".
 const char* sampler_name(SamplerKind kind);
 
+/// Every sampler's config spelling, in enum order (`quadmc list`, messages).
+const std::vector<std::string>& sampler_names();
+
 /// Largest number of dimensions the `sobol` sampler supports (that of Boost's default
 /// Sobol table, 3667 in Boost 1.74).
 int sobol_max_dims();

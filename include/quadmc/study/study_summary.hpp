@@ -46,7 +46,11 @@ struct SummaryRow {
 struct ComparisonRow {
   std::string metric;
   PairedComparison c;
+  std::uint64_t bootstrap_seed{0};  ///< the seed compare_paired() was given
 };
+
+/// Bootstrap resamples of every paired comparison of a study (compare_paired's n_boot).
+inline constexpr int kBootstrapResamples = 2000;
 
 /// Failure statistics from statuses.
 FailureStats failure_stats(const std::uint8_t* status, std::uint64_t n);

@@ -16,6 +16,8 @@ template <class AL>
 struct AttitudeTracker {
   using Plant = AttitudePlant;
   static std::string name() { return AL::kName; }
+  /// Unit of the gain metrics (the law's adapted or fixed gain).
+  static const char* gain_unit() { return AL::kGainUnit; }
 
   struct Params {
     const AttitudeGains& gains;
@@ -67,7 +69,7 @@ struct AttitudeTracker {
   }
 
   static void declare(Trace& tr, const Params&, Columns& c) {
-    c.gain = tr.add_column("gain", 3, "gain");
+    c.gain = tr.add_column("gain", 3, AL::kGainUnit);
     c.eta = tr.add_column("eta", 3, "1");
     c.etar = tr.add_column("eta_ref", 3, "1");
     c.z2 = tr.add_column("z2", 3, "rad/s");

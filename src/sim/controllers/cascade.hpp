@@ -19,6 +19,8 @@ template <class TL, class AL>
 struct Cascade {
   using Plant = QuadrotorPlant;
   static std::string name() { return std::string(TL::kName) + "+" + AL::kName; }
+  /// Unit of the gain metrics: those of the attitude law's gain.
+  static const char* gain_unit() { return AL::kGainUnit; }
 
   struct Params {
     const NestedSaturationParams& translational;
@@ -105,7 +107,7 @@ struct Cascade {
   static void declare(Trace& tr, const Params&, Columns& c) {
     c.eur = tr.add_column("euler_ref", 3, "rad");
     c.b3d = tr.add_column("b3d", 3, "1");
-    c.gain = tr.add_column("gain", 3, "gain");
+    c.gain = tr.add_column("gain", 3, AL::kGainUnit);
     c.nu = tr.add_column("nu", 3, "m/s^2");
   }
   static void record(Trace& tr, const Columns& c, const Params&, const State& s,

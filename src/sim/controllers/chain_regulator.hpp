@@ -16,6 +16,8 @@ template <class TL>
 struct ChainRegulator {
   using Plant = Integrator3Plant;
   static std::string name() { return TL::kName; }
+  /// The gain metrics do not apply to the integrator chain; dimensionless.
+  static const char* gain_unit() { return "1"; }
 
   struct Params {
     const NestedSaturationParams& gains;

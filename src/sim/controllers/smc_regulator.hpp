@@ -17,6 +17,8 @@ template <class L>
 struct SmcRegulator {
   using Plant = Smc2Plant;
   static std::string name() { return L::kName; }
+  /// K-hat (or K) of the dimensionless smc2 plant.
+  static const char* gain_unit() { return "1"; }
 
   struct Params {
     const SmcGains& gains;

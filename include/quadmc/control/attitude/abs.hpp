@@ -10,6 +10,9 @@ namespace quadmc::attitude {
 
 struct Abs {
   static constexpr const char* kName = "abs";
+  /// Unit of the gain the gain metrics report (a-hat: the Coriolis coefficients,
+  /// dimensionless).
+  static constexpr const char* kGainUnit = "1";
   template <class S>
   static Vec3<S> initial_gain(const AttitudeGains&, const Eigen::Vector3d& a_nominal) {
     return a_nominal.template cast<S>();

@@ -11,6 +11,8 @@ namespace quadmc::attitude {
 
 struct Asbs2 {
   static constexpr const char* kName = "asbs2";
+  /// Unit of the gain the gain metrics report (K-hat).
+  static constexpr const char* kGainUnit = "rad/s^2";
   template <class S>
   static Vec3<S> initial_gain(const AttitudeGains& g, const Eigen::Vector3d&) {
     return g.K.template cast<S>();

@@ -11,6 +11,9 @@ namespace quadmc::attitude {
 
 struct Bs {
   static constexpr const char* kName = "bs";
+  /// Unit of the gain the gain metrics report (no adapted gain (the gain metrics are
+  /// NaN)).
+  static constexpr const char* kGainUnit = "1";
   /// No adaptive gain: NaN (the gain metrics are then not defined).
   template <class S>
   static Vec3<S> initial_gain(const AttitudeGains&, const Eigen::Vector3d&) {

@@ -9,6 +9,8 @@ namespace quadmc::attitude {
 
 struct Sbs {
   static constexpr const char* kName = "sbs";
+  /// Unit of the gain the gain metrics report (K: the fixed switching gain).
+  static constexpr const char* kGainUnit = "rad/s^2";
   template <class S>
   static Vec3<S> initial_gain(const AttitudeGains& g, const Eigen::Vector3d&) {
     return g.K.template cast<S>();
