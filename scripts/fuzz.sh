@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz (clang, AddressSanitizer, UBSan) and runs
-# each for FUZZ_SECONDS seconds (default 30) on a copy of its seed corpus: the INI/config
+# each for FUZZ_SECONDS seconds (default 30; FUZZ_SEED fixes libFuzzer's seed, default 0 =
+# random) on a copy of its seed corpus: the INI/config
 # reader, the distribution parser and the study-file reader. A crash, leak, undefined
 # behaviour or broken property fails the run; the input that caused it is kept in
 # build-fuzz/artifacts.
@@ -20,10 +21,11 @@ for name in config distribution study_reader; do
   mkdir -p "$T/$name"
   cp "$QUADMC_ROOT/tests/fuzz/corpus/$name/"* "$T/$name/"
   echo "== fuzz_$name, ${S} s"
-  if ! "$B/tests/fuzz/fuzz_$name" -max_total_time="$S" -timeout=20 -rss_limit_mb=2048 \
+  if ! "$B/tests/fuzz/fuzz_$name" -max_total_time="$S" -seed="${FUZZ_SEED:-0}" \
+      -timeout=20 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$B/artifacts/$name-" "$T/$name" \
       > "$T/$name.log" 2>&1; then
-    tail -n 40 "$T/$name.log"
+    grep -v -E "^#[0-9]+ " "$T/$name.log" | tail -n 60
     echo "fuzz_$name FAILED (input kept in $B/artifacts)" >&2
     exit 1
   fi

@@ -1,9 +1,12 @@
 #include "cli_common.hpp"
 
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 
 #include "io/h5.hpp"
+#include "quadmc/study/parameters.hpp"
+#include "quadmc/workflow/criteria_report.hpp"
 #include "quadmc/workflow/errors.hpp"
 
 namespace quadmc::cli {
@@ -70,6 +73,27 @@ std::string error_message(const std::exception_ptr& e) {
   } catch (...) {
     return h5::current_exception_message();
   }
+}
+
+void report_criteria(const std::vector<CriterionResult>& results, const StudyPlan& plan,
+                     const std::string& junit, bool complete, const char* cmd) {
+  if (!complete) {
+    if (!plan.config.criteria.empty() || !junit.empty())
+      std::fprintf(stderr, "quadmc %s: the study is incomplete: criteria not evaluated\n",
+                   cmd);
+    return;
+  }
+  std::vector<std::string> labels;
+  if (plan.sweep.active()) {
+    for (const auto& pt : plan.sweep.points) {
+      std::string s;
+      for (std::size_t a = 0; a < pt.size(); ++a)
+        s += (a ? ", " : "") + plan.sweep.axes[a].name + " = " + format_real(pt[a]);
+      labels.push_back(s);
+    }
+  }
+  if (!results.empty()) std::printf("%s", criteria_table(results, labels).c_str());
+  if (!junit.empty()) write_junit(junit, plan.config.study.name, results, labels);
 }
 
 void print_error(const std::string& cmd, const std::string& msg) {

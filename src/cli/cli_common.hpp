@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "quadmc/study/config_file.hpp"
+#include "quadmc/study/criteria.hpp"
+#include "quadmc/study/study_plan.hpp"
 
 namespace quadmc::cli {
 
@@ -16,6 +18,7 @@ enum ExitCode : int {
   kExitInvalid = 2,       ///< invalid command line or config
   kExitOutput = 3,        ///< output cannot be written
   kExitSimError = 4,      ///< a simulation raised an internal error
+  kExitCriteria = 5,      ///< a robustness criterion (--require, [criteria]) failed
   kExitInterrupted = 130  ///< SIGINT / SIGTERM
 };
 
@@ -45,6 +48,12 @@ class StopOnSignal {
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
 };
+
+/// Prints the criteria table of a complete study (nothing when it has no criteria) and
+/// writes `junit` when given; an incomplete study's criteria are not evaluated (said on
+/// stderr when there are some). Throws OutputError when the JUnit file cannot be written.
+void report_criteria(const std::vector<CriterionResult>& results, const StudyPlan& plan,
+                     const std::string& junit, bool complete, const char* cmd);
 
 /// Prints "quadmc <cmd>: error: msg" to stderr.
 void print_error(const std::string& cmd, const std::string& msg);

@@ -50,7 +50,11 @@ int cmd_list(int argc, char** argv) {
       << "\n[sample] KEY = DISTRIBUTION   draws any numeric key below (or one element, "
          "KEY_x) per sample\n"
          "[sweep]  KEY = VALUES         a list 'a, b, c', linspace(a, b, n) or "
-         "logspace(a, b, n) of any numeric key below (or element)\n";
+         "logspace(a, b, n) of any numeric key below (or element)\n"
+         "[criteria] VARIANT = EXPR, ...  robustness criteria (* = every variant): "
+         "failure_rate <= x, pNN|median|mean|min|max(METRIC) OP x,\n"
+         "                               median_diff(METRIC, OTHER) OP x, "
+         "win_rate(METRIC, OTHER) OP x\n";
   std::cout << "\nconfig keys (default value; lists take 1 or 3 values, one element is "
                "KEY_x, KEY_y, KEY_z or KEY_1, KEY_2, KEY_3):\n";
   const Scenario def;

@@ -12,17 +12,23 @@ namespace quadmc::cli {
 
 int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
   po::options_description desc(
-      "usage: quadmc merge PART.h5... --out FILE [--force]\n"
+      "usage: quadmc merge PART.h5... --out FILE [--force] [--require 'V: EXPR']...\n"
+      "                    [--junit FILE]\n"
       "\nCombines the shard files of one study (quadmc run --shard k/n) into the study "
       "file\na single run would have written: checks that every part comes from the "
       "same\nconfig, seed and quadmc version, is complete, and that the shards cover "
       "every sample\nexactly once (naming any missing or duplicated shard), then "
-      "recomputes summaries and\npaired comparisons. A failed shard can be re-run alone "
-      "and merged again.\n\noptions");
+      "recomputes summaries and\npaired comparisons and evaluates the study's criteria "
+      "(exit 5 when one fails). A\nfailed shard can be re-run alone and merged again."
+      "\n\noptions");
   MergeRequest rq;
+  std::string junit;
   desc.add_options()("help,h", "show this help")("out,o", po::value(&rq.out),
                                                  "merged output file")(
-      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists");
+      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists")(
+      "require", po::value(&rq.requirements)->composing(),
+      "criterion 'VARIANT: EXPR' added to the study's [criteria]")(
+      "junit", po::value(&junit), "write the criteria as JUnit XML to FILE");
   po::options_description hidden;
   hidden.add_options()("parts", po::value(&rq.parts)->composing());
   po::variables_map vm;
@@ -38,7 +44,8 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
       r.parts, static_cast<unsigned long long>(r.shard_count),
       static_cast<unsigned long long>(r.n_samples),
       static_cast<unsigned long long>(r.n_points), r.variants, r.out.c_str());
-  return kExitOk;
+  report_criteria(r.criteria, r.plan, junit, true, "merge");
+  return count_failed(r.criteria) > 0 ? kExitCriteria : kExitOk;
 }
 
 }  // namespace quadmc::cli

@@ -69,11 +69,12 @@ std::string resume_command(int argc0, char** argv0, bool out_given,
 
 // Options of `quadmc run` into a request; false after --help.
 bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_given,
-               std::string& signal_at) {
+               std::string& signal_at, std::string& junit) {
   po::options_description desc(
       "usage: quadmc run STUDY.ini [--samples N] [--threads T] [--seed S] [--out FILE]\n"
       "                  [--set section.key=value]... [--resume | --force] [--quiet]\n"
-      "                  [--shard k/n] [--flush-interval S]\n"
+      "                  [--shard k/n] [--flush-interval S] [--require 'V: EXPR']...\n"
+      "                  [--junit FILE]\n"
       "\nRuns every study.variants entry on every sampled case (paired: the same "
       "sampled\nplant, disturbance and initial state for every variant) and writes "
       "statuses,\nmetrics, summaries and paired comparisons to FILE (default "
@@ -89,6 +90,9 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
       "out,o", po::value(&rq.out), "output HDF5 file (default results/<study.name>.h5)")(
       "set", po::value(&rq.sets)->composing(),
       "override a config key: section.key=value")(
+      "require", po::value(&rq.requirements)->composing(),
+      "criterion 'VARIANT: EXPR' (* for every variant; as in [criteria]); a failure "
+      "exits 5")("junit", po::value(&junit), "write the criteria as JUnit XML to FILE")(
       "shard", po::value(&rq.shard),
       "run only shard k/n of the samples (job arrays; combine with quadmc merge)")(
       "resume", po::bool_switch(&resume), "finish an interrupted study in FILE")(
@@ -154,7 +158,7 @@ int report_run(const StudyReport& report, bool stopped, int argc0, char** argv0,
                  static_cast<unsigned long long>(report.errors), report.out.c_str());
     return kExitSimError;
   }
-  return kExitOk;
+  return count_failed(report.criteria) > 0 ? kExitCriteria : kExitOk;
 }
 
 }  // namespace
@@ -163,7 +167,8 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   StudyRequest rq;
   bool quiet = false, out_given = false;
   std::string signal_at;  // testing aid: raise SIGINT at "setup" or "finish"
-  if (!parse_run(argc, argv, rq, quiet, out_given, signal_at)) return kExitOk;
+  std::string junit;
+  if (!parse_run(argc, argv, rq, quiet, out_given, signal_at, junit)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
   // Signals are handled from the start: a stop during set-up leaves no file behind.
   std::atomic<bool> early_stop{false};
@@ -210,6 +215,7 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
     report = session.finish();  // a signal now lets it finish the file first
   });
   done.release_workers();
+  report_criteria(report.criteria, session.plan(), junit, report.complete, "run");
   return report_run(report, session.stop_flag().load(), argc0, argv0, out_given);
 }
 

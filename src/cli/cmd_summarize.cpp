@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/sim/plant_info.hpp"
+#include "quadmc/workflow/criteria_report.hpp"
 #include "quadmc/workflow/output_file.hpp"
 
 namespace quadmc::cli {
@@ -211,19 +212,25 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
 
 int cmd_summarize(int argc, char** argv) {
   po::options_description desc(
-      "usage: quadmc summarize FILE.h5 [--metric M]... [--csv]\n"
+      "usage: quadmc summarize FILE.h5 [--metric M]... [--csv] [--require 'V: EXPR']...\n"
+      "                        [--junit FILE]\n"
       "\nPer-variant table of a `quadmc run` file: samples ok, failure rate with its "
       "Wilson\n95% interval, median and p95 of the chosen metrics, and the paired "
       "difference to the\nreference variant (median with bootstrap 95% CI, win rate, "
-      "Wilcoxon p).\n\noptions");
+      "Wilcoxon p), then the study's criteria ([criteria] and --require; exit 5 when "
+      "one fails).\n\noptions");
   std::string file;
-  std::vector<std::string> metrics;
+  std::vector<std::string> metrics, requirements;
+  std::string junit;
   bool csv = false;
   desc.add_options()("help,h", "show this help")(
       "metric,m", po::value(&metrics)->composing(),
       "metric to show (repeatable; default pos_rms and pos_tail_max; gain_final etc. "
       "expand to their _x/_y/_z columns)")("csv", po::bool_switch(&csv),
-                                           "comma-separated output for spreadsheets");
+                                           "comma-separated output for spreadsheets")(
+      "require", po::value(&requirements)->composing(),
+      "criterion 'VARIANT: EXPR' added to the study's [criteria]")(
+      "junit", po::value(&junit), "write the criteria as JUnit XML to FILE");
   po::options_description hidden;
   hidden.add_options()("file", po::value(&file));
   po::variables_map vm;
@@ -265,7 +272,23 @@ int cmd_summarize(int argc, char** argv) {
       print_tables(s, cols);
     }
   }
-  return kExitOk;
+  const FileCriteria fc = evaluate_file_criteria(file, requirements);
+  if (!fc.evaluated) {
+    if (!fc.plan.config.criteria.empty() || !junit.empty())
+      std::fprintf(
+          stderr,
+          "quadmc summarize: '%s' is one shard: its criteria are evaluated on the "
+          "merged file (quadmc merge)\n",
+          file.c_str());
+    return kExitOk;
+  }
+  if (!fc.results.empty() && !csv) std::printf("\n");
+  if (!csv) {
+    report_criteria(fc.results, fc.plan, junit, true, "summarize");
+  } else if (!junit.empty()) {  // the CSV stays one table; the criteria go to the file
+    write_junit(junit, fc.plan.config.study.name, fc.results);
+  }
+  return count_failed(fc.results) > 0 ? kExitCriteria : kExitOk;
 }
 
 }  // namespace quadmc::cli

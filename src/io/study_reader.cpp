@@ -146,4 +146,44 @@ StudyFileSummary read_study_summary(const std::string& path) {
   }
 }
 
+void read_result_rows(const std::string& path, const StudyPlan& plan, std::uint64_t begin,
+                      std::uint64_t end, StudyResults& results) {
+  const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  h5::File f = h5::File::open(path, false);
+  const H5::Group root = f.root();
+  for (std::size_t v = 0; v < plan.variants.size(); ++v) {
+    const H5::Group vg = root.openGroup("variants/" + plan.variants[v].name);
+    const auto st = h5::read_uint8(vg, "status");
+    const auto msg = h5::read_strings(vg, "messages");
+    if (st.size() != P * N || msg.size() != P * N)
+      throw ConfigError("'" + path + "': variant " + plan.variants[v].name + " has " +
+                        std::to_string(st.size()) + " rows, the study " +
+                        std::to_string(P * N));
+    VariantResults& vr = results.variants[v];
+    for (std::uint64_t p = 0; p < P; ++p) {
+      for (std::uint64_t i = begin; i < end; ++i) {
+        const std::uint64_t r = p * N + i;
+        if (st[r] == static_cast<std::uint8_t>(Status::kNotRun))
+          throw ConfigError("'" + path + "' lacks sample " + std::to_string(i) +
+                            " of variant " + plan.variants[v].name);
+        vr.status[r] = st[r];
+        vr.messages[r] = msg[r];
+      }
+    }
+    for (int m = 0; m < kMetricCount; ++m) {
+      const Metric id = static_cast<Metric>(m);
+      if (!metric_applies(plan.config.scenario.plant, id)) continue;
+      const int w = metric_info(id).width, off = metric_offset(id);
+      const auto data = h5::read_doubles(vg.openGroup("metrics"), metric_info(id).name);
+      if (data.size() != P * N * static_cast<std::uint64_t>(w))
+        throw ConfigError("'" + path + "': metric " + metric_info(id).name + " of " +
+                          plan.variants[v].name + " has the wrong size");
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = begin; i < end; ++i)
+          for (int k = 0; k < w; ++k)
+            vr.metrics[(p * N + i) * kMetricSlots + off + k] = data[(p * N + i) * w + k];
+    }
+  }
+}
+
 }  // namespace quadmc

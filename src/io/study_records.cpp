@@ -41,6 +41,20 @@ H5::CompType legacy_summary_record_type() {
   return summary_type<LegacySummaryRecord>(H5::StrType(H5::PredType::C_S1, 40));
 }
 
+H5::CompType criterion_record_type() {
+  const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+  H5::CompType t(sizeof(CriterionRecord));
+  t.insertMember("variant", HOFFSET(CriterionRecord, variant), str);
+  t.insertMember("criterion", HOFFSET(CriterionRecord, criterion), str);
+  t.insertMember("point", HOFFSET(CriterionRecord, point), H5::PredType::NATIVE_UINT64);
+  t.insertMember("value", HOFFSET(CriterionRecord, value), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("ci_lo", HOFFSET(CriterionRecord, ci_lo), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("ci_hi", HOFFSET(CriterionRecord, ci_hi), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("n", HOFFSET(CriterionRecord, n), H5::PredType::NATIVE_UINT64);
+  t.insertMember("pass", HOFFSET(CriterionRecord, pass), H5::PredType::NATIVE_UINT8);
+  return t;
+}
+
 H5::CompType comparison_record_type() {
   H5::CompType t(sizeof(ComparisonRecord));
   t.insertMember("n", HOFFSET(ComparisonRecord, n), H5::PredType::NATIVE_UINT64);

@@ -36,9 +36,20 @@ struct ComparisonRecord {
   double median_diff, ci_lo, ci_hi, win_rate, wilcoxon_p;
 };
 
+/// One row of /criteria (strings variable-length, pointing into the results).
+struct CriterionRecord {
+  const char* variant;
+  const char* criterion;
+  std::uint64_t point;
+  double value, ci_lo, ci_hi;
+  std::uint64_t n;
+  std::uint8_t pass;
+};
+
 /// HDF5 types of the records.
 H5::CompType summary_record_type();
 H5::CompType legacy_summary_record_type();
+H5::CompType criterion_record_type();
 H5::CompType comparison_record_type();
 
 /// Conversions.

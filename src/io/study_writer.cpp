@@ -8,6 +8,7 @@
 #include "io/provenance_attrs.hpp"
 #include "io/study_records.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/criteria.hpp"
 #include "quadmc/study/study_summary.hpp"
 
 namespace quadmc {
@@ -266,8 +267,10 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
                           "' is not a quadmc study file (quadmc run writes those)");
       }
     }
-    const std::string stored = h5::get_attr_string(root, "config");
-    const std::string now = plan.config.resolved_ini();
+    // [criteria] does not change any result: a resume may add or change criteria.
+    const std::string stored =
+        without_section(h5::get_attr_string(root, "config"), "criteria");
+    const std::string now = plan.config.resolved_ini(false);
     if (stored != now) {
       throw ConfigError("--resume: '" + path +
                         "' was written by a different config (file vs " +
@@ -288,6 +291,7 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
   }
   StudyWriter w(std::make_unique<Impl>(Impl{h5::File::open(path, true), &plan, {}}));
   H5::Group root = w.impl_->file.root();
+  h5::set_attr(root, "config", plan.config.resolved_ini());  // this run's criteria
   w.impl_->open_datasets();
   const std::uint64_t rows = plan.n_points() * plan.n_samples;
   results.reset(plan.variants.size(), rows);
@@ -403,6 +407,31 @@ void StudyWriter::copy_traces_from(const std::string& path) {
   guarded("cannot copy traces", [&] {
     H5::Group to = h5::ensure_group(impl_->file.root(), "traces");
     copy_trace_groups(src.root().openGroup("traces"), to, path + ":/traces");
+    return 0;
+  });
+}
+
+void StudyWriter::write_criteria(const std::vector<CriterionResult>& results) {
+  guarded("cannot write criteria", [&] {
+    H5::Group root = impl_->file.root();
+    h5::remove_if_exists(root, "criteria");
+    std::vector<CriterionRecord> rec;
+    for (const auto& r : results) {
+      rec.push_back({r.variant.c_str(), r.text.c_str(), r.point, r.value, r.ci_lo,
+                     r.ci_hi, r.n, static_cast<std::uint8_t>(r.pass ? 1 : 0)});
+    }
+    const hsize_t dims[1] = {rec.size()};
+    H5::DataSet ds =
+        root.createDataSet("criteria", criterion_record_type(), H5::DataSpace(1, dims));
+    if (!rec.empty()) ds.write(rec.data(), criterion_record_type());
+    h5::set_attr(ds, "n_criteria", static_cast<std::uint64_t>(results.size()));
+    h5::set_attr(ds, "n_failed", static_cast<std::uint64_t>(count_failed(results)));
+    h5::set_attr(
+        ds, "definition",
+        std::string("the study's [criteria] and --require, per sweep point: value "
+                    "of the left-hand side (a failed sample counts as the worst "
+                    "value), its 95% interval (Wilson for rates, bootstrap for "
+                    "median_diff; NaN where none), samples or pairs used, pass"));
     return 0;
   });
 }

@@ -94,6 +94,15 @@ void apply_study(StudySettings& st, bool& has_variants, const ConfigEntry& e) {
         throw ConfigError("config key 'study.variants' = '" + trim(e.value) +
                           "': empty entry in the list");
       }
+      // Names are identifiers: anything else is a typo (and would not print back as
+      // the same list; found by tests/fuzz/fuzz_config).
+      const bool name_ok = std::all_of(v.begin(), v.end(), [](unsigned char c) {
+        return std::isalnum(c) || c == '+' || c == '_' || c == '-' || c == '.';
+      });
+      if (!name_ok) {
+        throw ConfigError("config key 'study.variants': '" + v +
+                          "' is not a variant name (letters, digits, + _ - .)");
+      }
       if (std::find(st.variants.begin(), st.variants.end(), v) != st.variants.end()) {
         throw ConfigError("config key 'study.variants': variant '" + v +
                           "' listed twice");
@@ -207,6 +216,10 @@ Config build_config(const std::vector<ConfigEntry>& entries) {
       cfg.sweep.push_back({resolve_numeric("sweep", e), trim(e.value), e.origin});
       continue;
     }
+    if (key.rfind("criteria.", 0) == 0) {
+      cfg.criteria.push_back({key.substr(9), trim(e.value), e.origin});
+      continue;
+    }
     const auto ref = find_param(key);
     if (!ref) throw ConfigError(unknown_key_message(key, e.origin));
     const std::size_t idx = static_cast<std::size_t>(ref->def - defs.data());
@@ -239,7 +252,37 @@ Config build_config(const std::vector<ConfigEntry>& entries) {
   return cfg;
 }
 
-std::string Config::resolved_ini() const {
+void add_requirement(Config& cfg, const std::string& arg) {
+  const auto colon = arg.find(':');
+  const std::string variant =
+      colon == std::string::npos ? "" : trim(arg.substr(0, colon));
+  const std::string exprs = colon == std::string::npos ? "" : trim(arg.substr(colon + 1));
+  if (variant.empty() || exprs.empty()) {
+    throw ConfigError("--require '" + arg +
+                      "': expected 'VARIANT: EXPR' (VARIANT a study variant or *), e.g. "
+                      "'*: failure_rate <= 0.05'");
+  }
+  cfg.criteria.push_back({variant, exprs, "--require"});
+}
+
+std::string without_section(const std::string& ini, const std::string& section) {
+  std::istringstream in(ini);
+  std::string out, line;
+  bool skip = false;
+  while (std::getline(in, line)) {
+    const std::string t = trim(line);
+    if (t.size() > 2 && t.front() == '[' && t.back() == ']') {
+      skip = trim(t.substr(1, t.size() - 2)) == section;
+      if (skip && !out.empty() && out.back() == '\n' && out.size() >= 2 &&
+          out[out.size() - 2] == '\n')
+        out.pop_back();  // the blank line before the section
+    }
+    if (!skip) out += line + "\n";
+  }
+  return out;
+}
+
+std::string Config::resolved_ini(bool with_criteria) const {
   std::ostringstream os;
   os << "[study]\nname = " << study.name << "\nsamples = " << study.samples
      << "\nseed = " << study.seed << "\nsampler = " << study.sampler << "\nvariants = ";
@@ -254,6 +297,19 @@ std::string Config::resolved_ini() const {
   if (!sweep.empty()) {
     os << "\n[sweep]\nmode = " << sweep_mode << "\n";
     for (const auto& s : sweep) os << s.param.name() << " = " << s.values << "\n";
+  }
+  if (with_criteria && !criteria.empty()) {
+    // One line per variant (an INI key appears once): its expressions in order.
+    std::vector<std::string> names;
+    std::map<std::string, std::string> exprs;
+    for (const auto& c : criteria) {
+      if (!exprs.count(c.variant)) names.push_back(c.variant);
+      std::string& e = exprs[c.variant];
+      if (c.exprs.empty()) continue;
+      e += (e.empty() ? "" : ", ") + c.exprs;
+    }
+    os << "\n[criteria]\n";
+    for (const auto& n : names) os << n << " = " << exprs[n] << "\n";
   }
   return os.str();
 }

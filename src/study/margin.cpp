@@ -20,11 +20,12 @@ bool Criterion::holds(double v) const {
   return v > threshold;
 }
 
-Criterion parse_criterion(const std::string& text, PlantKind p) {
+Criterion parse_criterion(const std::string& text, PlantKind p,
+                          const std::string& where) {
   Criterion c;
   const std::string t = trim(text);
   auto fail = [&](const std::string& why) {
-    throw ConfigError("--criterion '" + t + "': " + why +
+    throw ConfigError(where + " '" + t + "': " + why +
                       " (examples: 'failure_rate <= 0.05', 'p95(pos_tail_max) <= 0.2')");
   };
   std::size_t pos = std::string::npos;
@@ -40,7 +41,7 @@ Criterion parse_criterion(const std::string& text, PlantKind p) {
   const std::string rhs = trim(t.substr(pos + c.op.size()));
   if (rhs.find_first_of("<>=") != std::string::npos) fail("more than one comparison");
   try {
-    c.threshold = parse_real("--criterion", rhs);
+    c.threshold = parse_real(where, rhs);
   } catch (const ConfigError&) {
     fail("'" + rhs + "' is not a number");
   }

@@ -24,8 +24,11 @@ std::string trim(const std::string& s) {
 std::vector<std::string> split_list(const std::string& text) {
   std::vector<std::string> out;
   std::string cur;
+  int depth = 0;  // commas inside parentheses belong to the item ("f(a, b), c": 2 items)
   for (char c : text) {
-    if (c == ',') {
+    if (c == '(') ++depth;
+    if (c == ')') --depth;
+    if (c == ',' && depth == 0) {
       out.push_back(trim(cur));
       cur.clear();
     } else {

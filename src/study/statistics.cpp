@@ -21,9 +21,15 @@ using DoublePolicy =
 
 // numpy's `_lerp`: a + t (b - a), evaluated from the nearer end so that it is monotone
 // and exact at t = 0 and t = 1. The early returns keep infinite but equal or zero-weight
-// neighbours from producing inf * 0 = NaN.
+// neighbours from producing inf * 0 = NaN, and a strictly interior t with one infinite
+// end from producing inf - inf = NaN: the value is that end (failed samples ranked
+// worst as +-inf give an infinite quantile, not NaN).
 double lerp(double a, double b, double t) {
   if (t == 0.0 || a == b) return a;
+  if (t == 1.0) return b;
+  if (std::isinf(a) && std::isinf(b)) return NAN;  // -inf .. +inf: no value
+  if (std::isinf(a)) return a;
+  if (std::isinf(b)) return b;
   const double diff = b - a;
   return t >= 0.5 ? b - diff * (1.0 - t) : a + diff * t;
 }

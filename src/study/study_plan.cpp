@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "quadmc/study/criteria.hpp"
+
 namespace quadmc {
 
 bool sweep_touches(const SweepAxis& ax, const SampledParam& sp) {
@@ -148,6 +150,8 @@ StudyPlan make_plan(const Config& cfg) {
                       " sampled dimensions, the study has " +
                       std::to_string(plan.params.size()));
   }
+  // Refuses bad criteria before any simulation; warns about skipped ones.
+  (void)parse_study_criteria(plan, &plan.warnings);
   return plan;
 }
 

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "io/h5.hpp"
+#include "quadmc/io/study_reader.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/config_file.hpp"
@@ -102,39 +103,6 @@ void check_parts(const std::vector<Part>& parts) {
   if (!missing.empty()) throw ConfigError("missing shards: " + missing);
 }
 
-// Reads the rows of one part (its samples, every point) into `results`.
-void read_rows(const Part& part, const StudyPlan& plan, StudyResults& results) {
-  const std::uint64_t N = plan.n_samples, P = plan.n_points();
-  h5::File f = h5::File::open(part.path, false);
-  const H5::Group root = f.root();
-  for (std::size_t v = 0; v < plan.variants.size(); ++v) {
-    const H5::Group vg = root.openGroup("variants/" + plan.variants[v].name);
-    const auto st = h5::read_uint8(vg, "status");
-    const auto msg = h5::read_strings(vg, "messages");
-    VariantResults& vr = results.variants[v];
-    for (std::uint64_t p = 0; p < P; ++p) {
-      for (std::uint64_t i = part.begin; i < part.end; ++i) {
-        const std::uint64_t r = p * N + i;
-        if (st[r] == static_cast<std::uint8_t>(Status::kNotRun))
-          throw ConfigError("'" + part.path + "' lacks sample " + std::to_string(i) +
-                            " of variant " + plan.variants[v].name);
-        vr.status[r] = st[r];
-        vr.messages[r] = msg[r];
-      }
-    }
-    for (int m = 0; m < kMetricCount; ++m) {
-      const Metric id = static_cast<Metric>(m);
-      if (!metric_applies(plan.config.scenario.plant, id)) continue;
-      const int w = metric_info(id).width, off = metric_offset(id);
-      const auto data = h5::read_doubles(vg.openGroup("metrics"), metric_info(id).name);
-      for (std::uint64_t p = 0; p < P; ++p)
-        for (std::uint64_t i = part.begin; i < part.end; ++i)
-          for (int k = 0; k < w; ++k)
-            vr.metrics[(p * N + i) * kMetricSlots + off + k] = data[(p * N + i) * w + k];
-    }
-  }
-}
-
 }  // namespace
 
 MergeReport merge_shards(const MergeRequest& rq) {
@@ -168,7 +136,10 @@ MergeReport merge_shards(const MergeRequest& rq) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError("cannot rebuild the study from '" + first.path + "': " + e.what());
   }
+  for (const auto& r : rq.requirements) add_requirement(plan.config, r);
+  (void)parse_study_criteria(plan);
   const std::uint64_t N = plan.n_samples, P = plan.n_points();
+  MergeReport report;
   StudyResults results;
   results.reset(plan.variants.size(), P * N);
   Throughput tp;
@@ -176,7 +147,7 @@ MergeReport merge_shards(const MergeRequest& rq) {
   try {
     for (const Part& part : parts) {
       if (rq.stop && rq.stop->load()) throw Interrupted("interrupted; no file written");
-      read_rows(part, plan, results);
+      read_result_rows(part.path, plan, part.begin, part.end, results);
       tp.wall_time_s += part.tp.wall_time_s;
       tp.cpu_time_s += part.tp.cpu_time_s;
       tp.simulated_s += part.tp.simulated_s;
@@ -194,6 +165,8 @@ MergeReport merge_shards(const MergeRequest& rq) {
       w.write_block(results, 0, N);
       for (const Part& part : parts) w.copy_traces_from(part.path);  // computed there
       const WorkCount totals = count_work(plan, gen, results);
+      report.criteria = evaluate_criteria(plan, parse_study_criteria(plan), results);
+      if (!plan.config.criteria.empty()) w.write_criteria(report.criteria);
       w.finish(results, tp, true, &totals);
       std::string parts_list;
       for (const auto& p : parts) parts_list += (parts_list.empty() ? "" : ",") + p.path;
@@ -215,7 +188,14 @@ MergeReport merge_shards(const MergeRequest& rq) {
     std::remove(partial.c_str());
     throw OutputError(h5::current_exception_message());
   }
-  return {parts.size(), first.count, N, P, plan.variants.size(), rq.out};
+  report.parts = parts.size();
+  report.shard_count = first.count;
+  report.n_samples = N;
+  report.n_points = P;
+  report.variants = plan.variants.size();
+  report.out = rq.out;
+  report.plan = std::move(plan);
+  return report;
 }
 
 }  // namespace quadmc

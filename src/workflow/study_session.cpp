@@ -91,7 +91,9 @@ StudySession::StudySession(const StudyRequest& request) : request_(request) {
                       " must be in [1, 1024]");
   threads_ = request.threads > 0 ? request.threads : omp_get_num_procs();
   try {
-    plan_ = std::make_unique<StudyPlan>(make_plan(load_config(request.config, sets)));
+    Config cfg = load_config(request.config, sets);
+    for (const auto& r : request.requirements) add_requirement(cfg, r);
+    plan_ = std::make_unique<StudyPlan>(make_plan(cfg));
     if (!request.shard.empty()) shard_ = parse_shard(request.shard, plan_->n_samples);
   } catch (const ConfigError&) {
     throw;
@@ -291,6 +293,11 @@ StudyReport StudySession::finish() {
   try {
     // The file's work counters from its rows: right even after a killed invocation.
     const WorkCount totals = count_work(*plan_, *gen_, results_);
+    // Criteria on a complete study (a shard's are evaluated on the merged file).
+    if (complete_ && !shard_.active()) {
+      r.criteria = evaluate_criteria(*plan_, parse_study_criteria(*plan_), results_);
+      if (!plan_->config.criteria.empty()) writer_->write_criteria(r.criteria);
+    }
     writer_->finish(results_, tp, complete_, &totals);
     writer_.reset();  // closes the file
     if (complete_ && std::rename(partial_.c_str(), out_.c_str()) != 0)

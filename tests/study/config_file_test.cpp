@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "quadmc/study/config.hpp"
 #include "quadmc/study/parameters.hpp"
 
 namespace quadmc {
@@ -71,6 +72,15 @@ TEST(ConfigFile, SemicolonRightAfterEqualsStartsAComment) {
   // hint).
   EXPECT_EQ(read_ini_text("[sample]\nvehicle.mass = uniform(1;2)\n", "t.ini")[0].value,
             "uniform(1;2)");
+}
+
+// Found by tests/fuzz/fuzz_config: "a, b,; c" made a variant named "; c", which the
+// resolved config printed as "a, b, ; c", i.e. "a, b," and a comment.
+TEST(ConfigFile, VariantNamesAreIdentifiers) {
+  EXPECT_THROW(build_config(read_ini_text("[study]\nvariants = teel+bs,; x\n", "t.ini")),
+               ConfigError);
+  EXPECT_NO_THROW(
+      build_config(read_ini_text("[study]\nvariants = teel+bs, rteel+bs\n", "t.ini")));
 }
 
 }  // namespace

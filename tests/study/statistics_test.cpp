@@ -588,3 +588,19 @@ TEST(Spearman, DegenerateInputsGiveNaN) {
 
 }  // namespace
 }  // namespace quadmc
+
+namespace quadmc {
+namespace {
+
+// Failed samples ranked worst are +-inf: a quantile between a finite value and an
+// infinite one is that infinity (the limit of the interpolation), not inf - inf = NaN.
+TEST(Statistics, QuantileNextToAnInfiniteValueIsInfinite) {
+  EXPECT_EQ(quantile_sorted({1.0, INFINITY}, 0.5), INFINITY);
+  EXPECT_EQ(quantile_sorted({-INFINITY, 1.0}, 0.5), -INFINITY);
+  EXPECT_EQ(quantile_sorted({1.0, 2.0, INFINITY}, 0.25), 1.5);
+  EXPECT_EQ(quantile_sorted({1.0, 2.0, INFINITY}, 1.0), INFINITY);
+  EXPECT_TRUE(std::isnan(quantile_sorted({-INFINITY, INFINITY}, 0.5)));
+}
+
+}  // namespace
+}  // namespace quadmc

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/study_summary.hpp"
 
 namespace quadmc {
@@ -35,5 +37,11 @@ struct StudyFileSummary {
 
 /// Reads a study file; throws h5::Error if it is not a readable study file.
 StudyFileSummary read_study_summary(const std::string& path);
+
+/// Reads the result rows of samples [begin, end) (every variant, every sweep point) of
+/// the study file `path`, written by `plan`, into `results` (sized by the caller).
+/// Throws ConfigError naming the file, sample and variant of a row that was not run.
+void read_result_rows(const std::string& path, const StudyPlan& plan, std::uint64_t begin,
+                      std::uint64_t end, StudyResults& results);
 
 }  // namespace quadmc

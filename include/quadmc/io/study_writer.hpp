@@ -29,6 +29,7 @@
 
 #include "quadmc/io/provenance.hpp"
 #include "quadmc/sim/trace.hpp"
+#include "quadmc/study/criteria.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
@@ -66,6 +67,9 @@ class StudyWriter {
   void write_traces(std::uint64_t i, const std::vector<Trace>& per_variant);
   /// Copies every /traces group of another study file (merge of shards).
   void copy_traces_from(const std::string& path);
+  /// Writes /criteria: one row per (criterion, point) with its value, interval and
+  /// outcome; attrs n_criteria, n_failed (docs/design.md, "Criteria").
+  void write_criteria(const std::vector<CriterionResult>& results);
   /// Sets a string attribute on the root group.
   void set_root_attr(const std::string& name, const std::string& value);
   /// Adds this invocation's throughput to the file's totals; when `complete`, writes

@@ -45,6 +45,14 @@ struct SweepEntry {
 };
 
 /// The resolved configuration.
+/// A `[criteria]` entry (`VARIANT = EXPR, ...`, `*` for every variant) or a
+/// `--require 'VARIANT: EXPR'` (docs/design.md, "Criteria").
+struct CriteriaEntry {
+  std::string variant;  ///< variant name or "*"
+  std::string exprs;    ///< comma-separated expressions (commas in parentheses kept)
+  std::string origin;
+};
+
 struct Config {
   Scenario scenario;         ///< nominal scenario (validated)
   StudySettings study;       ///< study settings (defaults if no [study] section)
@@ -54,9 +62,20 @@ struct Config {
   std::string sweep_mode{"grid"};
   /// Scenario keys given explicitly (file or --set), with their origin, for warnings.
   std::vector<std::pair<ParamRef, std::string>> explicit_params;
-  /// Full resolved INI text: [study], every scenario key, [sample], [sweep].
-  std::string resolved_ini() const;
+  /// Robustness criteria, in order (file first, then --require).
+  std::vector<CriteriaEntry> criteria;
+  /// Full resolved INI text: [study], every scenario key, [sample], [sweep] and, when
+  /// `with_criteria`, [criteria] (the results do not depend on it: resume and merge
+  /// compare configs without it).
+  std::string resolved_ini(bool with_criteria = true) const;
 };
+
+/// Adds `--require 'VARIANT: EXPR[, EXPR...]'` to the criteria; throws ConfigError when
+/// the text has no ':' or an empty side.
+void add_requirement(Config& cfg, const std::string& arg);
+
+/// `ini` without its `[section]` block (for comparing configs without [criteria]).
+std::string without_section(const std::string& ini, const std::string& section);
 
 /// Builds the configuration. Later entries override earlier ones (so `--set` overrides
 /// the file). Throws ConfigError naming the key and value on any invalid entry.

@@ -34,8 +34,10 @@ struct Criterion {
 };
 
 /// Parses a criterion for plant p (the metric must be a summary column of p); throws
-/// ConfigError naming the text and what is wrong.
-Criterion parse_criterion(const std::string& text, PlantKind p);
+/// ConfigError naming `where` (the option or key it came from), the text and what is
+/// wrong.
+Criterion parse_criterion(const std::string& text, PlantKind p,
+                          const std::string& where = "--criterion");
 
 /// One evaluation of the criterion at a parameter value.
 struct MarginEvaluation {

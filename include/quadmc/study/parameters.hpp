@@ -96,7 +96,7 @@ std::string scenario_to_ini(const Scenario& sc);
 std::string format_real(double v);
 /// Parses a real number, the whole string; throws ConfigError naming `key`.
 double parse_real(const std::string& key, const std::string& text);
-/// Splits a comma-separated list and trims each item.
+/// Splits a comma-separated list at the commas outside parentheses and trims each item.
 std::vector<std::string> split_list(const std::string& text);
 /// Trims ASCII whitespace.
 std::string trim(const std::string& s);

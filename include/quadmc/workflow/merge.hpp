@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "quadmc/study/criteria.hpp"
+
 namespace quadmc {
 
 /// The options of `quadmc merge`.
@@ -19,6 +21,8 @@ struct MergeRequest {
   std::string out;                 ///< merged file (required)
   bool force{false};               ///< overwrite an existing `out`
   std::string command_line;        ///< provenance
+  /// `--require 'VARIANT: EXPR'` criteria added to the parts' [criteria].
+  std::vector<std::string> requirements;
   /// When set (a signal handler may set it), the merge stops between parts: Interrupted,
   /// no output left behind.
   const std::atomic<bool>* stop{nullptr};
@@ -30,6 +34,8 @@ struct MergeReport {
   std::uint64_t shard_count{0}, n_samples{0}, n_points{0};
   std::size_t variants{0};
   std::string out;
+  std::vector<CriterionResult> criteria;  ///< evaluated on the merged study
+  StudyPlan plan;                         ///< the study the parts form
 };
 
 /// Merges; throws ConfigError for parts that do not form one complete study (naming

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "quadmc/io/study_writer.hpp"
+#include "quadmc/study/criteria.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
@@ -38,8 +39,10 @@ inline constexpr std::size_t kStudyRowBytes =
 
 /// What a front end asks for (the options of `quadmc run`).
 struct StudyRequest {
-  std::string config;               ///< STUDY.ini
-  std::vector<std::string> sets;    ///< `section.key=value` overrides, in order
+  std::string config;             ///< STUDY.ini
+  std::vector<std::string> sets;  ///< `section.key=value` overrides, in order
+  /// `--require 'VARIANT: EXPR'` criteria, added to the config's [criteria].
+  std::vector<std::string> requirements;
   std::optional<long> samples;      ///< overrides study.samples (>= 1)
   std::optional<std::string> seed;  ///< overrides study.seed
   /// Output file; empty: results/<study.name>[.shard-k-of-n].h5.
@@ -68,6 +71,8 @@ struct StudyReport {
   std::uint64_t errors{0};   ///< simulations with status error
   int threads{1};            ///< OpenMP threads per rank
   int ranks{1};              ///< MPI ranks (1 without a distributor)
+  /// The study's criteria, evaluated when it is complete (not on a shard).
+  std::vector<CriterionResult> criteria;
   /// The one-line throughput summary ("quadmc run: N simulations, ... -> FILE").
   std::string brief() const;
 };
