@@ -1198,7 +1198,7 @@ def heat_map(ax, matrix, row_labels, col_labels, vmin=-1.0, vmax=1.0, cmap="RdBu
 
 
 def rankdata(values):
-    """Ranks 1..n with ties given their average rank (scipy.stats.rankdata 'average')."""
+    """Ranks 1..n with ties given their average rank (the 'average' tie method)."""
     a = np.asarray(values, dtype=float)
     order = np.argsort(a, kind="mergesort")
     sa = a[order]

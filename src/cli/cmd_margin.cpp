@@ -3,7 +3,6 @@
 // options and prints the table.
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -12,20 +11,15 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/workflow/margin_session.hpp"
+#include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc::cli {
 
 namespace {
 
-std::string g4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 std::string rate_ci(const MarginEvaluation& e) {
-  return g4(e.failure_rate()) + " [" + g4(e.failure_ci.lo) + ", " + g4(e.failure_ci.hi) +
-         "]";
+  return format_g4(e.failure_rate()) + " [" + format_g4(e.failure_ci.lo) + ", " +
+         format_g4(e.failure_ci.hi) + "]";
 }
 
 // Options of `quadmc margin` into a request; false after --help.
@@ -75,50 +69,41 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
   std::printf(
       "margin of %s in [%s, %s] for criterion '%s' (%llu paired samples per evaluation, "
       "tol %s)\n",
-      m.parameter().name().c_str(), g4(m.lo()).c_str(), g4(m.hi()).c_str(),
+      m.parameter().name().c_str(), format_g4(m.lo()).c_str(), format_g4(m.hi()).c_str(),
       m.criterion().text.c_str(), static_cast<unsigned long long>(m.plan().n_samples),
-      g4(m.tol()).c_str());
+      format_g4(m.tol()).c_str());
   // Columns as wide as their widest cell (a margin of "3.125" is not padded to fit
   // ">= 10 (holds in the whole range)" unless a row holds one).
-  std::vector<std::array<std::string, 6>> rows{{"variant", "margin", "bracket",
-                                                "failure rate at lo [95% CI]",
-                                                "failure rate at hi [95% CI]", "evals"}};
+  // Columns as wide as their widest cell (a margin of "3.125" is not padded to fit
+  // ">= 10 (holds in the whole range)" unless a row holds one).
+  std::vector<std::vector<std::string>> rows{{"variant", "margin", "bracket",
+                                              "failure rate at lo [95% CI]",
+                                              "failure rate at hi [95% CI]", "evals"}};
   for (std::size_t v = 0; v < results.size(); ++v) {
     const MarginResult& r = results[v];
     std::string margin, bracket, at_lo, at_hi;
     switch (r.outcome) {
       case MarginResult::Outcome::kFound:
-        margin = g4(r.margin);
+        margin = format_g4(r.margin);
         bracket = "[";  // appended piecewise: GCC 12 warns (-Wrestrict) on "[" + s
-        bracket += g4(r.lo.value) + ", " + g4(r.hi.value) + "]";
+        bracket += format_g4(r.lo.value) + ", " + format_g4(r.hi.value) + "]";
         at_lo = rate_ci(r.lo);
         at_hi = rate_ci(r.hi);
         break;
       case MarginResult::Outcome::kHoldsEverywhere:
-        margin = ">= " + g4(m.hi()) + " (holds in the whole range)";
+        margin = ">= " + format_g4(m.hi()) + " (holds in the whole range)";
         at_lo = rate_ci(r.evaluations.front());
         at_hi = rate_ci(r.lo);
         break;
       case MarginResult::Outcome::kFailsEverywhere:
-        margin = "none (fails already at " + g4(m.lo()) + ")";
+        margin = "none (fails already at " + format_g4(m.lo()) + ")";
         at_lo = rate_ci(r.lo);
         break;
     }
     rows.push_back({m.plan().variants[v].name, margin, bracket, at_lo, at_hi,
                     std::to_string(r.evaluations.size())});
   }
-  std::array<std::size_t, 6> width{};
-  for (const auto& row : rows)
-    for (std::size_t c = 0; c < row.size(); ++c)
-      width[c] = std::max(width[c], row[c].size());
-  for (const auto& row : rows) {
-    std::string line;
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      const std::string pad(width[c] - row[c].size(), ' ');
-      line += c + 1 < row.size() ? row[c] + pad + "  " : pad + row[c];  // evals right
-    }
-    std::printf("%s\n", line.c_str());
-  }
+  std::printf("%s", text_table(rows, {false, false, false, false, false, true}).c_str());
   for (std::size_t v = 0; v < results.size(); ++v)
     if (results[v].stopped_early)
       std::printf(
@@ -148,8 +133,8 @@ int cmd_margin(int argc, char** argv, int argc0, char** argv0) {
                                  : c.text.substr(0, c.text.find(' '));
     m.set_on_evaluation([&m, stat](const std::string& v, const MarginEvaluation& e) {
       std::fprintf(stderr, "  %s: %s = %s -> %s = %s (%s)\n", v.c_str(),
-                   m.parameter().name().c_str(), g4(e.value).c_str(), stat.c_str(),
-                   g4(e.statistic).c_str(), e.holds ? "holds" : "fails");
+                   m.parameter().name().c_str(), format_g4(e.value).c_str(), stat.c_str(),
+                   format_g4(e.statistic).c_str(), e.holds ? "holds" : "fails");
     });
   }
   const std::vector<MarginResult> results = m.run();

@@ -41,29 +41,12 @@ std::string rate_ci(const FailureStats& f) {
          fmt(f.ci.hi, "%.3f") + "]";
 }
 
-// Metric columns of the study's plant matching the --metric names (gain_final expands
-// to gain_final_x/_y/_z); default pos_rms and pos_tail_max.
+// Metric columns of the study's plant matching the --metric names.
 std::vector<std::string> resolve_columns(const StudyFileSummary& s,
-                                         std::vector<std::string> metrics) {
-  if (metrics.empty()) metrics = {"pos_rms", "pos_tail_max"};
-  const std::vector<MetricColumn> known = summary_columns(parse_plant(s.plant));
+                                         const std::vector<std::string>& metrics) {
   std::vector<std::string> cols;
-  for (const auto& m : metrics) {
-    bool found = false;
-    for (const auto& c : known) {
-      if (c.name == m ||
-          (c.name.rfind(m + "_", 0) == 0 && c.name.size() == m.size() + 2)) {
-        cols.push_back(c.name);
-        found = true;
-      }
-    }
-    if (!found) {
-      std::string all_names;
-      for (const auto& c : known) all_names += (all_names.empty() ? "" : ", ") + c.name;
-      throw CliError{kExitInvalid, "--metric '" + m + "' is not a metric of plant " +
-                                       s.plant + " (known: " + all_names + ")"};
-    }
-  }
+  for (const auto& c : resolve_metric_columns(parse_plant(s.plant), metrics))
+    cols.push_back(c.name);
   return cols;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/parameters.hpp"
 #include "quadmc/study/sampler.hpp"
 
 namespace quadmc {
@@ -31,6 +32,35 @@ std::vector<MetricColumn> summary_columns(PlantKind p) {
   std::vector<MetricColumn> cols;
   for (const auto& c : metric_columns(p))
     if (c.metric != Metric::kFailTime) cols.push_back(c);
+  return cols;
+}
+
+std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
+                                                 std::vector<std::string> metrics) {
+  if (metrics.empty()) metrics = {"pos_rms", "pos_tail_max"};
+  const std::vector<MetricColumn> known = summary_columns(p);
+  std::vector<MetricColumn> cols;
+  for (const auto& m : metrics) {
+    bool found = false;
+    for (const auto& c : known) {
+      if (c.name == m ||
+          (c.name.rfind(m + "_", 0) == 0 && c.name.size() == m.size() + 2)) {
+        cols.push_back(c);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::vector<std::string> names;
+      std::string all_names;
+      for (const auto& c : known) {
+        names.push_back(c.name);
+        all_names += (all_names.empty() ? "" : ", ") + c.name;
+      }
+      throw ConfigError("--metric '" + m + "' is not a metric of plant " + plant_name(p) +
+                        did_you_mean(nearest_all(m, names)) + " (known: " + all_names +
+                        ")");
+    }
+  }
   return cols;
 }
 

@@ -1,7 +1,6 @@
 #include "quadmc/workflow/criteria_report.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -13,22 +12,16 @@
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/study/config_file.hpp"
 #include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc {
 
 namespace {
 
-std::string g4(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 std::string value_text(const CriterionResult& r) {
-  std::string s = g4(r.value);
+  std::string s = format_g4(r.value);
   if (!std::isnan(r.ci_lo) || !std::isnan(r.ci_hi))
-    s += " [" + g4(r.ci_lo) + ", " + g4(r.ci_hi) + "]";
+    s += " [" + format_g4(r.ci_lo) + ", " + format_g4(r.ci_hi) + "]";
   return s;
 }
 
@@ -74,23 +67,15 @@ std::string xml_escape(const std::string& s) {
 
 std::string criteria_table(const std::vector<CriterionResult>& results,
                            const std::vector<std::string>& point_labels) {
-  std::vector<std::array<std::string, 5>> rows;
+  std::vector<std::vector<std::string>> rows;
   for (const auto& r : results)
     rows.push_back({r.pass ? "pass" : "FAIL", r.variant, label(r, point_labels),
                     value_text(r), "n=" + std::to_string(r.n)});
-  std::array<std::size_t, 5> w{};
-  for (const auto& row : rows)
-    for (std::size_t c = 0; c < row.size(); ++c) w[c] = std::max(w[c], row[c].size());
   std::ostringstream os;
   os << "criteria: " << results.size() - count_failed(results) << " of " << results.size()
      << " hold (a failed sample counts as the worst value)\n";
-  for (const auto& row : rows) {
-    os << " ";
-    for (std::size_t c = 0; c < row.size(); ++c)
-      os << " " << row[c]
-         << (c + 1 < row.size() ? std::string(w[c] - row[c].size(), ' ') : "");
-    os << "\n";
-  }
+  std::istringstream lines(text_table(rows, {}, 1));
+  for (std::string line; std::getline(lines, line);) os << "  " << line << "\n";
   return os.str();
 }
 
@@ -156,11 +141,12 @@ FileCriteria evaluate_file_criteria(const std::string& path,
   }
   const auto criteria = parse_study_criteria(fc.plan);
   if (shard) return fc;
+  fc.evaluated = true;
+  if (criteria.empty()) return fc;  // nothing to evaluate: the rows are not read
   StudyResults results;
   results.reset(fc.plan.variants.size(), fc.plan.n_points() * fc.plan.n_samples);
   read_result_rows(path, fc.plan, 0, fc.plan.n_samples, results);
   fc.results = evaluate_criteria(fc.plan, criteria, results);
-  fc.evaluated = true;
   return fc;
 }
 

@@ -11,16 +11,11 @@
 #include "quadmc/study/study_summary.hpp"
 #include "quadmc/workflow/errors.hpp"
 #include "quadmc/workflow/output_file.hpp"
+#include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc {
 
 namespace {
-
-std::string g4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
 
 // Sets every element the key addresses (one element, or all three of a list key).
 void set_all(Scenario& sc, const ParamRef& ref, double x) {
@@ -69,12 +64,13 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
     if (!(lo_ < hi_))
       throw ConfigError("--range '" + rq.range + "': LO must be below HI");
     if (rq.tol && !(*rq.tol > 0.0))
-      throw ConfigError("--tol " + g4(*rq.tol) + " must be > 0");
+      throw ConfigError("--tol " + format_g4(*rq.tol) + " must be > 0");
     tol_ = rq.tol ? *rq.tol : (hi_ - lo_) / 64.0;
     const double floor = (hi_ - lo_) * kMarginTolFloor;
     if (tol_ < floor) {
-      plan_.warnings.push_back("--tol " + g4(tol_) + " is below " + g4(kMarginTolFloor) +
-                               " of the range; using " + g4(floor));
+      plan_.warnings.push_back("--tol " + format_g4(tol_) + " is below " +
+                               format_g4(kMarginTolFloor) + " of the range; using " +
+                               format_g4(floor));
       tol_ = floor;
     }
     criterion_ = parse_criterion(rq.criterion, plan_.config.scenario.plant);
@@ -94,7 +90,7 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
       try {
         sc.validate();
       } catch (const std::invalid_argument& e) {
-        throw ConfigError("--range end " + g4(x) + " for " + key +
+        throw ConfigError("--range end " + format_g4(x) + " for " + key +
                           " is invalid: " + e.what());
       }
     }

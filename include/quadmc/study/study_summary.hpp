@@ -28,6 +28,12 @@ std::vector<MetricColumn> metric_columns(PlantKind p);
 /// Columns that get summary rows and comparisons (fail_time_s excluded).
 std::vector<MetricColumn> summary_columns(PlantKind p);
 
+/// The columns of plant p named by `metrics` (a per-axis metric such as gain_final
+/// expands to gain_final_x/_y/_z); default pos_rms and pos_tail_max. Throws ConfigError
+/// naming an unknown metric and listing the known ones.
+std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
+                                                 std::vector<std::string> metrics);
+
 /// Failure statistics of one variant.
 struct FailureStats {
   std::array<std::uint64_t, 7> counts{};  ///< by kAllStatuses order (ok ... not_run)
