@@ -26,6 +26,7 @@ const char* kUsage =
     "  margin STUDY.ini --parameter K --range LO,HI --criterion E\n"
     "                                           largest K at which the criterion holds\n"
     "  merge PART.h5... --out FILE              combine the shard files of a study\n"
+    "  diff OLD.h5 NEW.h5 [--metric M]...       what got worse between two runs of a study\n"
     "  simulate [CONFIG.ini] --variant V [--sample i] [--set k=v]... --out FILE\n"
     "                                           one simulation with its full trace\n"
     "  check CONFIG.ini [--set k=v]...          validate; report theory conditions on gains\n"
@@ -133,6 +134,7 @@ int dispatch(int argc, char** argv) {
     if (cmd == "summarize") return cmd_summarize(sub_argc, sub_argv);
     if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
     if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
+    if (cmd == "diff") return cmd_diff(sub_argc, sub_argv);
   } catch (...) {
     // Every rank fails alike; rank 0 alone says why.
     const std::exception_ptr e = std::current_exception();
