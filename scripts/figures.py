@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The dissertation's simulation figures 5.2-5.6, 6.5-6.9, 7.5-7.23 and 8.1-8.22 from quadmc runs.
+"""The dissertation's simulation figures 5.2-5.6, 6.5-6.9, 7.5-7.23 and 8.1-8.22 from quadmc runs,
+and the two numerical examples of Lee et al. 2010 (ids lee2010.helix, lee2010.flip).
 
 This file is the single place that says which simulations a figure needs (RUNS) and what
 each figure shows (FIGURES); scripts/reproduce_figures.sh only calls it:
@@ -84,6 +85,9 @@ RUNS = {
     "fig8_dist": Run("fig8_12-8_22_figure8.ini", "rteel+asbs2", "with disturbance"),
     "fig8_nodist": Run("fig8_12-8_22_figure8.ini", "rteel+asbs2", "without disturbance",
                        NO_DIST_QUAD),
+    # Lee, Leok, McClamroch 2010: the geometric SE(3) baseline on the paper's examples
+    "lee_helix": Run("lee2010_helix.ini", "lee", "lee (geometric SE(3))"),
+    "lee_flip": Run("lee2010_flip.ini", "lee", "lee (geometric SE(3))"),
 }
 
 
@@ -285,7 +289,29 @@ def _chapter8():
                             notes={20: "\n(the printed caption says τ_φ; the panel is τ_ψ)"}))
 
 
-FIGURES = _chapter5() + _chapter6() + _chapter7() + _chapter8()
+def _lee2010():
+    """The two numerical examples of Lee, Leok, McClamroch (CDC 2010), section V."""
+    def xyz(run, ref=True):
+        return [Panel("", "%s [m]" % a + (" (NED)" if a == "z" else ""),
+                      curves("position", i, [(run, BLUE)], ref="position_ref" if ref else None))
+                for i, a in enumerate("xyz")]
+    psi = lambda run: Panel("", "Ψ = ½ tr(I − R_dᵀR)", curves("attitude_error_psi", None,
+                                                             [(run, RED)]))
+    thrust = lambda run: Panel("", "f [N]", curves("thrust", None, [(run, GREEN)]))
+    helix = Figure("lee2010.helix", "Lee et al. 2010, example 1: helix from rest at R = I "
+                   "(preset lee2010, kx = 16m, kv = 5.6m, kR = 8.81, kΩ = 2.54)",
+                   xyz("lee_helix") + [psi("lee_helix"), thrust("lee_helix")])
+    flip = Figure("lee2010.flip", "Lee et al. 2010, example 2: recovery from upside down "
+                  "(R(0) 178.2° about x) to hover at 0",
+                  xyz("lee_flip") + [psi("lee_flip"), thrust("lee_flip"),
+                                     Panel("", "Euler angles [rad]",
+                                           [Curve("lee_flip", "euler", i, c, label=n)
+                                            for i, (c, n) in enumerate(
+                                                [(BLUE, "φ"), (GREEN, "θ"), (RED, "ψ")])])])
+    return [helix, flip]
+
+
+FIGURES = _chapter5() + _chapter6() + _chapter7() + _chapter8() + _lee2010()
 FIGURE_BY_ID = {f.id: f for f in FIGURES}
 
 

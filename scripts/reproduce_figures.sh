@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Reproduces the dissertation's simulation figures (5.2-5.6, 6.5-6.9, 7.5-7.23, 8.1-8.22):
+# Reproduces the dissertation's simulation figures (5.2-5.6, 6.5-6.9, 7.5-7.23, 8.1-8.22)
+# and the two examples of Lee et al. 2010 (fig_lee2010_helix.png, fig_lee2010_flip.png):
 # installs what is missing, builds quadmc (Release, into $QUADMC_BUILD, default build/), runs
 # the simulations into OUTDIR/data/<run>.h5 and writes OUTDIR/fig_<chapter>_<number>.png.
 #

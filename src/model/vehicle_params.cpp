@@ -55,7 +55,8 @@ void VehicleParams::validate() const {
 }
 
 const std::vector<std::string>& vehicle_preset_names() {
-  static const std::vector<std::string> names{"os4", "hummingbird", "crazyflie", "unit"};
+  static const std::vector<std::string> names{"os4", "hummingbird", "crazyflie", "unit",
+                                              "lee2010"};
   return names;
 }
 
@@ -77,6 +78,12 @@ VehicleParams vehicle_preset(std::string_view name) {
     v.inertia_kgm2 = {1.4e-5, 1.4e-5, 2.17e-5};
     v.arm_m = 0.0397;
     v.yaw_moment_ratio_m = 0.0251;
+  } else if (name == "lee2010") {
+    // Lee, Leok, McClamroch, CDC 2010, section V: d = 0.315 m, c_tau_f = 8.004e-4 m.
+    v.mass_kg = 4.34;
+    v.inertia_kgm2 = {0.0820, 0.0845, 0.1377};
+    v.arm_m = 0.315;
+    v.yaw_moment_ratio_m = 8.004e-4;
   } else if (name == "unit") {
     v.mass_kg = 1.0;
     v.inertia_kgm2 = {1.0, 1.0, 1.0};

@@ -4,6 +4,8 @@
 //
 //   Adding a law:   its header (control/<family>/<law>.hpp) + its type in the law list
 //                   below (+ its gains keys in src/study/parameters.cpp).
+//   Adding a quadrotor controller that is not a cascade (lee, pid): its controller type
+//                   (src/sim/controllers/) concatenated to the quadrotor row.
 //   Adding a plant: its header (src/sim/plants/) + a PlantKind value + a row of Table.
 //
 // This is the only translation unit that instantiates the closed loop.
@@ -16,6 +18,8 @@
 #include "controllers/attitude_tracker.hpp"
 #include "controllers/cascade.hpp"
 #include "controllers/chain_regulator.hpp"
+#include "controllers/lee.hpp"
+#include "controllers/pid.hpp"
 #include "controllers/smc_regulator.hpp"
 #include "plants/attitude.hpp"
 #include "plants/integrator3.hpp"
@@ -84,11 +88,13 @@ template <class Plant, class Controllers>
 struct PlantRow;
 
 // One row per plant, in PlantKind order.
-using Table = TypeList<
-    PlantRow<QuadrotorPlant, ProductOf<Cascade, TranslationalLaws, AttitudeLaws>::type>,
-    PlantRow<Integrator3Plant, EachOf<ChainRegulator, TranslationalLaws>::type>,
-    PlantRow<AttitudePlant, EachOf<AttitudeTracker, AttitudeLaws>::type>,
-    PlantRow<Smc2Plant, EachOf<SmcRegulator, SmcLaws>::type>>;
+using Table =
+    TypeList<PlantRow<QuadrotorPlant,
+                      Concat<ProductOf<Cascade, TranslationalLaws, AttitudeLaws>::type,
+                             TypeList<Lee, Pid>>>,
+             PlantRow<Integrator3Plant, EachOf<ChainRegulator, TranslationalLaws>::type>,
+             PlantRow<AttitudePlant, EachOf<AttitudeTracker, AttitudeLaws>::type>,
+             PlantRow<Smc2Plant, EachOf<SmcRegulator, SmcLaws>::type>>;
 
 // ---- what the table becomes at run time ---------------------------------------------
 

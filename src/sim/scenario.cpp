@@ -74,6 +74,8 @@ void Scenario::validate() const {
   attitude.validate();
   filter.validate();
   smc.validate();
+  lee.validate();
+  pid.validate();
   check(fail.position_m > 0.0, "fail.position_m", fail.position_m, "position_m > 0");
   check(fail.rate_rad_s > 0.0, "fail.rate_rad_s", fail.rate_rad_s, "rate_rad_s > 0");
   metrics.validate();

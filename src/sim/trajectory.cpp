@@ -40,17 +40,22 @@ void TrajectoryParams::validate() const {
   pos(py_s, "py");
   fin(t0_s, "t0");
   fin(yaw_rad, "yaw");
+  fin(yaw_rate_rad_s, "yaw_rate");
 }
 
 ReferencePoint evaluate_trajectory(const TrajectoryParams& tp, double t) {
   ReferencePoint r;
-  r.yaw = tp.yaw_rad;
+  r.yaw = tp.yaw_rad + tp.yaw_rate_rad_s * t;
+  r.yaw_rate = tp.yaw_rate_rad_s;
   if (tp.kind == TrajectoryKind::kLee2010) {
     constexpr double kPi = std::numbers::pi;
     const double s = std::sin(kPi * t), c = std::cos(kPi * t);
     r.p = {0.4 * t, 0.4 * s, 0.6 * c};
     r.v = {0.4, 0.4 * kPi * c, -0.6 * kPi * s};
     r.a = {0.0, -0.4 * kPi * kPi * s, -0.6 * kPi * kPi * c};
+    constexpr double kPi3 = kPi * kPi * kPi, kPi4 = kPi3 * kPi;
+    r.j = {0.0, -0.4 * kPi3 * c, 0.6 * kPi3 * s};
+    r.s = {0.0, 0.4 * kPi4 * s, 0.6 * kPi4 * c};
     return r;
   }
   // Climb: z = -h (1 - exp(-t/tau)).
@@ -59,6 +64,8 @@ ReferencePoint evaluate_trajectory(const TrajectoryParams& tp, double t) {
   r.p.z() = -h * (1.0 - e);
   r.v.z() = -h / tau * e;
   r.a.z() = h / (tau * tau) * e;
+  r.j.z() = -h / (tau * tau * tau) * e;
+  r.s.z() = h / (tau * tau * tau * tau) * e;
   if (tp.kind == TrajectoryKind::kHover || t < tp.t0_s) return r;
   const double s = t - tp.t0_s;
   constexpr double k2Pi = 2.0 * std::numbers::pi;
@@ -67,9 +74,13 @@ ReferencePoint evaluate_trajectory(const TrajectoryParams& tp, double t) {
     r.p.x() = tp.ax_m * std::sin(wx * s);
     r.v.x() = tp.ax_m * wx * std::cos(wx * s);
     r.a.x() = -tp.ax_m * wx * wx * std::sin(wx * s);
+    r.j.x() = -tp.ax_m * wx * wx * wx * std::cos(wx * s);
+    r.s.x() = tp.ax_m * wx * wx * wx * wx * std::sin(wx * s);
     r.p.y() = tp.ay_m * std::sin(wy * s);
     r.v.y() = tp.ay_m * wy * std::cos(wy * s);
     r.a.y() = -tp.ay_m * wy * wy * std::sin(wy * s);
+    r.j.y() = -tp.ay_m * wy * wy * wy * std::cos(wy * s);
+    r.s.y() = tp.ay_m * wy * wy * wy * wy * std::sin(wy * s);
   } else {  // circle of radius ax, starting at the origin, centre (-ax, 0)
     const double w = k2Pi / tp.px_s, R = tp.ax_m;
     r.p.x() = R * (std::cos(w * s) - 1.0);
@@ -78,6 +89,10 @@ ReferencePoint evaluate_trajectory(const TrajectoryParams& tp, double t) {
     r.v.y() = R * w * std::cos(w * s);
     r.a.x() = -R * w * w * std::cos(w * s);
     r.a.y() = -R * w * w * std::sin(w * s);
+    r.j.x() = R * w * w * w * std::sin(w * s);
+    r.j.y() = -R * w * w * w * std::cos(w * s);
+    r.s.x() = R * w * w * w * w * std::cos(w * s);
+    r.s.y() = R * w * w * w * w * std::sin(w * s);
   }
   return r;
 }

@@ -238,7 +238,7 @@ std::vector<ParamDef> build() {
     d.section = "vehicle";
     d.name = "preset";
     d.kind = ParamKind::kChoice;
-    d.doc = "vehicle preset; sets the true plant and the nominal model";
+    d.doc = "vehicle preset; sets the true plant, the nominal model and the lee gains";
     d.choices = vehicle_preset_names();
     d.set_text = [](Scenario& s, const std::string& v) {
       const std::string t = trim(v);
@@ -252,6 +252,7 @@ std::vector<ParamDef> build() {
       s.vehicle = p;
       s.nominal.mass_kg = p.mass_kg;
       s.nominal.inertia_kgm2 = p.inertia_kgm2;
+      s.lee = lee_gains_for_preset(p);
       s.vehicle_preset = t;
     };
     d.get_text = [](const Scenario& s) { return s.vehicle_preset; };
@@ -367,8 +368,11 @@ std::vector<ParamDef> build() {
   P.push_back(real("reference", "t0", "s",
                    "start of the horizontal motion (figure8, circle)",
                    [](Scenario& s) -> double& { return s.trajectory.t0_s; }));
-  P.push_back(real("reference", "yaw", "rad", "constant yaw reference psi_d",
+  P.push_back(real("reference", "yaw", "rad", "yaw reference psi_d at t = 0",
                    [](Scenario& s) -> double& { return s.trajectory.yaw_rad; }));
+  P.push_back(real("reference", "yaw_rate", "rad/s",
+                   "constant yaw rate: psi_d = yaw + yaw_rate t (lee2010 helix: pi)",
+                   [](Scenario& s) -> double& { return s.trajectory.yaw_rate_rad_s; }));
   // [disturbance]
   struct DistField {
     const char* name;
@@ -488,12 +492,81 @@ std::vector<ParamDef> build() {
       [](Scenario& s) -> SwitchingKind& { return s.smc.switching.kind; }));
   P.push_back(real("gains.smc", "width", "1", "boundary-layer width (tanh(s/width))",
                    [](Scenario& s) -> double& { return s.smc.switching.width; }));
+  // [gains.lee]
+  P.push_back(real("gains.lee", "kx", "1/s^2", "position gain kx per kg of nominal mass",
+                   [](Scenario& s) -> double& { return s.lee.kx_per_kg; }));
+  P.push_back(real("gains.lee", "kv", "1/s", "velocity gain kv per kg of nominal mass",
+                   [](Scenario& s) -> double& { return s.lee.kv_per_kg; }));
+  P.push_back(real("gains.lee", "kR", "N m", "attitude gain kR (preset-scaled default)",
+                   [](Scenario& s) -> double& { return s.lee.kR; }));
+  P.push_back(real("gains.lee", "kW", "N m s",
+                   "angular-rate gain k_Omega (preset-scaled default)",
+                   [](Scenario& s) -> double& { return s.lee.kW; }));
+  // [gains.pid] (PX4 parameter names in control/px4/pid_gains.hpp and the README)
+  struct PidVec {
+    const char* name;
+    const char* unit;
+    const char* doc;
+    Eigen::Vector3d PidGains::*member;
+  };
+  const PidVec pid_vecs[] = {
+      {"pos_p", "1/s", "position P gains (MPC_XY_P, MPC_Z_P)", &PidGains::pos_p},
+      {"vel_p", "1/s", "velocity P gains (MPC_*_VEL_P_ACC)", &PidGains::vel_p},
+      {"vel_i", "1/s^2", "velocity I gains (MPC_*_VEL_I_ACC)", &PidGains::vel_i},
+      {"vel_d", "1", "velocity D gains (MPC_*_VEL_D_ACC)", &PidGains::vel_d},
+      {"att_p", "1/s", "attitude P gains (MC_ROLL_P, MC_PITCH_P, MC_YAW_P)",
+       &PidGains::att_p},
+      {"rate_max", "rad/s", "body-rate setpoint limits (MC_*RATE_MAX)",
+       &PidGains::rate_max},
+      {"rate_p", "1/(rad/s)", "rate P gains on normalised torque (MC_*RATE_P)",
+       &PidGains::rate_p},
+      {"rate_i", "1/rad", "rate I gains (MC_*RATE_I)", &PidGains::rate_i},
+      {"rate_d", "s/rad", "rate D gains (MC_*RATE_D)", &PidGains::rate_d},
+      {"rate_int_lim", "1", "rate integrator limits (MC_*R_INT_LIM)",
+       &PidGains::rate_int_lim}};
+  for (const PidVec& f : pid_vecs) {
+    auto member = f.member;
+    P.push_back(
+        vec3("gains.pid", f.name, 'x', f.unit, f.doc,
+             [member](Scenario& s) -> Eigen::Vector3d& { return s.pid.*member; }));
+  }
+  struct PidReal {
+    const char* name;
+    const char* unit;
+    const char* doc;
+    double PidGains::*member;
+  };
+  const PidReal pid_reals[] = {
+      {"vel_max_xy", "m/s", "horizontal velocity limit (MPC_XY_VEL_MAX)",
+       &PidGains::vel_max_xy},
+      {"vel_max_up", "m/s", "climb rate limit (MPC_Z_VEL_MAX_UP)", &PidGains::vel_max_up},
+      {"vel_max_down", "m/s", "descent rate limit (MPC_Z_VEL_MAX_DN)",
+       &PidGains::vel_max_down},
+      {"tilt_max", "rad", "tilt limit (MPC_TILTMAX_AIR)", &PidGains::tilt_max_rad},
+      {"thrust_min", "1", "minimum thrust, fraction of full (MPC_THR_MIN)",
+       &PidGains::thrust_min},
+      {"thrust_max", "1", "maximum thrust, fraction of full (MPC_THR_MAX)",
+       &PidGains::thrust_max},
+      {"thrust_xy_margin", "1", "horizontal thrust margin (MPC_THR_XY_MARG)",
+       &PidGains::thrust_xy_margin},
+      {"yaw_weight", "1", "yaw weight of the attitude error (MC_YAW_WEIGHT)",
+       &PidGains::yaw_weight},
+      {"dterm_cutoff_hz", "Hz", "low-pass of the D terms (IMU_DGYRO_CUTOFF)",
+       &PidGains::dterm_cutoff_hz}};
+  for (const PidReal& f : pid_reals) {
+    auto member = f.member;
+    P.push_back(real("gains.pid", f.name, f.unit, f.doc,
+                     [member](Scenario& s) -> double& { return s.pid.*member; }));
+  }
   // [fail], [metrics]
   P.push_back(real("fail", "position_m", "m",
                    "diverged when the tracking error exceeds this",
                    [](Scenario& s) -> double& { return s.fail.position_m; }));
   P.push_back(real("fail", "rate_rad_s", "rad/s", "diverged when |w|_inf exceeds this",
                    [](Scenario& s) -> double& { return s.fail.rate_rad_s; }));
+  P.push_back(boolean("fail", "overturn",
+                      "R33 <= 0 is a failure (false: e.g. a recovery from inverted)",
+                      [](Scenario& s) -> bool& { return s.fail.overturn; }));
   P.push_back(real("metrics", "tail_fraction", "1", "tail window of pos_tail_max",
                    [](Scenario& s) -> double& { return s.metrics.tail_fraction; }));
   P.push_back(real("metrics", "settle_tol_m", "m", "tolerance of settle_time_s",

@@ -210,7 +210,7 @@ TEST(AttitudeLoop, AdaptiveBacksteppingEstimatesBoundedAndTrackingConverges) {
             0.01 * out.r.metrics[metric_offset(Metric::kPosMax)]);
 }
 
-TEST(QuadrotorVariants, AllTenFlyNominalHoverWithinOneCentimetre) {
+TEST(QuadrotorVariants, EveryVariantFliesNominalHoverWithinOneCentimetre) {
   for (const std::string& v : variant_names(PlantKind::kQuadrotor)) {
     Scenario sc;
     sc.sim.duration_s = 60.0;

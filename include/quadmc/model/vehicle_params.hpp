@@ -43,7 +43,7 @@ struct VehicleParams {
 /// Names of the presets, in the order `quadmc list` shows them.
 const std::vector<std::string>& vehicle_preset_names();
 
-/// Preset by name (`os4`, `hummingbird`, `crazyflie`, `unit`); throws
+/// Preset by name (`os4`, `hummingbird`, `crazyflie`, `unit`, `lee2010`); throws
 /// std::invalid_argument for an unknown name.
 VehicleParams vehicle_preset(std::string_view name);
 

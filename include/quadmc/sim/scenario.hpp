@@ -10,7 +10,9 @@
 
 #include "quadmc/control/attitude_gains.hpp"
 #include "quadmc/control/command_filter_params.hpp"
+#include "quadmc/control/geometric/lee_gains.hpp"
 #include "quadmc/control/nested_saturation_params.hpp"
+#include "quadmc/control/px4/pid_gains.hpp"
 #include "quadmc/control/smc_gains.hpp"
 #include "quadmc/model/disturbance.hpp"
 #include "quadmc/model/vehicle_params.hpp"
@@ -68,6 +70,7 @@ struct SimSettings {
 struct FailureLimits {
   double position_m{10.0};   ///< |e| above this: diverged
   double rate_rad_s{100.0};  ///< |w|_inf above this: diverged
+  bool overturn{true};       ///< R33 <= 0 is a failure (off: a recovery from inverted)
 };
 
 /// One fully specified simulation case.
@@ -84,6 +87,8 @@ struct Scenario {
   AttitudeGains attitude;
   CommandFilterParams filter;
   SmcGains smc;
+  LeeGains lee;  ///< geometric SE(3) baseline `lee`
+  PidGains pid;  ///< PX4-style cascade baseline `pid`
   InitialState initial;
   FailureLimits fail;
   MetricSettings metrics;

@@ -2,7 +2,8 @@
 /// @file
 /// Reference trajectories of the quadrotor (docs/design.md, "Reference trajectories";
 /// dissertation 8.2), analytic in position, velocity and acceleration (inertial NED, z
-/// down) and in yaw.
+/// down) and in yaw, with the jerk and snap the geometric law needs (Lee 2010: its
+/// desired angular velocity and acceleration follow from them exactly).
 
 #include <Eigen/Core>
 #include <string>
@@ -26,15 +27,16 @@ std::string trajectory_name(TrajectoryKind k);
 /// Parameters of the reference (units in comments).
 struct TrajectoryParams {
   TrajectoryKind kind{TrajectoryKind::kHover};
-  double climb_m{1.0};       ///< Final climb height h [m] (z_d -> -h).
-  double climb_tau_s{10.0};  ///< Climb time constant tau [s].
-  double ax_m{1.0};          ///< figure8 x amplitude / circle radius [m].
-  double ay_m{1.0};          ///< figure8 y amplitude [m].
-  double px_s{300.0};        ///< figure8 x period / circle period [s] (printed: 300).
-  double py_s{75.0};         ///< figure8 y period [s] (printed: 75, a 1:4 Lissajous).
-  double t0_s{50.0};         ///< Start of the horizontal motion [s].
-  double yaw_rad{0.0};       ///< Constant yaw reference psi_d [rad].
-  void validate() const;     ///< Throws std::invalid_argument naming `reference.<key>`.
+  double climb_m{1.0};         ///< Final climb height h [m] (z_d -> -h).
+  double climb_tau_s{10.0};    ///< Climb time constant tau [s].
+  double ax_m{1.0};            ///< figure8 x amplitude / circle radius [m].
+  double ay_m{1.0};            ///< figure8 y amplitude [m].
+  double px_s{300.0};          ///< figure8 x period / circle period [s] (printed: 300).
+  double py_s{75.0};           ///< figure8 y period [s] (printed: 75, a 1:4 Lissajous).
+  double t0_s{50.0};           ///< Start of the horizontal motion [s].
+  double yaw_rad{0.0};         ///< Yaw reference psi_d(0) [rad].
+  double yaw_rate_rad_s{0.0};  ///< Constant yaw rate: psi_d = yaw + yaw_rate t [rad/s].
+  void validate() const;       ///< Throws std::invalid_argument naming `reference.<key>`.
 };
 
 /// Reference at one instant.
@@ -42,6 +44,8 @@ struct ReferencePoint {
   Eigen::Vector3d p{0.0, 0.0, 0.0};              ///< p_d [m]
   Eigen::Vector3d v{0.0, 0.0, 0.0};              ///< p_d' [m/s]
   Eigen::Vector3d a{0.0, 0.0, 0.0};              ///< p_d'' [m/s^2]
+  Eigen::Vector3d j{0.0, 0.0, 0.0};              ///< p_d''' (jerk) [m/s^3]
+  Eigen::Vector3d s{0.0, 0.0, 0.0};              ///< p_d'''' (snap) [m/s^4]
   double yaw{0.0}, yaw_rate{0.0}, yaw_acc{0.0};  ///< psi_d [rad] and derivatives
 };
 

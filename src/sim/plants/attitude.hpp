@@ -2,7 +2,8 @@
 // The rotational dynamics alone (`attitude` plant; dissertation 6.5.3, 7.5.3) tracking
 // Euler references a sin(w t), as a plant of the closed-loop skeleton
 // (src/sim/closed_loop.hpp). Tracking error = |Theta - Theta_d| (wrapped). Failures:
-// |w|_inf > fail.rate_rad_s (diverged), R33 <= 0 (overturned).
+// |w|_inf > fail.rate_rad_s (diverged), R33 <= 0 (overturned,
+// unless fail.overturn = false).
 
 #include <Eigen/Core>
 #include <array>
@@ -103,7 +104,7 @@ struct AttitudePlant {
                           rate, m.fail.rate_rad_s, t));
       return true;
     }
-    if (!(y.R(2, 2) > 0.0)) {
+    if (m.fail.overturn && !(y.R(2, 2) > 0.0)) {
       res.fail(Status::kOverturned, t,
                failure_message("R33 = %.6g <= 0 at t = %.6g s", y.R(2, 2), t));
       return true;

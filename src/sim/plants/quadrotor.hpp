@@ -4,7 +4,8 @@
 // (src/sim/closed_loop.hpp): quaternion attitude renormalised after every RK4 step,
 // sinusoidal force and torque disturbances at the stage times, the rotor mixer as its
 // actuator stage. Failures: |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s
-// (diverged), R33 <= 0 (overturned).
+// (diverged), R33 <= 0 (overturned,
+// unless fail.overturn = false).
 
 #include <Eigen/Core>
 #include <array>
@@ -120,7 +121,7 @@ struct QuadrotorPlant {
                     m.fail.rate_rad_s, t));
       return true;
     }
-    if (!(y.R(2, 2) > 0.0)) {
+    if (m.fail.overturn && !(y.R(2, 2) > 0.0)) {
       res.fail(Status::kOverturned, t,
                failure_message("R33 = %.6g <= 0 at t = %.6g s", y.R(2, 2), t));
       return true;
