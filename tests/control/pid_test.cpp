@@ -81,21 +81,24 @@ TEST(Pid, RateIntegratorFreezesInTheSaturatedDirectionAndIsClamped) {
 
 TEST(Pid, AttitudeErrorIsReducedFirstAndYawWeighted) {
   const PidGains g;
-  const Eigen::Quaterniond I = Eigen::Quaterniond::Identity();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   // Pure tilt: the reduced attitude is the whole error, rate = Kp 2 sin(phi/2).
-  const Eigen::Quaterniond roll(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+  const Eigen::Matrix3d roll =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d r = px4::attitude_control(g, I, roll, 0.0);
   EXPECT_NEAR(r.x(), g.att_p.x() * 2 * std::sin(0.15), 1e-12);
   EXPECT_NEAR(r.y(), 0.0, 1e-12);
   // Pure yaw: weighted by MC_YAW_WEIGHT, gain MC_YAW_P / weight:
   // rate_z = (Kp_yaw / w) 2 sin(w psi / 2).
-  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()));
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d y = px4::attitude_control(g, I, yaw, 0.0);
   EXPECT_NEAR(y.z(), g.att_p.z() / g.yaw_weight * 2 * std::sin(g.yaw_weight * 0.1),
               1e-12);
   EXPECT_NEAR(y.head<2>().norm(), 0.0, 1e-12);
   // Rate limits.
-  const Eigen::Quaterniond big(Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitY()));
+  const Eigen::Matrix3d big =
+      Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
   EXPECT_EQ(px4::attitude_control(g, I, big, 0.0).y(), g.rate_max.y());
 }
 

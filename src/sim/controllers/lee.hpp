@@ -51,7 +51,7 @@ struct Lee {
   }
   static void observe(const Params&, const State&, const Plant::Output& y,
                       const Output& out, StepObservation& ob) {
-    ob.yaw_error = wrap_angle(std::atan2(y.R(1, 0), y.R(0, 0)) - y.ref.yaw);
+    ob.yaw_error = y.yaw_error();
     ob.att_error = (y.R.col(2) - out.law.desired.Rd.col(2)).norm();
     ob.nu_saturated = false;
   }

@@ -76,15 +76,14 @@ struct Pid {
     out.vel = px4::velocity_control(g, p.limits, out.v_sp, y.v, out.v_dot, out.integral,
                                     y.ref.a);
     out.Rd = px4::thrust_to_attitude(out.vel.thrust, y.ref.yaw);
-    out.rate_sp = px4::attitude_control(g, Eigen::Quaterniond(y.R),
-                                        Eigen::Quaterniond(out.Rd), y.ref.yaw_rate);
+    out.rate_sp = px4::attitude_control(g, y.R, out.Rd, y.ref.yaw_rate);
     out.rate = px4::rate_control(g, out.rate_sp, y.w, out.w_dot, s.rate_int, p.dt);
     out.command = {out.vel.thrust.norm(), p.torque_max.cwiseProduct(out.rate.torque_n)};
     out.singular = nullptr;
   }
   static void observe(const Params&, const State&, const Plant::Output& y,
                       const Output& out, StepObservation& ob) {
-    ob.yaw_error = wrap_angle(std::atan2(y.R(1, 0), y.R(0, 0)) - y.ref.yaw);
+    ob.yaw_error = y.yaw_error();
     ob.att_error = (y.R.col(2) - out.Rd.col(2)).norm();
     ob.nu_saturated = false;
   }

@@ -59,6 +59,10 @@ struct QuadrotorPlant {
     ReferencePoint ref;        ///< reference trajectory at t
     Eigen::Vector3d e_p, e_v;  ///< tracking errors p - p_d, v - p_d'
     double error;              ///< |e_p| [m]
+    /// Heading error: ZYX yaw of R minus psi_d, wrapped to (-pi, pi] [rad].
+    double yaw_error() const {
+      return wrap_angle(std::atan2(R(1, 0), R(0, 0)) - ref.yaw);
+    }
   };
   /// Commanded wrench.
   struct Command {

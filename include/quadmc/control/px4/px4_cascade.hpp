@@ -140,13 +140,12 @@ inline Eigen::Quaterniond canonical(const Eigen::Quaterniond& q) {
   return q.w() < 0.0 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q;
 }
 
-/// Attitude P (PX4 AttitudeControl::update): rate setpoint [rad/s] of attitude q toward
-/// qd, reduced attitude first and yaw weighted; yaw_rate_ff: psi_d' [rad/s].
-inline Eigen::Vector3d attitude_control(const PidGains& g, const Eigen::Quaterniond& q,
-                                        const Eigen::Quaterniond& qd_full,
-                                        double yaw_rate_ff) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  const Eigen::Vector3d ez = R.col(2), ezd = qd_full.toRotationMatrix().col(2);
+/// Attitude P (PX4 AttitudeControl::update): rate setpoint [rad/s] of attitude R toward
+/// Rd, reduced attitude first and yaw weighted; yaw_rate_ff: psi_d' [rad/s].
+inline Eigen::Vector3d attitude_control(const PidGains& g, const Eigen::Matrix3d& R,
+                                        const Eigen::Matrix3d& Rd, double yaw_rate_ff) {
+  const Eigen::Quaterniond q(R), qd_full(Rd);
+  const Eigen::Vector3d ez = R.col(2), ezd = Rd.col(2);
   Eigen::Quaterniond qd_red = Eigen::Quaterniond::FromTwoVectors(ez, ezd);
   if (std::abs(qd_red.x()) > 1.0 - 1e-5 || std::abs(qd_red.y()) > 1.0 - 1e-5)
     qd_red = qd_full;  // thrust exactly opposite: full attitude control
