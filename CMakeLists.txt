@@ -57,18 +57,23 @@ file(GLOB_RECURSE QUADMC_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/io/*.cpp
      ${CMAKE_SOURCE_DIR}/src/workflow/*.cpp)
 
+# The core library; quadmc_configure_core() gives a second copy (the Python module's,
+# position-independent) the same settings.
+function(quadmc_configure_core target)
+  target_include_directories(${target} PUBLIC
+    ${CMAKE_SOURCE_DIR}/include
+    ${CMAKE_BINARY_DIR}/generated)
+  # Internal headers of the library (src/: HDF5 wrapper, closed-loop skeleton, plants,
+  # controllers) are included as "io/h5.hpp", "sim/closed_loop.hpp", ...
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_include_directories(${target} SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+  target_compile_definitions(${target} PUBLIC ${HDF5_DEFINITIONS})
+  target_link_libraries(${target} PUBLIC
+    Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost
+    Boost::program_options OpenMP::OpenMP_CXX)
+endfunction()
 add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES})
-target_include_directories(quadmc_core PUBLIC
-  ${CMAKE_SOURCE_DIR}/include
-  ${CMAKE_BINARY_DIR}/generated)
-# Internal headers of the library (src/: HDF5 wrapper, closed-loop skeleton, plants,
-# controllers) are included as "io/h5.hpp", "sim/closed_loop.hpp", ...
-target_include_directories(quadmc_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
-target_link_libraries(quadmc_core PUBLIC
-  Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
-  OpenMP::OpenMP_CXX)
+quadmc_configure_core(quadmc_core)
 
 file(GLOB QUADMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(quadmc ${QUADMC_CLI_SOURCES})
@@ -87,6 +92,59 @@ if(MPI_CXX_FOUND AND NOT QUADMC_MPI STREQUAL "OFF")
 else()
   set(QUADMC_HAVE_MPI OFF)
   message(STATUS "quadmc: building without MPI")
+endif()
+
+install(TARGETS quadmc RUNTIME DESTINATION bin)
+
+# Python module (docs/design.md, "Python module"): built when pybind11 is found, against
+# Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise; importable from
+# ${CMAKE_BINARY_DIR}/python (PYTHONPATH) and installed with cmake --install.
+set(QUADMC_PYTHON "AUTO" CACHE STRING "Python module: AUTO (if pybind11 is found), ON or OFF")
+set_property(CACHE QUADMC_PYTHON PROPERTY STRINGS AUTO ON OFF)
+set(QUADMC_HAVE_PYTHON OFF)
+if(NOT QUADMC_PYTHON STREQUAL "OFF" AND NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  if(QUADMC_PYTHON STREQUAL "ON")
+    find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 CONFIG REQUIRED)
+  else()
+    find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+    if(Python_FOUND)
+      find_package(pybind11 CONFIG QUIET)
+    endif()
+  endif()
+  if(pybind11_FOUND)
+    set(QUADMC_HAVE_PYTHON ON)
+    # The module links a position-independent copy of the core into its shared object;
+    # the CLI keeps the PIE build, 3-6 % faster per closed-loop step on this machine
+    # (quadmc_bench, Hover10s and ClosedLoopStep). -fno-semantic-interposition keeps what
+    # inlining -fPIC would forbid (no symbol of the core is meant to be interposed).
+    add_library(quadmc_core_pic STATIC ${QUADMC_CORE_SOURCES})
+    quadmc_configure_core(quadmc_core_pic)
+    set_target_properties(quadmc_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(quadmc_core_pic PRIVATE -fno-semantic-interposition)
+    set(QUADMC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+    pybind11_add_module(_quadmc ${CMAKE_SOURCE_DIR}/src/python/module.cpp)
+    target_link_libraries(_quadmc PRIVATE quadmc_core_pic)
+    target_include_directories(_quadmc PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    set_target_properties(_quadmc PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                                             ${QUADMC_PYTHON_DIR}/quadmc)
+    file(GLOB QUADMC_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/python/quadmc/*.py)
+    foreach(f ${QUADMC_PY_SOURCES})
+      get_filename_component(n ${f} NAME)
+      configure_file(${f} ${QUADMC_PYTHON_DIR}/quadmc/${n} COPYONLY)
+    endforeach()
+    set(QUADMC_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+        "Where cmake --install puts the quadmc Python package (relative to the prefix)")
+    install(TARGETS _quadmc LIBRARY DESTINATION ${QUADMC_PYTHON_INSTALL_DIR}/quadmc)
+    install(FILES ${QUADMC_PY_SOURCES} DESTINATION ${QUADMC_PYTHON_INSTALL_DIR}/quadmc)
+    message(STATUS "quadmc: Python module for ${Python_EXECUTABLE} in ${QUADMC_PYTHON_DIR}")
+  else()
+    message(STATUS "quadmc: building without the Python module (pybind11 not found)")
+  endif()
 endif()
 
 if(QUADMC_FUZZ)

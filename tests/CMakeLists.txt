@@ -44,3 +44,16 @@ if(QUADMC_BUILD_BENCHMARKS)
     message(STATUS "Google Benchmark not found: quadmc_bench is not built")
   endif()
 endif()
+
+# The Python module's tests (pytest from Debian's python3-pytest), one ctest test per file.
+if(QUADMC_HAVE_PYTHON)
+  file(GLOB QUADMC_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${QUADMC_PY_TESTS})
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME python_${n}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${n} PROPERTIES LABELS python TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${QUADMC_PYTHON_DIR};QUADMC_EXE=$<TARGET_FILE:quadmc>;QUADMC_SOURCE_DIR=${CMAKE_SOURCE_DIR};QUADMC_BUILD_DIR=${CMAKE_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

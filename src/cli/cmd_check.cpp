@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "quadmc/sim/theory_checks.hpp"
 #include "quadmc/sim/variant.hpp"
+#include "quadmc/study/design.hpp"
 #include "quadmc/study/study_plan.hpp"
 
 namespace quadmc::cli {
@@ -41,6 +42,7 @@ int cmd_check(int argc, char** argv) {
     } else {
       for (const auto& e : cfg.samples)
         parse_distribution("sample." + e.param.name(), e.distribution);
+      if (cfg.design.active()) (void)read_design(cfg.design.path);
       const SweepPlan sweep = make_sweep(cfg);
       for (std::uint64_t p = 0; p < sweep.points.size(); ++p)
         apply_sweep_point(cfg.scenario, sweep, p).validate();

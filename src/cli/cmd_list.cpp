@@ -49,6 +49,8 @@ int cmd_list(int argc, char** argv) {
   std::cout
       << "\n[sample] KEY = DISTRIBUTION   draws any numeric key below (or one element, "
          "KEY_x) per sample\n"
+         "[sample] design = FILE.csv    an external design: header row of keys, one row "
+         "of absolute values per sample (study.samples defaults to the row count)\n"
          "[sweep]  KEY = VALUES         a list 'a, b, c', linspace(a, b, n) or "
          "logspace(a, b, n) of any numeric key below (or element)\n"
          "[criteria] VARIANT = EXPR, ...  robustness criteria (* = every variant): "
@@ -57,17 +59,8 @@ int cmd_list(int argc, char** argv) {
          "win_rate(METRIC, OTHER) OP x\n";
   std::cout << "\nconfig keys (default value; lists take 1 or 3 values, one element is "
                "KEY_x, KEY_y, KEY_z or KEY_1, KEY_2, KEY_3):\n";
-  const Scenario def;
   for (const auto& d : scenario_params()) {
-    std::string val;
-    if (d.kind == ParamKind::kReal) {
-      val = format_real(*d.element(const_cast<Scenario&>(def), 0));
-    } else if (d.kind == ParamKind::kVector) {
-      for (int i = 0; i < 3; ++i)
-        val += (i ? ", " : "") + format_real(*d.element(const_cast<Scenario&>(def), i));
-    } else {
-      val = d.get_text(def);
-    }
+    const std::string val = default_text(d);
     std::string extra;
     if (!d.choices.empty()) {
       extra = " [";

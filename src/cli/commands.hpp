@@ -11,5 +11,6 @@ int cmd_summarize(int argc, char** argv);
 int cmd_margin(int argc, char** argv, int argc0, char** argv0);
 int cmd_merge(int argc, char** argv, int argc0, char** argv0);
 int cmd_diff(int argc, char** argv);
+int cmd_export(int argc, char** argv);
 
 }  // namespace quadmc::cli

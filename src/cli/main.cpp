@@ -25,6 +25,7 @@ const char* kUsage =
     "  summarize FILE.h5 [--metric M]... [--csv]   per-variant table of a study file\n"
     "  margin STUDY.ini --parameter K --range LO,HI --criterion E\n"
     "                                           largest K at which the criterion holds\n"
+    "  export FILE.h5 [--out table.csv]         per-sample results as one tidy CSV table\n"
     "  merge PART.h5... --out FILE              combine the shard files of a study\n"
     "  diff OLD.h5 NEW.h5 [--metric M]...       what got worse between two runs of a study\n"
     "  simulate [CONFIG.ini] --variant V [--sample i] [--set k=v]... --out FILE\n"
@@ -135,6 +136,7 @@ int dispatch(int argc, char** argv) {
     if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
     if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
     if (cmd == "diff") return cmd_diff(sub_argc, sub_argv);
+    if (cmd == "export") return cmd_export(sub_argc, sub_argv);
   } catch (...) {
     // Every rank fails alike; rank 0 alone says why.
     const std::exception_ptr e = std::current_exception();

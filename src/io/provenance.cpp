@@ -20,6 +20,7 @@ void write_provenance(const H5::H5Object& obj, const Provenance& p) {
   h5::set_attr(obj, "created_utc", utc_now_iso8601());
   h5::set_attr(obj, "command_line", p.command_line);
   h5::set_attr(obj, "config", p.config);
+  if (!p.design_sha1.empty()) h5::set_attr(obj, "design_sha1", p.design_sha1);
 }
 
 }  // namespace quadmc

@@ -6,7 +6,8 @@
 
 namespace quadmc {
 
-/// Writes quadmc_version, git_commit, created_utc, command_line and config on `obj`.
+/// Writes quadmc_version, git_commit, created_utc, command_line, config and, when set,
+/// design_sha1 on `obj`.
 void write_provenance(const H5::H5Object& obj, const Provenance& p);
 
 }  // namespace quadmc

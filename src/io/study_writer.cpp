@@ -115,7 +115,13 @@ void write_samples(const H5::Group& root, const StudyPlan& plan,
                                    {P, N}, nullptr, {1, chunk}, false)
             : h5::create_filled_nd(sg, plan.params[j].name, H5::PredType::NATIVE_DOUBLE,
                                    {N}, nullptr, {chunk}, false);
-    h5::set_attr(ds, "distribution", plan.params[j].dist.text());
+    if (plan.params[j].from_design()) {
+      h5::set_attr(ds, "distribution", std::string("design"));
+      h5::set_attr(ds, "design_column",
+                   plan.design->columns[plan.params[j].design_column].key);
+    } else {
+      h5::set_attr(ds, "distribution", plan.params[j].dist.text());
+    }
     h5::set_attr(ds, "units", plan.params[j].ref.def->unit);
     sets.push_back(ds);
   }
@@ -160,7 +166,10 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
                                 const Shard& shard) {
   StudyWriter w(std::make_unique<Impl>(Impl{h5::File::create(path), &plan, {}}));
   H5::Group root = w.impl_->file.root();
-  write_provenance(root, prov);
+  // The design's hash comes from the plan that generates the samples.
+  Provenance p = prov;
+  p.design_sha1 = plan.design ? plan.design->sha1 : std::string();
+  write_provenance(root, p);
   h5::set_attr(root, "study_name", plan.config.study.name);
   h5::set_attr(root, "plant", plant_name(plan.config.scenario.plant));
   h5::set_attr(root, "variants", variants_attr(plan));
@@ -267,6 +276,12 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
                           "' is not a quadmc study file (quadmc run writes those)");
       }
     }
+    // The samples of a design are its rows: a changed file is another study.
+    check_design_hash(plan,
+                      h5::has_attr(root, "design_sha1")
+                          ? h5::get_attr_string(root, "design_sha1")
+                          : std::string(),
+                      "--resume: '" + path + "'");
     // [criteria] does not change any result: a resume may add or change criteria.
     const std::string stored =
         without_section(h5::get_attr_string(root, "config"), "criteria");

@@ -131,7 +131,9 @@ ParamRef resolve_numeric(const std::string& section, const ConfigEntry& e) {
   const auto ref = find_param(pkey);
   if (!ref) {
     std::string msg = "config key '" + e.key + "': '" + pkey + "' is not a parameter";
-    msg += did_you_mean(suggest_keys(pkey, all_param_spellings()), section + ".");
+    std::vector<std::string> cands = all_param_spellings();
+    if (section == "sample") cands.emplace_back("design");
+    msg += did_you_mean(suggest_keys(pkey, cands), section + ".");
     throw ConfigError(msg + " (" + e.origin + ")");
   }
   const bool numeric = ref->def->numeric() || (ref->def->kind == ParamKind::kOmega);
@@ -197,6 +199,15 @@ Config build_config(const std::vector<ConfigEntry>& entries) {
         throw ConfigError(unknown_key_message(key, e.origin));
       }
       apply_study(cfg.study, cfg.has_variants, e);
+      if (key == "study.samples") cfg.samples_given = true;
+      continue;
+    }
+    if (key == "sample.design") {
+      // A relative path from an INI file was resolved against its directory by
+      // read_ini_file(); here the rest (--set, INI text) against the current directory.
+      const std::string v = trim(e.value);
+      cfg.design = {v.empty() ? std::string() : resolve_design_path(v, ""), e.origin};
+      cfg.design.validate();
       continue;
     }
     if (key.rfind("sample.", 0) == 0) {
@@ -290,8 +301,9 @@ std::string Config::resolved_ini(bool with_criteria) const {
     os << (i ? ", " : "") << study.variants[i];
   os << "\nreference = " << study.reference << "\ntraces = " << study.traces << "\n\n";
   os << scenario_to_ini(scenario);
-  if (!samples.empty()) {
+  if (!samples.empty() || design.active()) {
     os << "\n[sample]\n";
+    if (design.active()) os << "design = " << design.path << "\n";
     for (const auto& s : samples) os << s.param.name() << " = " << s.distribution << "\n";
   }
   if (!sweep.empty()) {

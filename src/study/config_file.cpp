@@ -6,10 +6,12 @@
 #include <boost/program_options.hpp>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "quadmc/study/design.hpp"
 #include "quadmc/study/parameters.hpp"
 
 namespace po = boost::program_options;
@@ -44,7 +46,15 @@ std::vector<ConfigEntry> read_ini_file(const std::string& path) {
   }
   std::stringstream text;
   text << in.rdbuf();
-  return read_ini_text(text.str(), path);
+  std::vector<ConfigEntry> entries = read_ini_text(text.str(), path);
+  // A relative `[sample] design` is relative to the INI file that names it.
+  for (ConfigEntry& e : entries) {
+    const std::string v = trim(e.value);
+    if (e.key == "sample.design" && !v.empty() && std::filesystem::path(v).is_relative())
+      e.value =
+          resolve_design_path(v, std::filesystem::path(path).parent_path().string());
+  }
+  return entries;
 }
 
 std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string& path) {

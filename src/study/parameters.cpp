@@ -701,4 +701,13 @@ std::string scenario_to_ini(const Scenario& sc) {
   return os.str();
 }
 
+std::string default_text(const ParamDef& d) {
+  Scenario def;
+  if (d.kind == ParamKind::kReal) return format_real(*d.element(def, 0));
+  if (d.kind != ParamKind::kVector) return d.get_text(def);
+  std::string val;
+  for (int i = 0; i < 3; ++i) val += (i ? ", " : "") + format_real(*d.element(def, i));
+  return val;
+}
+
 }  // namespace quadmc

@@ -1,6 +1,7 @@
 #include "quadmc/study/study_plan.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "quadmc/study/criteria.hpp"
 
@@ -27,7 +28,23 @@ Scenario apply_sweep_point(const Scenario& base, const SweepPlan& sweep,
   return sc;
 }
 
-StudyPlan make_plan(const Config& cfg) {
+void check_design_hash(const StudyPlan& plan, const std::string& stored_sha1,
+                       const std::string& what) {
+  if (!plan.design || stored_sha1 == plan.design->sha1) return;
+  const std::string stored = stored_sha1.empty() ? "none" : stored_sha1;
+  throw ConfigError(what + " was written with another version of design file '" +
+                    plan.design->path + "' (design_sha1 " + stored + " in the file, " +
+                    plan.design->sha1 +
+                    " now): restore that design file or start the study anew");
+}
+
+std::size_t StudyPlan::drawn_dims() const {
+  return static_cast<std::size_t>(
+      std::count_if(params.begin(), params.end(),
+                    [](const SampledParam& p) { return !p.from_design(); }));
+}
+
+StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
   StudyPlan plan;
   plan.config = cfg;
   const StudySettings& st = cfg.study;
@@ -50,15 +67,38 @@ StudyPlan make_plan(const Config& cfg) {
     }
     plan.reference = static_cast<std::size_t>(it - st.variants.begin());
   }
-  if (st.traces > st.samples) {
+  // An external design (docs/design.md, "Study configuration"): study.samples defaults
+  // to its row count; an explicit smaller value takes the first rows.
+  if (cfg.design.active() && design_use == DesignUse::kRead) {
+    const std::string where =
+        cfg.design.origin.empty() ? "" : " ([sample] design, " + cfg.design.origin + ")";
+    try {
+      plan.design = read_design(cfg.design.path);
+    } catch (const ConfigError& e) {
+      throw ConfigError(e.what() + where);
+    }
+    const std::size_t rows = plan.design->rows();
+    if (!cfg.samples_given) {
+      plan.config.study.samples = static_cast<long>(rows);
+      plan.config.samples_given = true;  // the resolved config records the row count
+    } else if (static_cast<std::size_t>(st.samples) > rows) {
+      throw ConfigError("study.samples = " + std::to_string(st.samples) +
+                        " exceeds the " + std::to_string(rows) +
+                        " data rows of design file '" + cfg.design.path + "'" + where +
+                        ": give at most " + std::to_string(rows) +
+                        " samples, or leave study.samples unset to run every row");
+    }
+  }
+  const long samples = plan.config.study.samples;
+  if (st.traces > samples) {
     // A quick run (--samples 2 on a study with traces = 3) records every sample's trace.
     plan.warnings.push_back("study.traces = " + std::to_string(st.traces) +
-                            " exceeds study.samples = " + std::to_string(st.samples) +
-                            ": recording " + std::to_string(st.samples) + " traces");
-    plan.config.study.traces = st.samples;
+                            " exceeds study.samples = " + std::to_string(samples) +
+                            ": recording " + std::to_string(samples) + " traces");
+    plan.config.study.traces = samples;
   }
   plan.sampler_kind = parse_sampler(st.sampler);
-  plan.n_samples = static_cast<std::uint64_t>(st.samples);
+  plan.n_samples = static_cast<std::uint64_t>(samples);
   plan.seed = st.seed;
   for (const SampleEntry& e : cfg.samples) {
     const std::string key = "sample." + e.param.name();
@@ -100,9 +140,44 @@ StudyPlan make_plan(const Config& cfg) {
       plan.params.push_back({r, el, name, d});
     }
   }
+  // The design columns, after the drawn dimensions (whose sampler coordinates are then
+  // those of the same config without a design).
+  if (plan.design) {
+    const Design& dz = *plan.design;
+    for (std::size_t c = 0; c < dz.columns.size(); ++c) {
+      const ParamRef& col = dz.columns[c].param;
+      const ParamDef& def = *col.def;
+      for (const SampleEntry& e : cfg.samples) {
+        if (params_overlap(*e.param.def, e.param.element, def, col.element)) {
+          throw ConfigError(
+              "config key 'sample." + e.param.name() + "' (" + e.origin + "): '" +
+              dz.columns[c].key + "' is also a column of design file '" + dz.path +
+              "'; a parameter comes from the design or from a distribution, "
+              "not both");
+        }
+      }
+      std::vector<int> elements;
+      if (col.element >= 0 || def.kind == ParamKind::kReal) {
+        elements.push_back(std::max(col.element, 0));
+      } else {
+        elements = {0, 1, 2};  // a whole list key: the cell fills every entry
+      }
+      for (int el : elements) {
+        ParamRef r{&def, def.kind == ParamKind::kReal ? -1 : el};
+        plan.params.push_back({r, el, r.name(), Distribution{}, static_cast<int>(c)});
+      }
+    }
+  }
   plan.sweep = make_sweep(cfg);
   for (const SampledParam& sp : plan.params) {
     for (const SweepAxis& ax : plan.sweep.axes) {
+      if (sweep_touches(ax, sp) && sp.from_design()) {
+        throw ConfigError("design file '" + plan.design->path + "': column '" +
+                          plan.design->columns[sp.design_column].key + "' is swept in " +
+                          "[sweep] ('sweep." + ax.name +
+                          "'); a design gives absolute values: remove the column or the "
+                          "sweep entry");
+      }
       if (sweep_touches(ax, sp) && !sp.dist.is_scale()) {
         throw ConfigError("config key 'sample." + sp.name + "': '" + ax.name +
                           "' is swept; sample it only with a scale_* distribution (which "
@@ -120,11 +195,16 @@ StudyPlan make_plan(const Config& cfg) {
         w += ref.name();
         w += "' (";
         w += origin;
-        w += ") has no effect: [sample] ";
-        w += sp.name + " = " + sp.dist.text();
-        w += " replaces it (use a scale_* distribution, or set sample.";
-        w += sp.name;
-        w += " instead)";
+        if (sp.from_design()) {
+          w += ") has no effect: column '" + plan.design->columns[sp.design_column].key +
+               "' of design file '" + plan.design->path + "' replaces it";
+        } else {
+          w += ") has no effect: [sample] ";
+          w += sp.name + " = " + sp.dist.text();
+          w += " replaces it (use a scale_* distribution, or set sample.";
+          w += sp.name;
+          w += " instead)";
+        }
         plan.warnings.push_back(w);
         break;
       }
@@ -144,21 +224,32 @@ StudyPlan make_plan(const Config& cfg) {
     }
   }
   if (plan.sampler_kind == SamplerKind::kSobol &&
-      static_cast<int>(plan.params.size()) > sobol_max_dims()) {
+      static_cast<int>(plan.drawn_dims()) > sobol_max_dims()) {
     throw ConfigError("config key 'study.sampler' = sobol supports at most " +
                       std::to_string(sobol_max_dims()) +
                       " sampled dimensions, the study has " +
-                      std::to_string(plan.params.size()));
+                      std::to_string(plan.drawn_dims()));
   }
   // Refuses bad criteria before any simulation; warns about skipped ones.
   (void)parse_study_criteria(plan, &plan.warnings);
   return plan;
 }
 
+namespace {
+
+std::size_t checked_drawn_dims(const StudyPlan& plan) {
+  if (plan.config.design.active() && !plan.design)
+    throw std::logic_error("SampleGenerator: the plan's design '" +
+                           plan.config.design.path + "' was not read (DesignUse::kSkip)");
+  return plan.drawn_dims();
+}
+
+}  // namespace
+
 SampleGenerator::SampleGenerator(const StudyPlan& plan)
     : plan_(&plan),
-      sampler_(plan.sampler_kind, plan.seed, plan.n_samples,
-               static_cast<int>(plan.params.size())) {
+      drawn_(checked_drawn_dims(plan)),
+      sampler_(plan.sampler_kind, plan.seed, plan.n_samples, static_cast<int>(drawn_)) {
   const std::uint64_t P = std::min<std::uint64_t>(plan.n_points(), kCachedPoints);
   points_.reserve(P);
   for (std::uint64_t p = 0; p < P; ++p)
@@ -203,20 +294,29 @@ std::vector<double> SampleGenerator::values(std::uint64_t i, std::uint64_t p) co
 void SampleGenerator::values(std::uint64_t i, std::uint64_t p, double* out) const {
   const std::size_t d = plan_->params.size();
   if (d == 0) return;
+  // Design columns: row i, the same at every sweep point (a design column is not swept).
+  if (drawn_ < d && i >= plan_->design->rows())
+    throw std::out_of_range("sample " + std::to_string(i) + " is beyond the " +
+                            std::to_string(plan_->design->rows()) +
+                            " rows of the design");
+  for (std::size_t j = drawn_; j < d; ++j)
+    out[j] =
+        plan_->design->value(i, static_cast<std::size_t>(plan_->params[j].design_column));
+  if (drawn_ == 0) return;
   thread_local std::vector<double> u;  // grows once per thread
-  if (u.size() < d) u.resize(d);
+  if (u.size() < drawn_) u.resize(drawn_);
   sampler_.point(i, u.data());
   // The nominal values are those of the point before any sampled value is applied: a
   // scale_* distribution multiplies them.
   if (p < points_.size()) {
     const double* nominal = nominal_.data() + p * d;
-    for (std::size_t j = 0; j < d; ++j)
+    for (std::size_t j = 0; j < drawn_; ++j)
       out[j] = plan_->params[j].dist.sample(u[j], nominal[j]);
     return;
   }
   thread_local Scenario point;
   point = apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
-  for (std::size_t j = 0; j < d; ++j) {
+  for (std::size_t j = 0; j < drawn_; ++j) {
     const SampledParam& sp = plan_->params[j];
     out[j] = sp.dist.sample(u[j], get_param(point, sp.ref, sp.element));
   }

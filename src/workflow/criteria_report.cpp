@@ -133,7 +133,7 @@ FileCriteria evaluate_file_criteria(const std::string& path,
   try {
     Config cfg = build_config(read_ini_text(config, path + ":config"));
     for (const auto& r : requirements) add_requirement(cfg, r);
-    fc.plan = make_plan(cfg);
+    fc.plan = make_plan(cfg, DesignUse::kSkip);  // the rows only: no design file needed
   } catch (const ConfigError&) {
     throw;
   } catch (const std::invalid_argument& e) {

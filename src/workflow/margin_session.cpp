@@ -79,6 +79,10 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
                          sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element,
                          *param_.def, param_.element) &&
           !sp.dist.is_scale()) {
+        if (sp.from_design())
+          throw ConfigError("column '" + plan_.design->columns[sp.design_column].key +
+                            "' of design file '" + plan_.design->path +
+                            "' overrides --parameter " + key + "; remove the column");
         throw ConfigError("'sample." + sp.name + "' overrides --parameter " + key +
                           "; sample it only with a scale_* distribution");
       }

@@ -21,7 +21,8 @@ namespace {
 // The root attributes of one shard file.
 struct Part {
   std::string path, config, version, shard;
-  std::string final_path;  ///< the name given (path may be its .partial)
+  std::string design_sha1;  ///< "" without a design
+  std::string final_path;   ///< the name given (path may be its .partial)
   std::uint64_t seed{0}, n_samples{0}, index{0}, count{1}, begin{0}, end{0};
   bool complete{false};
   Throughput tp;
@@ -37,6 +38,8 @@ Part read_part(const std::string& path) {
       throw ConfigError("'" + path + "' is not a quadmc study file");
     p.config = h5::get_attr_string(root, "config");
     p.version = h5::get_attr_string(root, "quadmc_version");
+    if (h5::has_attr(root, "design_sha1"))
+      p.design_sha1 = h5::get_attr_string(root, "design_sha1");
     p.seed = h5::get_attr_uint64(root, "seed");
     p.n_samples = h5::get_attr_uint64(root, "n_samples");
     p.index = h5::get_attr_uint64(root, "shard_index");
@@ -136,6 +139,10 @@ MergeReport merge_shards(const MergeRequest& rq) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError("cannot rebuild the study from '" + first.path + "': " + e.what());
   }
+  // The merged /samples are regenerated from the design file: it must be the one every
+  // part was run with.
+  for (const Part& part : parts)
+    check_design_hash(plan, part.design_sha1, "'" + part.path + "'");
   for (const auto& r : rq.requirements) add_requirement(plan.config, r);
   (void)parse_study_criteria(plan);
   const std::uint64_t N = plan.n_samples, P = plan.n_points();

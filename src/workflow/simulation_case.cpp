@@ -50,6 +50,7 @@ SimulationCase::SimulationCase(const SimulationRequest& rq) : request_(rq) {
       throw ConfigError("--point " + std::to_string(p) + " is outside [0, " +
                         std::to_string(plan.n_points()) + ") (sweep points)");
     const SampleGenerator gen(plan);
+    if (plan.design) design_sha1_ = plan.design->sha1;
     scenario_ =
         gen.scenario(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p));
   }
@@ -85,8 +86,9 @@ double SimulationCase::final_error() const {
 
 void SimulationCase::write(const std::string& path) const {
   try {
-    write_simulation(path, Provenance{request_.command_line, config_.resolved_ini()},
-                     config_.scenario.plant, variant_.name, result_, trace_);
+    write_simulation(
+        path, Provenance{request_.command_line, config_.resolved_ini(), design_sha1_},
+        config_.scenario.plant, variant_.name, result_, trace_);
   } catch (...) {
     throw OutputError(h5::current_exception_message());
   }

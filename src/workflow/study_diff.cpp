@@ -17,6 +17,7 @@ namespace {
 
 struct Side {
   std::string config;
+  std::string design_sha1;  ///< of the [sample] design file, "" without one
   StudyPlan plan;
   StudyResults results;
 };
@@ -40,9 +41,13 @@ Side load(const std::string& path) {
       throw ConfigError("'" + path +
                         "' is one shard; diff the merged file (quadmc merge)");
     s.config = h5::get_attr_string(f.root(), "config");
+    if (h5::has_attr(f.root(), "design_sha1"))
+      s.design_sha1 = h5::get_attr_string(f.root(), "design_sha1");
   }
   try {
-    s.plan = make_plan(build_config(read_ini_text(s.config, path + ":config")));
+    // The rows only: the design file need not exist any more (its hash is compared).
+    s.plan = make_plan(build_config(read_ini_text(s.config, path + ":config")),
+                       DesignUse::kSkip);
   } catch (const ConfigError&) {
     throw;
   } catch (const std::invalid_argument& e) {
@@ -64,6 +69,10 @@ void check_pairable(const Side& a, const Side& b, const DiffRequest& rq) {
            std::to_string(b.plan.n_samples));
   if (a.plan.seed != b.plan.seed) refuse("different study.seed");
   if (a.plan.sampler_kind != b.plan.sampler_kind) refuse("different study.sampler");
+  if (a.design_sha1 != b.design_sha1)
+    refuse("different [sample] design contents (design_sha1 " +
+           (a.design_sha1.empty() ? std::string("none") : a.design_sha1) + " vs " +
+           (b.design_sha1.empty() ? std::string("none") : b.design_sha1) + ")");
   if (a.plan.n_points() != b.plan.n_points()) refuse("a different [sweep]");
   if (a.plan.config.scenario.plant != b.plan.config.scenario.plant)
     refuse("another plant");

@@ -119,6 +119,10 @@ void StudySession::open() {
   if (same_file(out_, request_.config) || same_file(partial_, request_.config))
     throw ConfigError("--out '" + out_ + "' is the config file '" + request_.config +
                       "'");
+  if (plan_->design &&
+      (same_file(out_, plan_->design->path) || same_file(partial_, plan_->design->path)))
+    throw ConfigError("--out '" + out_ + "' is the design file '" + plan_->design->path +
+                      "'");
   const bool resume = request_.mode == StudyRequest::Mode::kResume;
   const bool exists = file_exists(out_), interrupted = file_exists(partial_);
   if (request_.mode == StudyRequest::Mode::kCreate) {

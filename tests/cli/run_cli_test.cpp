@@ -10,6 +10,7 @@
 
 #include "io/h5.hpp"
 #include "support/h5_digest.hpp"
+#include "support/replay.hpp"
 #include "support/run_command.hpp"
 
 namespace quadmc {
@@ -95,20 +96,8 @@ TEST(RunCli, SimulateSampleReplaysRunExactly) {
                         std::to_string(i) + " --out r.h5 -q",
                     d.path);
     ASSERT_EQ(r.code, 0) << r.err;
-    h5::File rf = h5::File::open(d.file("r.h5"), false);
-    h5::File sf = h5::File::open(d.file("s.h5"), false);
-    const H5::Group rm = rf.root().openGroup("metrics");
-    const H5::Group sm = sf.root().openGroup("variants/rteel+sbs/metrics");
-    int compared = 0;
-    for (const auto& m : h5::members(rm)) {
-      std::vector<hsize_t> dims;
-      const auto col = h5::read_doubles(sm, m, &dims);
-      const auto one = h5::read_doubles(rm, m);
-      const std::size_t w = dims.size() == 2 ? dims[1] : 1;
-      ASSERT_EQ(one.size(), w) << m;
-      EXPECT_EQ(std::memcmp(one.data(), col.data() + i * w, w * sizeof(double)), 0) << m;
-      ++compared;
-    }
+    const int compared =
+        test::expect_replay_matches_row(d.file("r.h5"), d.file("s.h5"), "rteel+sbs", i);
     EXPECT_GT(compared, 15);
   }
   EXPECT_EQ(run_command(exe() + " simulate " + smoke() +

@@ -239,14 +239,23 @@ int full_loop_failures(const std::vector<Eigen::Matrix3d>& starts) {
   return failed;
 }
 
+// Under AddressSanitizer (10-30x slower) the two large-angle property tests run the same
+// code on fewer starts (3 min of the sanitizer suite otherwise); the Release suite runs
+// them in full and asserts the counts the README quotes.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kStarts = 25;
+#else
+constexpr int kStarts = 500;
+#endif
+
 TEST(Lee, AlmostGlobal500RandomInitialAttitudesBelow179DegreesAllConverge) {
   // The attitude loop (constant Rd): the paper's almost-global result. All 500 converge.
   int converged = 0;
-  for (const Eigen::Matrix3d& R0 : random_attitudes(500, 179.0, 42)) {
+  for (const Eigen::Matrix3d& R0 : random_attitudes(kStarts, 179.0, 42)) {
     const AttitudeRun r = run_attitude_loop(R0, 10.0);
     converged += r.psi_end < 1e-6 * std::max(r.psi0, 1e-12) || r.psi0 < 1e-12;
   }
-  EXPECT_EQ(converged, 500);
+  EXPECT_EQ(converged, kStarts);
 }
 
 TEST(Lee, FullLoopConvergesFromAttitudeErrorsBelow90DegreesNotAlwaysFromLarger) {
@@ -256,6 +265,10 @@ TEST(Lee, FullLoopConvergesFromAttitudeErrorsBelow90DegreesNotAlwaysFromLarger) 
   // loop's large horizontal demand swings b3d close to b1d = e1, where b2d = b3d x b1d /
   // |b3d x b1d| is nearly singular and the exact desired rate Wd explodes (README,
   // "Baselines"). The count is a finding, asserted so that the README stays true.
+  if (kStarts < 500) {
+    EXPECT_EQ(full_loop_failures(random_attitudes(kStarts, 90.0, 7)), 0);
+    return;
+  }
   EXPECT_EQ(full_loop_failures(random_attitudes(200, 90.0, 7)), 0);
   EXPECT_EQ(full_loop_failures(random_attitudes(500, 179.0, 42)), 2);
 }

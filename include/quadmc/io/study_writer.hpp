@@ -2,7 +2,8 @@
 /// @file
 /// HDF5 file of a `quadmc run` study (contract: docs/design.md, "File layout"):
 ///   /                               provenance + seed, sampler, n_samples, throughput,
-///                                   plant, study_name, variants, reference, complete
+///                                   plant, study_name, variants, reference, complete,
+///                                   design_sha1 (with a `[sample] design` file)
 ///   /samples/index, /samples/seed   uint64 (N)
 ///   /samples/<parameter>            float64 (N), every sampled parameter by config name
 ///   /variants/<v>/status            uint8 (N), 255 = not run (yet)
@@ -53,8 +54,8 @@ class StudyWriter {
                             const SampleGenerator& gen, const Provenance& prov,
                             const Shard& shard = Shard{});
   /// Opens `path` to finish an interrupted study: checks that it was written by the same
-  /// resolved config (throws ConfigError naming the difference otherwise) and loads the
-  /// results done so far into `results`.
+  /// resolved config and design file contents (throws ConfigError naming the difference
+  /// or the design otherwise) and loads the results done so far into `results`.
   static StudyWriter resume(const std::string& path, const StudyPlan& plan,
                             StudyResults& results, const Shard& shard = Shard{});
 

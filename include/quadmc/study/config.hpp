@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "quadmc/sim/scenario.hpp"
+#include "quadmc/study/design.hpp"
 #include "quadmc/study/parameters.hpp"
 
 namespace quadmc {
@@ -58,15 +59,21 @@ struct Config {
   StudySettings study;       ///< study settings (defaults if no [study] section)
   bool has_variants{false};  ///< study.variants was given
   std::vector<SampleEntry> samples;
+  /// `[sample] design = FILE.csv`: an external design (docs/design.md, "Study
+  /// configuration"); read by make_plan(), which also sets study.samples to its row count
+  /// unless `samples_given`.
+  DesignSource design;
+  /// study.samples was given (file, --set or --samples), not defaulted.
+  bool samples_given{false};
   std::vector<SweepEntry> sweep;
   std::string sweep_mode{"grid"};
   /// Scenario keys given explicitly (file or --set), with their origin, for warnings.
   std::vector<std::pair<ParamRef, std::string>> explicit_params;
   /// Robustness criteria, in order (file first, then --require).
   std::vector<CriteriaEntry> criteria;
-  /// Full resolved INI text: [study], every scenario key, [sample], [sweep] and, when
-  /// `with_criteria`, [criteria] (the results do not depend on it: resume and merge
-  /// compare configs without it).
+  /// Full resolved INI text: [study], every scenario key, [sample] (the design's absolute
+  /// path first), [sweep] and, when `with_criteria`, [criteria] (the results do not
+  /// depend on it: resume and merge compare configs without it).
   std::string resolved_ini(bool with_criteria = true) const;
 };
 

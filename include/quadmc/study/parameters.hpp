@@ -62,6 +62,9 @@ struct ParamDef {
 /// All scenario keys in application order (vehicle.preset first).
 const std::vector<ParamDef>& scenario_params();
 
+/// The default value of a key as `quadmc list` prints it ("1, 2, 3" for a vector).
+std::string default_text(const ParamDef& d);
+
 /// A resolved reference to a key or one element of it.
 struct ParamRef {
   const ParamDef* def{nullptr};

@@ -1,16 +1,19 @@
 #pragma once
 /// @file
 /// A study plan: the resolved config, the parsed variants, the sampled parameters with
-/// their distributions, and the sampler. Sample i's scenario is a pure function of
-/// (config, seed, i, sampler): independent of threads, shards and scheduling.
+/// their distributions or design columns, and the sampler. Sample i's scenario is a pure
+/// function of (config, seed, i, sampler, design file): independent of threads, shards
+/// and scheduling.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "quadmc/sim/scenario.hpp"
 #include "quadmc/sim/variant.hpp"
 #include "quadmc/study/config.hpp"
+#include "quadmc/study/design.hpp"
 #include "quadmc/study/distribution.hpp"
 #include "quadmc/study/sampler.hpp"
 #include "quadmc/study/sweep.hpp"
@@ -22,15 +25,23 @@ struct SampledParam {
   ParamRef ref;       ///< the key
   int element{0};     ///< element of a vector key (0 for scalars)
   std::string name;   ///< dataset name under /samples, e.g. "vehicle.mass"
-  Distribution dist;  ///< its distribution
+  Distribution dist;  ///< its distribution (unused for a design column)
+  /// Column of StudyPlan::design whose row i is this dimension's value of sample i;
+  /// -1: drawn from `dist` by the sampler.
+  int design_column{-1};
+  bool from_design() const { return design_column >= 0; }
 };
 
 /// Everything needed to generate and run the samples of a study.
 struct StudyPlan {
-  Config config;                     ///< resolved configuration (nominal scenario)
-  std::vector<Variant> variants;     ///< in config order
-  std::size_t reference{0};          ///< index of the reference variant
-  std::vector<SampledParam> params;  ///< sampled dimensions, in config order
+  Config config;                  ///< resolved configuration (nominal scenario)
+  std::vector<Variant> variants;  ///< in config order
+  std::size_t reference{0};       ///< index of the reference variant
+  /// Sampled dimensions: the [sample] distributions in config order (the sampler's
+  /// dimensions, drawn_dims() of them), then the design columns in header order.
+  std::vector<SampledParam> params;
+  /// The `[sample] design` file, when the config names one and make_plan() read it.
+  std::optional<Design> design;
   SamplerKind sampler_kind{SamplerKind::kRandom};
   std::uint64_t n_samples{0};
   std::uint64_t seed{1};
@@ -39,12 +50,33 @@ struct StudyPlan {
   std::vector<std::string> warnings;
   /// Number of sweep points P (1 without a sweep); results have P x N rows.
   std::uint64_t n_points() const { return sweep.size(); }
+  /// Number of dimensions the sampler draws (the params before the design columns).
+  std::size_t drawn_dims() const;
+};
+
+/// What make_plan() does with the config's `[sample] design` file.
+enum class DesignUse {
+  kRead,  ///< read it: the plan generates samples (run, simulate, merge, margin)
+  /// leave it unread: the plan only reads the result rows of a file the study wrote
+  /// (summarize, diff), so the design file need not exist any more; it has no design
+  /// columns and must not be given to a SampleGenerator.
+  kSkip,
 };
 
 /// Builds the plan; throws ConfigError for unknown variants, a bad reference, a bad
 /// distribution (message names the key), a parameter sampled twice, a swept parameter
-/// sampled with a non-scale distribution, or an invalid sweep point.
-StudyPlan make_plan(const Config& cfg);
+/// sampled with a non-scale distribution, or an invalid sweep point. With a design
+/// (docs/design.md, "Study configuration"): its file problems (read_design()), a column
+/// also sampled by a distribution or swept, and study.samples above its row count; an
+/// unset study.samples becomes the row count, a smaller one takes the first rows.
+StudyPlan make_plan(const Config& cfg, DesignUse design = DesignUse::kRead);
+
+/// Checks a result file's `design_sha1` (`stored_sha1`, "" when it has none) against
+/// the design the plan read (nothing to check without one): throws ConfigError naming
+/// the design file and both hashes when they differ. `what` names the result file in
+/// the message (resume and merge refuse a design that changed since).
+void check_design_hash(const StudyPlan& plan, const std::string& stored_sha1,
+                       const std::string& what);
 
 /// The scenario `base` with the swept values of point p applied (p < sweep.size()).
 Scenario apply_sweep_point(const Scenario& base, const SweepPlan& sweep, std::uint64_t p);
@@ -56,9 +88,12 @@ bool sweep_touches(const SweepAxis& ax, const SampledParam& sp);
 /// Generates sample values of a plan. Holds the sampler (O(N dims) for lhs/sobol).
 class SampleGenerator {
  public:
+  /// Builds the sampler of the plan's drawn dimensions. Throws std::logic_error for a
+  /// plan whose config names a design that make_plan() did not read (DesignUse::kSkip).
   explicit SampleGenerator(const StudyPlan& plan);
   /// Sampled values of sample i at sweep point p (one per plan.params entry; a scale_*
-  /// distribution on a swept parameter multiplies that point's value). Thread safe.
+  /// distribution on a swept parameter multiplies that point's value; a design column
+  /// is its row i). Thread safe.
   std::vector<double> values(std::uint64_t i, std::uint64_t p = 0) const;
   /// The same values written to out[0 .. plan.params.size()), without heap allocation
   /// once this thread has been used. Thread safe.
@@ -80,6 +115,7 @@ class SampleGenerator {
 
  private:
   const StudyPlan* plan_;
+  std::size_t drawn_;  ///< plan_->drawn_dims()
   Sampler sampler_;
   std::vector<Scenario> points_;  ///< point_scenario(p) of the first kCachedPoints points
   std::vector<double> nominal_;   ///< their nominal value of each sampled dimension

@@ -2,7 +2,8 @@
 /// @file
 /// `quadmc merge` as a library: combines the shard files of one study (`run --shard
 /// k/n`) into the study file a single run would have written. Checks that every part
-/// comes from the same resolved config, seed and quadmc version, is complete, and that
+/// comes from the same resolved config, seed and quadmc version (and, with a `[sample]
+/// design`, from the design file as it is now: design_sha1), is complete, and that
 /// the shards cover every sample exactly once (naming any missing or duplicated shard),
 /// then recomputes summaries and paired comparisons and copies the traces.
 

@@ -56,6 +56,7 @@ class SimulationCase {
   Config config_;
   Variant variant_;
   Scenario scenario_;
+  std::string design_sha1_;  ///< of the design a replayed sample came from ("": none)
   SimulationResult result_;
   Trace trace_;
   double wall_s_{0.0};

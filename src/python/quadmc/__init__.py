@@ -1,0 +1,339 @@
+"""quadmc from Python: Monte Carlo robustness studies of quadrotor trajectory-tracking
+controllers (docs/design.md, "Python module").
+
+The functions drive the same C++ library as the ``quadmc`` command line (nothing of the
+engine is re-implemented here), so results are bit-identical to the CLI's::
+
+    import quadmc
+    sim = quadmc.simulate("experiments/default.ini", variant="rteel+asbs2")
+    study = quadmc.run("experiments/ci_smoke.ini", samples=20, out="/tmp/smoke.h5")
+    df = study.samples()          # tidy: one row per (variant, point, sample)
+
+Errors raise ``quadmc.ConfigError`` (a ValueError; the CLI's exit 2) or
+``quadmc.OutputError`` (an OSError; exit 3) with the CLI's message.
+"""
+
+import math
+import sys
+import warnings
+from numbers import Real
+
+from . import _quadmc
+from ._quadmc import ConfigError, OutputError
+
+__version__ = _quadmc.__version__
+__all__ = [
+    "ConfigError",
+    "OutputError",
+    "Simulation",
+    "Study",
+    "keys",
+    "open",
+    "run",
+    "simulate",
+    "variants",
+]
+
+
+def variants(plant=None):
+    """Controller variants: a dict plant -> list of names, or the list of one plant."""
+    v = _quadmc.variants()
+    if plant is None:
+        return v
+    if plant not in v:
+        raise ConfigError(f"plant '{plant}' is not one of {', '.join(v)}")
+    return v[plant]
+
+
+def keys():
+    """Every config key ``quadmc list`` prints: a list of dicts with key, default, unit,
+    doc and choices (the [study] and sweep.mode settings first)."""
+    return _quadmc.keys()
+
+
+def _value_text(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, Real) and not isinstance(v, int):
+        return repr(float(v))  # shortest text that reads back to the same double
+    if isinstance(v, (list, tuple)):
+        return ", ".join(_value_text(x) for x in v)
+    return str(v)
+
+
+def _sets(set):
+    """`set` as a dict {key: value} or a list of 'key=value' strings -> list of strings."""
+    if set is None:
+        return []
+    if isinstance(set, dict):
+        return [f"{k}={_value_text(v)}" for k, v in set.items()]
+    if isinstance(set, str):
+        return [set]
+    return [str(s) for s in set]
+
+
+def _call(name, **kwargs):
+    parts = [f"{k}={v!r}" for k, v in kwargs.items() if v is not None]
+    return f"python: quadmc.{name}({', '.join(parts)})"
+
+
+class Simulation:
+    """One closed-loop simulation: ``status``, ``message``, ``metrics`` (dict of floats),
+    ``trace`` (dict of numpy arrays: rows x width, 1-D for one value per row; ``t`` is the
+    time in s), ``units`` (per trace column), ``variant``, ``plant``, ``steps``,
+    ``simulated_s``, ``fail_time_s``, ``final_error``, ``wall_time_s``, ``config`` (the
+    resolved INI text)."""
+
+    def __init__(self, d):
+        self.__dict__.update(d)
+
+    @property
+    def ok(self):
+        return self.status == "ok"
+
+    def __repr__(self):
+        m = self.metrics
+        return (
+            f"<quadmc.Simulation {self.variant} on {self.plant}: {self.status}"
+            f"{' (' + self.message + ')' if self.message else ''}, "
+            f"pos_rms {m.get('pos_rms', math.nan):.4g}, {self.steps} steps>"
+        )
+
+
+def simulate(config=None, variant=None, set=None, sample=None, point=None, out=None):
+    """One simulation with its full trace, as ``quadmc simulate``.
+
+    config: INI path (None: the built-in defaults); variant: e.g. "rteel+asbs2" (None: the
+    study's first variant, else the plant's default); set: overrides {key: value} or
+    ["key=value", ...]; sample (and point): replay sample i of the study exactly;
+    out: also write the HDF5 file the CLI writes.
+    """
+    d = _quadmc.simulate(
+        config or "",
+        variant or "",
+        _sets(set),
+        sample,
+        point,
+        out or "",
+        _call("simulate", config=config, variant=variant, set=set, sample=sample,
+              point=point, out=out),
+    )
+    return Simulation(d)
+
+
+def _progress_printer(stream=None):
+    import time
+
+    t0 = time.monotonic()
+
+    def show(done, total):
+        if total == 0:  # before the first block
+            return
+        s = stream or sys.stderr
+        el = time.monotonic() - t0
+        rate = done / el if el > 0 else 0.0
+        eta = (total - done) / rate if rate > 0 else 0.0
+        s.write(f"\r  {done}/{total} simulations  {rate:.1f}/s  ETA {eta:.0f} s   ")
+        if done >= total:
+            s.write("\n")
+        s.flush()
+
+    return show
+
+
+def run(study, samples=None, threads=None, out=None, set=None, progress=True, seed=None,
+        resume=False, force=False, require=None):
+    """Runs a study as ``quadmc run`` and returns it opened (a :class:`Study`).
+
+    study: STUDY.ini; samples, seed: override study.samples / study.seed; threads: OpenMP
+    threads (None: all cores); out: the HDF5 file (None: results/<study.name>.h5);
+    set: overrides; progress: True (a line on stderr), False, or a callable
+    progress(done, total); resume / force: as --resume / --force; require: criteria
+    'VARIANT: EXPR' (a string or a list), evaluated when the study is complete.
+
+    The GIL is released while simulating. Ctrl-C (KeyboardInterrupt) stops after the
+    simulations in flight; their rows are written, the file FILE.partial stays resumable
+    (run again with resume=True) and the KeyboardInterrupt is re-raised.
+    Simulations with an internal error (status error) give a RuntimeWarning, as the CLI's
+    exit 4 does; failed criteria are in ``Study.criteria``.
+    """
+    if resume and force:
+        raise ConfigError("--resume and --force exclude each other")
+    if threads is not None and not (1 <= int(threads) <= 1024):
+        raise ConfigError(f"--threads {threads} must be in [1, 1024]")
+    if progress is True:
+        progress = _progress_printer() if sys.stderr is not None else None
+    elif progress is False:
+        progress = None
+    if isinstance(require, str):
+        require = [require]
+
+    def warn(text):
+        warnings.warn(f"quadmc run: warning: {text}", UserWarning, stacklevel=3)
+
+    report = _quadmc.run(
+        study,
+        _sets(set),
+        samples,
+        None if seed is None else str(seed),
+        0 if threads is None else int(threads),
+        out or "",
+        "resume" if resume else "force" if force else "create",
+        list(require or []),
+        progress,
+        warn,
+        _call("run", study=study, samples=samples, threads=threads, out=out, set=set,
+              seed=seed, resume=resume or None, force=force or None, require=require),
+    )
+    if report["errors"]:
+        warnings.warn(
+            f"quadmc run: {report['errors']} simulations raised an internal error (status "
+            f"error); see /variants/<v>/failures/message in '{report['out']}'",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    s = open(report["out"])
+    s.criteria = report["criteria"]
+    s.report = report
+    return s
+
+
+def open(path):  # noqa: A001 (the module's verb, as in h5py.File / xarray.open_dataset)
+    """Opens a ``quadmc run`` file (complete, or an interrupted FILE.partial)."""
+    return Study(path)
+
+
+class Study:
+    """A study file: ``path``, ``config`` (resolved INI text), ``provenance`` (root
+    attributes), ``complete``, ``variants``, ``reference``, ``plant``, ``n_samples``,
+    ``n_points``; tables as pandas DataFrames: :meth:`samples`, :meth:`summary`,
+    :meth:`comparison`, :meth:`failures`."""
+
+    def __init__(self, path):
+        import h5py
+
+        self.path = str(path)
+        self._table = _quadmc.read_table(self.path)  # checks the file and its lock
+        with h5py.File(self.path, "r") as f:
+            attrs = {k: _plain(v) for k, v in f.attrs.items()}
+        self.config = attrs.pop("config", "")
+        self.provenance = attrs
+        self.complete = bool(attrs.get("complete", 0) == 1)
+        self.variants = [v for v in str(attrs.get("variants", "")).split(",") if v]
+        self.reference = attrs.get("reference", "")
+        self.plant = attrs.get("plant", "")
+        self.n_samples = int(attrs.get("n_samples", 0))
+        self.n_points = int(attrs.get("n_points", 1))
+        self.criteria = []
+        self.report = None
+
+    def __repr__(self):
+        state = "complete" if self.complete else "incomplete"
+        return (
+            f"<quadmc.Study '{self.path}': {self.plant}, {len(self.variants)} variants x "
+            f"{self.n_samples} samples x {self.n_points} points, {state}>"
+        )
+
+    def samples(self):
+        """The tidy long table (as ``quadmc export``): one row per (variant, point,
+        sample) that ran; columns variant, point, the swept keys, sample, every sampled
+        parameter, every metric, status, message. ``df.attrs['units']`` maps columns to
+        units."""
+        import pandas as pd
+
+        cols = {}
+        units = {}
+        for c in self._table["columns"]:
+            v = c["values"]
+            if c["kind"] == "text":
+                v = pd.Categorical(v) if c["name"] in ("variant", "status") else v
+            cols[c["name"]] = v
+            units[c["name"]] = c["unit"]
+        df = pd.DataFrame(cols)
+        df.attrs["units"] = units
+        return df
+
+    def _groups(self):
+        import h5py
+
+        return h5py.File(self.path, "r")
+
+    def summary(self):
+        """Per (variant, point, metric): statistics over the successful samples, as
+        stored in /variants/<v>/summary (n_ok, mean, std, min, p05 ... max, mean CI)."""
+        import pandas as pd
+
+        self._require_complete("summary")
+        rows = []
+        with self._groups() as f:
+            for v in self.variants:
+                rec = f[f"variants/{v}/summary"][()]
+                for r in rec:
+                    d = {"variant": v}
+                    for name in rec.dtype.names:
+                        d[name] = _plain(r[name])
+                    rows.append(d)
+        return pd.DataFrame(rows)
+
+    def comparison(self):
+        """Per (variant, point, metric): the paired comparison with the reference variant
+        on samples where both succeeded (n, median_diff and its bootstrap CI, win_rate,
+        wilcoxon_p), as stored in /comparison/<v>/<metric>."""
+        import pandas as pd
+
+        self._require_complete("comparison")
+        rows = []
+        with self._groups() as f:
+            if "comparison" in f:
+                for v in self.variants:
+                    if v not in f["comparison"]:
+                        continue
+                    for m, ds in f["comparison"][v].items():
+                        data = ds[()]
+                        data = data.reshape(-1)
+                        for p, r in enumerate(data):
+                            d = {"variant": v, "reference": self.reference, "point": p,
+                                 "metric": m}
+                            for name in data.dtype.names:
+                                d[name] = _plain(r[name])
+                            rows.append(d)
+        return pd.DataFrame(rows)
+
+    def failures(self):
+        """Per (variant, point): samples run, failure rate with its Wilson 95 % interval
+        and the count of each status."""
+        import pandas as pd
+
+        self._require_complete("failures")
+        rows = []
+        with self._groups() as f:
+            for v in self.variants:
+                g = f[f"variants/{v}/failures"]
+                n_run = g["n_run"][()].reshape(-1)
+                counts = g["counts"][()].reshape(len(n_run), -1)
+                names = ["ok", "diverged", "overturned", "singular", "nonfinite", "error",
+                         "not_run"]
+                for p in range(len(n_run)):
+                    d = {"variant": v, "point": p, "n_run": int(n_run[p])}
+                    for k in ("failure_rate", "failure_ci_lo", "failure_ci_hi"):
+                        d[k] = float(g[k][()].reshape(-1)[p])
+                    for k, name in enumerate(names):
+                        d["count_" + name] = int(counts[p][k])
+                    rows.append(d)
+        return pd.DataFrame(rows)
+
+    def _require_complete(self, what):
+        if not self.complete:
+            raise ConfigError(
+                f"'{self.path}' is an incomplete study (interrupted or still running): "
+                f"no {what} yet; finish it with quadmc.run(STUDY.ini, out=..., resume=True)"
+            )
+
+
+def _plain(v):
+    """numpy scalars and bytes from h5py as plain Python values."""
+    if isinstance(v, bytes):
+        return v.decode()
+    if hasattr(v, "item") and getattr(v, "shape", None) == ():
+        return v.item()
+    return v
