@@ -57,23 +57,18 @@ file(GLOB_RECURSE QUADMC_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/io/*.cpp
      ${CMAKE_SOURCE_DIR}/src/workflow/*.cpp)
 
-# The core library; quadmc_configure_core() gives a second copy (the Python module's,
-# position-independent) the same settings.
-function(quadmc_configure_core target)
-  target_include_directories(${target} PUBLIC
-    ${CMAKE_SOURCE_DIR}/include
-    ${CMAKE_BINARY_DIR}/generated)
-  # Internal headers of the library (src/: HDF5 wrapper, closed-loop skeleton, plants,
-  # controllers) are included as "io/h5.hpp", "sim/closed_loop.hpp", ...
-  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_include_directories(${target} SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-  target_compile_definitions(${target} PUBLIC ${HDF5_DEFINITIONS})
-  target_link_libraries(${target} PUBLIC
-    Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost
-    Boost::program_options OpenMP::OpenMP_CXX)
-endfunction()
 add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES})
-quadmc_configure_core(quadmc_core)
+target_include_directories(quadmc_core PUBLIC
+  ${CMAKE_SOURCE_DIR}/include
+  ${CMAKE_BINARY_DIR}/generated)
+# Internal headers of the library (src/: HDF5 wrapper, closed-loop skeleton, plants,
+# controllers) are included as "io/h5.hpp", "sim/closed_loop.hpp", ...
+target_include_directories(quadmc_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
+target_link_libraries(quadmc_core PUBLIC
+  Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
+  OpenMP::OpenMP_CXX)
 
 file(GLOB QUADMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(quadmc ${QUADMC_CLI_SOURCES})
@@ -118,17 +113,15 @@ if(NOT QUADMC_PYTHON STREQUAL "OFF" AND NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
   endif()
   if(pybind11_FOUND)
     set(QUADMC_HAVE_PYTHON ON)
-    # The module links a position-independent copy of the core into its shared object;
-    # the CLI keeps the PIE build, 3-6 % faster per closed-loop step on this machine
-    # (quadmc_bench, Hover10s and ClosedLoopStep). -fno-semantic-interposition keeps what
-    # inlining -fPIC would forbid (no symbol of the core is meant to be interposed).
-    add_library(quadmc_core_pic STATIC ${QUADMC_CORE_SOURCES})
-    quadmc_configure_core(quadmc_core_pic)
-    set_target_properties(quadmc_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
-    target_compile_options(quadmc_core_pic PRIVATE -fno-semantic-interposition)
+    # The module links the core into its shared object: the core is compiled
+    # position-independent (-fno-semantic-interposition keeps the inlining -fPIC would
+    # forbid). Measured with farm-bench, 8 paired runs of bench64 on one thread: PIC / PIE
+    # CLI = 1.001 (median wall and CPU), so the CLI uses the same library.
+    set_target_properties(quadmc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(quadmc_core PRIVATE -fno-semantic-interposition)
     set(QUADMC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
     pybind11_add_module(_quadmc ${CMAKE_SOURCE_DIR}/src/python/module.cpp)
-    target_link_libraries(_quadmc PRIVATE quadmc_core_pic)
+    target_link_libraries(_quadmc PRIVATE quadmc_core)
     target_include_directories(_quadmc PRIVATE ${CMAKE_SOURCE_DIR}/src)
     set_target_properties(_quadmc PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                              ${QUADMC_PYTHON_DIR}/quadmc)

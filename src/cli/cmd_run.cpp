@@ -135,6 +135,8 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
 int report_run(const StudyReport& report, bool stopped, int argc0, char** argv0,
                bool out_given) {
   std::printf("%s\n", report.brief().c_str());
+  if (report.invalid > 0)
+    std::fprintf(stderr, "quadmc run: warning: %s\n", report.invalid_warning().c_str());
   if (!report.complete) {
     std::fprintf(stderr,
                  "quadmc run: interrupted; %llu simulations not run yet. Results so far "

@@ -142,17 +142,21 @@ void print_sweep_matrices(const StudyFileSummary& s,
 }
 
 // The per-variant status table and, per metric, the summary and paired comparison.
-void print_tables(const StudyFileSummary& s, const std::vector<std::string>& cols) {
+void print_tables(const StudyFileSummary& s, const std::vector<std::string>& cols,
+                  double min_effect) {
   const std::uint64_t P = s.n_points;
   const bool sweep = !s.sweep_names.empty();
   const int lw = label_width(s);
-  std::printf("%-14s %-*s %6s %6s %8s %10s %8s %9s %6s  %-22s\n", "variant", lw,
+  // The invalid column only when there are invalid cases (the usual table unchanged).
+  const bool invalid = !s.invalid.empty();
+  std::printf("%-14s %-*s %6s %6s %8s %10s %8s %9s %6s%s  %-22s\n", "variant", lw,
               sweep ? "point" : "", "runs", "ok", "diverged", "overturned", "singular",
-              "nonfinite", "error", "failure rate [95% CI]");
+              "nonfinite", "error", invalid ? " invalid" : "",
+              invalid ? "failure rate of valid cases" : "failure rate [95% CI]");
   for (std::size_t k = 0; k < s.variants.size(); ++k) {
     for (std::uint64_t p = 0; p < P; ++p) {
       const FailureStats& f = s.v[k].failures[p];
-      std::printf("%-14s %-*s %6llu %6llu %8llu %10llu %8llu %9llu %6llu  %s\n",
+      std::printf("%-14s %-*s %6llu %6llu %8llu %10llu %8llu %9llu %6llu",
                   s.variants[k].c_str(), lw, s.point_label(p).c_str(),
                   static_cast<unsigned long long>(f.n_run),
                   static_cast<unsigned long long>(f.counts[0]),
@@ -160,35 +164,71 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
                   static_cast<unsigned long long>(f.counts[2]),
                   static_cast<unsigned long long>(f.counts[3]),
                   static_cast<unsigned long long>(f.counts[4]),
-                  static_cast<unsigned long long>(f.counts[5]), rate_ci(f).c_str());
+                  static_cast<unsigned long long>(f.counts[5]));
+      if (invalid) std::printf(" %7llu", static_cast<unsigned long long>(f.n_invalid()));
+      std::printf("  %s\n", rate_ci(f).c_str());
     }
+  }
+  if (invalid) {
+    std::printf(
+        "\n%zu invalid sampled cases (status invalid: a physically impossible case, not "
+        "simulated; excluded from failure rates and comparisons):\n",
+        s.invalid.size());
+    for (std::size_t k = 0; k < s.invalid.size() && k < 10; ++k) {
+      const auto& c = s.invalid[k];
+      std::printf("  sample %llu%s: %s\n", static_cast<unsigned long long>(c.sample),
+                  sweep ? (" at " + s.point_label(c.point)).c_str() : "",
+                  c.message.c_str());
+    }
+    if (s.invalid.size() > 10)
+      std::printf("  ... (%zu more: /variants/<v>/failures in the file)\n",
+                  s.invalid.size() - 10);
   }
   for (const auto& c : cols) {
     std::printf("\n%s (successful samples; difference = variant - %s, paired)\n",
                 c.c_str(), s.reference.c_str());
-    std::printf("%-14s %-*s %6s %11s %11s %11s   %-32s %6s %9s\n", "variant", lw,
+    // Holm's adjustment over the comparisons of this table (every variant and point).
+    std::vector<double> raw;
+    for (std::size_t k = 0; k < s.variants.size(); ++k)
+      for (std::uint64_t p = 0; p < P; ++p) {
+        const PairedComparison* pc = find_cmp(s.v[k], p, c);
+        raw.push_back(pc ? pc->wilcoxon_p : NAN);
+      }
+    const std::vector<double> holm = holm_adjust(raw);
+    std::printf("%-14s %-*s %6s %11s %11s %11s   %-32s %6s %9s %8s\n", "variant", lw,
                 sweep ? "point" : "", "n_ok", "median", "p95", "mean",
-                "median difference [95% CI]", "win", "Wilcoxon p");
+                "median difference [95% CI]", "win", "Wilcoxon p", "Holm p");
     for (std::size_t k = 0; k < s.variants.size(); ++k) {
       for (std::uint64_t p = 0; p < P; ++p) {
         const auto& v = s.v[k];
         const Summary* r = find_summary(v, p, c);
         std::string diff = s.variants[k] == s.reference ? "(reference)" : "-";
-        std::string win, pv;
+        std::string win, pv, hv;
         if (const PairedComparison* pc = find_cmp(v, p, c)) {
           diff =
               fmt(pc->median_diff) + " [" + fmt(pc->ci_lo) + ", " + fmt(pc->ci_hi) + "]";
           win = fmt(pc->win_rate, "%.2f");
           pv = fmt(pc->wilcoxon_p, "%.2g");
+          hv = fmt(holm[k * P + p], "%.2g");
+          if (min_effect > 0 && std::fabs(pc->median_diff) < min_effect)
+            hv += " negligible";
         }
-        std::printf("%-14s %-*s %6zu %11s %11s %11s   %-32s %6s %9s\n",
+        std::printf("%-14s %-*s %6zu %11s %11s %11s   %-32s %6s %9s %8s\n",
                     s.variants[k].c_str(), lw, s.point_label(p).c_str(), r ? r->n : 0,
                     r ? fmt(r->p50).c_str() : "-", r ? fmt(r->p95).c_str() : "-",
-                    r ? fmt(r->mean).c_str() : "-", diff.c_str(), win.c_str(),
-                    pv.c_str());
+                    r ? fmt(r->mean).c_str() : "-", diff.c_str(), win.c_str(), pv.c_str(),
+                    hv.c_str());
       }
     }
   }
+  if (!cols.empty() && s.variants.size() > 2)
+    std::printf(
+        "\nHolm p: Wilcoxon p adjusted over the comparisons of each table "
+        "(family-wise error rate)%s\n",
+        min_effect > 0
+            ? ("; 'negligible': |median difference| < --min-effect " + fmt(min_effect))
+                  .c_str()
+            : "");
 }
 
 }  // namespace
@@ -206,7 +246,11 @@ int cmd_summarize(int argc, char** argv) {
   std::vector<std::string> metrics, requirements;
   std::string junit;
   bool csv = false;
+  double min_effect = 0.0;
   desc.add_options()("help,h", "show this help")(
+      "min-effect", po::value(&min_effect),
+      "practical threshold: a median difference smaller in magnitude is marked "
+      "negligible")(
       "metric,m", po::value(&metrics)->composing(),
       "metric to show (repeatable; default pos_rms and pos_tail_max; gain_final etc. "
       "expand to their _x/_y/_z columns)")("csv", po::bool_switch(&csv),
@@ -220,6 +264,9 @@ int cmd_summarize(int argc, char** argv) {
   if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
     return kExitOk;
   if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
+  if (!(min_effect >= 0.0) || !std::isfinite(min_effect))
+    throw CliError{kExitInvalid,
+                   "--min-effect " + fmt(min_effect) + " must be a number >= 0"};
   if (!file_exists(file)) {
     if (!file_exists(partial_path(file)))
       throw CliError{kExitInvalid, "'" + file + "' does not exist"};
@@ -252,7 +299,7 @@ int cmd_summarize(int argc, char** argv) {
     if (!s.sweep_names.empty() && !metrics.empty()) {
       print_sweep_matrices(s, cols);
     } else {
-      print_tables(s, cols);
+      print_tables(s, cols, min_effect);
     }
   }
   const FileCriteria fc = evaluate_file_criteria(file, requirements);

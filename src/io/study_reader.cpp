@@ -83,13 +83,16 @@ StudyFileSummary read_summary(const std::string& path) {
       const auto lo = h5::read_doubles(fg, "failure_ci_lo");
       const auto hi = h5::read_doubles(fg, "failure_ci_hi");
       const std::uint64_t P = s.n_points;
-      if (n_run.size() != P || counts.size() != 7 * P || rate.size() != P ||
+      // Files before status invalid have 7 counts per point (no invalid column).
+      const std::size_t K = counts.size() == 7 * P ? 7 : kStatusCount;
+      if (n_run.size() != P || counts.size() != K * P || rate.size() != P ||
           lo.size() != P || hi.size() != P)
         throw bad("the failure statistics of " + name +
                   " do not have one entry per point");
       for (std::uint64_t p = 0; p < s.n_points; ++p) {
         FailureStats fs;
-        for (std::size_t k = 0; k < 7; ++k) fs.counts[k] = counts[p * 7 + k];
+        for (std::size_t k = 0; k + 1 < K; ++k) fs.counts[k] = counts[p * K + k];
+        fs.counts[kStatusCount - 1] = counts[p * K + K - 1];  // not_run
         fs.n_run = n_run[p];
         fs.failure_rate = rate[p];
         fs.ci = {lo[p], hi[p]};
@@ -127,6 +130,22 @@ StudyFileSummary read_summary(const std::string& path) {
           for (std::size_t p = 0; p < r.size(); ++p)
             v.comparison[{p, m}] = from_record(r[p]);
         }
+      }
+      bool any_invalid = false;
+      for (const FailureStats& f : v.failures)
+        any_invalid = any_invalid || f.n_invalid() > 0;
+      if (s.v.empty() && any_invalid) {
+        const auto st = h5::read_uint8(fg, "status");
+        const auto sample = h5::read_uint64(fg, "sample");
+        const auto msg = h5::read_strings(fg, "message");
+        const auto point = h5::exists(fg, "point") ? h5::read_uint64(fg, "point")
+                                                   : std::vector<std::uint64_t>();
+        if (sample.size() != st.size() || msg.size() != st.size() ||
+            (!point.empty() && point.size() != st.size()))
+          throw bad("the failure list of " + name + " has columns of different lengths");
+        for (std::size_t k = 0; k < st.size(); ++k)
+          if (st[k] == static_cast<std::uint8_t>(Status::kInvalid))
+            s.invalid.push_back({point.empty() ? 0 : point[k], sample[k], msg[k]});
       }
       s.v.push_back(std::move(v));
     }

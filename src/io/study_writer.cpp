@@ -524,17 +524,18 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       // Failures: per-point datasets; attributes too when there is a single point.
       h5::remove_if_exists(vg, "failures");
       H5::Group fg = vg.createGroup("failures");
-      std::vector<std::uint64_t> n_run(P), counts(P * 7);
+      constexpr std::size_t K = kStatusCount;
+      std::vector<std::uint64_t> n_run(P), counts(P * K);
       std::vector<double> rate(P), lo(P), hi(P);
       for (std::uint64_t p = 0; p < P; ++p) {
         const FailureStats f = failure_stats(vr.status.data() + p * N, N);
         n_run[p] = f.n_run;
-        for (std::size_t k = 0; k < 7; ++k) counts[p * 7 + k] = f.counts[k];
+        for (std::size_t k = 0; k < K; ++k) counts[p * K + k] = f.counts[k];
         rate[p] = f.failure_rate;
         lo[p] = f.ci.lo;
         hi[p] = f.ci.hi;
         if (P == 1) {
-          for (std::size_t k = 0; k < 7; ++k)
+          for (std::size_t k = 0; k < K; ++k)
             h5::set_attr(fg, std::string("count_") + status_name(kAllStatuses[k]),
                          f.counts[k]);
           h5::set_attr(fg, "n_run", f.n_run);
@@ -545,12 +546,13 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       }
       h5::write_uint64(fg, "n_run", n_run);
       H5::DataSet cd =
-          h5::create_filled_nd(fg, "counts", H5::PredType::NATIVE_UINT64, {P, 7}, nullptr,
-                               {std::min<hsize_t>(P, 1024), 7});
-      h5::write_slab(cd, H5::PredType::NATIVE_UINT64, {0, 0}, {P, 7}, counts.data());
-      h5::set_attr(
-          cd, "columns",
-          std::string("ok,diverged,overturned,singular,nonfinite,error,not_run"));
+          h5::create_filled_nd(fg, "counts", H5::PredType::NATIVE_UINT64, {P, K}, nullptr,
+                               {std::min<hsize_t>(P, 1024), K});
+      h5::write_slab(cd, H5::PredType::NATIVE_UINT64, {0, 0}, {P, K}, counts.data());
+      std::string columns;
+      for (Status s : kAllStatuses)
+        columns += (columns.empty() ? "" : ",") + std::string(status_name(s));
+      h5::set_attr(cd, "columns", columns);
       h5::write_doubles(fg, "failure_rate", rate);
       h5::write_doubles(fg, "failure_ci_lo", lo);
       h5::write_doubles(fg, "failure_ci_hi", hi);
@@ -558,7 +560,7 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       std::vector<std::uint8_t> fst;
       std::vector<std::string> fm;
       for (std::uint64_t row = 0; row < P * N; ++row) {
-        // Failed samples only: not_run rows are another shard's samples.
+        // Failed and invalid samples only: not_run rows are another shard's samples.
         if (vr.status[row] == static_cast<std::uint8_t>(Status::kOk) ||
             vr.status[row] == static_cast<std::uint8_t>(Status::kNotRun))
           continue;

@@ -23,6 +23,7 @@
 #include "quadmc/study/distribution.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/study/sampler.hpp"
+#include "quadmc/study/statistics.hpp"
 #include "quadmc/study/study_summary.hpp"
 #include "quadmc/workflow/errors.hpp"
 #include "quadmc/workflow/simulation_case.hpp"
@@ -115,64 +116,105 @@ py::dict run(const std::string& config, const std::vector<std::string>& sets,
   } else {
     throw ConfigError("mode '" + mode + "' must be create, resume or force");
   }
-  StudySession session(rq);
-  for (const auto& w : session.warnings()) warn(w);
-  session.open();
+  // A warning never replaces the exception being raised (warnings as errors): its own
+  // failure is reported as unraisable.
+  auto safe_warn = [&](const std::string& text) {
+    try {
+      warn(text);
+    } catch (py::error_already_set& e) {
+      e.discard_as_unraisable("quadmc.run warning");
+    }
+  };
+  // Set-up, the run and the summaries need no Python: the GIL is released for all.
+  std::optional<StudySession> session;
+  {
+    py::gil_scoped_release release;
+    session.emplace(rq);
+  }
+  for (const auto& w : session->warnings()) warn(w);
+  {
+    py::gil_scoped_release release;
+    session->open();
+  }
   std::atomic<std::uint64_t> done{0}, total{0};
-  session.set_progress([&](std::uint64_t d, std::uint64_t t) {
+  session->set_progress([&](std::uint64_t d, std::uint64_t t) {
     done = d;
     total = t;
   });
   std::atomic<bool> finished{false};
-  std::exception_ptr error;
-  PyObject *type = nullptr, *value = nullptr, *trace = nullptr;  // a pending interrupt
+  std::exception_ptr error, poll_error;
+  std::optional<py::error_already_set> pending;  // KeyboardInterrupt or the callback's
+  std::uint64_t shown = ~std::uint64_t{0};
+  // Calls the progress callback when there is news; its exception stops the run.
+  auto report_progress = [&] {
+    if (pending || progress.is_none() || total.load() == 0 || done.load() == shown)
+      return;
+    shown = done.load();
+    try {
+      progress(shown, total.load());
+    } catch (py::error_already_set& e) {
+      pending.emplace(std::move(e));
+      session->stop_flag() = true;
+    }
+  };
   {
     py::gil_scoped_release release;
     std::thread worker([&] {
       try {
-        session.run();
+        session->run();
       } catch (...) {
         error = std::current_exception();
       }
       finished = true;
     });
-    std::uint64_t shown = ~std::uint64_t{0};
-    while (!finished.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      py::gil_scoped_acquire acquire;
-      if (type == nullptr && PyErr_CheckSignals() != 0) {
-        PyErr_Fetch(&type, &value, &trace);
-        session.stop_flag() = true;
-      }
-      if (type == nullptr && !progress.is_none() && done.load() != shown) {
-        shown = done.load();
-        try {
-          progress(shown, total.load());
-        } catch (py::error_already_set& e) {  // stops the run like an interrupt
-          e.restore();
-          PyErr_Fetch(&type, &value, &trace);
-          session.stop_flag() = true;
+    try {
+      while (!finished.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        py::gil_scoped_acquire acquire;
+        if (!pending && PyErr_CheckSignals() != 0) {
+          pending.emplace();
+          session->stop_flag() = true;
         }
+        report_progress();
       }
+    } catch (...) {  // never unwind past a running worker
+      poll_error = std::current_exception();
+      session->stop_flag() = true;
     }
     worker.join();
   }
+  report_progress();  // the last block's count
   StudyReport report;
   try {
-    report = session.finish();
+    py::gil_scoped_release release;
+    report = session->finish();
   } catch (...) {
-    if (type != nullptr) PyErr_Restore(type, value, trace);
+    if (pending)
+      safe_warn("interrupted, and the results so far could not be stored (below); '" +
+                session->output() + ".partial' may be incomplete");
     throw;
   }
-  if (type != nullptr) {  // KeyboardInterrupt, or an exception of the progress callback
-    warn("interrupted; " + std::to_string(report.not_run) +
-         " simulations not run yet. Results so far are in '" + report.partial +
-         "'; finish with quadmc.run(..., resume=True) or quadmc run STUDY.ini --resume "
-         "--out " +
-         report.out);
-    PyErr_Restore(type, value, trace);
+  if (report.invalid > 0) safe_warn(report.invalid_warning());
+  if (error && (pending || poll_error)) {  // the run failed too: say so, raise the first
+    try {
+      std::rethrow_exception(error);
+    } catch (...) {
+      safe_warn("the run also failed: " + h5::current_exception_message());
+    }
+  }
+  if (pending) {
+    safe_warn(
+        report.complete
+            ? "interrupted after the last simulation: '" + report.out + "' is complete"
+            : "interrupted; " + std::to_string(report.not_run) +
+                  " simulations not run yet. Results so far are in '" + report.partial +
+                  "'; finish with quadmc.run(..., resume=True) or quadmc run "
+                  "STUDY.ini --resume --out " +
+                  report.out);
+    pending->restore();
     throw py::error_already_set();
   }
+  if (poll_error) std::rethrow_exception(poll_error);
   if (error) std::rethrow_exception(error);
   py::list criteria;
   for (const auto& c : report.criteria) {
@@ -232,6 +274,13 @@ py::dict read_table(const std::string& path) {
   d["complete"] = t.complete;
   d["not_run"] = t.not_run;
   return d;
+}
+
+// The checks of Study(path) without reading the rows: the file exists, is not being
+// written and is a run file (ConfigError otherwise).
+void check_study(const std::string& path) {
+  py::gil_scoped_release release;
+  check_readable_study(path);
 }
 
 py::dict variants() {
@@ -298,6 +347,8 @@ PYBIND11_MODULE(_quadmc, m) {
         py::arg("requirements"), py::arg("progress"), py::arg("warn"),
         py::arg("command_line"));
   m.def("read_table", &read_table, py::arg("path"));
+  m.def("check_study", &check_study, py::arg("path"));
+  m.def("holm_adjust", &holm_adjust, py::arg("p"));
   m.def("variants", &variants);
   m.def("keys", &keys);
   m.def("samplers", [] { return sampler_names(); });

@@ -16,6 +16,8 @@ const char* status_name(Status s) {
       return "nonfinite";
     case Status::kError:
       return "error";
+    case Status::kInvalid:
+      return "invalid";
     case Status::kNotRun:
       return "not_run";
   }

@@ -154,7 +154,7 @@ std::vector<CriterionResult> evaluate_criteria(
       const std::uint8_t* st = vr.status.data() + p * N;
       if (c.kind == StudyCriterion::Kind::kMargin) {
         const FailureStats f = failure_stats(st, N);
-        r.n = f.n_run;
+        r.n = f.n_valid();
         r.value = criterion_statistic(c.margin, plant, st,
                                       vr.metrics.data() + p * N * kMetricSlots, N);
         if (c.margin.stat == Criterion::Stat::kFailureRate) {
@@ -171,8 +171,8 @@ std::vector<CriterionResult> evaluate_criteria(
         std::vector<double> a, b;
         for (std::uint64_t i = 0; i < N; ++i) {
           const std::uint64_t row = p * N + i;
-          const auto not_run = static_cast<std::uint8_t>(Status::kNotRun);
-          if (vr.status[row] == not_run || other.status[row] == not_run) continue;
+          if (excluded_status(vr.status[row]) || excluded_status(other.status[row]))
+            continue;
           const bool a_ok = vr.status[row] == static_cast<std::uint8_t>(Status::kOk);
           const bool b_ok = other.status[row] == static_cast<std::uint8_t>(Status::kOk);
           if (!a_ok && !b_ok) continue;  // both failed: no information on the difference

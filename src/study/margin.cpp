@@ -101,7 +101,7 @@ double criterion_statistic(const Criterion& c, PlantKind p, const std::uint8_t* 
   const double worst = lower_is_better ? INFINITY : -INFINITY;
   std::vector<double> v;
   for (std::uint64_t i = 0; i < n; ++i) {
-    if (status[i] == static_cast<std::uint8_t>(Status::kNotRun)) continue;
+    if (excluded_status(status[i])) continue;
     const double x = metrics[i * kMetricSlots + slot];
     v.push_back(status[i] == static_cast<std::uint8_t>(Status::kOk) && !std::isnan(x)
                     ? x

@@ -25,7 +25,7 @@ SimulationResult simulate_sampled(const Scenario& sc, const Variant& v, Trace* t
     sc.validate();
   } catch (const std::invalid_argument& e) {
     SimulationResult r;
-    r.status = Status::kError;
+    r.status = Status::kInvalid;  // a physically impossible case, not a failure
     r.message = std::string("sampled scenario invalid: ") + e.what();
     r.metrics.fill(NAN);
     return r;
@@ -172,7 +172,8 @@ WorkCount count_work(const StudyPlan& plan, const SampleGenerator& gen,
         std::uint64_t steps = 0;
         if (s == static_cast<std::uint8_t>(Status::kOk)) {
           steps = static_cast<std::uint64_t>(sc.steps());
-        } else if (s != static_cast<std::uint8_t>(Status::kError)) {
+        } else if (s != static_cast<std::uint8_t>(Status::kError) &&
+                   s != static_cast<std::uint8_t>(Status::kInvalid)) {
           // A failure at t = k dt stops before step k: k steps were simulated.
           const double ft = vr.metrics[(p * N + i) * kMetricSlots + fail_slot];
           if (std::isfinite(ft) && ft > 0.0)

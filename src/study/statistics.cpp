@@ -352,4 +352,21 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return std::clamp(r, -1.0, 1.0);
 }
 
+std::vector<double> holm_adjust(const std::vector<double>& p) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!std::isnan(p[i])) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(p.size(), NAN);
+  const double m = static_cast<double>(order.size());
+  double running = 0.0;
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    running =
+        std::max(running, std::min(1.0, (m - static_cast<double>(j)) * p[order[j]]));
+    out[order[j]] = running;
+  }
+  return out;
+}
+
 }  // namespace quadmc

@@ -67,15 +67,14 @@ std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
 FailureStats failure_stats(const std::uint8_t* status, std::uint64_t n) {
   FailureStats f;
   for (std::uint64_t i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < 7; ++k) {
+    for (std::size_t k = 0; k < kStatusCount; ++k) {
       if (status[i] == static_cast<std::uint8_t>(kAllStatuses[k])) ++f.counts[k];
     }
   }
-  f.n_run = n - f.counts[6];
-  if (f.n_run > 0) {
-    const std::uint64_t failed = f.n_run - f.counts[0];
-    f.failure_rate = static_cast<double>(failed) / static_cast<double>(f.n_run);
-    f.ci = wilson_interval(failed, f.n_run);
+  f.n_run = n - f.counts[kStatusCount - 1];
+  if (f.n_valid() > 0) {
+    f.failure_rate = static_cast<double>(f.n_failed()) / static_cast<double>(f.n_valid());
+    f.ci = wilson_interval(f.n_failed(), f.n_valid());
   }
   return f;
 }

@@ -144,7 +144,7 @@ MarginEvaluation MarginSession::evaluate(const StudyPlan& one, double x) {
   e.holds = criterion_.holds(e.statistic);
   const FailureStats f = failure_stats(vr.status.data(), N);
   e.n_run = f.n_run;
-  e.n_failed = f.n_run - f.counts[0];
+  e.n_failed = f.n_failed();
   e.failure_ci = f.ci;
   return e;
 }

@@ -133,7 +133,6 @@ DiffReport diff_studies(const DiffRequest& rq) {
       resolve_metric_columns(b.plan.config.scenario.plant, rq.metrics);
   const std::uint64_t N = b.plan.n_samples, P = b.plan.n_points();
   const auto ok = static_cast<std::uint8_t>(Status::kOk);
-  const auto not_run = static_cast<std::uint8_t>(Status::kNotRun);
   for (std::size_t vb = 0; vb < b.plan.variants.size(); ++vb) {
     const std::string& name = b.plan.variants[vb].name;
     std::size_t va = a.plan.variants.size();
@@ -146,7 +145,7 @@ DiffReport diff_studies(const DiffRequest& rq) {
       std::uint64_t n = 0, worse = 0, better = 0, fail_a = 0, fail_b = 0;
       for (std::uint64_t i = 0; i < N; ++i) {
         const std::uint64_t r = p * N + i;
-        if (ra.status[r] == not_run || rb.status[r] == not_run) continue;
+        if (excluded_status(ra.status[r]) || excluded_status(rb.status[r])) continue;
         ++n;
         const bool fa = ra.status[r] != ok, fb = rb.status[r] != ok;
         fail_a += fa;

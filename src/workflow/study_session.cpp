@@ -318,7 +318,38 @@ StudyReport StudySession::finish() {
   r.not_run = complete_ ? 0 : remaining();
   for (const auto& v : results_.variants)
     for (auto s : v.status) r.errors += s == static_cast<std::uint8_t>(Status::kError);
+  // Invalid sampled cases, by the key their message names ("sampled scenario invalid:
+  // KEY = VALUE violates ...").
+  std::map<std::string, std::uint64_t> keys;
+  if (!results_.variants.empty()) {
+    const VariantResults& v0 = results_.variants.front();
+    const std::string prefix = "sampled scenario invalid: ";
+    for (std::size_t row = 0; row < v0.status.size(); ++row) {
+      if (v0.status[row] == static_cast<std::uint8_t>(Status::kNotRun)) continue;
+      ++r.cases;
+      if (v0.status[row] != static_cast<std::uint8_t>(Status::kInvalid)) continue;
+      ++r.invalid;
+      std::string m = v0.messages[row];
+      if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
+      if (r.invalid_example.empty())
+        r.invalid_example = "sample " + std::to_string(row % plan_->n_samples) + ": " + m;
+      const auto eq = m.find(" = ");
+      ++keys[eq == std::string::npos ? m.substr(0, m.find(' ')) : m.substr(0, eq)];
+    }
+  }
+  for (const auto& [k, n] : keys)
+    r.invalid_keys +=
+        (r.invalid_keys.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
   return r;
+}
+
+std::string StudyReport::invalid_warning() const {
+  if (invalid == 0) return "";
+  return std::to_string(invalid) + " of " + std::to_string(cases) +
+         " sampled cases are invalid (status invalid: not simulated, excluded from "
+         "failure rates and comparisons), violating " +
+         invalid_keys + "; first: " + invalid_example +
+         ". A truncated distribution (truncnormal, scale_truncnormal) avoids them";
 }
 
 }  // namespace quadmc

@@ -26,14 +26,18 @@ std::string unit_of(const H5::DataSet& ds) {
   return h5::has_attr(ds, "units") ? h5::get_attr_string(ds, "units") : "";
 }
 
-StudyTable read_table(const std::string& path) {
-  h5::File f = h5::File::open(path, false);
-  const H5::Group root = f.root();
+void check_run_file(const H5::Group& root, const std::string& path) {
   if (!h5::has_attr(root, "variants") || !h5::has_attr(root, "n_samples") ||
       !h5::has_attr(root, "plant") || !h5::exists(root, "variants") ||
       !h5::exists(root, "samples"))
     throw ConfigError("'" + path +
                       "' is not a quadmc run file (a margin or simulate file?)");
+}
+
+StudyTable read_table(const std::string& path) {
+  h5::File f = h5::File::open(path, false);
+  const H5::Group root = f.root();
+  check_run_file(root, path);
   auto bad = [&](const std::string& what) {
     return ConfigError("'" + path + "' is not a consistent study file: " + what);
   };
@@ -162,8 +166,12 @@ StudyTable read_table(const std::string& path) {
   return t;
 }
 
-void put_number(std::ostream& out, double v) {
-  if (std::isnan(v)) {
+void put_number(std::ostream& out, double v, bool integer) {
+  if (integer) {  // exact, never in exponent form (100000, not 1e+05)
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<std::int64_t>(v));
+    out.write(buf, r.ptr - buf);
+  } else if (std::isnan(v)) {
     out << "NaN";
   } else if (std::isinf(v)) {
     out << (v > 0 ? "Inf" : "-Inf");
@@ -187,13 +195,13 @@ void put_text(std::ostream& out, const std::string& s) {
   out << '"';
 }
 
-}  // namespace
-
-StudyTable read_study_table(const std::string& path) {
+// Runs `read` on the file `path` with the errors of read_study_table().
+template <typename F>
+auto reading(const std::string& path, F read) {
   if (!file_exists(path)) throw ConfigError("'" + path + "' does not exist");
   check_not_being_written(path);
   try {
-    return read_table(path);
+    return read();
   } catch (const ConfigError&) {
     throw;
   } catch (const std::exception& e) {
@@ -202,6 +210,20 @@ StudyTable read_study_table(const std::string& path) {
     throw ConfigError("'" + path + "' is not a readable study file: " +
                       h5::current_exception_message());
   }
+}
+
+}  // namespace
+
+StudyTable read_study_table(const std::string& path) {
+  return reading(path, [&] { return read_table(path); });
+}
+
+void check_readable_study(const std::string& path) {
+  reading(path, [&] {
+    h5::File f = h5::File::open(path, false);
+    check_run_file(f.root(), path);
+    return 0;
+  });
 }
 
 void write_csv(const StudyTable& table, std::ostream& out, const std::string& what) {
@@ -217,7 +239,7 @@ void write_csv(const StudyTable& table, std::ostream& out, const std::string& wh
       if (col.kind == TableColumn::Kind::kText) {
         put_text(out, col.text[r]);
       } else {
-        put_number(out, col.number[r]);
+        put_number(out, col.number[r], col.kind == TableColumn::Kind::kInteger);
       }
     }
     out << '\n';

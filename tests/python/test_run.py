@@ -71,6 +71,11 @@ def test_summary_comparison_and_failures_are_the_files_tables(smoke_cli):
         crow = c[(c.variant == "rteel+asbs2") & (c.metric == "pos_rms")].iloc[0]
         assert crow["median_diff"] == cmp["median_diff"] and crow["reference"] == "teel+asbs2"
         assert (c.variant == "teel+asbs2").sum() == 0  # the reference is not compared
+        # Holm over one metric's table: two comparisons, so min(1, 2 p) for the smaller
+        # and max(that, p) for the larger.
+        t = c[c.metric == "pos_rms"].sort_values("wilcoxon_p")
+        p1, p2 = t.wilcoxon_p.tolist()
+        assert t.holm_p.tolist() == [min(1.0, 2 * p1), max(min(1.0, 2 * p1), p2)]
     assert list(fl.variant) == study.variants and (fl.n_run == 12).all()
     assert "[study]" in study.config and study.provenance["seed"] == 7
 
@@ -111,7 +116,8 @@ def test_keyboard_interrupt_leaves_a_resumable_file(tmp_path):
         st = f["variants/rteel+asbs2/status"][()]
         assert 0 < (st != 255).sum() < 300  # stopped part-way, rows so far written
     part = quadmc.open(tmp_path / "int.h5.partial")
-    assert not part.complete and 0 < len(part.samples()) < 900
+    with pytest.warns(UserWarning, match="rows not run yet are left out"):
+        assert not part.complete and 0 < len(part.samples()) < 900
     with pytest.raises(quadmc.ConfigError, match="incomplete"):
         part.summary()
     study = quadmc.run(experiment("ci_smoke.ini"), resume=True, progress=False, **args)
@@ -142,6 +148,15 @@ def test_an_exception_in_the_progress_callback_stops_the_run_resumably(tmp_path)
     assert not out.exists() and (tmp_path / "cb.h5.partial").exists()
 
 
+def test_the_progress_callback_sees_a_known_total_and_the_end(tmp_path):
+    seen = []
+    quadmc.run(experiment("ci_smoke.ini"), samples=40, out=str(tmp_path / "p.h5"),
+               set={"study.traces": 0}, progress=lambda d, n: seen.append((d, n)))
+    assert seen and all(n == 120 for _, n in seen)  # never (0, 0)
+    assert seen[-1] == (120, 120)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+
+
 def test_an_existing_file_is_refused_without_force(tmp_path, smoke_cli):
     import shutil
 
@@ -163,7 +178,7 @@ def test_the_gil_is_released_while_simulating(tmp_path):
     seen = []
     done = []
     t = threading.Thread(target=lambda: done.append(quadmc.run(
-        experiment("ci_smoke.ini"), samples=150, out=str(tmp_path / "gil.h5"),
+        experiment("ci_smoke.ini"), samples=150, out=str(tmp_path / "gil.h5"), threads=1,
         set={"study.traces": 0}, progress=lambda d, n: seen.append((d, n, counter[0])))))
     t.start()
     while t.is_alive():

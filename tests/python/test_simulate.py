@@ -42,13 +42,19 @@ def test_simulate_equals_the_cli_bit_for_bit(tmp_path, args, kwargs):
     for k in trace:
         assert same_bits(sim.trace[k], trace[k]), k
         assert sim.trace[k].flags["C_CONTIGUOUS"]
-    # Every metric the file stores, bit for bit (a per-axis metric as its _x/_y/_z).
+    # Every metric the file stores, bit for bit (a per-axis metric as its _x/_y/_z), and
+    # no other.
+    names_in_file = set()
     for k, v in metrics.items():
         v = np.atleast_1d(v)
         names = [k] if v.size == 1 else [f"{k}_{a}" for a in "xyz"]
         for name, x in zip(names, v):
+            names_in_file.add(name)
             if name in sim.metrics:
                 assert same_bits(np.float64(sim.metrics[name]), np.float64(x)), name
+            else:  # a column the plant does not have (smc2: gains of x only)
+                assert np.isnan(x), name
+    assert set(sim.metrics) <= names_in_file and "pos_rms" in sim.metrics
     assert sim.steps > 0 and sim.trace["t"][0] == 0.0
     assert isinstance(sim.status, str) and sim.ok == (sim.status == "ok")
 
@@ -89,6 +95,13 @@ def test_a_bad_input_raises_config_error_with_the_cli_message(cli_args, call):
     assert isinstance(e.value, ValueError)
 
 
+def test_numpy_values_in_set_are_written_as_the_config_reads_them():
+    sim = quadmc.simulate(set={"output.trace_stride": np.int64(100), "vehicle.mass": np.float64(0.7),
+                               "scenario.duration_s": np.int32(2), "vehicle.mixer": np.bool_(False)})
+    assert sim.ok and len(sim.trace["t"]) == 21  # 2 s at 1 kHz, every 100th sample
+    assert "trace_stride = 100" in sim.config and "mass = 0.7" in sim.config
+
+
 def test_output_errors_raise_output_error():
     message, code = cli_error("simulate", "--out", "/nonexistent/dir/x.h5")
     assert code == 3
@@ -114,5 +127,6 @@ def test_variants_and_keys_mirror_quadmc_list():
     listed = {l.split()[0]: l for l in listing if l.startswith("  ") and " = " in l}
     keys = quadmc.keys()
     assert {k["key"] for k in keys} == set(listed)
-    for k in keys:  # the default printed after '=' in the listing
-        assert listed[k["key"]].split(" = ", 1)[1].strip().startswith(k["default"]), k
+    for k in keys:  # the default printed after '=' in the listing (padded to 22 columns)
+        value = listed[k["key"]].split(" = ", 1)[1]
+        assert value[:max(22, len(k["default"]))].strip() == k["default"], k

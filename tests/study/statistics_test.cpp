@@ -604,3 +604,37 @@ TEST(Statistics, QuantileNextToAnInfiniteValueIsInfinite) {
 
 }  // namespace
 }  // namespace quadmc
+
+namespace quadmc {
+namespace {
+
+// Holm's step-down adjustment, computed by hand: sorted 0.005, 0.01, 0.03, 0.04 (m = 4)
+// -> 4(0.005) = 0.02, max(0.02, 3(0.01)) = 0.03, max(0.03, 2(0.03)) = 0.06,
+// max(0.06, 1(0.04)) = 0.06; back in input order.
+TEST(Holm, HandComputedExample) {
+  const auto h = holm_adjust({0.01, 0.04, 0.03, 0.005});
+  ASSERT_EQ(h.size(), 4u);
+  EXPECT_DOUBLE_EQ(h[0], 0.03);
+  EXPECT_DOUBLE_EQ(h[1], 0.06);
+  EXPECT_DOUBLE_EQ(h[2], 0.06);
+  EXPECT_DOUBLE_EQ(h[3], 0.02);
+}
+
+TEST(Holm, NaNsAreNotCountedAndValuesAreCappedAtOne) {
+  const auto h = holm_adjust({0.2, NAN, 0.5});
+  EXPECT_DOUBLE_EQ(h[0], 0.4);  // m = 2
+  EXPECT_TRUE(std::isnan(h[1]));
+  EXPECT_DOUBLE_EQ(h[2], 0.5);
+  const auto c = holm_adjust({0.6, 0.7});
+  EXPECT_EQ(c[0], 1.0);
+  EXPECT_EQ(c[1], 1.0);
+  EXPECT_TRUE(holm_adjust({}).empty());
+  // One p value is its own adjustment; ties keep equal adjusted values.
+  EXPECT_EQ(holm_adjust({0.3})[0], 0.3);
+  const auto t = holm_adjust({0.01, 0.01});
+  EXPECT_EQ(t[0], 0.02);
+  EXPECT_EQ(t[1], 0.02);
+}
+
+}  // namespace
+}  // namespace quadmc

@@ -31,6 +31,13 @@ struct StudyFileSummary {
     std::map<std::pair<std::uint64_t, std::string>, PairedComparison> comparison;
   };
   std::vector<Variant> v;  ///< in `variants` order
+  /// Invalid sampled cases (status invalid: the same for every variant), from the first
+  /// variant's failure list: (point, sample, message), in row order.
+  struct Invalid {
+    std::uint64_t point{0}, sample{0};
+    std::string message;
+  };
+  std::vector<Invalid> invalid;
   /// "x = 1, y = 2" label of a sweep point ("" without a sweep).
   std::string point_label(std::uint64_t p) const;
 };

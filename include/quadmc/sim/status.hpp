@@ -3,6 +3,7 @@
 /// Simulation outcome codes (contract, stored as uint8 in HDF5; docs/design.md, "Closed
 /// loop").
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -16,7 +17,10 @@ enum class Status : std::uint8_t {
   kSingular = 3,    ///< controller's G(Theta) or b3d undefined
   kNonfinite = 4,   ///< NaN or Inf in the state or the command
   kError = 5,       ///< an exception inside the simulation (message kept)
-  kNotRun = 255,    ///< not simulated (yet)
+  /// The sampled case violates a physical constraint (a negative mass, ...; the message
+  /// names the key): not simulated, and excluded from failure rates and comparisons.
+  kInvalid = 6,
+  kNotRun = 255,  ///< not simulated (yet)
 };
 
 /// Lower-case name of a status (`ok`, `diverged`, ...).
@@ -24,6 +28,15 @@ const char* status_name(Status s);
 /// All statuses in code order, for tables and attributes.
 inline constexpr Status kAllStatuses[] = {
     Status::kOk,        Status::kDiverged, Status::kOverturned, Status::kSingular,
-    Status::kNonfinite, Status::kError,    Status::kNotRun};
+    Status::kNonfinite, Status::kError,    Status::kInvalid,    Status::kNotRun};
+/// Number of statuses (entries of kAllStatuses).
+inline constexpr std::size_t kStatusCount = sizeof(kAllStatuses) / sizeof(Status);
+
+/// Whether a stored status leaves the row out of failure rates, comparisons and
+/// criteria: not run (yet), or an invalid sampled case.
+inline bool excluded_status(std::uint8_t s) {
+  return s == static_cast<std::uint8_t>(Status::kNotRun) ||
+         s == static_cast<std::uint8_t>(Status::kInvalid);
+}
 
 }  // namespace quadmc

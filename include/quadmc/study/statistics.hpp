@@ -142,4 +142,10 @@ PairedComparison compare_paired(const std::vector<double>& a,
 /// Thread safety: pure, reentrant.
 double spearman(const std::vector<double>& x, const std::vector<double>& y);
 
+/// Holm's step-down adjustment of m p values (family-wise error rate): with p sorted
+/// ascending p_(1) <= ... <= p_(m), adjusted p_(i) = max_{j <= i} min(1, (m - j + 1)
+/// p_(j)), returned in the input order. NaN entries are left NaN and not counted in m.
+/// Thread safety: pure, reentrant.
+std::vector<double> holm_adjust(const std::vector<double>& p);
+
 }  // namespace quadmc

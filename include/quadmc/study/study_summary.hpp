@@ -12,6 +12,7 @@
 
 #include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/scenario.hpp"
+#include "quadmc/sim/status.hpp"
 #include "quadmc/study/statistics.hpp"
 
 namespace quadmc {
@@ -36,10 +37,17 @@ std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
 
 /// Failure statistics of one variant.
 struct FailureStats {
-  std::array<std::uint64_t, 7> counts{};  ///< by kAllStatuses order (ok ... not_run)
-  std::uint64_t n_run{0};                 ///< samples simulated (status != not_run)
-  double failure_rate{NAN};               ///< (n_run - ok) / n_run
-  Interval ci;                            ///< Wilson 95 % interval of failure_rate
+  /// By kAllStatuses order (ok ... error, invalid, not_run).
+  std::array<std::uint64_t, kStatusCount> counts{};
+  std::uint64_t n_run{0};    ///< samples run (status != not_run), invalid ones included
+  double failure_rate{NAN};  ///< failed / n_valid() (invalid cases excluded)
+  Interval ci;               ///< Wilson 95 % interval of failure_rate
+  /// Samples with status invalid.
+  std::uint64_t n_invalid() const { return counts[kStatusCount - 2]; }
+  /// Samples the failure rate counts: run and valid.
+  std::uint64_t n_valid() const { return n_run - n_invalid(); }
+  /// Valid samples that did not end ok.
+  std::uint64_t n_failed() const { return n_valid() - counts[0]; }
 };
 
 /// A summary row of one metric column.

@@ -69,8 +69,17 @@ struct StudyReport {
   Throughput throughput;     ///< this invocation, every rank
   std::uint64_t not_run{0};  ///< items left when not complete
   std::uint64_t errors{0};   ///< simulations with status error
-  int threads{1};            ///< OpenMP threads per rank
-  int ranks{1};              ///< MPI ranks (1 without a distributor)
+  /// Sampled cases with status invalid (rows of the first variant; every variant has
+  /// the same), and the rows run (valid or not) they are counted among.
+  std::uint64_t invalid{0}, cases{0};
+  /// The keys the invalid cases violate, with their counts ("vehicle.mass (12)").
+  std::string invalid_keys;
+  /// The first invalid case: "sample 3: vehicle.mass = -0.31 violates mass > 0".
+  std::string invalid_example;
+  /// "12 of 200 sampled cases are invalid ..." ("" when none), the warning of `run`.
+  std::string invalid_warning() const;
+  int threads{1};  ///< OpenMP threads per rank
+  int ranks{1};    ///< MPI ranks (1 without a distributor)
   /// The study's criteria, evaluated when it is complete (not on a shard).
   std::vector<CriterionResult> criteria;
   /// The one-line throughput summary ("quadmc run: N simulations, ... -> FILE").

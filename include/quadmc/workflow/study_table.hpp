@@ -43,11 +43,15 @@ struct StudyTable {
 /// file or is being written (message names the file).
 StudyTable read_study_table(const std::string& path);
 
-/// Writes the table as RFC 4180 CSV: one header line, numbers in the shortest form that
-/// reads back to the same double (`%.17g` fallback), NaN as `NaN`, infinities as `Inf`
-/// and
-/// `-Inf` (read as numbers by pandas and R), text quoted when it holds a comma, a quote
-/// or a line break. Throws OutputError naming `what` when the stream fails.
+/// Checks what read_study_table() checks first (the file exists, is not being written and
+/// is a run file) without reading its rows; throws ConfigError likewise.
+void check_readable_study(const std::string& path);
+
+/// Writes the table as CSV with RFC 4180 quoting (text quoted when it holds a comma, a
+/// quote or a line break; quotes doubled) and LF line ends: one header line, integer
+/// columns as integers, real ones in the shortest form that reads back to the same
+/// double (std::to_chars), NaN as `NaN`, infinities as `Inf` and `-Inf` (read as numbers
+/// by pandas and R). Throws OutputError naming `what` when the stream fails.
 void write_csv(const StudyTable& table, std::ostream& out, const std::string& what);
 
 }  // namespace quadmc

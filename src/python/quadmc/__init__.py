@@ -16,7 +16,7 @@ Errors raise ``quadmc.ConfigError`` (a ValueError; the CLI's exit 2) or
 import math
 import sys
 import warnings
-from numbers import Real
+from numbers import Integral, Real
 
 from . import _quadmc
 from ._quadmc import ConfigError, OutputError
@@ -52,9 +52,11 @@ def keys():
 
 
 def _value_text(v):
-    if isinstance(v, bool):
+    if isinstance(v, bool) or type(v).__name__ == "bool_":  # numpy.bool_ too
         return "true" if v else "false"
-    if isinstance(v, Real) and not isinstance(v, int):
+    if isinstance(v, Integral):  # int and numpy integers
+        return str(int(v))
+    if isinstance(v, Real):
         return repr(float(v))  # shortest text that reads back to the same double
     if isinstance(v, (list, tuple)):
         return ", ".join(_value_text(x) for x in v)
@@ -213,7 +215,8 @@ class Study:
         import h5py
 
         self.path = str(path)
-        self._table = _quadmc.read_table(self.path)  # checks the file and its lock
+        _quadmc.check_study(self.path)  # exists, not being written, a run file
+        self._table = None  # read by samples()
         with h5py.File(self.path, "r") as f:
             attrs = {k: _plain(v) for k, v in f.attrs.items()}
         self.config = attrs.pop("config", "")
@@ -241,6 +244,12 @@ class Study:
         units."""
         import pandas as pd
 
+        if self._table is None:
+            self._table = _quadmc.read_table(self.path)
+        if self._table["not_run"]:
+            warnings.warn(
+                f"'{self.path}' is an incomplete study: {self._table['not_run']} rows not "
+                "run yet are left out", UserWarning, stacklevel=2)
         cols = {}
         units = {}
         for c in self._table["columns"]:
@@ -278,7 +287,8 @@ class Study:
     def comparison(self):
         """Per (variant, point, metric): the paired comparison with the reference variant
         on samples where both succeeded (n, median_diff and its bootstrap CI, win_rate,
-        wilcoxon_p), as stored in /comparison/<v>/<metric>."""
+        wilcoxon_p), as stored in /comparison/<v>/<metric>, and holm_p: wilcoxon_p
+        adjusted (Holm) over the comparisons of one metric, as ``quadmc summarize``."""
         import pandas as pd
 
         self._require_complete("comparison")
@@ -297,7 +307,12 @@ class Study:
                             for name in data.dtype.names:
                                 d[name] = _plain(r[name])
                             rows.append(d)
-        return pd.DataFrame(rows)
+        df = pd.DataFrame(rows)
+        if len(df):
+            df["holm_p"] = float("nan")
+            for m, idx in df.groupby("metric").groups.items():
+                df.loc[idx, "holm_p"] = _quadmc.holm_adjust(list(df.loc[idx, "wilcoxon_p"]))
+        return df
 
     def failures(self):
         """Per (variant, point): samples run, failure rate with its Wilson 95 % interval
@@ -311,8 +326,7 @@ class Study:
                 g = f[f"variants/{v}/failures"]
                 n_run = g["n_run"][()].reshape(-1)
                 counts = g["counts"][()].reshape(len(n_run), -1)
-                names = ["ok", "diverged", "overturned", "singular", "nonfinite", "error",
-                         "not_run"]
+                names = _plain(g["counts"].attrs["columns"]).split(",")
                 for p in range(len(n_run)):
                     d = {"variant": v, "point": p, "n_run": int(n_run[p])}
                     for k in ("failure_rate", "failure_ci_lo", "failure_ci_hi"):
