@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// Variance-based (Sobol) sensitivity indices from Saltelli's sampling scheme with
+/// Jansen's estimators (docs/design.md, "Sensitivity indices"). For k parameters and N
+/// base points, the design has the matrices A and B (N x k, the first and last k
+/// coordinates of a 2k-dimensional Sobol point) and AB_i (A with column i from B), so
+/// N (k + 2) model evaluations. With f_A, f_B, f_ABi the model values on them and V the
+/// variance of f over A and B together:
+///
+///   S1_i = (V - 1/(2N) sum_j (f_B,j - f_ABi,j)^2) / V     (first order)
+///   ST_i = 1/(2N) sum_j (f_A,j - f_ABi,j)^2 / V            (total)
+///
+/// Jansen (1999); Saltelli et al. (2010), "Variance based sensitivity analysis of model
+/// output", Comput. Phys. Commun. 181, table 2 (f) and (b). Confidence intervals are
+/// percentile bootstraps over the base points j.
+
+#include <cstdint>
+#include <vector>
+
+#include "quadmc/study/sampler.hpp"
+#include "quadmc/study/statistics.hpp"
+
+namespace quadmc {
+
+/// The unit-cube points of a Saltelli design: `a` and `b` are N x k (row-major), every
+/// coordinate in (0, 1); AB_i is `a` with column i replaced by that of `b`.
+struct SaltelliDesign {
+  std::uint64_t n{0};     ///< base points N
+  int k{0};               ///< parameters
+  std::vector<double> a;  ///< N x k
+  std::vector<double> b;  ///< N x k
+  /// Point j of AB_i written to out[0..k).
+  void ab_point(int i, std::uint64_t j, double* out) const;
+};
+
+/// The design from the study's Sobol sampler (`sampler_kind`, seed): point j of the
+/// 2k-dimensional sequence gives row j of A (its first k coordinates) and of B (the
+/// last k). Throws ConfigError as Sampler does (too many dimensions);
+/// std::invalid_argument for k < 1 or n < 2.
+SaltelliDesign saltelli_design(SamplerKind sampler_kind, std::uint64_t seed,
+                               std::uint64_t n, int k);
+
+/// First-order and total index of one parameter with their bootstrap 95 % intervals.
+struct SobolIndex {
+  double s1{NAN};  ///< first-order index S1 (Jansen)
+  Interval s1_ci;  ///< percentile-bootstrap 95 % interval of S1
+  double st{NAN};  ///< total index ST (Jansen)
+  Interval st_ci;  ///< percentile-bootstrap 95 % interval of ST
+};
+
+/// Jansen estimates of S1 and ST of every parameter from the model values on A (`fa`,
+/// N values), B (`fb`) and AB_i (`fab[i]`, N values each), with `n_boot` bootstrap
+/// resamples of the base points (seeded by `seed`; 0: no intervals). Rows with a NaN in
+/// any of the k + 2 values are dropped first (a failed simulation has no metric). NaN
+/// indices when fewer than 2 rows remain or the variance is 0.
+/// @throws std::invalid_argument when the lengths differ.
+/// Thread safety: pure, reentrant.
+std::vector<SobolIndex> jansen_indices(const std::vector<double>& fa,
+                                       const std::vector<double>& fb,
+                                       const std::vector<std::vector<double>>& fab,
+                                       int n_boot = 1000, std::uint64_t seed = 1);
+
+}  // namespace quadmc

@@ -1,0 +1,117 @@
+#include "quadmc/study/sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace quadmc {
+
+void SaltelliDesign::ab_point(int i, std::uint64_t j, double* out) const {
+  const std::size_t K = static_cast<std::size_t>(k);
+  std::copy(a.begin() + static_cast<std::ptrdiff_t>(j * K),
+            a.begin() + static_cast<std::ptrdiff_t>((j + 1) * K), out);
+  out[i] = b[j * K + static_cast<std::size_t>(i)];
+}
+
+SaltelliDesign saltelli_design(SamplerKind sampler_kind, std::uint64_t seed,
+                               std::uint64_t n, int k) {
+  if (k < 1 || n < 2)
+    throw std::invalid_argument("saltelli_design: needs k >= 1 and n >= 2 (k = " +
+                                std::to_string(k) + ", n = " + std::to_string(n) + ")");
+  SaltelliDesign d;
+  d.n = n;
+  d.k = k;
+  const std::size_t K = static_cast<std::size_t>(k);
+  d.a.resize(n * K);
+  d.b.resize(n * K);
+  const Sampler s(sampler_kind, seed, n, 2 * k);
+  std::vector<double> u(2 * K);
+  for (std::uint64_t j = 0; j < n; ++j) {
+    s.point(j, u.data());
+    std::copy(u.begin(), u.begin() + k, d.a.begin() + static_cast<std::ptrdiff_t>(j * K));
+    std::copy(u.begin() + k, u.end(), d.b.begin() + static_cast<std::ptrdiff_t>(j * K));
+  }
+  return d;
+}
+
+namespace {
+
+// S1 and ST of every parameter from the rows `rows` (indices into the value vectors).
+void estimate(const std::vector<double>& fa, const std::vector<double>& fb,
+              const std::vector<std::vector<double>>& fab,
+              const std::vector<std::size_t>& rows, double* s1, double* st) {
+  const std::size_t k = fab.size();
+  const double n = static_cast<double>(rows.size());
+  double mean = 0.0;
+  for (std::size_t r : rows) mean += fa[r] + fb[r];
+  mean /= 2.0 * n;
+  double var = 0.0;
+  for (std::size_t r : rows)
+    var += (fa[r] - mean) * (fa[r] - mean) + (fb[r] - mean) * (fb[r] - mean);
+  var /= 2.0 * n - 1.0;
+  for (std::size_t i = 0; i < k; ++i) {
+    double first = 0.0, total = 0.0;
+    for (std::size_t r : rows) {
+      const double db = fb[r] - fab[i][r], da = fa[r] - fab[i][r];
+      first += db * db;
+      total += da * da;
+    }
+    s1[i] = var > 0.0 ? (var - first / (2.0 * n)) / var : NAN;
+    st[i] = var > 0.0 ? total / (2.0 * n) / var : NAN;
+  }
+}
+
+}  // namespace
+
+std::vector<SobolIndex> jansen_indices(const std::vector<double>& fa,
+                                       const std::vector<double>& fb,
+                                       const std::vector<std::vector<double>>& fab,
+                                       int n_boot, std::uint64_t seed) {
+  const std::size_t n = fa.size(), k = fab.size();
+  bool same = fb.size() == n;
+  for (const auto& f : fab) same = same && f.size() == n;
+  if (!same)
+    throw std::invalid_argument("jansen_indices: f_A, f_B and f_ABi lengths differ");
+  std::vector<std::size_t> rows;
+  for (std::size_t r = 0; r < n; ++r) {
+    bool finite = !std::isnan(fa[r]) && !std::isnan(fb[r]);
+    for (const auto& f : fab) finite = finite && !std::isnan(f[r]);
+    if (finite) rows.push_back(r);
+  }
+  std::vector<SobolIndex> out(k);
+  if (rows.size() < 2 || k == 0) return out;
+  std::vector<double> s1(k), st(k);
+  estimate(fa, fb, fab, rows, s1.data(), st.data());
+  for (std::size_t i = 0; i < k; ++i) {
+    out[i].s1 = s1[i];
+    out[i].st = st[i];
+  }
+  if (n_boot < 1) return out;
+  // Percentile bootstrap over the base points; the resampled row b, slot j is drawn by
+  // the counter-based generator (sample_seed), so the intervals are a pure function of
+  // (values, n_boot, seed).
+  const std::size_t m = rows.size();
+  std::vector<std::vector<double>> b1(k), bt(k);
+  std::vector<std::size_t> pick(m);
+  for (int b = 0; b < n_boot; ++b) {
+    for (std::size_t j = 0; j < m; ++j)
+      pick[j] = rows[sample_seed(seed, static_cast<std::uint64_t>(b) * m + j) % m];
+    estimate(fa, fb, fab, pick, s1.data(), st.data());
+    for (std::size_t i = 0; i < k; ++i) {
+      if (!std::isnan(s1[i])) b1[i].push_back(s1[i]);
+      if (!std::isnan(st[i])) bt[i].push_back(st[i]);
+    }
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    std::sort(b1[i].begin(), b1[i].end());
+    std::sort(bt[i].begin(), bt[i].end());
+    if (!b1[i].empty())
+      out[i].s1_ci = {quantile_sorted(b1[i], 0.025), quantile_sorted(b1[i], 0.975)};
+    if (!bt[i].empty())
+      out[i].st_ci = {quantile_sorted(bt[i], 0.025), quantile_sorted(bt[i], 0.975)};
+  }
+  return out;
+}
+
+}  // namespace quadmc
