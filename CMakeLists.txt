@@ -115,7 +115,7 @@ if(NOT QUADMC_PYTHON STREQUAL "OFF" AND NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
     set(QUADMC_HAVE_PYTHON ON)
     # The module links the core into its shared object: the core is compiled
     # position-independent (-fno-semantic-interposition keeps the inlining -fPIC would
-    # forbid). Measured with farm-bench, 8 paired runs of bench64 on one thread: PIC / PIE
+    # forbid). Measured on 8 paired whole-process runs of bench64 on one thread: PIC / PIE
     # CLI = 1.001 (median wall and CPU), so the CLI uses the same library.
     set_target_properties(quadmc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_compile_options(quadmc_core PRIVATE -fno-semantic-interposition)
