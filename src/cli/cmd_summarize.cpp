@@ -36,6 +36,17 @@ const PairedComparison* find_cmp(const StudyFileSummary::Variant& v, std::uint64
   return it == v.comparison.end() ? nullptr : &it->second;
 }
 
+const WorstRankComparison* find_all(const StudyFileSummary::Variant& v, std::uint64_t p,
+                                    const std::string& m) {
+  const auto it = v.comparison_all.find({p, m});
+  return it == v.comparison_all.end() ? nullptr : &it->second;
+}
+
+// "x [lo, hi]" of an estimate with its interval.
+std::string with_ci(double x, double lo, double hi, const char* f = "%.4g") {
+  return fmt(x, f) + " [" + fmt(lo, f) + ", " + fmt(hi, f) + "]";
+}
+
 std::string rate_ci(const FailureStats& f) {
   return fmt(f.failure_rate, "%.3f") + " [" + fmt(f.ci.lo, "%.3f") + ", " +
          fmt(f.ci.hi, "%.3f") + "]";
@@ -63,7 +74,10 @@ void print_csv(const StudyFileSummary& s, const std::vector<std::string>& cols) 
   const std::uint64_t P = s.n_points;
   std::printf(
       "variant,point,%smetric,n_ok,failure_rate,failure_ci_lo,failure_ci_hi,median,p95,"
-      "mean,diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p\n",
+      "mean,diff_median,diff_ci_lo,diff_ci_hi,win_rate,wilcoxon_p,n_all,hl_shift,hl_ci_"
+      "lo,"
+      "hl_ci_hi,win_rate_all,worst_rank_p,failure_diff,failure_diff_ci_lo,"
+      "failure_diff_ci_hi,mcnemar_p\n",
       [&] {
         static std::string h;
         h.clear();
@@ -84,14 +98,21 @@ void print_csv(const StudyFileSummary& s, const std::vector<std::string>& cols) 
         const PairedComparison* pc = find_cmp(v, p, c);
         const PairedComparison z{};
         const PairedComparison& q = pc ? *pc : z;
+        const WorstRankComparison* wa = find_all(v, p, c);
+        const WorstRankComparison wz{};
+        const WorstRankComparison& w = wa ? *wa : wz;
+        const PairedRateDifference fz{};
+        const PairedRateDifference& fd =
+            p < v.failure_comparison.size() ? v.failure_comparison[p] : fz;
         std::printf(
             "%s,%llu,%s%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
-            "17g,"
-            "%.17g\n",
+            "17g,%.17g,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
             s.variants[k].c_str(), static_cast<unsigned long long>(p), pv.c_str(),
             c.c_str(), r ? r->n : 0, v.failures[p].failure_rate, v.failures[p].ci.lo,
             v.failures[p].ci.hi, r ? r->p50 : NAN, r ? r->p95 : NAN, r ? r->mean : NAN,
-            q.median_diff, q.ci_lo, q.ci_hi, q.win_rate, q.wilcoxon_p);
+            q.median_diff, q.ci_lo, q.ci_hi, q.win_rate, q.wilcoxon_p, w.n, w.shift,
+            w.ci_lo, w.ci_hi, w.win_rate, w.wilcoxon_p, fd.diff, fd.ci_lo, fd.ci_hi,
+            fd.mcnemar_p);
       }
     }
   }
@@ -184,51 +205,119 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
       std::printf("  ... (%zu more: /variants/<v>/failures in the file)\n",
                   s.invalid.size() - 10);
   }
-  for (const auto& c : cols) {
-    std::printf("\n%s (successful samples; difference = variant - %s, paired)\n",
-                c.c_str(), s.reference.c_str());
-    // Holm's adjustment over the comparisons of this table (every variant and point).
+  // The paired failure-rate difference (absent from files before it existed).
+  const auto holm_of = [&](auto p_of) {
     std::vector<double> raw;
     for (std::size_t k = 0; k < s.variants.size(); ++k)
+      for (std::uint64_t p = 0; p < P; ++p) raw.push_back(p_of(s.v[k], p));
+    return holm_adjust(raw);
+  };
+  const auto negligible = [&](double x) {
+    return min_effect > 0 && std::fabs(x) < min_effect ? " negligible" : "";
+  };
+  bool any_fc = false;
+  for (const auto& v : s.v) any_fc = any_fc || !v.failure_comparison.empty();
+  if (any_fc) {
+    const auto holm = holm_of([](const auto& v, std::uint64_t p) {
+      return p < v.failure_comparison.size() ? v.failure_comparison[p].mcnemar_p : NAN;
+    });
+    std::printf(
+        "\nfailure-rate difference (variant - %s, paired on the samples valid for both; "
+        "Newcombe 95%% CI, exact McNemar p)\n",
+        s.reference.c_str());
+    std::printf("%-14s %-*s %6s %12s %12s   %-28s %9s %8s\n", "variant", lw,
+                sweep ? "point" : "", "pairs", "only variant", "only ref.",
+                "difference [95% CI]", "McNemar p", "Holm p");
+    for (std::size_t k = 0; k < s.variants.size(); ++k) {
       for (std::uint64_t p = 0; p < P; ++p) {
-        const PairedComparison* pc = find_cmp(s.v[k], p, c);
-        raw.push_back(pc ? pc->wilcoxon_p : NAN);
+        const auto& fcv = s.v[k].failure_comparison;
+        if (p >= fcv.size()) {
+          std::printf("%-14s %-*s %6s %12s %12s   %s\n", s.variants[k].c_str(), lw,
+                      s.point_label(p).c_str(), "", "", "",
+                      s.variants[k] == s.reference ? "(reference)" : "-");
+          continue;
+        }
+        const PairedRateDifference& d = fcv[p];
+        std::printf(
+            "%-14s %-*s %6zu %12zu %12zu   %-28s %9s %8s\n", s.variants[k].c_str(), lw,
+            s.point_label(p).c_str(), d.n, d.variant_only, d.reference_only,
+            with_ci(d.diff, d.ci_lo, d.ci_hi, "%.3f").c_str(),
+            fmt(d.mcnemar_p, "%.2g").c_str(), fmt(holm[k * P + p], "%.2g").c_str());
       }
-    const std::vector<double> holm = holm_adjust(raw);
-    std::printf("%-14s %-*s %6s %11s %11s %11s   %-32s %6s %9s %8s\n", "variant", lw,
-                sweep ? "point" : "", "n_ok", "median", "p95", "mean",
-                "median difference [95% CI]", "win", "Wilcoxon p", "Holm p");
+    }
+  }
+  for (const auto& c : cols) {
+    // Headline: all valid pairs with a failed run ranked worst.
+    std::printf(
+        "\n%s: median, p95, mean over successful samples; headline comparison over all "
+        "valid pairs, a failed run ranked worse than any success (Hodges-Lehmann shift "
+        "of variant - %s)\n",
+        c.c_str(), s.reference.c_str());
+    const auto holm_all = holm_of([&](const auto& v, std::uint64_t p) {
+      const WorstRankComparison* w = find_all(v, p, c);
+      return w ? w->wilcoxon_p : NAN;
+    });
+    std::printf("%-14s %-*s %6s %11s %11s %11s   %6s %-32s %6s %9s %8s\n", "variant", lw,
+                sweep ? "point" : "", "n_ok", "median", "p95", "mean", "pairs",
+                "shift [95% CI]", "win", "Wilcoxon p", "Holm p");
     for (std::size_t k = 0; k < s.variants.size(); ++k) {
       for (std::uint64_t p = 0; p < P; ++p) {
         const auto& v = s.v[k];
         const Summary* r = find_summary(v, p, c);
-        std::string diff = s.variants[k] == s.reference ? "(reference)" : "-";
+        std::string n = "", diff = s.variants[k] == s.reference ? "(reference)" : "-";
         std::string win, pv, hv;
-        if (const PairedComparison* pc = find_cmp(v, p, c)) {
-          diff =
-              fmt(pc->median_diff) + " [" + fmt(pc->ci_lo) + ", " + fmt(pc->ci_hi) + "]";
-          win = fmt(pc->win_rate, "%.2f");
-          pv = fmt(pc->wilcoxon_p, "%.2g");
-          hv = fmt(holm[k * P + p], "%.2g");
-          if (min_effect > 0 && std::fabs(pc->median_diff) < min_effect)
-            hv += " negligible";
+        if (const WorstRankComparison* w = find_all(v, p, c)) {
+          n = std::to_string(w->n);
+          diff = with_ci(w->shift, w->ci_lo, w->ci_hi);
+          win = fmt(w->win_rate, "%.2f");
+          pv = fmt(w->wilcoxon_p, "%.2g");
+          hv = fmt(holm_all[k * P + p], "%.2g") + negligible(w->shift);
         }
-        std::printf("%-14s %-*s %6zu %11s %11s %11s   %-32s %6s %9s %8s\n",
+        std::printf("%-14s %-*s %6zu %11s %11s %11s   %6s %-32s %6s %9s %8s\n",
                     s.variants[k].c_str(), lw, s.point_label(p).c_str(), r ? r->n : 0,
                     r ? fmt(r->p50).c_str() : "-", r ? fmt(r->p95).c_str() : "-",
-                    r ? fmt(r->mean).c_str() : "-", diff.c_str(), win.c_str(), pv.c_str(),
-                    hv.c_str());
+                    r ? fmt(r->mean).c_str() : "-", n.c_str(), diff.c_str(), win.c_str(),
+                    pv.c_str(), hv.c_str());
+      }
+    }
+    // Survivors only: the pairs where both ended ok.
+    std::printf(
+        "%s, survivors only: pairs where both ended ok (median of variant - %s)\n",
+        c.c_str(), s.reference.c_str());
+    const auto holm = holm_of([&](const auto& v, std::uint64_t p) {
+      const PairedComparison* pc = find_cmp(v, p, c);
+      return pc ? pc->wilcoxon_p : NAN;
+    });
+    std::printf("%-14s %-*s %6s %-32s %6s %9s %8s\n", "variant", lw, sweep ? "point" : "",
+                "pairs", "median difference [95% CI]", "win", "Wilcoxon p", "Holm p");
+    for (std::size_t k = 0; k < s.variants.size(); ++k) {
+      for (std::uint64_t p = 0; p < P; ++p) {
+        const PairedComparison* pc = find_cmp(s.v[k], p, c);
+        std::string n, diff = s.variants[k] == s.reference ? "(reference)" : "-";
+        std::string win, pv, hv;
+        if (pc && pc->n > 0) {
+          n = std::to_string(pc->n);
+          diff = with_ci(pc->median_diff, pc->ci_lo, pc->ci_hi);
+          win = fmt(pc->win_rate, "%.2f");
+          pv = fmt(pc->wilcoxon_p, "%.2g");
+          hv = fmt(holm[k * P + p], "%.2g") + negligible(pc->median_diff);
+        }
+        std::printf("%-14s %-*s %6s %-32s %6s %9s %8s\n", s.variants[k].c_str(), lw,
+                    s.point_label(p).c_str(), n.c_str(), diff.c_str(), win.c_str(),
+                    pv.c_str(), hv.c_str());
       }
     }
   }
-  if (!cols.empty() && s.variants.size() > 2)
+  if (!s.variants.empty())
     std::printf(
-        "\nHolm p: Wilcoxon p adjusted over the comparisons of each table "
-        "(family-wise error rate)%s\n",
-        min_effect > 0
-            ? ("; 'negligible': |median difference| < --min-effect " + fmt(min_effect))
-                  .c_str()
-            : "");
+        "\nRule: the headline ranks a failed run (any status but ok) worse than every "
+        "successful one, so a law is not credited for failing on the hardest cases; "
+        "survivors only drops those pairs. Holm p: Wilcoxon (McNemar) p adjusted over "
+        "the comparisons of each table (family-wise error rate)%s\n",
+        min_effect > 0 ? ("; 'negligible': |shift or median difference| < --min-effect " +
+                          fmt(min_effect))
+                             .c_str()
+                       : "");
 }
 
 }  // namespace

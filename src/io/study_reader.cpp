@@ -125,11 +125,25 @@ StudyFileSummary read_summary(const std::string& path) {
         for (const auto& m : h5::members(cg)) {
           H5::DataSet ds = cg.openDataSet(m);
           const hssize_t npts = ds.getSpace().getSimpleExtentNpoints();
-          std::vector<ComparisonRecord> r(static_cast<std::size_t>(npts));
-          ds.read(r.data(), comparison_record_type());
-          for (std::size_t p = 0; p < r.size(); ++p)
+          // Files before issue 17 lack the worst-rank fields: they stay NaN.
+          const bool with_all = ds.getCompType().getNmembers() > 6;
+          std::vector<ComparisonRecord> r(
+              static_cast<std::size_t>(npts),
+              to_record(PairedComparison{}, WorstRankComparison{}));
+          ds.read(r.data(), comparison_record_type(with_all));
+          for (std::size_t p = 0; p < r.size(); ++p) {
             v.comparison[{p, m}] = from_record(r[p]);
+            if (with_all) v.comparison_all[{p, m}] = worst_rank_from_record(r[p]);
+          }
         }
+      }
+      if (name != s.reference && root.nameExists("failure_comparison") &&
+          root.nameExists("failure_comparison/" + name)) {
+        H5::DataSet ds = root.openDataSet("failure_comparison/" + name);
+        std::vector<FailureComparisonRecord> r(
+            static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints()));
+        ds.read(r.data(), failure_comparison_record_type());
+        for (const auto& x : r) v.failure_comparison.push_back(from_record(x));
       }
       bool any_invalid = false;
       for (const FailureStats& f : v.failures)

@@ -55,7 +55,9 @@ H5::CompType criterion_record_type() {
   return t;
 }
 
-H5::CompType comparison_record_type() {
+H5::CompType comparison_record_type() { return comparison_record_type(true); }
+
+H5::CompType comparison_record_type(bool with_all) {
   H5::CompType t(sizeof(ComparisonRecord));
   t.insertMember("n", HOFFSET(ComparisonRecord, n), H5::PredType::NATIVE_UINT64);
 #define QUADMC_FIELD(f) \
@@ -65,6 +67,31 @@ H5::CompType comparison_record_type() {
   QUADMC_FIELD(ci_hi);
   QUADMC_FIELD(win_rate);
   QUADMC_FIELD(wilcoxon_p);
+  if (with_all) {
+    t.insertMember("n_all", HOFFSET(ComparisonRecord, n_all),
+                   H5::PredType::NATIVE_UINT64);
+    QUADMC_FIELD(hl_shift);
+    QUADMC_FIELD(hl_ci_lo);
+    QUADMC_FIELD(hl_ci_hi);
+    QUADMC_FIELD(win_rate_all);
+    QUADMC_FIELD(worst_rank_p);
+  }
+#undef QUADMC_FIELD
+  return t;
+}
+
+H5::CompType failure_comparison_record_type() {
+  H5::CompType t(sizeof(FailureComparisonRecord));
+#define QUADMC_FIELD(f, type) \
+  t.insertMember(#f, HOFFSET(FailureComparisonRecord, f), H5::PredType::type)
+  QUADMC_FIELD(n, NATIVE_UINT64);
+  QUADMC_FIELD(both_failed, NATIVE_UINT64);
+  QUADMC_FIELD(variant_only, NATIVE_UINT64);
+  QUADMC_FIELD(reference_only, NATIVE_UINT64);
+  QUADMC_FIELD(diff, NATIVE_DOUBLE);
+  QUADMC_FIELD(ci_lo, NATIVE_DOUBLE);
+  QUADMC_FIELD(ci_hi, NATIVE_DOUBLE);
+  QUADMC_FIELD(mcnemar_p, NATIVE_DOUBLE);
 #undef QUADMC_FIELD
   return t;
 }
@@ -113,8 +140,34 @@ SummaryRecord from_legacy(const LegacySummaryRecord& r) {
           r.p50,   r.p75,   r.p95,  r.p99,  r.max, r.mean_ci_lo, r.mean_ci_hi};
 }
 
-ComparisonRecord to_record(const PairedComparison& c) {
-  return {c.n, c.median_diff, c.ci_lo, c.ci_hi, c.win_rate, c.wilcoxon_p};
+ComparisonRecord to_record(const PairedComparison& c, const WorstRankComparison& all) {
+  return {c.n,   c.median_diff, c.ci_lo,   c.ci_hi,   c.win_rate,   c.wilcoxon_p,
+          all.n, all.shift,     all.ci_lo, all.ci_hi, all.win_rate, all.wilcoxon_p};
+}
+
+WorstRankComparison worst_rank_from_record(const ComparisonRecord& r) {
+  return {static_cast<std::size_t>(r.n_all),
+          r.hl_shift,
+          r.hl_ci_lo,
+          r.hl_ci_hi,
+          r.win_rate_all,
+          r.worst_rank_p};
+}
+
+FailureComparisonRecord to_record(const PairedRateDifference& d) {
+  return {d.n,    d.both_failed, d.variant_only, d.reference_only,
+          d.diff, d.ci_lo,       d.ci_hi,        d.mcnemar_p};
+}
+
+PairedRateDifference from_record(const FailureComparisonRecord& r) {
+  return {static_cast<std::size_t>(r.n),
+          static_cast<std::size_t>(r.both_failed),
+          static_cast<std::size_t>(r.variant_only),
+          static_cast<std::size_t>(r.reference_only),
+          r.diff,
+          r.ci_lo,
+          r.ci_hi,
+          r.mcnemar_p};
 }
 
 PairedComparison from_record(const ComparisonRecord& r) {

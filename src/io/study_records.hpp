@@ -34,6 +34,15 @@ struct LegacySummaryRecord {
 struct ComparisonRecord {
   std::uint64_t n;
   double median_diff, ci_lo, ci_hi, win_rate, wilcoxon_p;
+  // All valid pairs, failures ranked worst (absent from files before issue 17).
+  std::uint64_t n_all;
+  double hl_shift, hl_ci_lo, hl_ci_hi, win_rate_all, worst_rank_p;
+};
+
+/// One row of /failure_comparison/<v>: the paired failure-rate difference at a point.
+struct FailureComparisonRecord {
+  std::uint64_t n, both_failed, variant_only, reference_only;
+  double diff, ci_lo, ci_hi, mcnemar_p;
 };
 
 /// One row of /criteria (strings variable-length, pointing into the results).
@@ -58,7 +67,14 @@ SummaryRecord to_record(std::uint64_t point, const std::string& metric, const Su
 Summary from_record(const SummaryRecord& r);
 /// Converts a 0.1 row; `metric` is left null (read it from the legacy row).
 SummaryRecord from_legacy(const LegacySummaryRecord& r);
-ComparisonRecord to_record(const PairedComparison& c);
+ComparisonRecord to_record(const PairedComparison& c, const WorstRankComparison& all);
 PairedComparison from_record(const ComparisonRecord& r);
+WorstRankComparison worst_rank_from_record(const ComparisonRecord& r);
+/// The compound type of /comparison records; `with_all = false`: the six fields of
+/// files written before the worst-rank fields existed.
+H5::CompType comparison_record_type(bool with_all);
+H5::CompType failure_comparison_record_type();
+FailureComparisonRecord to_record(const PairedRateDifference& d);
+PairedRateDifference from_record(const FailureComparisonRecord& r);
 
 }  // namespace quadmc

@@ -484,6 +484,7 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
   const std::size_t ref = impl_->plan->reference;
   guarded("cannot write summaries", [&] {
     h5::remove_if_exists(root, "comparison");
+    h5::remove_if_exists(root, "failure_comparison");
     for (std::size_t v = 0; v < impl_->plan->variants.size(); ++v) {
       const std::string& name = impl_->plan->variants[v].name;
       const VariantResults& vr = r.variants[v];
@@ -578,25 +579,36 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
       if (v == ref) continue;
       H5::Group cg = h5::ensure_group(root, "comparison/" + name);
       h5::set_attr(cg, "reference", impl_->plan->variants[ref].name);
-      h5::set_attr(cg, "definition",
-                   std::string("d = variant - reference on samples where both are ok; "
-                               "median_diff with percentile-bootstrap 95% CI; win_rate = "
-                               "fraction with variant < reference (ties 1/2); two-sided "
-                               "Wilcoxon signed-rank p"));
+      h5::set_attr(
+          cg, "definition",
+          std::string(
+              "d = variant - reference. Survivors only (n, median_diff, ci_lo, ci_hi, "
+              "win_rate, wilcoxon_p): samples where both are ok; median_diff with "
+              "percentile-bootstrap 95% CI; win_rate = fraction with variant < reference "
+              "(ties 1/2); two-sided Wilcoxon signed-rank p. Headline, all valid pairs "
+              "with a failed run ranked worst (n_all, hl_shift, hl_ci_lo, hl_ci_hi, "
+              "win_rate_all, worst_rank_p): a run not ok counts as +inf (both failed: "
+              "d = 0); Hodges-Lehmann shift (median of Walsh averages) with its "
+              "distribution-free 95% CI; two-sided Wilcoxon signed-rank p"));
+      h5::set_attr(cg, "headline", std::string("worst_rank"));
       const VariantResults& rr = r.variants[ref];
       h5::set_attr(cg, "bootstrap_resamples",
                    static_cast<std::uint64_t>(kBootstrapResamples));
       std::map<std::string, std::vector<ComparisonRecord>> by_metric;
       std::map<std::string, std::vector<std::uint64_t>> seeds;
+      std::vector<FailureComparisonRecord> fails;
       for (std::uint64_t p = 0; p < P; ++p) {
+        fails.push_back(to_record(
+            failure_comparison(vr.status.data() + p * N, rr.status.data() + p * N, N)));
         const auto cmp = comparison_rows(
             plant, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
             rr.status.data() + p * N, rr.metrics.data() + p * N * kMetricSlots, N,
             impl_->plan->seed + 7919 * v + 104729 * p);
         for (const auto& c : cmp) {
           auto& vec = by_metric[c.metric];
-          if (vec.empty()) vec.assign(P, ComparisonRecord{0, NAN, NAN, NAN, NAN, NAN});
-          vec[p] = to_record(c.c);
+          if (vec.empty())
+            vec.assign(P, to_record(PairedComparison{}, WorstRankComparison{}));
+          vec[p] = to_record(c.c, c.all);
           auto& sd = seeds[c.metric];
           if (sd.empty()) sd.assign(P, 0);
           sd[p] = c.bootstrap_seed;
@@ -616,6 +628,18 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
           h5::set_attr(ds, "bootstrap_seed", seeds[metric]);  // one per sweep point
         }
       }
+      // The paired failure-rate difference, per point.
+      H5::Group fcg = h5::ensure_group(root, "failure_comparison");
+      const hsize_t fd[1] = {P};
+      H5::DataSet fds =
+          fcg.createDataSet(name, failure_comparison_record_type(),
+                            sweep ? H5::DataSpace(1, fd) : H5::DataSpace(H5S_SCALAR));
+      fds.write(fails.data(), failure_comparison_record_type());
+      h5::set_attr(fds, "reference", impl_->plan->variants[ref].name);
+      h5::set_attr(fds, "definition",
+                   std::string("failure rate of the variant - that of the reference over "
+                               "the samples valid on both sides; Newcombe (1998, method "
+                               "10) hybrid-score 95% CI; exact two-sided McNemar p"));
     }
     return 0;
   });

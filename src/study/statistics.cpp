@@ -1,9 +1,11 @@
 #include "quadmc/study/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <boost/math/policies/policy.hpp>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -196,6 +198,60 @@ double wilcoxon_signed_rank_p(const std::vector<double>& d) {
   return std::min(1.0, p);
 }
 
+// Walsh average of two differences; (+inf + -inf) / 2 = 0 (docs/design.md, "Study
+// statistics"). Monotone non-decreasing in each argument, so the Walsh averages of a
+// sorted row are sorted.
+double walsh(double x, double y) {
+  if (std::isinf(x) && std::isinf(y) && (x > 0) != (y > 0)) return 0.0;
+  return 0.5 * x + 0.5 * y;
+}
+
+// Number of Walsh averages (i <= j) of sorted d that are <= t: two pointers, O(n).
+std::uint64_t walsh_count_le(const std::vector<double>& d, double t) {
+  const std::size_t n = d.size();
+  std::uint64_t count = 0;
+  std::size_t j = n;  // one past the last j with walsh(d_i, d_j) <= t
+  for (std::size_t i = 0; i < n; ++i) {
+    while (j > i && walsh(d[i], d[j - 1]) > t) --j;
+    if (j <= i) break;
+    count += j - i;
+  }
+  return count;
+}
+
+// Total order of doubles (no NaN) as unsigned integers.
+std::uint64_t ordered_key(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return (b >> 63) ? ~b : (b | (std::uint64_t{1} << 63));
+}
+
+double from_ordered_key(std::uint64_t k) {
+  const std::uint64_t b = (k >> 63) ? (k & ~(std::uint64_t{1} << 63)) : ~k;
+  double x;
+  std::memcpy(&x, &b, sizeof x);
+  return x;
+}
+
+// C of the Walsh-average CI of n pairs (docs: compare_worst_rank); 0 when none exists.
+std::uint64_t walsh_ci_rank(std::size_t n) {
+  const double md = static_cast<double>(n);
+  if (n <= 50) {
+    const std::size_t total = n * (n + 1) / 2;
+    std::vector<std::uint64_t> count(total + 1, 0);
+    count[0] = 1;
+    for (std::size_t k = 1; k <= n; ++k)
+      for (std::size_t s = k * (k + 1) / 2; s >= k; --s) count[s] += count[s - k];
+    const double limit = std::ldexp(0.025, static_cast<int>(n));  // 0.025 * 2^n
+    std::uint64_t cum = 0, c = 0;                                 // cum = #{T+ <= c - 1}
+    while (c <= total && static_cast<double>(cum + count[c]) <= limit) cum += count[c++];
+    return c;  // the largest C with P(T+ <= C - 1) <= 0.025
+  }
+  const double sd = std::sqrt(md * (md + 1.0) * (2.0 * md + 1.0) / 24.0);
+  const double c = std::floor(md * (md + 1.0) / 4.0 + 0.5 - 1.959963984540054 * sd);
+  return c < 1.0 ? 0 : static_cast<std::uint64_t>(c);
+}
+
 }  // namespace
 
 double quantile_sorted(const std::vector<double>& sorted, double p) {
@@ -365,6 +421,106 @@ std::vector<double> holm_adjust(const std::vector<double>& p) {
     running =
         std::max(running, std::min(1.0, (m - static_cast<double>(j)) * p[order[j]]));
     out[order[j]] = running;
+  }
+  return out;
+}
+
+double walsh_order_statistic(const std::vector<double>& sorted_d, std::uint64_t k) {
+  const std::uint64_t n = sorted_d.size(), m = n * (n + 1) / 2;
+  if (k < 1 || k > m)
+    throw std::invalid_argument("walsh_order_statistic: k = " + std::to_string(k) +
+                                " is outside [1, " + std::to_string(m) + "]");
+  for (double x : sorted_d)
+    if (std::isnan(x)) throw std::invalid_argument("walsh_order_statistic: NaN in d");
+  // The smallest t with count(<= t) >= k is the k-th Walsh average itself.
+  std::uint64_t lo = ordered_key(-std::numeric_limits<double>::infinity());
+  std::uint64_t hi = ordered_key(std::numeric_limits<double>::infinity());
+  while (lo < hi) {
+    const std::uint64_t mid = lo + (hi - lo) / 2;
+    if (walsh_count_le(sorted_d, from_ordered_key(mid)) >= k) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return from_ordered_key(lo) + 0.0;  // -0 -> +0
+}
+
+WorstRankComparison compare_worst_rank(const std::vector<double>& a,
+                                       const std::vector<double>& ref) {
+  if (a.size() != ref.size())
+    throw std::invalid_argument("compare_worst_rank: lengths differ (" +
+                                std::to_string(a.size()) + " vs " +
+                                std::to_string(ref.size()) + ")");
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> d;
+  d.reserve(a.size());
+  double wins = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == -kInf || ref[i] == -kInf)
+      throw std::invalid_argument("compare_worst_rank: -inf at pair " +
+                                  std::to_string(i));
+    if (std::isnan(a[i]) || std::isnan(ref[i])) continue;
+    const double di = (a[i] == kInf && ref[i] == kInf) ? 0.0 : a[i] - ref[i];
+    d.push_back(di);
+    wins += di < 0.0 ? 1.0 : (di == 0.0 ? 0.5 : 0.0);
+  }
+  WorstRankComparison out;
+  out.n = d.size();
+  if (out.n == 0) return out;
+  std::sort(d.begin(), d.end());
+  out.win_rate = wins / static_cast<double>(out.n);
+  out.wilcoxon_p = wilcoxon_signed_rank_p(d);
+  const std::uint64_t m = out.n * (out.n + 1) / 2;
+  if (m % 2 == 1) {
+    out.shift = walsh_order_statistic(d, (m + 1) / 2);
+  } else {
+    out.shift =
+        walsh(walsh_order_statistic(d, m / 2), walsh_order_statistic(d, m / 2 + 1));
+  }
+  const std::uint64_t c = walsh_ci_rank(out.n);
+  if (c >= 1 && c <= m + 1 - c) {
+    out.ci_lo = walsh_order_statistic(d, c);
+    out.ci_hi = walsh_order_statistic(d, m + 1 - c);
+  }
+  return out;
+}
+
+PairedRateDifference paired_rate_difference(std::size_t both_failed,
+                                            std::size_t variant_only,
+                                            std::size_t reference_only,
+                                            std::size_t neither) {
+  PairedRateDifference out;
+  out.both_failed = both_failed;
+  out.variant_only = variant_only;
+  out.reference_only = reference_only;
+  out.n = both_failed + variant_only + reference_only + neither;
+  if (out.n == 0) return out;
+  const double n = static_cast<double>(out.n);
+  const double e = static_cast<double>(both_failed),
+               f = static_cast<double>(variant_only),
+               g = static_cast<double>(reference_only), h = static_cast<double>(neither);
+  const double p1 = (e + f) / n, p2 = (e + g) / n;
+  out.diff = (f - g) / n;
+  const Interval w1 = wilson_interval(both_failed + variant_only, out.n);
+  const Interval w2 = wilson_interval(both_failed + reference_only, out.n);
+  const double margins = (e + f) * (g + h) * (e + g) * (f + h);
+  const double phi = margins > 0.0 ? (e * h - f * g) / std::sqrt(margins) : 0.0;
+  const double dl1 = p1 - w1.lo, du1 = w1.hi - p1, dl2 = p2 - w2.lo, du2 = w2.hi - p2;
+  out.ci_lo = std::max(
+      -1.0,
+      out.diff - std::sqrt(std::max(0.0, dl1 * dl1 - 2.0 * phi * dl1 * du2 + du2 * du2)));
+  out.ci_hi = std::min(
+      1.0,
+      out.diff + std::sqrt(std::max(0.0, du1 * du1 - 2.0 * phi * du1 * dl2 + dl2 * dl2)));
+  const std::size_t discordant = variant_only + reference_only;
+  if (discordant == 0) {
+    out.mcnemar_p = 1.0;
+  } else {
+    const boost::math::binomial_distribution<double, DoublePolicy> bin(
+        static_cast<double>(discordant), 0.5);
+    const double k = static_cast<double>(std::min(variant_only, reference_only));
+    out.mcnemar_p = std::min(1.0, 2.0 * boost::math::cdf(bin, k));
   }
   return out;
 }

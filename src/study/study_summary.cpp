@@ -1,6 +1,7 @@
 #include "quadmc/study/study_summary.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/parameters.hpp"
@@ -106,22 +107,45 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
                                            std::uint64_t seed) {
   std::vector<ComparisonRow> rows;
   const auto cols = summary_columns(p);
+  constexpr double kWorst = std::numeric_limits<double>::infinity();
+  // A failed run's value in the worst-rank comparison; NaN: the pair is not valid.
+  auto ranked = [&](std::uint8_t st, double x) {
+    if (st == static_cast<std::uint8_t>(Status::kOk)) return x;
+    return excluded_status(st) ? NAN : kWorst;
+  };
   for (std::size_t k = 0; k < cols.size(); ++k) {
     const auto& c = cols[k];
-    std::vector<double> a, r;
+    std::vector<double> a, r, a_all, r_all;
     for (std::uint64_t i = 0; i < n; ++i) {
+      const double x = metrics[i * kMetricSlots + c.slot];
+      const double y = ref_metrics[i * kMetricSlots + c.slot];
+      a_all.push_back(ranked(status[i], x));
+      r_all.push_back(ranked(ref_status[i], y));
       if (status[i] != static_cast<std::uint8_t>(Status::kOk) ||
           ref_status[i] != static_cast<std::uint8_t>(Status::kOk))
         continue;
-      a.push_back(metrics[i * kMetricSlots + c.slot]);
-      r.push_back(ref_metrics[i * kMetricSlots + c.slot]);
+      a.push_back(x);
+      r.push_back(y);
     }
     const std::uint64_t boot_seed = sample_seed(seed, 1000003u + k);
     const PairedComparison pc = compare_paired(a, r, boot_seed, kBootstrapResamples);
-    if (pc.n < 2) continue;  // as for summary rows: no statistics from a single pair
-    rows.push_back({c.name, pc, boot_seed});
+    const WorstRankComparison all = compare_worst_rank(a_all, r_all);
+    // As for summary rows: no statistics from a single pair.
+    if (pc.n < 2 && all.n < 2) continue;
+    rows.push_back({c.name, pc, all, boot_seed});
   }
   return rows;
+}
+
+PairedRateDifference failure_comparison(const std::uint8_t* status,
+                                        const std::uint8_t* ref_status, std::uint64_t n) {
+  std::size_t cell[2][2] = {{0, 0}, {0, 0}};  // [variant failed][reference failed]
+  for (std::uint64_t i = 0; i < n; ++i) {
+    if (excluded_status(status[i]) || excluded_status(ref_status[i])) continue;
+    constexpr auto kOk = static_cast<std::uint8_t>(Status::kOk);
+    ++cell[status[i] != kOk][ref_status[i] != kOk];
+  }
+  return paired_rate_difference(cell[1][1], cell[1][0], cell[0][1], cell[0][0]);
 }
 
 }  // namespace quadmc

@@ -75,6 +75,15 @@ TEST(InvalidCli, NegativeSampledMassIsInvalidNotAFailure) {
   nt.insertMember("n", 0, H5::PredType::NATIVE_UINT64);
   cd.read(&n, nt);
   EXPECT_LE(n, 60 - invalid);
+  // The headline pairs every valid case, failures included, and nothing else.
+  std::uint64_t n_all = 0;
+  H5::CompType at(sizeof(std::uint64_t));
+  at.insertMember("n_all", 0, H5::PredType::NATIVE_UINT64);
+  cd.read(&n_all, at);
+  EXPECT_EQ(n_all, 60 - invalid);
+  std::uint64_t n_fail = 0;
+  f.root().openDataSet("failure_comparison/teel+sbs").read(&n_fail, nt);
+  EXPECT_EQ(n_fail, 60 - invalid);
   // summarize shows the invalid column and lists the cases.
   const auto s = run_command(exe() + " summarize s.h5", d.path);
   ASSERT_EQ(s.code, 0) << s.err;
@@ -83,6 +92,20 @@ TEST(InvalidCli, NegativeSampledMassIsInvalidNotAFailure) {
             std::string::npos)
       << s.out;
   EXPECT_NE(s.out.find("violates mass > 0"), std::string::npos) << s.out;
+  // Both rules are shown, the headline named, the rule stated.
+  EXPECT_NE(s.out.find("headline comparison over all valid pairs, a failed run ranked "
+                       "worse than any success"),
+            std::string::npos)
+      << s.out;
+  EXPECT_NE(s.out.find("survivors only: pairs where both ended ok"), std::string::npos);
+  EXPECT_NE(s.out.find("failure-rate difference"), std::string::npos);
+  EXPECT_NE(s.out.find("\nRule: "), std::string::npos);
+  const auto c = run_command(exe() + " summarize s.h5 --csv", d.path);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find(",n_all,hl_shift,hl_ci_lo,hl_ci_hi,win_rate_all,worst_rank_p,"
+                       "failure_diff,"),
+            std::string::npos)
+      << c.out;
 }
 
 TEST(InvalidCli, TruncatedNormalNeverGivesAnInvalidCase) {

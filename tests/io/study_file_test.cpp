@@ -108,6 +108,25 @@ TEST(StudyFile, WriterAndReaderAgreeOnEveryRecord) {
   EXPECT_NEAR(c.median_diff, -0.1, 1e-15);
   EXPECT_EQ(c.win_rate, 1.0);
   EXPECT_TRUE(s.v[1].comparison.empty());  // the reference has none
+  // The headline over all 12 pairs, the 3 failures ranked worst: it equals
+  // compare_worst_rank of the encoded values.
+  std::vector<double> a_all, r_all;
+  for (std::uint64_t i = 0; i < kN; ++i) {
+    a_all.push_back(i < 9 ? 0.1 + 0.01 * i : INFINITY);
+    r_all.push_back(0.2 + 0.01 * i);
+  }
+  const WorstRankComparison wr = compare_worst_rank(a_all, r_all);
+  const WorstRankComparison& w = s.v[0].comparison_all.at({0, "pos_rms"});
+  EXPECT_EQ(w.n, kN);
+  EXPECT_EQ(w.shift, wr.shift);
+  EXPECT_EQ(w.ci_lo, wr.ci_lo);
+  EXPECT_EQ(w.ci_hi, wr.ci_hi);
+  EXPECT_EQ(w.wilcoxon_p, wr.wilcoxon_p);
+  EXPECT_EQ(w.win_rate, 0.75);
+  ASSERT_EQ(s.v[0].failure_comparison.size(), 1u);
+  EXPECT_EQ(s.v[0].failure_comparison[0].variant_only, 3u);
+  EXPECT_EQ(s.v[0].failure_comparison[0].diff, 0.25);
+  EXPECT_TRUE(s.v[1].failure_comparison.empty());
   // Rows read back bit for bit; the failure list names the failed samples.
   h5::File file = h5::File::open(d.file("s.h5"), false);
   const H5::Group vg = file.root().openGroup("variants/rteel+sbs");
@@ -183,6 +202,53 @@ TEST(StudyFile, ResumeOfAnotherConfigOrShardIsRefusedUntouched) {
   EXPECT_THROW(StudyWriter::resume(d.file("s.h5"), plan, loaded, make_shard(1, 2, kN)),
                ConfigError);
   EXPECT_EQ(test::slurp(d.file("s.h5")), before);
+}
+
+// A file written before the headline fields existed: /comparison records of six
+// members and no /failure_comparison. The reader keeps the survivors-only fields and
+// leaves the headline empty (summarize prints '-').
+TEST(StudyFile, ComparisonsOfOlderFilesReadWithoutTheHeadline) {
+  test::TempDir d;
+  const StudyPlan plan = plan_of();
+  const SampleGenerator gen(plan);
+  const StudyResults r = synthetic(plan);
+  {
+    StudyWriter w = StudyWriter::create(d.file("s.h5"), plan, gen, prov(plan));
+    w.write_block(r, 0, kN);
+    w.finish(r, Throughput{2.0, 3.0, r.sim_steps, r.simulations, r.simulated_s}, true);
+  }
+  const PairedComparison before =
+      read_study_summary(d.file("s.h5")).v[0].comparison.at({0, "pos_rms"});
+  {
+    h5::File file = h5::File::open(d.file("s.h5"), true);
+    H5::Group cg = file.root().openGroup("comparison/rteel+sbs");
+    struct Old {
+      std::uint64_t n;
+      double median_diff, ci_lo, ci_hi, win_rate, wilcoxon_p;
+    } old{before.n,     before.median_diff, before.ci_lo,
+          before.ci_hi, before.win_rate,    before.wilcoxon_p};
+    H5::CompType t(sizeof(Old));
+    t.insertMember("n", HOFFSET(Old, n), H5::PredType::NATIVE_UINT64);
+    t.insertMember("median_diff", HOFFSET(Old, median_diff), H5::PredType::NATIVE_DOUBLE);
+    t.insertMember("ci_lo", HOFFSET(Old, ci_lo), H5::PredType::NATIVE_DOUBLE);
+    t.insertMember("ci_hi", HOFFSET(Old, ci_hi), H5::PredType::NATIVE_DOUBLE);
+    t.insertMember("win_rate", HOFFSET(Old, win_rate), H5::PredType::NATIVE_DOUBLE);
+    t.insertMember("wilcoxon_p", HOFFSET(Old, wilcoxon_p), H5::PredType::NATIVE_DOUBLE);
+    cg.unlink("pos_rms");
+    cg.createDataSet("pos_rms", t, H5::DataSpace(H5S_SCALAR)).write(&old, t);
+    file.root().unlink("failure_comparison");
+  }
+  const StudyFileSummary s = read_study_summary(d.file("s.h5"));
+  const PairedComparison& c = s.v[0].comparison.at({0, "pos_rms"});
+  EXPECT_EQ(c.n, before.n);
+  EXPECT_EQ(c.median_diff, before.median_diff);
+  EXPECT_EQ(c.wilcoxon_p, before.wilcoxon_p);
+  EXPECT_EQ(s.v[0].comparison_all.count({0, "pos_rms"}), 0u);
+  EXPECT_EQ(s.v[0].comparison_all.count({0, "pos_max"}), 1u);  // not rewritten
+  EXPECT_TRUE(s.v[0].failure_comparison.empty());
+  const auto out = test::run_command(test::exe() + " summarize s.h5", d.path);
+  EXPECT_EQ(out.code, 0) << out.err;
+  EXPECT_EQ(out.out.find("failure-rate difference"), std::string::npos) << out.out;
 }
 
 }  // namespace

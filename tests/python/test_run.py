@@ -76,6 +76,16 @@ def test_summary_comparison_and_failures_are_the_files_tables(smoke_cli):
         t = c[c.metric == "pos_rms"].sort_values("wilcoxon_p")
         p1, p2 = t.wilcoxon_p.tolist()
         assert t.holm_p.tolist() == [min(1.0, 2 * p1), max(min(1.0, 2 * p1), p2)]
+        # The headline (worst-rank) fields and their Holm column come from the same record.
+        assert crow["hl_shift"] == cmp["hl_shift"] and crow["n_all"] == cmp["n_all"]
+        t = c[c.metric == "pos_rms"].sort_values("worst_rank_p")
+        p1, p2 = t.worst_rank_p.tolist()
+        assert t.worst_rank_holm_p.tolist() == [min(1.0, 2 * p1), max(min(1.0, 2 * p1), p2)]
+        fc = study.failure_comparison()
+        frec = f["failure_comparison/rteel+asbs2"][()]
+        frow = fc[fc.variant == "rteel+asbs2"].iloc[0]
+        assert frow["diff"] == frec["diff"] and frow["mcnemar_p"] == frec["mcnemar_p"]
+        assert frow["n"] == 12 and list(fc.variant) == ["rteel+asbs2", "rteel+sbs"]
     assert list(fl.variant) == study.variants and (fl.n_run == 12).all()
     assert "[study]" in study.config and study.provenance["seed"] == 7
 

@@ -28,7 +28,14 @@ struct StudyFileSummary {
     /// (point, metric) -> summary over successful samples
     std::map<std::pair<std::uint64_t, std::string>, Summary> summary;
     /// (point, metric) -> paired comparison with the reference (empty for the reference)
+    /// (point, metric) -> paired comparison with the reference over the samples where
+    /// both ended ok (empty for the reference)
     std::map<std::pair<std::uint64_t, std::string>, PairedComparison> comparison;
+    /// (point, metric) -> the headline comparison over all valid pairs, failures ranked
+    /// worst (empty for the reference and for files written before it existed)
+    std::map<std::pair<std::uint64_t, std::string>, WorstRankComparison> comparison_all;
+    /// Per point: the paired failure-rate difference (empty as comparison_all)
+    std::vector<PairedRateDifference> failure_comparison;
   };
   std::vector<Variant> v;  ///< in `variants` order
   /// Invalid sampled cases (status invalid: the same for every variant), from the first

@@ -131,6 +131,82 @@ PairedComparison compare_paired(const std::vector<double>& a,
                                 const std::vector<double>& ref, std::uint64_t seed,
                                 int n_boot = 2000);
 
+/// The headline comparison of a variant against the reference over **all** valid pairs
+/// (docs/design.md, "Study statistics"): a failed run is ranked worse than any
+/// successful one, so a law cannot look better by failing on the hardest cases. The
+/// caller encodes a failed run as `+infinity`; the difference of a pair is
+/// `d = a - ref`, `+inf` when only the variant failed, `-inf` when only the reference
+/// failed, and 0 when both failed.
+struct WorstRankComparison {
+  std::size_t n{0};      ///< valid pairs (both sides run and valid, failures included)
+  double shift{NAN};     ///< Hodges-Lehmann shift: median of the Walsh averages of d
+  double ci_lo{NAN};     ///< lower bound of its distribution-free 95 % CI
+  double ci_hi{NAN};     ///< upper bound of that CI
+  double win_rate{NAN};  ///< fraction of pairs with d < 0, ties (d == 0) counting 1/2
+  double wilcoxon_p{
+      NAN};  ///< two-sided Wilcoxon signed-rank p of d (failures ranked worst)
+};
+
+/// Compares `a` with `ref` per sample with failures ranked worst.
+///
+/// - Pairs with a NaN on either side are dropped (not valid); `+inf` marks a failure.
+/// - `d_i` as in WorstRankComparison. The Walsh averages are `w_ij = (d_i + d_j) / 2`
+///   for i <= j (n (n + 1) / 2 of them) with `(+inf + -inf) / 2 = 0`: one pair where
+///   only the variant failed and one where only the reference failed cancel.
+/// - `shift`: the median of the Walsh averages (the mean of the middle two when their
+///   number is even), found exactly by bisection over the ordered doubles with an O(n)
+///   count per step, so O(64 n log n) for any n. It is `+inf` when more than half of
+///   the Walsh averages involve a failure of the variant alone.
+/// - `[ci_lo, ci_hi] = [w_(C), w_(M + 1 - C)]`, M = n (n + 1) / 2, with C the largest
+///   integer such that P(T+ <= C - 1) <= 0.025 under the untied null distribution of
+///   the signed-rank statistic T+ of n pairs (exact for n <= 50, else the normal
+///   approximation C = floor(M / 2 + 1/2 - 1.96 sd)); NaN when C < 1 (n < 6).
+///   Hollander & Wolfe, "Nonparametric statistical methods", section 3.3.
+/// - `wilcoxon_p` as compare_paired() computes it on d (zeros dropped, average ranks;
+///   every infinite |d| ties with the others at the top ranks).
+///
+/// @param a the variant's metric per sample, `+inf` for a failed run, NaN: not valid.
+/// @param ref the reference's metric per sample, encoded likewise; same length.
+/// @throws std::invalid_argument if the lengths differ or a value is `-inf`.
+/// Thread safety: pure, reentrant.
+WorstRankComparison compare_worst_rank(const std::vector<double>& a,
+                                       const std::vector<double>& ref);
+
+/// The k-th smallest (1-based, 1 <= k <= n (n + 1) / 2) Walsh average `(d_i + d_j) / 2`,
+/// i <= j, of `d` sorted ascending (±inf allowed, `(+inf + -inf) / 2 = 0`): exact, in
+/// O(64 n). Throws std::invalid_argument for k out of range or a NaN in d.
+double walsh_order_statistic(const std::vector<double>& sorted_d, std::uint64_t k);
+
+/// Paired difference of two failure rates on the same cases: the 2 x 2 table of
+/// (variant failed, reference failed) over the valid pairs.
+struct PairedRateDifference {
+  std::size_t n{0};               ///< valid pairs
+  std::size_t both_failed{0};     ///< both failed
+  std::size_t variant_only{0};    ///< only the variant failed (discordant, worse)
+  std::size_t reference_only{0};  ///< only the reference failed (discordant, better)
+  double diff{
+      NAN};  ///< variant rate - reference rate = (variant_only - reference_only) / n
+  double ci_lo{NAN};  ///< Newcombe's hybrid-score 95 % interval of diff, lower bound
+  double ci_hi{NAN};  ///< its upper bound
+  double mcnemar_p{
+      NAN};  ///< exact two-sided McNemar p (binomial test of the discordant pairs)
+};
+
+/// Newcombe (1998), "Improved confidence intervals for the difference between binomial
+/// proportions based on paired data", Stat. Med. 17, method 10: with p1, p2 the two
+/// rates, [l1, u1] and [l2, u2] their Wilson intervals (wilson_interval()) and phi the
+/// correlation of the 2 x 2 table (0 when a margin is empty),
+///   lo = diff - sqrt((p1 - l1)^2 - 2 phi (p1 - l1)(u2 - p2) + (u2 - p2)^2),
+///   hi = diff + sqrt((u1 - p1)^2 - 2 phi (u1 - p1)(p2 - l2) + (p2 - l2)^2),
+/// clamped to [-1, 1]. McNemar: p = min(1, 2 P(X <= min(b, c))), X ~ Binomial(b + c,
+/// 1/2) with b, c the discordant counts; 1 when b + c = 0. n == 0: NaN fields.
+/// @param both_failed, variant_only, reference_only, neither the table's cells.
+/// Thread safety: pure, reentrant.
+PairedRateDifference paired_rate_difference(std::size_t both_failed,
+                                            std::size_t variant_only,
+                                            std::size_t reference_only,
+                                            std::size_t neither);
+
 /// Spearman rank correlation of `x` and `y`: the Pearson correlation of their ranks,
 /// with average ranks for ties. Pairs with a NaN on either side are dropped first.
 ///

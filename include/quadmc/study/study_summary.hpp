@@ -56,10 +56,12 @@ struct SummaryRow {
   Summary s;
 };
 
-/// A paired comparison row of one metric column.
+/// A paired comparison row of one metric column: the headline over all valid pairs
+/// with failures ranked worst, and the survivors-only comparison.
 struct ComparisonRow {
   std::string metric;
-  PairedComparison c;
+  PairedComparison c;       ///< survivors only: pairs where both ended ok
+  WorstRankComparison all;  ///< all valid pairs, a failed run ranked worst (headline)
   std::uint64_t bootstrap_seed{0};  ///< the seed compare_paired() was given
 };
 
@@ -75,12 +77,21 @@ std::vector<SummaryRow> summary_rows(PlantKind p, const std::uint8_t* status,
                                      const double* metrics, std::uint64_t n,
                                      std::vector<std::string>* omitted);
 
-/// Paired comparisons of a variant against the reference (both ok, both finite).
-/// The bootstrap seed derives from `seed` and the column, so results are reproducible.
+/// Paired comparisons of a variant against the reference: over the pairs where both
+/// ended ok with finite values (`c`) and over all valid pairs with a failed run ranked
+/// worst (`all`: a run that did not end ok counts as +inf; pairs with an invalid or
+/// not-run side, or an ok side with a NaN metric, are left out). A column is omitted
+/// when neither comparison has 2 pairs. The bootstrap seed derives from `seed` and the
+/// column, so results are reproducible.
 std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* status,
                                            const double* metrics,
                                            const std::uint8_t* ref_status,
                                            const double* ref_metrics, std::uint64_t n,
                                            std::uint64_t seed);
+
+/// The paired failure-rate difference of a variant against the reference over the
+/// samples valid on both sides (failed = valid and not ok).
+PairedRateDifference failure_comparison(const std::uint8_t* status,
+                                        const std::uint8_t* ref_status, std::uint64_t n);
 
 }  // namespace quadmc

@@ -285,10 +285,13 @@ class Study:
         return pd.DataFrame(rows)
 
     def comparison(self):
-        """Per (variant, point, metric): the paired comparison with the reference variant
-        on samples where both succeeded (n, median_diff and its bootstrap CI, win_rate,
-        wilcoxon_p), as stored in /comparison/<v>/<metric>, and holm_p: wilcoxon_p
-        adjusted (Holm) over the comparisons of one metric, as ``quadmc summarize``."""
+        """Per (variant, point, metric): the paired comparisons with the reference variant
+        as stored in /comparison/<v>/<metric>. The headline, over all valid pairs with a
+        failed run ranked worst: n_all, hl_shift (Hodges-Lehmann) with hl_ci_lo/hi,
+        win_rate_all, worst_rank_p. Survivors only (both succeeded): n, median_diff and
+        its bootstrap CI, win_rate, wilcoxon_p. holm_p and worst_rank_holm_p adjust
+        wilcoxon_p and worst_rank_p (Holm) over the comparisons of one metric, as
+        ``quadmc summarize``."""
         import pandas as pd
 
         self._require_complete("comparison")
@@ -312,6 +315,37 @@ class Study:
             df["holm_p"] = float("nan")
             for m, idx in df.groupby("metric").groups.items():
                 df.loc[idx, "holm_p"] = _quadmc.holm_adjust(list(df.loc[idx, "wilcoxon_p"]))
+            if "worst_rank_p" in df:
+                df["worst_rank_holm_p"] = float("nan")
+                for m, idx in df.groupby("metric").groups.items():
+                    df.loc[idx, "worst_rank_holm_p"] = _quadmc.holm_adjust(
+                        list(df.loc[idx, "worst_rank_p"]))
+        return df
+
+    def failure_comparison(self):
+        """Per (variant, point): the paired failure-rate difference with the reference
+        over the samples valid for both (/failure_comparison/<v>): n, both_failed,
+        variant_only, reference_only, diff with Newcombe's 95 % interval ci_lo/ci_hi,
+        mcnemar_p, and holm_p (Holm over the variants and points, as ``quadmc
+        summarize``)."""
+        import pandas as pd
+
+        self._require_complete("failure_comparison")
+        rows = []
+        with self._groups() as f:
+            if "failure_comparison" in f:
+                for v in self.variants:
+                    if v not in f["failure_comparison"]:
+                        continue
+                    data = f["failure_comparison"][v][()].reshape(-1)
+                    for p, r in enumerate(data):
+                        d = {"variant": v, "reference": self.reference, "point": p}
+                        for name in data.dtype.names:
+                            d[name] = _plain(r[name])
+                        rows.append(d)
+        df = pd.DataFrame(rows)
+        if len(df):
+            df["holm_p"] = _quadmc.holm_adjust(list(df["mcnemar_p"]))
         return df
 
     def failures(self):
