@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Figures of one `quadmc run` study file (the robustness statistics, not the traces),
-or of one `quadmc margin` file.
+"""Figures of one `quadmc run` (or `quadmc sensitivity`) study file (the robustness
+statistics, not the traces), or of one `quadmc margin` file.
 
     plot_study.py FILE.h5 [OUTDIR] [--point K]
                                         # default OUTDIR: <dir of FILE>/<stem of FILE>_plots/
@@ -24,6 +24,16 @@ writes into OUTDIR (titles carry the study name and N):
     x axis: the (first) swept parameter, other zipped parameters named in the axis label;
     a grid of several parameters gets one panel per value of the others (small multiples).
     --point K draws the plain-study figures of point K alone (default OUTDIR .../pointK/).
+
+  sensitivity study (`quadmc sensitivity`: a complete study with a /sensitivity group),
+  in addition to the figures above:
+    sensitivity_<metric>.png                one per /sensitivity/<variant>/<metric> dataset
+                                            (pos_rms, pos_tail_max, failure, ...): Sobol
+                                            first-order S1 and total ST index per parameter
+                                            with bootstrap 95 % CIs, one panel per variant
+                                            (at most 12, shared y range); NaN indices
+                                            marked n/a, an all-NaN variant an empty panel,
+                                            an all-NaN metric skipped with a note
 
   margin file (`quadmc margin`: /margin, no /variants):
     margin.png                              margin per variant with its bisection bracket and
@@ -64,6 +74,12 @@ AHAT_LAWS = ("abs",)
 AXES = ("x", "y", "z")
 KHAT = r"$\hat K$ (adaptive sliding gain)"
 AHAT = r"$\hat a$ (abs inertia-ratio estimate)"
+SENSITIVITY_METRICS = ("pos_rms", "pos_tail_max", "failure")   # noted when absent
+MAX_SENSITIVITY_PANELS = 12         # variants per sensitivity figure
+SENSITIVITY_YLIM = (-0.5, 1.5)      # the shared y range never extends beyond this
+SENSITIVITY_MAX_WIDTH = 18.0        # inches: panels per row of the sensitivity figures
+S1_COLOR = "tab:blue"
+ST_COLOR = "tab:orange"
 STATUS_COLORS = {"diverged": "tab:red", "overturned": "tab:orange", "singular": "tab:purple",
                  "nonfinite": "tab:brown", "error": "tab:gray"}
 
@@ -921,6 +937,200 @@ class MarginPlots:
             c.set_visible(False)
 
 
+class SensitivityPlots:
+    """Figures of the /sensitivity group (`quadmc sensitivity`): Sobol indices S1 and ST
+    per parameter, one panel per variant (small multiples on a shared y range)."""
+
+    def __init__(self, study, sens, outdir):
+        self.s = study
+        self.se = sens
+        self.outdir = outdir
+        self.written = []
+
+    def save(self, fig, name):
+        self.written.append(qp.save_figure(fig, os.path.join(self.outdir, name)))
+
+    def check(self):
+        """Notes what the file has that does not fit together (variants, row order)."""
+        se, s = self.se, self.s
+        extra = [v for v in se.variants if v not in s.variants]
+        if extra:
+            note("/sensitivity has variants that /variants lacks: %s" % ", ".join(extra))
+        without = [v for v in s.variants if v not in se.variants]
+        if without:
+            note("no /sensitivity group for %s" % ", ".join(without))
+        for text in se.problems:
+            note(text)
+        for m in SENSITIVITY_METRICS:
+            if m not in se.metrics:
+                note("no /sensitivity/*/%s dataset: sensitivity_%s.png skipped" % (m, m))
+
+    def _ylabel(self, metric):
+        if metric == "failure":
+            return "Sobol index (dimensionless) of\nthe failure indicator (1 = failed)"
+        return "Sobol index (dimensionless)\nof %s" % metric
+
+    @staticmethod
+    def _empty_reason(r, metric):
+        n = qp.finite(r["n_rows"])
+        n_max = int(n.max()) if len(n) else 0
+        if n_max < 2:
+            return "S1, ST undefined:\nfewer than 2 usable base rows (n = %d)" % n_max
+        return "S1, ST undefined: %s constant over\nthe %d usable base rows (zero variance)" \
+            % (metric, n_max)
+
+    def figure(self, metric):
+        s, se = self.s, self.se
+        vs = [v for v in se.variants if metric in se.results[v]]
+        lacking = [v for v in se.variants if v not in vs]
+        if lacking:
+            note("sensitivity_%s: no /sensitivity/<v>/%s for %s" % (metric, metric,
+                                                                    ", ".join(lacking)))
+        if not any(se.defined(v, metric).any() for v in vs):
+            note("no variant has a defined (finite) index of %s: sensitivity_%s.png skipped"
+                 % (metric, metric))
+            return
+        if len(vs) > MAX_SENSITIVITY_PANELS:
+            note("sensitivity_%s: %d more variants (%s) left out: at most %d panels"
+                 % (metric, len(vs) - MAX_SENSITIVITY_PANELS,
+                    ", ".join(vs[MAX_SENSITIVITY_PANELS:]), MAX_SENSITIVITY_PANELS))
+            vs = vs[:MAX_SENSITIVITY_PANELS]
+        params = se.parameters
+        k, n = len(params), len(vs)
+        x = np.arange(k, dtype=float)
+        # shared y range: [min(0, lowest), max(1, highest)] over estimates and CIs, clipped
+        vals = qp.finite(np.concatenate([se.results[v][metric][c] for v in vs
+                                         for c in qp.Sensitivity.FIELDS]))
+        ylo = max(SENSITIVITY_YLIM[0], min(0.0, vals.min()))
+        yhi = min(SENSITIVITY_YLIM[1], max(1.0, vals.max()))
+        pad = 0.05 * (yhi - ylo)
+        clip_lo, clip_hi = ylo, yhi                # triangles mark values beyond these
+        ylo, yhi = ylo - pad, yhi + pad
+        panel_w = max(3.6, 0.48 * k + 1.3)
+        ncols = max(1, min(n, 3, int(SENSITIVITY_MAX_WIDTH // panel_w)))
+        nrows = int(np.ceil(n / float(ncols)))
+        longest = max(len(p) for p in params)
+        label_h = 0.036 * longest + 0.5            # the slanted parameter names [inches]
+        has_ci = se.bootstrap > 0 and any(
+            np.isfinite(se.results[v][metric][c]).any() for v in vs
+            for c in ("s1_ci_lo", "st_ci_lo"))
+        what = ("Sobol sensitivity indices of %s per variant: first order S1 and total ST%s"
+                % (metric, ", percentile-bootstrap 95 %% CIs (%d resamples)" % se.bootstrap
+                   if has_ci else " (no CIs in the file)"))
+        title = "%s - study '%s', N = %d base points, %d simulations per variant " \
+            "(k = %d parameters), plant %s" % (what, s.name, se.n_base, se.cost, k, s.plant)
+        fig, axes = qp.new_figure(nrows, ncols, title,
+                                  panel_size=(panel_w, 2.6 + label_h / nrows))
+        for ax in axes[n:]:
+            fig.delaxes(ax)
+        axes = axes[:n]
+        clipped = nan_shown = False
+        for i, (ax, v) in enumerate(zip(axes, vs)):
+            r = se.results[v][metric]
+            ax.set_xlim(-0.6, k - 0.4)
+            ax.set_ylim(ylo, yhi)
+            ax.set_xticks(x)
+            bottom_row = i + ncols >= n
+            if bottom_row:
+                ax.set_xticklabels(params, rotation=35, ha="right", rotation_mode="anchor",
+                                   fontsize=7.5)
+            else:
+                ax.set_xticklabels([])
+            ax.grid(False, axis="x")
+            n_rows = qp.finite(r["n_rows"])
+            rows_text = ("n = %d" % n_rows.min() if len(n_rows) and n_rows.min() == n_rows.max()
+                         else "n = %d-%d" % (n_rows.min(), n_rows.max()) if len(n_rows)
+                         else "n = ?")
+            ref = " (reference)" if v == s.reference else ""
+            defined = se.defined(v, metric)
+            if not defined.any():
+                ax.set_title("%s%s\n%s/%d base rows" % (v, ref, rows_text, se.n_base))
+                qp.mark_empty(ax, self._empty_reason(r, metric))
+            else:
+                ax.axhline(0.0, color="black", linewidth=0.9, zorder=1)
+                ax.axhline(1.0, color="0.5", linewidth=0.8, linestyle=":", zorder=1)
+                for field, color, dx in (("s1", S1_COLOR, -0.2), ("st", ST_COLOR, 0.2)):
+                    est = r[field]
+                    lo, hi = r[field + "_ci_lo"], r[field + "_ci_hi"]
+                    good = np.isfinite(est)
+                    ax.bar(x[good] + dx, est[good], 0.38, color=color, alpha=0.85,
+                           edgecolor="black", linewidth=0.5, zorder=2)
+                    ci = good & np.isfinite(lo) & np.isfinite(hi)
+                    if ci.any():
+                        ax.vlines(x[ci] + dx, np.clip(lo[ci], clip_lo, clip_hi),
+                                  np.clip(hi[ci], clip_lo, clip_hi), color="black",
+                                  linewidth=1.0, zorder=3)
+                        for end in (lo, hi):
+                            cap = ci & (end >= clip_lo) & (end <= clip_hi)
+                            ax.plot(x[cap] + dx, end[cap], linestyle="none", marker="_",
+                                    markersize=5, color="black", zorder=3)
+                    for j in np.nonzero(~good)[0]:
+                        nan_shown = True
+                        ax.text(x[j] + dx, 0.02 * (yhi - ylo), "n/a", rotation=90,
+                                ha="center", va="bottom", fontsize=6.5, color="0.4")
+                    # values or CI ends beyond the clipped y range: a triangle at the edge
+                    for edge, sign, mk in ((clip_hi, 1, "^"), (clip_lo, -1, "v")):
+                        ends = np.vstack([np.where(good, est, np.nan),
+                                          np.where(ci, lo, np.nan), np.where(ci, hi, np.nan)])
+                        with np.errstate(invalid="ignore"):
+                            out = (sign * (ends - edge) > 0).any(axis=0)
+                        if out.any():
+                            clipped = True
+                            ax.plot(x[out] + dx, np.full(out.sum(), edge), linestyle="none",
+                                    marker=mk, markersize=6, color=color,
+                                    markeredgecolor="black", markeredgewidth=0.5,
+                                    zorder=5)
+                s1_sum = float(np.sum(qp.finite(r["s1"])))
+                partial = "" if np.isfinite(r["s1"]).all() else " (defined ones)"
+                ax.set_title("%s%s\n%s/%d base rows, ΣS1 = %.2f%s"
+                             % (v, ref, rows_text, se.n_base, s1_sum, partial))
+            qp.finish_axes(ax, "", self._ylabel(metric) if i % ncols == 0 else "",
+                           legend=False)
+        P = qp.matplotlib.patches.Patch
+        extra = [(P(facecolor=S1_COLOR, alpha=0.85, edgecolor="black", linewidth=0.5),
+                  "S1 (first order)"),
+                 (P(facecolor=ST_COLOR, alpha=0.85, edgecolor="black", linewidth=0.5),
+                  "ST (total)")]
+        if has_ci:
+            extra.append((qp.plt.Line2D([], [], color="black", marker="_", markersize=6,
+                                        linewidth=1.0), "bootstrap 95 % CI"))
+        if clipped:
+            extra.append((qp.plt.Line2D([], [], linestyle="none", marker="^", color="0.5",
+                                        markeredgecolor="black"),
+                          "beyond the axis range [%g, %g]" % SENSITIVITY_YLIM))
+        qp.shared_legend(fig, axes[0], ncol=len(extra), extra=extra)
+        caption = ("In theory 0 ≤ S1 ≤ ST ≤ 1; estimates outside (e.g. S1 < 0) are "
+                   "sampling error of the N = %d base points and are drawn as estimated. "
+                   % se.n_base)
+        if has_ci:
+            caption += "An index whose CI crosses 0 is not distinguishable from 0. "
+        caption += "ΣS1 < 1: the rest of the variance comes from interactions."
+        if nan_shown:
+            caption += " n/a: undefined in the file (NaN)."
+        qp.figure_caption(fig, caption)
+        self.save(fig, "sensitivity_%s.png" % metric)
+
+
+def plot_sensitivity(study, outdir):
+    """sensitivity_<metric>.png when the study file has a /sensitivity group."""
+    try:
+        sens = qp.Sensitivity.load(study.path, order=study.variants)
+    except (qp.StudyError, KeyError, ValueError, TypeError) as e:
+        note("unreadable /sensitivity group (%s): sensitivity figures skipped" % e)
+        return []
+    if sens is None:
+        return []
+    print("plot_study: sensitivity indices of %d parameters, N = %d base points, %d "
+          "simulations per variant, %d variants, metrics %s"
+          % (len(sens.parameters), sens.n_base, sens.cost, len(sens.variants),
+             ", ".join(sens.metrics) or "none"))
+    p = SensitivityPlots(study, sens, outdir)
+    p.check()
+    for metric in sens.metrics:
+        p.figure(metric)
+    return p.written
+
+
 def plot_plain(study, outdir):
     p = StudyPlots(study, outdir)
     for metric in BOX_METRICS:
@@ -1013,6 +1223,8 @@ def main(argv=None):
                       "-> %s" % (study.name, study.n_samples, study.plant,
                                  len(study.variants), study.reference, outdir))
                 written = plot_plain(study, outdir)
+            if not (study.is_sweep and args.point is not None):    # not a --point view
+                written += plot_sensitivity(study, outdir)
     except qp.StudyError as e:
         print("plot_study: %s" % e, file=sys.stderr)
         return 2

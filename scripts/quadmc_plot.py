@@ -36,6 +36,9 @@ Sweep studies (`[sweep]`, st.n_points = P > 1: per-sample data are P x N) and ma
     qp.mark_empty(ax, "no data")            # a deliberately empty panel of small multiples
     qp.file_kind("f.h5")                    # 'study' | 'margin' | 'trace' | None
     mg = qp.Margin.load("margin.h5")        # mg.results[v]: outcome, margin, bracket, evaluations
+    se = qp.Sensitivity.load("study.h5", order=st.variants)   # None without /sensitivity
+    se.parameters, se.n_base, se.cost, se.bootstrap, se.metrics, se.results[v][m]["s1"]
+    qp.figure_caption(fig, "...")           # a wrapped note under the panels
 
 Only numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib) are
 needed; matplotlib runs with the non-interactive Agg backend. `python3 quadmc_plot.py --check`
@@ -743,6 +746,107 @@ class Margin:
                                               fmt_value(self.range_hi), fmt_value(self.tol))
 
 
+class Sensitivity:
+    """The /sensitivity group of a `quadmc sensitivity` study file: Sobol indices (Jansen
+    estimators on a Saltelli design, percentile-bootstrap 95 % CIs) per variant and metric.
+
+    n_base (N base points), parameters (the k names, in file order), bootstrap (resamples,
+    0: no CIs), cost (N (k + 2) simulations per variant), variants (those with a group:
+    `order` first, then the others), metrics (union over the variants; pos_rms,
+    pos_tail_max, failure first); results[v][m]: dict of float arrays of length k,
+    aligned to `parameters`: s1, s1_ci_lo, s1_ci_hi, st, st_ci_lo, st_ci_hi (NaN where
+    undefined) and n_rows (base rows used); problems: what load() had to repair (notes).
+    """
+
+    FIELDS = ("s1", "s1_ci_lo", "s1_ci_hi", "st", "st_ci_lo", "st_ci_hi")
+    FIRST_METRICS = ("pos_rms", "pos_tail_max", "failure")
+
+    def __init__(self, path, n_base, parameters, bootstrap, cost, variants, metrics, results,
+                 problems=()):
+        self.path = path
+        self.n_base = int(n_base)
+        self.parameters = list(parameters)
+        self.bootstrap = int(bootstrap)
+        self.cost = int(cost)
+        self.variants = list(variants)
+        self.metrics = list(metrics)
+        self.results = results
+        self.problems = list(problems)
+
+    @staticmethod
+    def _names(value):
+        """The `parameters` attribute as a list of str (an array of strings, or one
+        comma-separated string)."""
+        a = np.asarray(value)
+        if a.ndim == 0:
+            return [t.strip() for t in _text(a).split(",") if t.strip()]
+        return [_text(x) for x in a.ravel()]
+
+    @classmethod
+    def load(cls, path, order=()):
+        """Reads /sensitivity of a study file: None when the file has no such group,
+        StudyError when it is malformed (no parameters, a dataset without the fields)."""
+        with h5py.File(path, "r") as f:
+            if "sensitivity" not in f:
+                return None
+            g = f["sensitivity"]
+            if not isinstance(g, h5py.Group):
+                raise StudyError("%s: /sensitivity is not a group" % path)
+            params = cls._names(g.attrs["parameters"]) if "parameters" in g.attrs else []
+            if not params:
+                raise StudyError("%s: /sensitivity has no 'parameters' attribute" % path)
+            k = len(params)
+            n_base = int(np.asarray(g.attrs.get("base_samples", 0)))
+            bootstrap = int(np.asarray(g.attrs.get("bootstrap", 0)))
+            cost = int(np.asarray(g.attrs.get("cost", n_base * (k + 2))))
+            present = [v for v in g.keys() if isinstance(g[v], h5py.Group)]
+            variants = [v for v in order if v in present] + \
+                [v for v in present if v not in order]
+            results, problems, seen = {}, [], []
+            for v in variants:
+                results[v] = {}
+                for m, d in g[v].items():
+                    if not isinstance(d, h5py.Dataset):
+                        continue
+                    rows = np.asarray(d[()])
+                    names = rows.dtype.names or ()
+                    lacking = [c for c in cls.FIELDS + ("n_rows",) if c not in names]
+                    if lacking:
+                        raise StudyError("%s: /sensitivity/%s/%s lacks the fields %s"
+                                         % (path, v, m, ", ".join(lacking)))
+                    rows = rows.ravel()
+                    if "parameter" in names:
+                        labels = [_text(x) for x in rows["parameter"]]
+                        if labels != params:
+                            problems.append("/sensitivity/%s/%s: rows %s, attribute "
+                                            "parameters %s (matched by name)"
+                                            % (v, m, ", ".join(labels), ", ".join(params)))
+                        index = [labels.index(p) if p in labels else None for p in params]
+                    elif len(rows) == k:
+                        index = list(range(k))
+                    else:
+                        raise StudyError("%s: /sensitivity/%s/%s has %d rows for %d "
+                                         "parameters" % (path, v, m, len(rows), k))
+                    r = {}
+                    for c in cls.FIELDS + ("n_rows",):
+                        col = np.asarray(rows[c], dtype=float)
+                        r[c] = np.array([np.nan if i is None else col[i] for i in index])
+                    results[v][m] = r
+                    if m not in seen:
+                        seen.append(m)
+            metrics = [m for m in cls.FIRST_METRICS if m in seen] + \
+                sorted(m for m in seen if m not in cls.FIRST_METRICS)
+        return cls(path, n_base, params, bootstrap, cost, variants, metrics, results,
+                   problems)
+
+    def defined(self, variant, metric):
+        """Boolean (k): parameters of `variant` with a finite S1 or ST for `metric`."""
+        r = self.results.get(variant, {}).get(metric)
+        if r is None:
+            return np.zeros(len(self.parameters), dtype=bool)
+        return np.isfinite(r["s1"]) | np.isfinite(r["st"])
+
+
 def apply_style():
     """The common rcParams of every quadmc plot."""
     matplotlib.rcParams.update({
@@ -786,6 +890,19 @@ def new_figure(nrows, ncols, title, projection=None, panel_size=PANEL_SIZE, shar
         axes.append(fig.add_subplot(nrows, ncols, i + 1, **kw))
     fig._quadmc_title = fig.suptitle(title, fontsize=10, fontweight="bold", y=0.995, va="top")
     return fig, axes
+
+
+def figure_caption(fig, text, fontsize=8):
+    """A caption (wrapped to the figure width) under the panels; the figure grows by its
+    height and save_figure() lays the panels out above it."""
+    width = fig.get_figwidth()
+    lines = []
+    for para in text.split("\n"):
+        lines += textwrap.wrap(para, width=int(width * 13.5 * 8.0 / fontsize)) or [""]
+    fig.set_figheight(fig.get_figheight() + 0.165 * len(lines) * fontsize / 8.0 + 0.08)
+    fig._quadmc_caption = fig.text(0.5, 0.004, "\n".join(lines), ha="center", va="bottom",
+                                   fontsize=fontsize, color="0.2")
+    return fig._quadmc_caption
 
 
 def decimate(t, y, max_points=MAX_POINTS):
@@ -1325,7 +1442,8 @@ def check_nonblank(fig, name="figure"):
 
 
 def _layout(fig):
-    """tight_layout below the suptitle and the shared legend (measured, not guessed)."""
+    """tight_layout below the suptitle and the shared legend and above the caption
+    (measured, not guessed)."""
     renderer = fig.canvas.get_renderer()
     height = fig.bbox.height
     pad = 4.0 / height
@@ -1337,8 +1455,12 @@ def _layout(fig):
     if legend is not None:
         legend.set_bbox_to_anchor((0.5, top), transform=fig.transFigure)
         top = legend.get_window_extent(renderer).y0 / height - pad
+    bottom = 0.0
+    caption = getattr(fig, "_quadmc_caption", None)
+    if caption is not None:
+        bottom = caption.get_window_extent(renderer).y1 / height + pad
     try:
-        fig.tight_layout(rect=(0, 0, 1, top))
+        fig.tight_layout(rect=(0, bottom, 1, top))
         # tight_layout leaves a generous band under rect's top: close it up to the title
         y1 = max(ax.get_tightbbox(renderer).y1 for ax in fig.axes) / height
         new_top = fig.subplotpars.top + (top - pad - y1)

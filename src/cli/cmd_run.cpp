@@ -133,31 +133,35 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
 
 // Prints the throughput line and what the run left; the exit code.
 int report_run(const StudyReport& report, bool stopped, int argc0, char** argv0,
-               bool out_given) {
-  std::printf("%s\n", report.brief().c_str());
+               bool out_given, const char* cmd) {
+  std::string brief = report.brief();  // "quadmc run: ..." from the session
+  if (brief.rfind("quadmc run:", 0) == 0)
+    brief = "quadmc " + std::string(cmd) + brief.substr(10);
+  std::printf("%s\n", brief.c_str());
   if (report.invalid > 0)
-    std::fprintf(stderr, "quadmc run: warning: %s\n", report.invalid_warning().c_str());
+    std::fprintf(stderr, "quadmc %s: warning: %s\n", cmd,
+                 report.invalid_warning().c_str());
   if (!report.complete) {
     std::fprintf(stderr,
-                 "quadmc run: interrupted; %llu simulations not run yet. Results so far "
+                 "quadmc %s: interrupted; %llu simulations not run yet. Results so far "
                  "are in '%s'; finish with:\n  %s\n",
-                 static_cast<unsigned long long>(report.not_run), report.partial.c_str(),
+                 cmd, static_cast<unsigned long long>(report.not_run),
+                 report.partial.c_str(),
                  resume_command(argc0, argv0, out_given, report.out).c_str());
     return kExitInterrupted;
   }
   if (stopped) {
-    std::fprintf(
-        stderr,
-        "quadmc run: interrupted while writing the summaries; they were finished "
-        "first: '%s' is complete\n",
-        report.out.c_str());
+    std::fprintf(stderr,
+                 "quadmc %s: interrupted while writing the summaries; they were finished "
+                 "first: '%s' is complete\n",
+                 cmd, report.out.c_str());
     return kExitInterrupted;
   }
   if (report.errors > 0) {
     std::fprintf(stderr,
-                 "quadmc run: %llu simulations raised an internal error (status error); "
+                 "quadmc %s: %llu simulations raised an internal error (status error); "
                  "see /variants/<v>/failures/message in '%s'\n",
-                 static_cast<unsigned long long>(report.errors), report.out.c_str());
+                 cmd, static_cast<unsigned long long>(report.errors), report.out.c_str());
     return kExitSimError;
   }
   return count_failed(report.criteria) > 0 ? kExitCriteria : kExitOk;
@@ -167,10 +171,17 @@ int report_run(const StudyReport& report, bool stopped, int argc0, char** argv0,
 
 int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   StudyRequest rq;
-  bool quiet = false, out_given = false;
-  std::string signal_at;  // testing aid: raise SIGINT at "setup" or "finish"
-  std::string junit;
-  if (!parse_run(argc, argv, rq, quiet, out_given, signal_at, junit)) return kExitOk;
+  RunOptions o;
+  bool out_given = false;
+  if (!parse_run(argc, argv, rq, o.quiet, out_given, o.signal_at, o.junit))
+    return kExitOk;
+  return run_study(rq, o, argc0, argv0, out_given, nullptr);
+}
+
+int run_study(StudyRequest rq, const RunOptions& o, int argc0, char** argv0,
+              bool out_given, StudyReport* report_out) {
+  const bool quiet = o.quiet;
+  const char* cmd = o.cmd.c_str();
   rq.command_line = joined_command_line(argc0, argv0);
   // Signals are handled from the start: a stop during set-up leaves no file behind.
   std::atomic<bool> early_stop{false};
@@ -180,13 +191,13 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
   const bool master = mpi::rank() == 0, distributed = mpi::distributed();
   if (master)
     for (const auto& w : session.warnings())
-      std::fprintf(stderr, "quadmc run: warning: %s\n", w.c_str());
+      std::fprintf(stderr, "quadmc %s: warning: %s\n", cmd, w.c_str());
   // Only rank 0 touches the output file; every rank learns whether it could.
   mpi::Agreement setup;
   if (master)
     setup.run([&] {
       session.open();
-      if (signal_at == "setup") std::raise(SIGINT);
+      if (o.signal_at == "setup") std::raise(SIGINT);
     });
   setup.broadcast();
   if (!distributed && session.stop_flag().load()) {
@@ -213,12 +224,13 @@ int cmd_run(int argc, char** argv, int argc0, char** argv0) {
       session.run();
     }
     if (!quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
-    if (signal_at == "finish") std::raise(SIGINT);
+    if (o.signal_at == "finish") std::raise(SIGINT);
     report = session.finish();  // a signal now lets it finish the file first
   });
   done.release_workers();
-  report_criteria(report.criteria, session.plan(), junit, report.complete, "run");
-  return report_run(report, session.stop_flag().load(), argc0, argv0, out_given);
+  report_criteria(report.criteria, session.plan(), o.junit, report.complete, cmd);
+  if (report_out) *report_out = report;
+  return report_run(report, session.stop_flag().load(), argc0, argv0, out_given, cmd);
 }
 
 }  // namespace quadmc::cli

@@ -25,6 +25,8 @@ const char* kUsage =
     "  summarize FILE.h5 [--metric M]... [--csv]   per-variant table of a study file\n"
     "  margin STUDY.ini --parameter K --range LO,HI --criterion E\n"
     "                                           largest K at which the criterion holds\n"
+    "  sensitivity STUDY.ini [--samples N] [--metric M]...\n"
+    "                                           Sobol indices of the [sample] parameters\n"
     "  export FILE.h5 [--out table.csv]         per-sample results as one tidy CSV table\n"
     "  merge PART.h5... --out FILE              combine the shard files of a study\n"
     "  diff OLD.h5 NEW.h5 [--metric M]...       what got worse between two runs of a study\n"
@@ -137,6 +139,7 @@ int dispatch(int argc, char** argv) {
     if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
     if (cmd == "diff") return cmd_diff(sub_argc, sub_argv);
     if (cmd == "export") return cmd_export(sub_argc, sub_argv);
+    if (cmd == "sensitivity") return cmd_sensitivity(sub_argc, sub_argv, argc, argv);
   } catch (...) {
     // Every rank fails alike; rank 0 alone says why.
     const std::exception_ptr e = std::current_exception();

@@ -206,6 +206,21 @@ void set_attr(const H5::H5Object& obj, const std::string& name,
   }
 }
 
+void set_attr(const H5::H5Object& obj, const std::string& name,
+              const std::vector<std::string>& values) {
+  try {
+    const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    const hsize_t n[1] = {values.size()};
+    if (obj.attrExists(name)) obj.removeAttr(name);
+    H5::Attribute a = obj.createAttribute(name, type, H5::DataSpace(1, n));
+    std::vector<const char*> p;
+    for (const auto& v : values) p.push_back(v.c_str());
+    if (!p.empty()) a.write(type, p.data());
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot write attribute '" + name + "'");
+  }
+}
+
 void set_attr(const H5::H5Object& obj, const std::string& name, std::int64_t value) {
   try {
     fresh_attr(obj, name, H5::PredType::NATIVE_INT64)

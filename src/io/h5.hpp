@@ -64,6 +64,9 @@ void set_attr(const H5::H5Object& obj, const std::string& name, std::int64_t val
 /// A one-dimensional uint64 attribute.
 void set_attr(const H5::H5Object& obj, const std::string& name,
               const std::vector<std::uint64_t>& values);
+/// A one-dimensional attribute of variable-length strings.
+void set_attr(const H5::H5Object& obj, const std::string& name,
+              const std::vector<std::string>& values);
 std::string get_attr_string(const H5::H5Object& obj, const std::string& name);
 double get_attr_double(const H5::H5Object& obj, const std::string& name);
 std::uint64_t get_attr_uint64(const H5::H5Object& obj, const std::string& name);

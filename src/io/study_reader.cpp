@@ -179,6 +179,54 @@ StudyFileSummary read_study_summary(const std::string& path) {
   }
 }
 
+StudySensitivity read_sensitivity(const std::string& path) {
+  StudySensitivity out;
+  try {
+    h5::File f = h5::File::open(path, false);
+    const H5::Group root = f.root();
+    if (!root.nameExists("sensitivity")) return out;
+    const H5::Group sg = root.openGroup("sensitivity");
+    out.base_samples = h5::get_attr_uint64(sg, "base_samples");
+    const std::vector<std::string> variants =
+        h5::has_attr(root, "variants") ? split_list(h5::get_attr_string(root, "variants"))
+                                       : h5::members(sg);
+    for (const auto& v : variants) {
+      if (!sg.nameExists(v)) continue;
+      const H5::Group vg = sg.openGroup(v);
+      for (const auto& m : h5::members(vg)) {
+        H5::DataSet ds = vg.openDataSet(m);
+        const H5::CompType mt = sensitivity_record_type();
+        std::vector<SensitivityRecord> rec(
+            static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints()));
+        H5::DSetMemXferPropList xfer;  // as write_sensitivity: no 1 MiB buffer per read
+        xfer.setBuffer(4096 + 2 * rec.size() * sizeof(SensitivityRecord), nullptr,
+                       nullptr);
+        if (!rec.empty())
+          ds.read(rec.data(), mt, H5::DataSpace::ALL, H5::DataSpace::ALL, xfer);
+        SensitivityTable t;
+        t.variant = v;
+        t.metric = m;
+        const bool first = out.parameters.empty();
+        for (const auto& r : rec) {
+          SobolIndex x;
+          x.s1 = r.s1;
+          x.s1_ci = {r.s1_ci_lo, r.s1_ci_hi};
+          x.st = r.st;
+          x.st_ci = {r.st_ci_lo, r.st_ci_hi};
+          t.index.push_back(x);
+          t.n_rows = r.n_rows;
+          if (first) out.parameters.push_back(r.parameter ? r.parameter : "");
+        }
+        if (!rec.empty()) H5::DataSet::vlenReclaim(rec.data(), mt, ds.getSpace());
+        out.tables.push_back(std::move(t));
+      }
+    }
+  } catch (const H5::Exception& e) {
+    throw h5::Error("cannot read /sensitivity of '" + path + "': " + e.getDetailMsg());
+  }
+  return out;
+}
+
 void read_result_rows(const std::string& path, const StudyPlan& plan, std::uint64_t begin,
                       std::uint64_t end, StudyResults& results) {
   const std::uint64_t N = plan.n_samples, P = plan.n_points();

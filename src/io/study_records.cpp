@@ -80,6 +80,24 @@ H5::CompType comparison_record_type(bool with_all) {
   return t;
 }
 
+H5::CompType sensitivity_record_type() {
+  const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+  H5::CompType t(sizeof(SensitivityRecord));
+  t.insertMember("parameter", HOFFSET(SensitivityRecord, parameter), str);
+#define QUADMC_FIELD(f) \
+  t.insertMember(#f, HOFFSET(SensitivityRecord, f), H5::PredType::NATIVE_DOUBLE)
+  QUADMC_FIELD(s1);
+  QUADMC_FIELD(s1_ci_lo);
+  QUADMC_FIELD(s1_ci_hi);
+  QUADMC_FIELD(st);
+  QUADMC_FIELD(st_ci_lo);
+  QUADMC_FIELD(st_ci_hi);
+#undef QUADMC_FIELD
+  t.insertMember("n_rows", HOFFSET(SensitivityRecord, n_rows),
+                 H5::PredType::NATIVE_UINT64);
+  return t;
+}
+
 H5::CompType failure_comparison_record_type() {
   H5::CompType t(sizeof(FailureComparisonRecord));
 #define QUADMC_FIELD(f, type) \

@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <string>
 
+#include "quadmc/study/sensitivity.hpp"
 #include "quadmc/study/statistics.hpp"
+#include "quadmc/study/study_plan.hpp"
 
 namespace quadmc {
 
@@ -38,6 +40,19 @@ struct ComparisonRecord {
   std::uint64_t n_all;
   double hl_shift, hl_ci_lo, hl_ci_hi, win_rate_all, worst_rank_p;
 };
+
+/// One row of /sensitivity/<v>/<m>: the indices of one parameter (string points into
+/// the plan's group names).
+struct SensitivityRecord {
+  const char* parameter;
+  double s1, s1_ci_lo, s1_ci_hi, st, st_ci_lo, st_ci_hi;
+  std::uint64_t n_rows;
+};
+H5::CompType sensitivity_record_type();
+
+/// Writes /sensitivity of a saltelli study (replacing one that exists).
+void write_sensitivity(const H5::Group& root, const StudyPlan& plan,
+                       const std::vector<SensitivityTable>& tables);
 
 /// One row of /failure_comparison/<v>: the paired failure-rate difference at a point.
 struct FailureComparisonRecord {

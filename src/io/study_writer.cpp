@@ -9,6 +9,7 @@
 #include "io/study_records.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/criteria.hpp"
+#include "quadmc/study/sensitivity.hpp"
 #include "quadmc/study/study_summary.hpp"
 
 namespace quadmc {
@@ -643,8 +644,60 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
     }
     return 0;
   });
+  // Sobol indices of a complete saltelli study (docs/design.md, "Sensitivity indices").
+  bool all_run = true;
+  for (const auto& vr : r.variants)
+    for (auto s : vr.status)
+      all_run = all_run && !(s == static_cast<std::uint8_t>(Status::kNotRun));
+  if (impl_->plan->sampler_kind == SamplerKind::kSaltelli && !sweep && all_run)
+    guarded("cannot write sensitivity indices", [&] {
+      write_sensitivity(root, *impl_->plan, study_sensitivity(*impl_->plan, r));
+      return 0;
+    });
   h5::set_attr(root, "complete", static_cast<std::int64_t>(1));
   impl_->file.flush();
+}
+
+void write_sensitivity(const H5::Group& root, const StudyPlan& plan,
+                       const std::vector<SensitivityTable>& tables) {
+  h5::remove_if_exists(root, "sensitivity");
+  H5::Group sg = h5::ensure_group(root, "sensitivity");
+  const std::vector<ParamGroup> groups = plan.groups();
+  std::vector<std::string> names;
+  for (const auto& g : groups) names.push_back(g.name);
+  const std::uint64_t n = plan.saltelli_base();
+  h5::set_attr(sg, "base_samples", n);
+  h5::set_attr(sg, "parameters", names);
+  h5::set_attr(sg, "bootstrap", static_cast<std::int64_t>(kSensitivityBootstrap));
+  h5::set_attr(sg, "cost", static_cast<std::uint64_t>(n * (groups.size() + 2)));
+  h5::set_attr(
+      sg, "definition",
+      std::string("Jansen estimators of first-order (S1) and total (ST) Sobol indices "
+                  "from Saltelli's design (A, B, AB_i of N base rows; a parameter is one "
+                  "[sample] entry); rows with a failed or invalid run dropped for a "
+                  "metric; 'failure' is the indicator of a valid run not ok; "
+                  "percentile-bootstrap 95% CIs over the base rows"));
+  for (const SensitivityTable& t : tables) {
+    H5::Group vg = h5::ensure_group(sg, t.variant);
+    std::vector<SensitivityRecord> rec;
+    for (std::size_t g = 0; g < t.index.size(); ++g) {
+      const SobolIndex& x = t.index[g];
+      rec.push_back({names[g].c_str(), x.s1, x.s1_ci.lo, x.s1_ci.hi, x.st, x.st_ci.lo,
+                     x.st_ci.hi, t.n_rows});
+    }
+    const hsize_t d[1] = {rec.size()};
+    H5::DataSet ds =
+        vg.createDataSet(t.metric, sensitivity_record_type(), H5::DataSpace(1, d));
+    // A type-conversion buffer of the records' size: HDF5's default of 1 MiB, zeroed
+    // on every write of a variable-length member, made these writes 0.4 s of a small
+    // study.
+    H5::DSetMemXferPropList xfer;
+    xfer.setBuffer(4096 + 2 * rec.size() * sizeof(SensitivityRecord), nullptr, nullptr);
+    if (!rec.empty())
+      ds.write(rec.data(), sensitivity_record_type(), H5::DataSpace::ALL,
+               H5::DataSpace::ALL, xfer);
+    h5::set_attr(ds, "bootstrap_seed", t.bootstrap_seed);
+  }
 }
 
 }  // namespace quadmc

@@ -86,14 +86,14 @@ SamplerKind parse_sampler(const std::string& name) {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (t == names[i]) return static_cast<SamplerKind>(i);
   throw ConfigError("config key 'study.sampler': '" + t +
-                    "' is not a sampler (expected random, lhs or sobol)" +
+                    "' is not a sampler (expected random, lhs, sobol or saltelli)" +
                     did_you_mean(nearest_all(t, sampler_names())));
 }
 
 const std::vector<std::string>& sampler_names() {
-  static const std::vector<std::string> n{sampler_name(SamplerKind::kRandom),
-                                          sampler_name(SamplerKind::kLhs),
-                                          sampler_name(SamplerKind::kSobol)};
+  static const std::vector<std::string> n{
+      sampler_name(SamplerKind::kRandom), sampler_name(SamplerKind::kLhs),
+      sampler_name(SamplerKind::kSobol), sampler_name(SamplerKind::kSaltelli)};
   return n;
 }
 
@@ -105,6 +105,8 @@ const char* sampler_name(SamplerKind kind) {
       return "lhs";
     case SamplerKind::kSobol:
       return "sobol";
+    case SamplerKind::kSaltelli:
+      return "saltelli";
   }
   return "random";
 }
@@ -123,9 +125,13 @@ Sampler::Sampler(SamplerKind kind, std::uint64_t master_seed, std::uint64_t n, i
     throw std::invalid_argument("Sampler: negative dimension count " +
                                 std::to_string(dims));
   }
+  if (kind == SamplerKind::kSaltelli)
+    throw std::invalid_argument(
+        "Sampler: saltelli is a design of SampleGenerator (a sobol sampler of 2 dims)");
   const auto d = static_cast<std::size_t>(dims);
   switch (kind) {
     case SamplerKind::kRandom:
+    case SamplerKind::kSaltelli:  // refused above
       break;
     case SamplerKind::kLhs: {
       if (n > std::numeric_limits<std::uint32_t>::max()) {
@@ -196,6 +202,7 @@ void Sampler::point(std::uint64_t i, double* out) const {
   }
   const auto d = static_cast<std::size_t>(dims_);
   switch (kind_) {
+    case SamplerKind::kSaltelli:  // never constructed
     case SamplerKind::kRandom: {
       const std::uint64_t s = sample_seed(seed_, i);
       for (std::size_t j = 0; j < d; ++j) out[j] = to_unit(stream_word(s, kRandomTag, j));

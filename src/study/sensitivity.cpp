@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "quadmc/study/study_summary.hpp"
+
 namespace quadmc {
 
 void SaltelliDesign::ab_point(int i, std::uint64_t j, double* out) const {
@@ -110,6 +112,58 @@ std::vector<SobolIndex> jansen_indices(const std::vector<double>& fa,
       out[i].s1_ci = {quantile_sorted(b1[i], 0.025), quantile_sorted(b1[i], 0.975)};
     if (!bt[i].empty())
       out[i].st_ci = {quantile_sorted(bt[i], 0.025), quantile_sorted(bt[i], 0.975)};
+  }
+  return out;
+}
+
+std::vector<SensitivityTable> study_sensitivity(const StudyPlan& plan,
+                                                const StudyResults& results) {
+  if (plan.sampler_kind != SamplerKind::kSaltelli || plan.n_points() != 1)
+    throw std::invalid_argument(
+        "study_sensitivity: needs a saltelli study without a sweep");
+  const std::uint64_t n = plan.saltelli_base();
+  const std::size_t k = plan.groups().size();
+  constexpr auto kOk = static_cast<std::uint8_t>(Status::kOk);
+  std::vector<MetricColumn> cols = summary_columns(plan.config.scenario.plant);
+  std::vector<SensitivityTable> out;
+  for (std::size_t v = 0; v < plan.variants.size(); ++v) {
+    const VariantResults& vr = results.variants[v];
+    if (vr.status.size() != plan.n_samples)
+      throw std::invalid_argument("study_sensitivity: rows of " + plan.variants[v].name);
+    for (auto s : vr.status)
+      if (s == static_cast<std::uint8_t>(Status::kNotRun))
+        throw std::invalid_argument("study_sensitivity: the study is not complete");
+    // Value of sample i for column c (-1: the failure indicator).
+    auto value = [&](std::uint64_t i, int c) -> double {
+      const std::uint8_t s = vr.status[i];
+      if (excluded_status(s)) return NAN;
+      if (c < 0) return s == kOk ? 0.0 : 1.0;
+      if (s != kOk) return NAN;
+      const double x =
+          vr.metrics[i * kMetricSlots + static_cast<std::size_t>(cols[c].slot)];
+      return std::isfinite(x) ? x : NAN;
+    };
+    for (int c = -1; c < static_cast<int>(cols.size()); ++c) {
+      std::vector<double> fa(n), fb(n);
+      std::vector<std::vector<double>> fab(k, std::vector<double>(n));
+      for (std::uint64_t j = 0; j < n; ++j) {
+        fa[j] = value(j, c);
+        fb[j] = value(n + j, c);
+        for (std::size_t g = 0; g < k; ++g) fab[g][j] = value((2 + g) * n + j, c);
+      }
+      SensitivityTable t;
+      t.variant = plan.variants[v].name;
+      t.metric = c < 0 ? "failure" : cols[c].name;
+      for (std::uint64_t j = 0; j < n; ++j) {
+        bool all = !std::isnan(fa[j]) && !std::isnan(fb[j]);
+        for (std::size_t g = 0; g < k; ++g) all = all && !std::isnan(fab[g][j]);
+        t.n_rows += all ? 1 : 0;
+      }
+      t.bootstrap_seed = sample_seed(
+          plan.seed, 3000017u + 1000u * v + static_cast<std::uint64_t>(c + 1));
+      t.index = jansen_indices(fa, fb, fab, kSensitivityBootstrap, t.bootstrap_seed);
+      out.push_back(std::move(t));
+    }
   }
   return out;
 }

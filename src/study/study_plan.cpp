@@ -137,7 +137,7 @@ StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
                             def.name + "_y, " + def.name + "_z separately");
         }
       }
-      plan.params.push_back({r, el, name, d});
+      plan.params.push_back({r, el, name, d, -1, e.param.name()});
     }
   }
   // The design columns, after the drawn dimensions (whose sampler coordinates are then
@@ -164,7 +164,7 @@ StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
       }
       for (int el : elements) {
         ParamRef r{&def, def.kind == ParamKind::kReal ? -1 : el};
-        plan.params.push_back({r, el, r.name(), Distribution{}, static_cast<int>(c)});
+        plan.params.push_back({r, el, r.name(), Distribution{}, static_cast<int>(c), ""});
       }
     }
   }
@@ -223,6 +223,28 @@ StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
                         ") is invalid: " + e.what());
     }
   }
+  if (plan.sampler_kind == SamplerKind::kSaltelli) {
+    // Saltelli's design (docs/design.md, "Sensitivity indices").
+    const std::size_t g = plan.groups().size();
+    if (plan.design)
+      throw ConfigError(
+          "config key 'study.sampler' = saltelli cannot be combined with [sample] design "
+          "(the design's rows are not a Saltelli design)");
+    if (g == 0)
+      throw ConfigError(
+          "config key 'study.sampler' = saltelli needs at least one [sample] parameter");
+    if (plan.n_samples % (g + 2) != 0 || plan.n_samples / (g + 2) < 2)
+      throw ConfigError("config key 'study.samples' = " + std::to_string(plan.n_samples) +
+                        ": study.sampler = saltelli needs N (k + 2) samples with N >= 2 "
+                        "base points for the k = " +
+                        std::to_string(g) + " [sample] parameters (a multiple of " +
+                        std::to_string(g + 2) + "; quadmc sensitivity sets it)");
+    if (2 * static_cast<int>(plan.drawn_dims()) > sobol_max_dims())
+      throw ConfigError("config key 'study.sampler' = saltelli draws 2 x " +
+                        std::to_string(plan.drawn_dims()) +
+                        " sobol dimensions, more than the " +
+                        std::to_string(sobol_max_dims()) + " supported");
+  }
   if (plan.sampler_kind == SamplerKind::kSobol &&
       static_cast<int>(plan.drawn_dims()) > sobol_max_dims()) {
     throw ConfigError("config key 'study.sampler' = sobol supports at most " +
@@ -246,10 +268,60 @@ std::size_t checked_drawn_dims(const StudyPlan& plan) {
 
 }  // namespace
 
+// The sampler of the plan's drawn dimensions: for saltelli the sobol sampler of the 2d
+// dimensions of (A, B) over the N base points.
+Sampler plan_sampler(const StudyPlan& plan, std::size_t drawn) {
+  if (plan.sampler_kind == SamplerKind::kSaltelli)
+    return Sampler(SamplerKind::kSobol, plan.seed, plan.saltelli_base(),
+                   2 * static_cast<int>(drawn));
+  return Sampler(plan.sampler_kind, plan.seed, plan.n_samples, static_cast<int>(drawn));
+}
+
+std::vector<ParamGroup> StudyPlan::groups() const {
+  std::vector<ParamGroup> g;
+  for (std::size_t j = 0; j < drawn_dims(); ++j) {
+    if (g.empty() || g.back().name != params[j].entry) g.push_back({params[j].entry, {}});
+    g.back().dims.push_back(j);
+  }
+  return g;
+}
+
+std::uint64_t StudyPlan::saltelli_base() const {
+  if (sampler_kind != SamplerKind::kSaltelli) return 0;
+  return n_samples / (groups().size() + 2);
+}
+
+void SampleGenerator::unit_point(std::uint64_t i, double* out) const {
+  if (plan_->sampler_kind != SamplerKind::kSaltelli) {
+    sampler_.point(i, out);
+    return;
+  }
+  if (i >= plan_->n_samples)
+    throw std::out_of_range("sample " + std::to_string(i) + " is beyond the " +
+                            std::to_string(plan_->n_samples) + " samples of the study");
+  thread_local std::vector<double> ab;  // grows once per thread
+  if (ab.size() < 2 * drawn_) ab.resize(2 * drawn_);
+  const std::uint64_t block = i / base_n_;
+  sampler_.point(i % base_n_, ab.data());
+  for (std::size_t d = 0; d < drawn_; ++d) {
+    const bool from_b =
+        block == 1 ||
+        (block >= 2 && static_cast<std::uint64_t>(group_of_[d]) == block - 2);
+    out[d] = ab[from_b ? drawn_ + d : d];
+  }
+}
+
 SampleGenerator::SampleGenerator(const StudyPlan& plan)
     : plan_(&plan),
       drawn_(checked_drawn_dims(plan)),
-      sampler_(plan.sampler_kind, plan.seed, plan.n_samples, static_cast<int>(drawn_)) {
+      sampler_(plan_sampler(plan, drawn_)) {
+  if (plan.sampler_kind == SamplerKind::kSaltelli) {
+    base_n_ = plan.saltelli_base();
+    group_of_.resize(drawn_);
+    const auto groups = plan.groups();
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (std::size_t d : groups[g].dims) group_of_[d] = static_cast<int>(g);
+  }
   const std::uint64_t P = std::min<std::uint64_t>(plan.n_points(), kCachedPoints);
   points_.reserve(P);
   for (std::uint64_t p = 0; p < P; ++p)
@@ -305,7 +377,7 @@ void SampleGenerator::values(std::uint64_t i, std::uint64_t p, double* out) cons
   if (drawn_ == 0) return;
   thread_local std::vector<double> u;  // grows once per thread
   if (u.size() < drawn_) u.resize(drawn_);
-  sampler_.point(i, u.data());
+  unit_point(i, u.data());
   // The nominal values are those of the point before any sampled value is applied: a
   // scale_* distribution multiplies them.
   if (p < points_.size()) {

@@ -223,3 +223,25 @@ def test_an_external_design_is_evaluated_as_written(tmp_path):
     import hashlib
     assert study.provenance["design_sha1"] == \
         hashlib.sha1((tmp_path / "points.csv").read_bytes()).hexdigest()
+
+
+def test_sensitivity_table_is_the_files_indices(tmp_path):
+    out = str(tmp_path / "sens.h5")
+    cli("sensitivity", experiment("ci_smoke.ini"), "--samples", "4", "-q", "--out", out,
+        "--set", "scenario.duration_s=1")
+    study = quadmc.open(out)
+    df = study.sensitivity()
+    with h5py.File(out, "r") as f:
+        g = f["sensitivity"]
+        params = [_p.decode() if isinstance(_p, bytes) else _p for _p in g.attrs["parameters"]]
+        assert int(g.attrs["base_samples"]) == 4
+        assert int(g.attrs["cost"]) == 4 * (len(params) + 2)
+        n_metrics = len(g[study.variants[0]])
+        assert len(df) == len(study.variants) * n_metrics * len(params)
+        rec = g["rteel+asbs2/pos_rms"][()]
+        rows = df[(df.variant == "rteel+asbs2") & (df.metric == "pos_rms")]
+        assert list(rows.parameter) == params
+        assert np.array_equal(rows.s1.to_numpy(), rec["s1"], equal_nan=True)
+        assert np.array_equal(rows.st_ci_hi.to_numpy(), rec["st_ci_hi"], equal_nan=True)
+    assert "failure" in set(df.metric)
+    assert quadmc.open(out).sensitivity().equals(df)

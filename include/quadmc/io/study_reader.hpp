@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "quadmc/study/runner.hpp"
+#include "quadmc/study/sensitivity.hpp"
 #include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/study_summary.hpp"
 
@@ -48,6 +49,17 @@ struct StudyFileSummary {
   /// "x = 1, y = 2" label of a sweep point ("" without a sweep).
   std::string point_label(std::uint64_t p) const;
 };
+
+/// The /sensitivity group of a `quadmc sensitivity` file.
+struct StudySensitivity {
+  std::uint64_t base_samples{0};         ///< N
+  std::vector<std::string> parameters;   ///< the k parameters, in row order
+  std::vector<SensitivityTable> tables;  ///< per (variant, metric), in file order
+};
+
+/// Reads /sensitivity of a study file (empty `tables` when it has none); throws
+/// h5::Error if the file cannot be read.
+StudySensitivity read_sensitivity(const std::string& path);
 
 /// Reads a study file; throws h5::Error if it is not a readable study file.
 StudyFileSummary read_study_summary(const std::string& path);

@@ -22,13 +22,18 @@ enum class SamplerKind {
   kRandom,  ///< independent uniform points, counter-based (independent of N)
   kLhs,     ///< Latin hypercube: each of the N strata of every dimension holds one point
   kSobol,   ///< Sobol low-discrepancy sequence (Joe-Kuo directions), digitally shifted
+  /// Saltelli's design for Sobol indices (`quadmc sensitivity`; docs/design.md,
+  /// "Sensitivity indices"): the blocks A, B, AB_1 .. AB_k of N rows each, built by
+  /// SampleGenerator from a 2d-dimensional `sobol` point per row. Not a Sampler kind:
+  /// Sampler's constructor refuses it.
+  kSaltelli,
 };
 
-/// Parses `random`, `lhs` or `sobol` (surrounding whitespace ignored). Throws ConfigError
-/// naming `study.sampler` and the value otherwise. Thread safe.
+/// Parses `random`, `lhs`, `sobol` or `saltelli` (surrounding whitespace ignored). Throws
+/// ConfigError naming `study.sampler` and the value otherwise. Thread safe.
 SamplerKind parse_sampler(const std::string& name);
 
-/// Config spelling of a sampler: "random", "lhs" or "sobol".
+/// Config spelling of a sampler: "random", "lhs", "sobol" or "saltelli".
 const char* sampler_name(SamplerKind kind);
 
 /// Every sampler's config spelling, in enum order (`quadmc list`, messages).

@@ -15,8 +15,10 @@
 /// percentile bootstraps over the base points j.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "quadmc/study/runner.hpp"
 #include "quadmc/study/sampler.hpp"
 #include "quadmc/study/statistics.hpp"
 
@@ -59,5 +61,29 @@ std::vector<SobolIndex> jansen_indices(const std::vector<double>& fa,
                                        const std::vector<double>& fb,
                                        const std::vector<std::vector<double>>& fab,
                                        int n_boot = 1000, std::uint64_t seed = 1);
+
+/// Bootstrap resamples of the indices of a sensitivity study.
+inline constexpr int kSensitivityBootstrap = 1000;
+
+/// Sobol indices of one (variant, metric) of a `saltelli` study, one per parameter
+/// (StudyPlan::groups()).
+struct SensitivityTable {
+  std::string variant;            ///< variant name
+  std::string metric;             ///< metric column, or "failure" (indicator 1 = failed)
+  std::vector<SobolIndex> index;  ///< per parameter group, in groups() order
+  std::uint64_t n_rows{0};  ///< base rows used (no failed or invalid run among them)
+  std::uint64_t bootstrap_seed{0};  ///< the seed jansen_indices() was given
+};
+
+/// The indices of a complete `saltelli` study without a sweep (docs/design.md,
+/// "Sensitivity indices"): for every variant, every summary metric column (a row whose
+/// k + 2 runs are not all ok is dropped: a failed run has no metric) and the failure
+/// indicator (1 for a valid run that did not end ok, 0 for ok; a row with an invalid
+/// case is dropped), with kSensitivityBootstrap resamples seeded from the study seed.
+/// Sample i of block b and base row j is i = b N + j (SampleGenerator::unit_point()).
+/// @throws std::invalid_argument unless the plan's sampler is saltelli, it has no sweep
+///         and every row has run.
+std::vector<SensitivityTable> study_sensitivity(const StudyPlan& plan,
+                                                const StudyResults& results);
 
 }  // namespace quadmc

@@ -29,7 +29,17 @@ struct SampledParam {
   /// Column of StudyPlan::design whose row i is this dimension's value of sample i;
   /// -1: drawn from `dist` by the sampler.
   int design_column{-1};
+  /// The `[sample]` entry that draws it (its key without `sample.`, e.g.
+  /// "disturbance.force.amplitude" for all three axes); empty for a design column.
+  std::string entry;
   bool from_design() const { return design_column >= 0; }
+};
+
+/// The drawn dimensions of one `[sample]` entry: one parameter of a sensitivity study
+/// (a per-axis list key drawn by one entry is one parameter of three dimensions).
+struct ParamGroup {
+  std::string name;               ///< the entry's key, e.g. "vehicle.mass"
+  std::vector<std::size_t> dims;  ///< indices into StudyPlan::params
 };
 
 /// Everything needed to generate and run the samples of a study.
@@ -52,6 +62,11 @@ struct StudyPlan {
   std::uint64_t n_points() const { return sweep.size(); }
   /// Number of dimensions the sampler draws (the params before the design columns).
   std::size_t drawn_dims() const;
+  /// The drawn dimensions grouped by `[sample]` entry, in config order.
+  std::vector<ParamGroup> groups() const;
+  /// `saltelli`: the base points N of the design (n_samples = N (groups + 2)); 0 for
+  /// other samplers.
+  std::uint64_t saltelli_base() const;
 };
 
 /// What make_plan() does with the config's `[sample] design` file.
@@ -110,6 +125,10 @@ class SampleGenerator {
   /// the same values as scenario(i, p), without heap allocation once `out` and this
   /// thread have been used (the study runner's per-sample path). Thread safe.
   void fill_scenario(std::uint64_t i, std::uint64_t p, Scenario& out) const;
+  /// The unit-cube point (drawn dimensions) of sample i: the sampler's point, or for
+  /// `saltelli` row j = i mod N of block b = i / N (0: A, 1: B, 2 + g: A with the
+  /// dimensions of group g from B) of the 2d-dimensional sobol point j. Thread safe.
+  void unit_point(std::uint64_t i, double* out) const;
   /// Per-sample generator seed (replayable), stored in /samples/seed.
   std::uint64_t seed_of(std::uint64_t i) const { return sample_seed(plan_->seed, i); }
 
@@ -117,6 +136,8 @@ class SampleGenerator {
   const StudyPlan* plan_;
   std::size_t drawn_;  ///< plan_->drawn_dims()
   Sampler sampler_;
+  std::vector<int> group_of_;     ///< saltelli: group of each drawn dimension
+  std::uint64_t base_n_{0};       ///< saltelli: base points N
   std::vector<Scenario> points_;  ///< point_scenario(p) of the first kCachedPoints points
   std::vector<double> nominal_;   ///< their nominal value of each sampled dimension
   static constexpr std::uint64_t kCachedPoints = 4096;

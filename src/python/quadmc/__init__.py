@@ -348,6 +348,29 @@ class Study:
             df["holm_p"] = _quadmc.holm_adjust(list(df["mcnemar_p"]))
         return df
 
+    def sensitivity(self):
+        """Per (variant, metric, parameter): the Sobol indices of a ``quadmc sensitivity``
+        file (/sensitivity/<v>/<metric>): s1 and st with their bootstrap 95 % intervals
+        (s1_ci_lo/hi, st_ci_lo/hi) and n_rows, the base rows used; ``metric`` "failure"
+        is the failure indicator. Empty when the file has no indices."""
+        import pandas as pd
+
+        self._require_complete("sensitivity")
+        rows = []
+        with self._groups() as f:
+            if "sensitivity" in f:
+                g = f["sensitivity"]
+                for v in self.variants:
+                    if v not in g:
+                        continue
+                    for m, ds in g[v].items():
+                        for r in ds[()]:
+                            d = {"variant": v, "metric": m}
+                            for name in r.dtype.names:
+                                d[name] = _plain(r[name])
+                            rows.append(d)
+        return pd.DataFrame(rows)
+
     def failures(self):
         """Per (variant, point): samples run, failure rate with its Wilson 95 % interval
         and the count of each status."""
