@@ -47,11 +47,19 @@
 //   static void record(Trace&, const Columns&, const Params&, const State&,
 //                      const Plant::Output&, const Output&);
 //
-// Stages reserved for the realism issue: a sensor stage between Plant::output and the
-// controller (measured copy of Output, metrics stay on the true one) and actuator states
-// (motor lag) appended to Plant::State so that RK4 integrates them with the plant.
+// A plant with an actuator stage (the quadrotor) also has
+//   static std::array<Input, 3> stage_inputs_span(const Model&, const Applied&, double t,
+//                                                 double hh);   a step of any length
+//   Model::trim                                             the command before t = delay
+// for the transport delay (`actuator.delay_s`), which this loop applies: the command of
+// sample k acts from t_k + d; with d = m dt + r (0 <= r < dt) the plant period
+// [t_k, t_k+1) runs under the command of sample k - m - 1 until t_k + r and under that of
+// sample k - m after, a plant step containing t_k + r being split there (docs/design.md,
+// "Actuators"). The motor lag is the plant's (actuator states under RK4). Reserved for
+// the realism issue: a sensor stage between Plant::output and the controller.
 
 #include <cmath>
+#include <vector>
 
 #include "failure_message.hpp"
 #include "quadmc/sim/metric_accumulator.hpp"
@@ -101,6 +109,37 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
     trace->reserve(static_cast<std::size_t>(n / trace->stride + 2));
   }
 
+  // Transport delay: a ring of the last m + 2 applied commands (allocated once).
+  constexpr bool kDelayable =
+      requires(const typename P::Model& md, const typename P::Applied& ap) {
+    P::stage_inputs_span(md, ap, 0.0, 1.0);
+    md.trim;
+  };
+  long delay_m = 0;      // whole control periods of the delay
+  double delay_r = 0.0;  // the rest, in [0, dt)
+  bool delayed = false;
+  std::vector<typename P::Applied> line;
+  if constexpr (kDelayable) {
+    if (sc.actuator.delay()) {
+      delayed = true;
+      delay_m = static_cast<long>(std::floor(sc.actuator.delay_s / dt));
+      delay_r = sc.actuator.delay_s - static_cast<double>(delay_m) * dt;
+      if (delay_r >= dt * (1.0 - 1e-12)) {  // d / dt rounded below an integer
+        ++delay_m;
+        delay_r = 0.0;
+      } else if (delay_r <= dt * 1e-12) {
+        delay_r = 0.0;
+      }
+      line.assign(static_cast<std::size_t>(delay_m + 2), model.trim);
+    }
+  }
+  const auto line_at = [&](long i) -> const typename P::Applied& {
+    if constexpr (kDelayable) {
+      if (i < 0) return model.trim;
+    }
+    return line[static_cast<std::size_t>(i % static_cast<long>(line.size()))];
+  };
+
   typename C::Output u{};
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -117,12 +156,18 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
       res.fail(Status::kSingular, t, u.singular);
       break;
     }
-    const typename P::Applied a = P::actuate(model, u.command);
-    if (!P::finite(a)) {
+    const typename P::Applied computed = P::actuate(model, u.command);
+    if (!P::finite(computed)) {
       res.fail(Status::kNonfinite, t,
                failure_message("non-finite command at t = %.6g s", t));
       break;
     }
+    // With a delay: `after` acts from t + delay_r to t + dt, `a` (acting now) before.
+    if (delayed)
+      line[static_cast<std::size_t>(k % static_cast<long>(line.size()))] = computed;
+    const typename P::Applied& after = delayed ? line_at(k - delay_m) : computed;
+    const typename P::Applied& a =
+        delayed && delay_r > 0.0 ? line_at(k - delay_m - 1) : after;
 
     StepObservation ob;
     ob.t = t;
@@ -141,7 +186,29 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
     // command held (zero-order hold), inputs at the RK4 stage times.
     C::update(params, cs, y, u);
     for (int j = 0; j < sub; ++j) {
-      const auto in = P::stage_inputs(model, a, t + j * h);
+      const double t0 = t + j * h;
+      const typename P::Applied* held = &after;
+      if (delayed && delay_r > 0.0) {
+        const double local = delay_r - j * h;  // the switching instant, from t0
+        if (local >= h) {
+          held = &a;
+        } else if (local > 0.0) {
+          if constexpr (kDelayable) {  // split the step at the switching instant
+            for (int part = 0; part < 2; ++part) {
+              const double hh = part == 0 ? local : h - local;
+              const auto in = P::stage_inputs_span(model, part == 0 ? a : after,
+                                                   part == 0 ? t0 : t0 + local, hh);
+              const auto f = [&](int stage, const typename P::State& s) {
+                return P::derivative(model, s, in[stage]);
+              };
+              x = rk4_step_staged(f, x, hh);
+              P::project(x);
+            }
+          }
+          continue;
+        }
+      }
+      const auto in = P::stage_inputs(model, *held, t0);
       const auto f = [&](int stage, const typename P::State& s) {
         return P::derivative(model, s, in[stage]);
       };

@@ -70,6 +70,11 @@ void Scenario::validate() const {
   vehicle.validate();
   nominal.validate();
   disturbance.validate();
+  actuator.validate();
+  if (plant != PlantKind::kQuadrotor && actuator.active())
+    throw std::invalid_argument(
+        "actuator.motor_tau_s / actuator.delay_s apply to scenario.plant = quadrotor "
+        "only (the small plants have no actuator stage)");
   translational.validate();
   attitude.validate();
   filter.validate();

@@ -558,6 +558,14 @@ std::vector<ParamDef> build() {
     P.push_back(real("gains.pid", f.name, f.unit, f.doc,
                      [member](Scenario& s) -> double& { return s.pid.*member; }));
   }
+  // [actuator] (docs/design.md, "Actuators")
+  P.push_back(real("actuator", "motor_tau_s", "s",
+                   "motor time constant of each rotor thrust (without the mixer: of "
+                   "thrust and torques); 0: no lag",
+                   [](Scenario& s) -> double& { return s.actuator.motor_tau_s; }));
+  P.push_back(real("actuator", "delay_s", "s",
+                   "transport delay of the commands, exact for any value; 0: none",
+                   [](Scenario& s) -> double& { return s.actuator.delay_s; }));
   // [fail], [metrics]
   P.push_back(real("fail", "position_m", "m",
                    "diverged when the tracking error exceeds this",

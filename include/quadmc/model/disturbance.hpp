@@ -74,6 +74,22 @@ class DisturbanceStepper {
     }
     return s;
   }
+  /// Values at t, t + hh/2, t + hh for a step of any length hh [s] (a plant step split
+  /// at an actuator switching instant): three direct sin evaluations per axis.
+  template <class S = double>
+  DisturbanceStagesT<S> at_span(const S& t, double hh) const {
+    const Vec3<S> b = d_.bias.template cast<S>();
+    DisturbanceStagesT<S> s{b, b, b};
+    for (int i = 0; i < 3; ++i) {
+      const double a = d_.amplitude[i];
+      if (a == 0.0) continue;
+      const double w = d_.frequency_rad_s[i], ph = d_.phase_rad[i];
+      s.start[i] += a * qm::sin(w * t + ph);
+      s.half[i] += a * qm::sin(w * (t + 0.5 * hh) + ph);
+      s.end[i] += a * qm::sin(w * (t + hh) + ph);
+    }
+    return s;
+  }
 
  private:
   SinusoidalDisturbance d_;

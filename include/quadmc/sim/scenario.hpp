@@ -14,6 +14,7 @@
 #include "quadmc/control/nested_saturation_params.hpp"
 #include "quadmc/control/px4/pid_gains.hpp"
 #include "quadmc/control/smc_gains.hpp"
+#include "quadmc/model/actuator_params.hpp"
 #include "quadmc/model/disturbance.hpp"
 #include "quadmc/model/vehicle_params.hpp"
 #include "quadmc/sim/metric.hpp"
@@ -83,6 +84,7 @@ struct Scenario {
   VehicleParams vehicle;  ///< true plant
   NominalModel nominal;   ///< controller's model
   Disturbances disturbance;
+  ActuatorParams actuator;  ///< motor lag and transport delay (quadrotor)
   NestedSaturationParams translational;
   AttitudeGains attitude;
   CommandFilterParams filter;

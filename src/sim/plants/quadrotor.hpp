@@ -5,7 +5,11 @@
 // sinusoidal force and torque disturbances at the stage times, the rotor mixer as its
 // actuator stage. Failures: |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s
 // (diverged), R33 <= 0 (overturned,
-// unless fail.overturn = false).
+// unless fail.overturn = false). The actuator stage (docs/design.md, "Actuators"): four
+// actuator states after the rigid body's 13 (rotor thrusts with the mixer, else thrust
+// and torques) follow their commands with the motor lag under RK4; with the lag off they
+// are unused (derivative 0) and the held command acts directly, so the body's states
+// evolve bit for bit as without them.
 
 #include <Eigen/Core>
 #include <array>
@@ -32,16 +36,35 @@ struct QuadrotorPlant {
   static constexpr const char* kName = "quadrotor";
   static constexpr const char* kDefaultVariant = "rteel+asbs2";
   static constexpr int kGainWidth = 3;  ///< defined elements of the gain_* metrics
-  using State = QuadrotorState::Vector;
+  /// Rigid body (0..12: p, v, q, w as QuadrotorState) and actuator states (13..16).
+  using State = Eigen::Matrix<double, 17, 1>;
 
-  /// Constants of one simulation: the true rigid body, mixer, disturbances, reference.
+  /// Commanded wrench.
+  struct Command {
+    double thrust_n{0.0};
+    Eigen::Vector3d torque_nm{Eigen::Vector3d::Zero()};
+  };
+  /// Wrench after the rotor limits (the actuator command).
+  struct Applied {
+    double thrust_n;
+    Eigen::Vector3d torque_nm;
+    Eigen::Vector4d rotor_n;  ///< rotor thrusts (NaN without the mixer)
+    bool clipped;
+    /// What the actuator states follow: rotor thrusts with the mixer, else (T, tau).
+    Eigen::Vector4d target;
+  };
+
+  /// Constants of one simulation: the true rigid body, mixer, disturbances, reference,
+  /// actuator stage.
   struct Model {
     QuadrotorModel body;
     bool use_mixer;
-    RotorMixer mixer;
+    RotorMixer mixer;  ///< identity matrix without the mixer
     DisturbanceStepper force, torque;
     const TrajectoryParams& trajectory;
     const FailureLimits& fail;
+    double motor_tau_s;  ///< 0: no lag
+    Applied trim;        ///< hover command of the nominal mass (before t = delay_s)
     Model(const Scenario& sc, double h)
         : body(sc.vehicle),
           use_mixer(sc.vehicle.mixer),
@@ -49,7 +72,10 @@ struct QuadrotorPlant {
           force(sc.disturbance.force, h),
           torque(sc.disturbance.torque, h),
           trajectory(sc.trajectory),
-          fail(sc.fail) {}
+          fail(sc.fail),
+          motor_tau_s(sc.actuator.motor_tau_s),
+          trim(actuate_with(use_mixer, mixer,
+                            Command{hover_thrust(sc), Eigen::Vector3d::Zero()})) {}
   };
 
   /// What the loop, the metrics and the controller see at a control sample.
@@ -59,31 +85,32 @@ struct QuadrotorPlant {
     ReferencePoint ref;        ///< reference trajectory at t
     Eigen::Vector3d e_p, e_v;  ///< tracking errors p - p_d, v - p_d'
     double error;              ///< |e_p| [m]
+    Eigen::Vector4d act;       ///< actuator states (used with the motor lag)
     /// Heading error: ZYX yaw of R minus psi_d, wrapped to (-pi, pi] [rad].
     double yaw_error() const {
       return wrap_angle(std::atan2(R(1, 0), R(0, 0)) - ref.yaw);
     }
   };
-  /// Commanded wrench.
-  struct Command {
-    double thrust_n{0.0};
-    Eigen::Vector3d torque_nm{Eigen::Vector3d::Zero()};
+  /// Input at an RK4 stage: the rigid body's (wrench and disturbances) and the
+  /// actuator target.
+  struct Input {
+    QuadrotorInput body;
+    Eigen::Vector4d target;
   };
-  /// Wrench after the actuator stage (rotor limits of the mixer).
-  struct Applied {
-    double thrust_n;
-    Eigen::Vector3d torque_nm;
-    Eigen::Vector4d rotor_n;  ///< rotor thrusts (NaN without the mixer)
-    bool clipped;
-  };
-  using Input = QuadrotorInput;
   struct Columns {
     int p, pr, v, eu, w, T, tau, rot;
   };
 
   static double hover_thrust(const Scenario& sc) { return sc.nominal.mass_kg * kGravity; }
 
-  static State initial_state(const Model&, const Scenario& sc) {
+  static State initial_state(const Model& m, const Scenario& sc) {
+    State x;
+    x.head<13>() = body_initial_state(sc);
+    x.tail<4>() = m.trim.target;  // motors at the hover command
+    return x;
+  }
+
+  static QuadrotorState::Vector body_initial_state(const Scenario& sc) {
     QuadrotorState s;
     s.p() = sc.initial.position_m;
     s.v() = sc.initial.velocity_m_s;
@@ -109,6 +136,7 @@ struct QuadrotorPlant {
     y.e_p = y.p - y.ref.p;
     y.e_v = y.v - y.ref.v;
     y.error = y.e_p.norm();
+    y.act = x.tail<4>();
     return y;
   }
 
@@ -134,33 +162,77 @@ struct QuadrotorPlant {
   }
 
   static Applied actuate(const Model& m, const Command& c) {
-    if (!m.use_mixer)
-      return {c.thrust_n, c.torque_nm, Eigen::Vector4d::Constant(NAN), false};
-    const MixedWrench mw = m.mixer.apply(c.thrust_n, c.torque_nm);
-    return {mw.thrust_n, mw.torque_nm, mw.rotor_thrust_n, mw.clipped};
+    return actuate_with(m.use_mixer, m.mixer, c);
+  }
+  static Applied actuate_with(bool use_mixer, const RotorMixer& mixer, const Command& c) {
+    if (!use_mixer)
+      return {
+          c.thrust_n, c.torque_nm, Eigen::Vector4d::Constant(NAN), false,
+          Eigen::Vector4d(c.thrust_n, c.torque_nm.x(), c.torque_nm.y(), c.torque_nm.z())};
+    const MixedWrench mw = mixer.apply(c.thrust_n, c.torque_nm);
+    return {mw.thrust_n, mw.torque_nm, mw.rotor_thrust_n, mw.clipped, mw.rotor_thrust_n};
   }
   static bool finite(const Applied& a) {
     return std::isfinite(a.thrust_n) && qm::all_finite(a.torque_nm);
   }
 
   static std::array<Input, 3> stage_inputs(const Model& m, const Applied& a, double t) {
-    const DisturbanceStages f = m.force.at(t), q = m.torque.at(t);
-    return {Input{a.thrust_n, a.torque_nm, f.start, q.start},
-            Input{a.thrust_n, a.torque_nm, f.half, q.half},
-            Input{a.thrust_n, a.torque_nm, f.end, q.end}};
+    return inputs_of(a, m.force.at(t), m.torque.at(t));
+  }
+  /// Stage inputs of a step of any length hh (split at an actuator switching instant).
+  static std::array<Input, 3> stage_inputs_span(const Model& m, const Applied& a,
+                                                double t, double hh) {
+    return inputs_of(a, m.force.at_span(t, hh), m.torque.at_span(t, hh));
+  }
+  static std::array<Input, 3> inputs_of(const Applied& a, const DisturbanceStages& f,
+                                        const DisturbanceStages& q) {
+    return {Input{{a.thrust_n, a.torque_nm, f.start, q.start}, a.target},
+            Input{{a.thrust_n, a.torque_nm, f.half, q.half}, a.target},
+            Input{{a.thrust_n, a.torque_nm, f.end, q.end}, a.target}};
   }
   static State derivative(const Model& m, const State& x, const Input& in) {
-    return quadrotor_derivative(m.body, x, in);
+    const QuadrotorState::Vector xb = x.head<13>();
+    State xd;
+    if (m.motor_tau_s > 0.0) {
+      // The wrench of the actuator states (rotor thrusts through the mixer matrix, or
+      // thrust and torques themselves), each state lagging toward its target.
+      const Eigen::Vector4d a = x.tail<4>();
+      const Eigen::Vector4d wrench = m.mixer.matrix() * a;
+      QuadrotorInput u = in.body;
+      u.thrust_n = wrench[0];
+      u.torque_nm = wrench.tail<3>();
+      xd.head<13>() = quadrotor_derivative(m.body, xb, u);
+      xd.tail<4>() = (in.target - a) / m.motor_tau_s;
+    } else {
+      xd.head<13>() = quadrotor_derivative(m.body, xb, in.body);
+      xd.tail<4>().setZero();
+    }
+    return xd;
+  }
+  /// The wrench acting at a sample: the actuator states' with the lag, else the
+  /// (delayed) command's.
+  static void acting(const Model& m, const Output& y, const Applied& a, double& thrust,
+                     Eigen::Vector3d& torque, Eigen::Vector4d& rotor) {
+    if (m.motor_tau_s > 0.0) {
+      const Eigen::Vector4d w = m.mixer.matrix() * y.act;
+      thrust = w[0];
+      torque = w.tail<3>();
+      rotor = m.use_mixer ? y.act : Eigen::Vector4d::Constant(NAN);
+    } else {
+      thrust = a.thrust_n;
+      torque = a.torque_nm;
+      rotor = a.rotor_n;
+    }
   }
   static void project(State& x) {
     Eigen::Map<Eigen::Quaterniond>(x.data() + 6).normalize();
   }
 
-  static void observe(const Model&, const Output& y, const Applied& a,
+  static void observe(const Model& m, const Output& y, const Applied& a,
                       StepObservation& ob) {
     ob.error = y.error;
-    ob.thrust = a.thrust_n;
-    ob.torque = a.torque_nm;
+    Eigen::Vector4d rotor;
+    acting(m, y, a, ob.thrust, ob.torque, rotor);
     ob.rotor_clipped = a.clipped;
     ob.r33 = y.R(2, 2);
   }
@@ -182,9 +254,13 @@ struct QuadrotorPlant {
     tr.put(c.v, y.v);
     tr.put(c.eu, rotation_to_euler(y.R));
     tr.put(c.w, y.w);
-    tr.put(c.T, a.thrust_n);
-    tr.put(c.tau, a.torque_nm);
-    if (m.use_mixer) tr.put(c.rot, a.rotor_n);
+    double thrust;
+    Eigen::Vector3d torque;
+    Eigen::Vector4d rotor;
+    acting(m, y, a, thrust, torque, rotor);
+    tr.put(c.T, thrust);
+    tr.put(c.tau, torque);
+    if (m.use_mixer) tr.put(c.rot, rotor);
   }
 
   static bool metric_applies(Metric) { return true; }

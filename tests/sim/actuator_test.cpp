@@ -1,0 +1,192 @@
+// The actuator stage (docs/design.md, "Actuators"): the motor lag's step response is
+// 1 - exp(-t / tau) to RK4 accuracy, and the transport delay applies the command
+// sequence shifted by exactly d, a switching instant inside a plant step splitting it
+// (checked against the closed-form vertical velocity of a level vehicle under a
+// piecewise-constant thrust).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "quadmc/sim/scenario.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/plants/quadrotor.hpp"
+#include "sim/rk4.hpp"
+
+namespace quadmc {
+namespace {
+
+// Integrates the quadrotor plant for `steps` steps of length h with the command held.
+QuadrotorPlant::State hold(const QuadrotorPlant::Model& m, QuadrotorPlant::State x,
+                           const QuadrotorPlant::Applied& a, double h, int steps) {
+  for (int k = 0; k < steps; ++k) {
+    const auto in = QuadrotorPlant::stage_inputs(m, a, k * h);
+    const auto f = [&](int stage, const QuadrotorPlant::State& s) {
+      return QuadrotorPlant::derivative(m, s, in[stage]);
+    };
+    x = rk4_step_staged(f, x, h);
+    QuadrotorPlant::project(x);
+  }
+  return x;
+}
+
+TEST(MotorLag, StepResponseIsFirstOrderForWrenchAndRotorStates) {
+  for (bool mixer : {false, true}) {
+    Scenario sc;
+    sc.vehicle.mixer = mixer;
+    sc.actuator.motor_tau_s = 0.04;
+    sc.validate();
+    const double h = 1e-3, tau = sc.actuator.motor_tau_s;
+    const QuadrotorPlant::Model m(sc, h);
+    const QuadrotorPlant::State x0 = QuadrotorPlant::initial_state(m, sc);
+    // The actuator starts at the hover command of the nominal mass.
+    EXPECT_NEAR(m.mixer.matrix().row(0).dot(x0.tail<4>()), sc.nominal.mass_kg * kGravity,
+                1e-12);
+    // Step to 1.3 x hover thrust with a small roll torque.
+    const QuadrotorPlant::Applied step = QuadrotorPlant::actuate(
+        m, {1.3 * sc.nominal.mass_kg * kGravity, Eigen::Vector3d(0.01, 0.0, 0.0)});
+    for (int steps : {10, 40, 200}) {
+      const QuadrotorPlant::State x = hold(m, x0, step, h, steps);
+      const double t = steps * h, e = 1.0 - std::exp(-t / tau);
+      for (int i = 0; i < 4; ++i) {
+        const double expect = x0[13 + i] + (step.target[i] - x0[13 + i]) * e;
+        EXPECT_NEAR(x[13 + i], expect, 1e-9 * std::max(1.0, std::fabs(expect)))
+            << "mixer " << mixer << " state " << i << " t " << t;
+      }
+    }
+  }
+}
+
+TEST(MotorLag, OffLeavesTheActuatorStatesAndTheBodyAsWithout) {
+  Scenario sc;
+  sc.validate();
+  const double h = 1e-3;
+  const QuadrotorPlant::Model m(sc, h);
+  const QuadrotorPlant::State x0 = QuadrotorPlant::initial_state(m, sc);
+  const QuadrotorPlant::Applied a = QuadrotorPlant::actuate(m, {7.0, {0.01, 0.0, 0.0}});
+  const QuadrotorPlant::State x = hold(m, x0, a, h, 100);
+  EXPECT_EQ(x.tail<4>(), x0.tail<4>());  // unused
+  // The body feels the command at once: roll rate after 0.1 s = tau / Ixx * t.
+  EXPECT_NEAR(x[10], 0.01 / sc.vehicle.inertia_kgm2.x() * 0.1, 1e-9);
+}
+
+// A test controller: zero torque, thrust T_k of sample k from a fixed pseudo-random
+// schedule around hover; records its command.
+struct ThrustSchedule {
+  using Plant = QuadrotorPlant;
+  static std::string name() { return "thrust_schedule"; }
+  static double thrust(long k, double m0) {
+    return m0 * kGravity * (1.0 + 0.05 * static_cast<double>((k * 7) % 5 - 2));
+  }
+  struct Params {
+    double m0;
+    explicit Params(const Scenario& sc) : m0(sc.nominal.mass_kg) {}
+  };
+  struct State {
+    long k{0};
+  };
+  struct Output {
+    Plant::Command command;
+    const char* singular{nullptr};
+  };
+  struct Columns {
+    int cmd;
+  };
+  static State initial_state(const Params&, const Scenario&) { return {}; }
+  static void start(const Params&, State&, const Plant::Output&) {}
+  static void command(const Params& p, const State& s, const Plant::Output&, Output& o) {
+    o.command = {thrust(s.k, p.m0), Eigen::Vector3d::Zero()};
+  }
+  static void observe(const Params&, const State&, const Plant::Output&, const Output&,
+                      StepObservation&) {}
+  static void update(const Params&, State& s, const Plant::Output&, const Output&) {
+    ++s.k;
+  }
+  static void declare(Trace& tr, const Params&, Columns& c) {
+    c.cmd = tr.add_column("thrust_cmd", 1, "N");
+  }
+  static void record(Trace& tr, const Columns& c, const Params&, const State&,
+                     const Plant::Output&, const Output& o) {
+    tr.put(c.cmd, o.command.thrust_n);
+  }
+};
+
+struct DelayRun {
+  SimulationResult r;
+  Trace tr;
+};
+
+DelayRun run_schedule(double delay_s, int substeps) {
+  Scenario sc;
+  sc.sim.duration_s = 0.2;
+  sc.sim.controller_rate_hz = 1000.0;
+  sc.sim.substeps = substeps;
+  sc.actuator.delay_s = delay_s;
+  sc.validate();
+  DelayRun out;
+  out.r = run_closed_loop<QuadrotorPlant, ThrustSchedule>(sc, &out.tr);
+  return out;
+}
+
+// v_z at the end of the run from the closed form: v_z' = g - T(t) / m with T the
+// command of sample k from t_k + d on (the hover trim before d).
+double closed_form_vz(double d, const Scenario& sc) {
+  const double dt = sc.dt(), end = sc.sim.duration_s, m = sc.vehicle.mass_kg;
+  const double m0 = sc.nominal.mass_kg;
+  double vz = 0.0, t = 0.0, T = m0 * kGravity;
+  for (long k = 0;; ++k) {
+    const double on = k * dt + d;  // the command of sample k acts from here
+    if (on >= end) break;
+    vz += (kGravity - T / m) * (on - t);
+    t = on;
+    T = ThrustSchedule::thrust(k, m0);
+  }
+  return vz + (kGravity - T / m) * (end - t);
+}
+
+TEST(TransportDelay, AppliedSequenceIsTheCommandsShiftedByExactlyD) {
+  Scenario sc;
+  sc.sim.duration_s = 0.2;
+  sc.validate();
+  const double dt = sc.dt();
+  // 3 whole periods, 2.4 periods (the switch inside the period), 0.4 periods, 0.
+  for (double d : {3 * dt, 2.4 * dt, 0.4 * dt, 0.0}) {
+    for (int sub : {1, 3}) {
+      const DelayRun run = run_schedule(d, sub);
+      ASSERT_EQ(run.r.status, Status::kOk) << run.r.message;
+      const auto& acting = run.tr.find("thrust")->data;
+      const auto& cmd = run.tr.find("thrust_cmd")->data;
+      ASSERT_EQ(acting.size(), cmd.size());
+      // The wrench acting at t_k is the command of sample k - m - (1 if r > 0).
+      const long m = static_cast<long>(std::floor(d / dt + 1e-9));
+      const bool rest = std::fabs(d - m * dt) > 1e-12;
+      const long lag = m + (rest ? 1 : 0);
+      for (long k = 0; k < static_cast<long>(acting.size()); ++k) {
+        const double expect = k - lag < 0 ? sc.nominal.mass_kg * kGravity
+                                          : cmd[static_cast<std::size_t>(k - lag)];
+        ASSERT_EQ(acting[static_cast<std::size_t>(k)], expect)
+            << "d = " << d << " sub " << sub << " k " << k;
+      }
+      // Between the samples the switch happens at t_k + d exactly: the vertical velocity
+      // is the closed form's to rounding (not splitting the step misses it by ~1e-4).
+      const double vz = run.tr.find("velocity")->data.back();
+      EXPECT_NEAR(vz, closed_form_vz(d, sc), 1e-12) << "d = " << d << " sub " << sub;
+    }
+  }
+}
+
+TEST(TransportDelay, RefusedOnPlantsWithoutActuatorsAndOutOfRange) {
+  Scenario sc;
+  sc.actuator.delay_s = -1e-3;
+  EXPECT_THROW(sc.validate(), std::invalid_argument);
+  sc.actuator.delay_s = 0.01;
+  sc.plant = PlantKind::kAttitude;
+  EXPECT_THROW(sc.validate(), std::invalid_argument);
+  sc.plant = PlantKind::kQuadrotor;
+  sc.actuator.motor_tau_s = std::nan("");
+  EXPECT_THROW(sc.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadmc
