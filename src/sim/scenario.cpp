@@ -71,6 +71,11 @@ void Scenario::validate() const {
   nominal.validate();
   disturbance.validate();
   actuator.validate();
+  wind.validate();
+  if (plant != PlantKind::kQuadrotor && wind.active())
+    throw std::invalid_argument(
+        "wind.* (rotor drag, mean wind, turbulence) applies to scenario.plant = "
+        "quadrotor only");
   if (plant != PlantKind::kQuadrotor && actuator.active())
     throw std::invalid_argument(
         "actuator.motor_tau_s / actuator.delay_s apply to scenario.plant = quadrotor "

@@ -566,6 +566,24 @@ std::vector<ParamDef> build() {
   P.push_back(real("actuator", "delay_s", "s",
                    "transport delay of the commands, exact for any value; 0: none",
                    [](Scenario& s) -> double& { return s.actuator.delay_s; }));
+  // [wind] (docs/design.md, "Wind and drag")
+  P.push_back(vec3("wind", "mean_m_s", 'x', "m/s", "mean wind velocity (NED)",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.wind.mean_m_s; }));
+  P.push_back(
+      real("wind", "w20_m_s", "m/s",
+           "wind speed at 20 ft of the Dryden low-altitude model; 0: no turbulence",
+           [](Scenario& s) -> double& { return s.wind.w20_m_s; }));
+  P.push_back(real("wind", "altitude_m", "m", "altitude of the Dryden scales (3 ... 300)",
+                   [](Scenario& s) -> double& { return s.wind.altitude_m; }));
+  P.push_back(vec3("wind", "sigma_m_s", 'x', "m/s",
+                   "Dryden sigma (u, v, w) given directly (overrides w20_m_s)",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.wind.sigma_m_s; }));
+  P.push_back(vec3("wind", "length_m", 'x', "m",
+                   "Dryden length scales (u, v, w) with wind.sigma_m_s",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.wind.length_m; }));
+  P.push_back(vec3("wind", "drag_kg_s", 'x', "kg/s",
+                   "rotor-drag coefficients D (body): F = -R D R^T (v - w); 0: none",
+                   [](Scenario& s) -> Eigen::Vector3d& { return s.wind.drag_kg_s; }));
   // [fail], [metrics]
   P.push_back(real("fail", "position_m", "m",
                    "diverged when the tracking error exceeds this",

@@ -346,6 +346,7 @@ void SampleGenerator::fill_scenario(std::uint64_t i, std::uint64_t p,
   } else {
     out = apply_sweep_point(plan_->config.scenario, plan_->sweep, p);
   }
+  out.noise_seed = seed_of(i);
   const std::size_t d = plan_->params.size();
   if (d == 0) return;
   thread_local std::vector<double> v;  // grows once per thread

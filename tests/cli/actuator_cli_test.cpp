@@ -54,6 +54,41 @@ TEST(ActuatorCli, SampledLagAndDelayAreDeterministicAndReplayable) {
       10);
 }
 
+// Turbulence: one realisation per sample from its noise seed, the same for every
+// variant and thread count, replayed by simulate --sample i.
+TEST(WindCli, TurbulentStudyIsDeterministicAndReplayable) {
+  TempDir d;
+  d.write("w.ini",
+          "[study]\nname = wind\nsamples = 6\nseed = 9\nvariants = rteel+sbs, lee\n"
+          "reference = lee\n[scenario]\nduration_s = 3\n[wind]\nmean_m_s = 4, 2, 0\n"
+          "drag_kg_s = 0.3, 0.3, 0.1\n[sample]\nwind.w20_m_s = uniform(2, 8)\n");
+  ASSERT_EQ(run_command(exe() + " run w.ini -j 1 -q --out a.h5", d.path).code, 0);
+  ASSERT_EQ(run_command(exe() + " run w.ini -j 2 -q --out b.h5", d.path).code, 0);
+  for (const char* k : {"0/2", "1/2"})
+    ASSERT_EQ(run_command(exe() + " run w.ini -j 2 -q --shard " + k + " --out p" +
+                              std::string(1, k[0]) + ".h5",
+                          d.path)
+                  .code,
+              0);
+  ASSERT_EQ(run_command(exe() + " merge p0.h5 p1.h5 --out m.h5", d.path).code, 0);
+  const auto a = test::dataset_digest(d.file("a.h5"), "/variants");
+  EXPECT_TRUE(
+      test::differing(a, test::dataset_digest(d.file("b.h5"), "/variants")).empty());
+  EXPECT_TRUE(
+      test::differing(a, test::dataset_digest(d.file("m.h5"), "/variants")).empty());
+  const auto r =
+      run_command(exe() + " simulate w.ini --variant lee --sample 5 --out r.h5", d.path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(test::expect_replay_matches_row(d.file("r.h5"), d.file("a.h5"), "lee", 5),
+            10);
+  // The nominal run (no --sample) has a turbulence of its own, and it matters.
+  const auto n = run_command(exe() +
+                                 " simulate w.ini --variant lee --set wind.w20_m_s=8 "
+                                 "--out n.h5",
+                             d.path);
+  ASSERT_EQ(n.code, 0) << n.err;
+}
+
 TEST(ActuatorCli, DelayMarginIsPrintedPerVariant) {
   TempDir d;
   d.write("s.ini", std::string(kStudy).substr(0, std::string(kStudy).find("[sample]")) +

@@ -176,6 +176,30 @@ TEST(TransportDelay, AppliedSequenceIsTheCommandsShiftedByExactlyD) {
   }
 }
 
+// Rotor drag with a mean wind: a level vehicle (any yaw) with zero torque feels
+// v' = -(1/m) R D R^T (v - w) horizontally, so v(t) = w + R exp(-D t / m) R^T (v0 - w).
+TEST(RotorDrag, HorizontalVelocityRelaxesToTheWindAsTheClosedForm) {
+  Scenario sc;
+  sc.sim.duration_s = 3.0;
+  sc.initial.euler_rad = {0.0, 0.0, 0.5};  // yawed: R D R^T is not diagonal in NED
+  sc.wind.mean_m_s = {4.0, -2.0, 0.0};
+  sc.wind.drag_kg_s = {0.2, 0.6, 0.1};  // anisotropic (body axes)
+  sc.validate();
+  Trace tr;
+  const SimulationResult r = run_closed_loop<QuadrotorPlant, ThrustSchedule>(sc, &tr);
+  ASSERT_EQ(r.status, Status::kOk) << r.message;
+  const auto& v = tr.find("velocity")->data;
+  const Eigen::Vector3d vt(v[v.size() - 3], v[v.size() - 2], v[v.size() - 1]);
+  const Eigen::Matrix3d R = euler_to_quaternion(sc.initial.euler_rad).toRotationMatrix();
+  const double t = sc.sim.duration_s, m = sc.vehicle.mass_kg;
+  const Eigen::Vector3d decay = (-sc.wind.drag_kg_s * t / m).array().exp().matrix();
+  const Eigen::Vector3d expect =
+      sc.wind.mean_m_s + R * decay.asDiagonal() * R.transpose() * (-sc.wind.mean_m_s);
+  EXPECT_NEAR(vt.x(), expect.x(), 1e-9);
+  EXPECT_NEAR(vt.y(), expect.y(), 1e-9);
+  EXPECT_GT((vt.head<2>() - sc.wind.mean_m_s.head<2>()).norm(), 0.1);  // not settled yet
+}
+
 TEST(TransportDelay, RefusedOnPlantsWithoutActuatorsAndOutOfRange) {
   Scenario sc;
   sc.actuator.delay_s = -1e-3;

@@ -5,6 +5,7 @@
 /// config layer, validated once, then shared read-only by every simulation of a sample.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "quadmc/model/actuator_params.hpp"
 #include "quadmc/model/disturbance.hpp"
 #include "quadmc/model/vehicle_params.hpp"
+#include "quadmc/model/wind.hpp"
 #include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/trajectory.hpp"
 
@@ -85,6 +87,11 @@ struct Scenario {
   NominalModel nominal;   ///< controller's model
   Disturbances disturbance;
   ActuatorParams actuator;  ///< motor lag and transport delay (quadrotor)
+  WindParams wind;          ///< mean wind, Dryden turbulence, rotor drag (quadrotor)
+  /// Key of the stochastic sources of this case (turbulence): set per sample by the
+  /// study (SampleGenerator::seed_of), so a replayed sample draws the same realisation;
+  /// 0 for a nominal run.
+  std::uint64_t noise_seed{0};
   NestedSaturationParams translational;
   AttitudeGains attitude;
   CommandFilterParams filter;

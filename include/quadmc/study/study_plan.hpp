@@ -117,7 +117,9 @@ class SampleGenerator {
   Scenario scenario(const std::vector<double>& values, std::uint64_t p = 0) const;
   /// Convenience: scenario of sample i at sweep point p.
   Scenario scenario(std::uint64_t i, std::uint64_t p = 0) const {
-    return scenario(values(i, p), p);
+    Scenario s = scenario(values(i, p), p);
+    s.noise_seed = seed_of(i);
+    return s;
   }
   /// Nominal scenario of sweep point p (the swept values applied, nothing sampled).
   Scenario point_scenario(std::uint64_t p) const;

@@ -12,8 +12,10 @@
 // evolve bit for bit as without them.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "../failure_message.hpp"
 #include "quadmc/control/attitude_backstepping.hpp"
@@ -65,6 +67,12 @@ struct QuadrotorPlant {
     const FailureLimits& fail;
     double motor_tau_s;  ///< 0: no lag
     Applied trim;        ///< hover command of the nominal mass (before t = delay_s)
+    bool drag;           ///< rotor drag on (then the wind acts)
+    Eigen::Vector3d drag_kg_s, wind_mean;
+    double gust_h;  ///< spacing of `gust` [s] (the plant step)
+    /// Dryden gust velocity (NED) at t = j gust_h, j = 0 .. steps substeps + 1: one
+    /// realisation per case, from the case's noise_seed (empty without turbulence).
+    std::vector<Eigen::Vector3d> gust;
     Model(const Scenario& sc, double h)
         : body(sc.vehicle),
           use_mixer(sc.vehicle.mixer),
@@ -75,7 +83,26 @@ struct QuadrotorPlant {
           fail(sc.fail),
           motor_tau_s(sc.actuator.motor_tau_s),
           trim(actuate_with(use_mixer, mixer,
-                            Command{hover_thrust(sc), Eigen::Vector3d::Zero()})) {}
+                            Command{hover_thrust(sc), Eigen::Vector3d::Zero()})),
+          drag(sc.wind.drag()),
+          drag_kg_s(sc.wind.drag_kg_s),
+          wind_mean(sc.wind.mean_m_s),
+          gust_h(h),
+          gust(wind_gusts(sc.wind, h,
+                          static_cast<std::size_t>(sc.steps()) *
+                                  static_cast<std::size_t>(sc.sim.substeps) +
+                              2,
+                          sc.noise_seed ^ 0x647279'64656eULL)) {}
+    /// Air velocity (NED) at time t [s]: the mean wind plus the gust, linearly
+    /// interpolated between its samples.
+    Eigen::Vector3d air(double t) const {
+      if (gust.empty()) return wind_mean;
+      const double pos = std::max(0.0, t / gust_h);
+      const std::size_t i =
+          std::min(static_cast<std::size_t>(pos + 1e-9), gust.size() - 2);
+      const double f = std::clamp(pos - static_cast<double>(i), 0.0, 1.0);
+      return wind_mean + (1.0 - f) * gust[i] + f * gust[i + 1];
+    }
   };
 
   /// What the loop, the metrics and the controller see at a control sample.
@@ -91,11 +118,12 @@ struct QuadrotorPlant {
       return wrap_angle(std::atan2(R(1, 0), R(0, 0)) - ref.yaw);
     }
   };
-  /// Input at an RK4 stage: the rigid body's (wrench and disturbances) and the
-  /// actuator target.
+  /// Input at an RK4 stage: the rigid body's (wrench and disturbances), the actuator
+  /// target and the air velocity (with drag).
   struct Input {
     QuadrotorInput body;
     Eigen::Vector4d target;
+    Eigen::Vector3d air;
   };
   struct Columns {
     int p, pr, v, eu, w, T, tau, rot;
@@ -177,32 +205,52 @@ struct QuadrotorPlant {
   }
 
   static std::array<Input, 3> stage_inputs(const Model& m, const Applied& a, double t) {
-    return inputs_of(a, m.force.at(t), m.torque.at(t));
+    return inputs_of(m, a, m.force.at(t), m.torque.at(t), t, m.gust_h);
   }
   /// Stage inputs of a step of any length hh (split at an actuator switching instant).
   static std::array<Input, 3> stage_inputs_span(const Model& m, const Applied& a,
                                                 double t, double hh) {
-    return inputs_of(a, m.force.at_span(t, hh), m.torque.at_span(t, hh));
+    return inputs_of(m, a, m.force.at_span(t, hh), m.torque.at_span(t, hh), t, hh);
   }
-  static std::array<Input, 3> inputs_of(const Applied& a, const DisturbanceStages& f,
-                                        const DisturbanceStages& q) {
-    return {Input{{a.thrust_n, a.torque_nm, f.start, q.start}, a.target},
-            Input{{a.thrust_n, a.torque_nm, f.half, q.half}, a.target},
-            Input{{a.thrust_n, a.torque_nm, f.end, q.end}, a.target}};
+  static std::array<Input, 3> inputs_of(const Model& m, const Applied& a,
+                                        const DisturbanceStages& f,
+                                        const DisturbanceStages& q, double t, double hh) {
+    std::array<Input, 3> in{
+        Input{{a.thrust_n, a.torque_nm, f.start, q.start}, a.target, {}},
+        Input{{a.thrust_n, a.torque_nm, f.half, q.half}, a.target, {}},
+        Input{{a.thrust_n, a.torque_nm, f.end, q.end}, a.target, {}}};
+    if (m.drag) {
+      in[0].air = m.air(t);
+      in[1].air = m.air(t + 0.5 * hh);
+      in[2].air = m.air(t + hh);
+    }
+    return in;
   }
   static State derivative(const Model& m, const State& x, const Input& in) {
     const QuadrotorState::Vector xb = x.head<13>();
     State xd;
-    if (m.motor_tau_s > 0.0) {
-      // The wrench of the actuator states (rotor thrusts through the mixer matrix, or
-      // thrust and torques themselves), each state lagging toward its target.
-      const Eigen::Vector4d a = x.tail<4>();
-      const Eigen::Vector4d wrench = m.mixer.matrix() * a;
+    if (m.motor_tau_s > 0.0 || m.drag) {
       QuadrotorInput u = in.body;
-      u.thrust_n = wrench[0];
-      u.torque_nm = wrench.tail<3>();
+      if (m.motor_tau_s > 0.0) {
+        // The wrench of the actuator states (rotor thrusts through the mixer matrix, or
+        // thrust and torques themselves), each state lagging toward its target.
+        const Eigen::Vector4d a = x.tail<4>();
+        const Eigen::Vector4d wrench = m.mixer.matrix() * a;
+        u.thrust_n = wrench[0];
+        u.torque_nm = wrench.tail<3>();
+        xd.tail<4>() = (in.target - a) / m.motor_tau_s;
+      } else {
+        xd.tail<4>().setZero();
+      }
+      if (m.drag) {
+        // Rotor drag F = -R D R^T (v - w) on the airspeed (docs/design.md, "Wind and
+        // drag"), as an acceleration of the true mass.
+        const Eigen::Matrix3d R =
+            Eigen::Map<const Eigen::Quaterniond>(x.data() + 6).toRotationMatrix();
+        const Eigen::Vector3d vb = R.transpose() * (x.segment<3>(3) - in.air);
+        u.force_dist += -(R * m.drag_kg_s.cwiseProduct(vb)) / m.body.mass_kg;
+      }
       xd.head<13>() = quadrotor_derivative(m.body, xb, u);
-      xd.tail<4>() = (in.target - a) / m.motor_tau_s;
     } else {
       xd.head<13>() = quadrotor_derivative(m.body, xb, in.body);
       xd.tail<4>().setZero();
