@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "quadmc/math/counter_normal.hpp"
+
 namespace quadmc {
 
 namespace {
@@ -18,20 +20,6 @@ void require(bool ok, const char* field, double value, const char* constraint) {
   os << "wind." << field << " = " << value << " violates " << constraint;
   throw std::invalid_argument(os.str());
 }
-
-// splitmix64's finaliser: a bijection of 64-bit words with good avalanche.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-// Word i of the counter-based stream `seed` (pure function, any order).
-std::uint64_t stream(std::uint64_t seed, std::uint64_t i) { return mix(seed ^ mix(i)); }
-
-// Unit deviate in (0, 1) from a 64-bit word (53 bits, never 0).
-double unit(std::uint64_t w) { return (static_cast<double>(w >> 11) + 0.5) * 0x1.0p-53; }
 
 // Cholesky factor of a symmetric positive semi-definite 2 x 2 matrix.
 Eigen::Matrix2d chol2(const Eigen::Matrix2d& m) {
@@ -129,7 +117,8 @@ std::vector<Eigen::Vector3d> DrydenFilter::series(std::size_t n,
       have = false;
       return spare;
     }
-    const double u1 = unit(stream(seed, draw++)), u2 = unit(stream(seed, draw++));
+    const double u1 = counter_unit(counter_word(seed, draw++)),
+                 u2 = counter_unit(counter_word(seed, draw++));
     const double r = std::sqrt(-2.0 * std::log(u1)), ang = 2.0 * std::numbers::pi * u2;
     spare = r * std::sin(ang);
     have = true;

@@ -55,8 +55,10 @@
 // sample k acts from t_k + d; with d = m dt + r (0 <= r < dt) the plant period
 // [t_k, t_k+1) runs under the command of sample k - m - 1 until t_k + r and under that of
 // sample k - m after, a plant step containing t_k + r being split there (docs/design.md,
-// "Actuators"). The motor lag is the plant's (actuator states under RK4). Reserved for
-// the realism issue: a sensor stage between Plant::output and the controller.
+// "Actuators"). The motor lag is the plant's (actuator states under RK4). A plant with
+//   static Output measure(const Model&, const Output&, long k);   Model::sensed
+// has a sensor stage: when `sensed`, the controller gets measure(y, k) (docs/design.md,
+// "Sensors"); the plant's metrics, checks and trace keep the true y.
 
 #include <cmath>
 #include <vector>
@@ -140,6 +142,17 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
     return line[static_cast<std::size_t>(i % static_cast<long>(line.size()))];
   };
 
+  // Sensor stage: the controller sees a measured copy of the output (metrics and
+  // traces keep the true one).
+  constexpr bool kSensed =
+      requires(const typename P::Model& md, const typename P::Output& yo) {
+    P::measure(md, yo, 0L);
+    md.sensed;
+  };
+  bool sensed = false;
+  if constexpr (kSensed) sensed = model.sensed;
+  [[maybe_unused]] typename P::Output measured{};
+
   typename C::Output u{};
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -150,8 +163,15 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
     }
     const typename P::Output y = P::output(model, x, t);
     if (P::check(model, y, t, res)) break;  // diverged, overturned
-    if (k == 0) C::start(params, cs, y);
-    C::command(params, cs, y, u);
+    const typename P::Output* seen = &y;
+    if constexpr (kSensed) {
+      if (sensed) {
+        measured = P::measure(model, y, k);
+        seen = &measured;
+      }
+    }
+    if (k == 0) C::start(params, cs, *seen);
+    C::command(params, cs, *seen, u);
     if (u.singular) {
       res.fail(Status::kSingular, t, u.singular);
       break;
@@ -173,18 +193,18 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
     ob.t = t;
     ob.interval_s = k < n ? dt : 0.0;
     P::observe(model, y, a, ob);
-    C::observe(params, cs, y, u, ob);
+    C::observe(params, cs, *seen, u, ob);
     acc.observe(ob);
     if (trace && (k % trace->stride == 0 || k == n)) {
       trace->put(c_t, t);
       P::record(*trace, pcols, model, y, a, t);
-      C::record(*trace, ccols, params, cs, y, u);
+      C::record(*trace, ccols, params, cs, *seen, u);
     }
     if (k == n) break;
 
     // Controller states advance once per control period; the plant integrates with the
     // command held (zero-order hold), inputs at the RK4 stage times.
-    C::update(params, cs, y, u);
+    C::update(params, cs, *seen, u);
     for (int j = 0; j < sub; ++j) {
       const double t0 = t + j * h;
       const typename P::Applied* held = &after;

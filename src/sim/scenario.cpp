@@ -72,6 +72,11 @@ void Scenario::validate() const {
   disturbance.validate();
   actuator.validate();
   wind.validate();
+  sensor.validate();
+  if (plant != PlantKind::kQuadrotor && sensor.active())
+    throw std::invalid_argument(
+        "sensor.* (measurement noise, gyro bias) applies to scenario.plant = quadrotor "
+        "only");
   if (plant != PlantKind::kQuadrotor && wind.active())
     throw std::invalid_argument(
         "wind.* (rotor drag, mean wind, turbulence) applies to scenario.plant = "

@@ -584,6 +584,27 @@ std::vector<ParamDef> build() {
   P.push_back(vec3("wind", "drag_kg_s", 'x', "kg/s",
                    "rotor-drag coefficients D (body): F = -R D R^T (v - w); 0: none",
                    [](Scenario& s) -> Eigen::Vector3d& { return s.wind.drag_kg_s; }));
+  // [sensor] (docs/design.md, "Sensors")
+  P.push_back(
+      vec3("sensor", "position_std_m", 'x', "m",
+           "std of the white noise on the measured position (NED)",
+           [](Scenario& s) -> Eigen::Vector3d& { return s.sensor.position_std_m; }));
+  P.push_back(
+      vec3("sensor", "velocity_std_m_s", 'x', "m/s",
+           "std of the white noise on the measured velocity (NED)",
+           [](Scenario& s) -> Eigen::Vector3d& { return s.sensor.velocity_std_m_s; }));
+  P.push_back(
+      vec3("sensor", "attitude_std_rad", 'x', "rad",
+           "std of the measured attitude's small rotation about the body axes",
+           [](Scenario& s) -> Eigen::Vector3d& { return s.sensor.attitude_std_rad; }));
+  P.push_back(
+      vec3("sensor", "rate_std_rad_s", 'x', "rad/s",
+           "std of the white noise on the measured body rate",
+           [](Scenario& s) -> Eigen::Vector3d& { return s.sensor.rate_std_rad_s; }));
+  P.push_back(
+      vec3("sensor", "gyro_bias_rad_s", 'x', "rad/s",
+           "constant bias of the measured body rate",
+           [](Scenario& s) -> Eigen::Vector3d& { return s.sensor.gyro_bias_rad_s; }));
   // [fail], [metrics]
   P.push_back(real("fail", "position_m", "m",
                    "diverged when the tracking error exceeds this",

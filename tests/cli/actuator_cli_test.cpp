@@ -54,14 +54,15 @@ TEST(ActuatorCli, SampledLagAndDelayAreDeterministicAndReplayable) {
       10);
 }
 
-// Turbulence: one realisation per sample from its noise seed, the same for every
-// variant and thread count, replayed by simulate --sample i.
+// Turbulence and sensor noise: one realisation per sample from its noise seed, the same
+// for every variant and thread count, replayed by simulate --sample i.
 TEST(WindCli, TurbulentStudyIsDeterministicAndReplayable) {
   TempDir d;
   d.write("w.ini",
           "[study]\nname = wind\nsamples = 6\nseed = 9\nvariants = rteel+sbs, lee\n"
           "reference = lee\n[scenario]\nduration_s = 3\n[wind]\nmean_m_s = 4, 2, 0\n"
-          "drag_kg_s = 0.3, 0.3, 0.1\n[sample]\nwind.w20_m_s = uniform(2, 8)\n");
+          "drag_kg_s = 0.3, 0.3, 0.1\n[sensor]\nposition_std_m = 0.01, 0.01, 0.02\n"
+          "rate_std_rad_s = 0.01, 0.01, 0.01\n[sample]\nwind.w20_m_s = uniform(2, 8)\n");
   ASSERT_EQ(run_command(exe() + " run w.ini -j 1 -q --out a.h5", d.path).code, 0);
   ASSERT_EQ(run_command(exe() + " run w.ini -j 2 -q --out b.h5", d.path).code, 0);
   for (const char* k : {"0/2", "1/2"})

@@ -17,6 +17,7 @@
 #include "quadmc/control/smc_gains.hpp"
 #include "quadmc/model/actuator_params.hpp"
 #include "quadmc/model/disturbance.hpp"
+#include "quadmc/model/sensor_params.hpp"
 #include "quadmc/model/vehicle_params.hpp"
 #include "quadmc/model/wind.hpp"
 #include "quadmc/sim/metric.hpp"
@@ -88,6 +89,7 @@ struct Scenario {
   Disturbances disturbance;
   ActuatorParams actuator;  ///< motor lag and transport delay (quadrotor)
   WindParams wind;          ///< mean wind, Dryden turbulence, rotor drag (quadrotor)
+  SensorParams sensor;      ///< measurement noise and gyro bias (quadrotor)
   /// Key of the stochastic sources of this case (turbulence): set per sample by the
   /// study (SampleGenerator::seed_of), so a replayed sample draws the same realisation;
   /// 0 for a nominal run.

@@ -12,6 +12,7 @@
 // evolve bit for bit as without them.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,6 +20,7 @@
 
 #include "../failure_message.hpp"
 #include "quadmc/control/attitude_backstepping.hpp"
+#include "quadmc/math/counter_normal.hpp"
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/disturbance.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
@@ -73,6 +75,9 @@ struct QuadrotorPlant {
     /// Dryden gust velocity (NED) at t = j gust_h, j = 0 .. steps substeps + 1: one
     /// realisation per case, from the case's noise_seed (empty without turbulence).
     std::vector<Eigen::Vector3d> gust;
+    SensorParams sensor;        ///< measurement noise and gyro bias
+    bool sensed;                ///< the controller sees measure(), not the true state
+    std::uint64_t sensor_seed;  ///< counter stream of the measurement noise
     Model(const Scenario& sc, double h)
         : body(sc.vehicle),
           use_mixer(sc.vehicle.mixer),
@@ -92,7 +97,10 @@ struct QuadrotorPlant {
                           static_cast<std::size_t>(sc.steps()) *
                                   static_cast<std::size_t>(sc.sim.substeps) +
                               2,
-                          sc.noise_seed ^ 0x647279'64656eULL)) {}
+                          sc.noise_seed ^ 0x647279'64656eULL)),
+          sensor(sc.sensor),
+          sensed(sc.sensor.active()),
+          sensor_seed(splitmix_mix(sc.noise_seed ^ 0x73656e736f72ULL)) {}
     /// Air velocity (NED) at time t [s]: the mean wind plus the gust, linearly
     /// interpolated between its samples.
     Eigen::Vector3d air(double t) const {
@@ -166,6 +174,30 @@ struct QuadrotorPlant {
     y.error = y.e_p.norm();
     y.act = x.tail<4>();
     return y;
+  }
+
+  /// What the controller sees at sample k (docs/design.md, "Sensors"): the true output
+  /// with white Gaussian noise on p, v and w, a constant gyro bias, the attitude rotated
+  /// by a small random rotation about the body axes, and the tracking errors of the
+  /// measured p and v. Deviates 12 k .. 12 k + 11 of the case's sensor stream.
+  static Output measure(const Model& m, const Output& y, long k) {
+    Output z = y;
+    const std::uint64_t base = static_cast<std::uint64_t>(k) * 12;
+    const auto n = [&](int j) { return counter_normal(m.sensor_seed, base + j); };
+    const SensorParams& s = m.sensor;
+    Eigen::Vector3d th;
+    for (int i = 0; i < 3; ++i) {
+      z.p[i] += s.position_std_m[i] * n(i);
+      z.v[i] += s.velocity_std_m_s[i] * n(3 + i);
+      th[i] = s.attitude_std_rad[i] * n(6 + i);
+      z.w[i] += s.gyro_bias_rad_s[i] + s.rate_std_rad_s[i] * n(9 + i);
+    }
+    const double angle = th.norm();
+    if (angle > 0.0) z.R = y.R * Eigen::AngleAxisd(angle, th / angle).toRotationMatrix();
+    z.e_p = z.p - z.ref.p;
+    z.e_v = z.v - z.ref.v;
+    z.error = z.e_p.norm();
+    return z;
   }
 
   static bool check(const Model& m, const Output& y, double t, SimulationResult& res) {
