@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "support/h5_digest.hpp"
 #include "support/replay.hpp"
 #include "support/run_command.hpp"
@@ -22,23 +25,35 @@ const char* kStudy =
     "[disturbance]\nforce.amplitude = 1, 1, 1\n[sample]\n"
     "actuator.motor_tau_s = uniform(0, 0.03)\nactuator.delay_s = uniform(0, 0.0123)\n";
 
+// Runs `ini` in `d` with 1 and 2 threads (a.h5, b.h5) and as 2 merged shards (m.h5);
+// expects every /variants dataset equal and returns the digest of a.h5 (empty on a
+// failed command).
+std::map<std::string, std::string> same_for_threads_and_shards(const TempDir& d,
+                                                               const std::string& ini) {
+  const std::string run = exe() + " run " + ini + " -q --out ";
+  if (run_command(run + "a.h5 -j 1", d.path).code != 0 ||
+      run_command(run + "b.h5 -j 2", d.path).code != 0 ||
+      run_command(run + "p0.h5 -j 2 --shard 0/2", d.path).code != 0 ||
+      run_command(run + "p1.h5 -j 2 --shard 1/2", d.path).code != 0 ||
+      run_command(exe() + " merge p0.h5 p1.h5 --out m.h5", d.path).code != 0) {
+    ADD_FAILURE() << "a run of " << ini << " failed";
+    return {};
+  }
+  const auto a = test::dataset_digest(d.file("a.h5"), "/variants");
+  EXPECT_TRUE(
+      test::differing(a, test::dataset_digest(d.file("b.h5"), "/variants")).empty())
+      << ini << ": 1 vs 2 threads";
+  EXPECT_TRUE(
+      test::differing(a, test::dataset_digest(d.file("m.h5"), "/variants")).empty())
+      << ini << ": merged shards";
+  return a;
+}
+
 TEST(ActuatorCli, SampledLagAndDelayAreDeterministicAndReplayable) {
   TempDir d;
   d.write("s.ini", kStudy);
-  ASSERT_EQ(run_command(exe() + " run s.ini -j 1 -q --out a.h5", d.path).code, 0);
-  ASSERT_EQ(run_command(exe() + " run s.ini -j 2 -q --out b.h5", d.path).code, 0);
-  for (const char* k : {"0/2", "1/2"})
-    ASSERT_EQ(run_command(exe() + " run s.ini -j 2 -q --shard " + k + " --out p" +
-                              std::string(1, k[0]) + ".h5",
-                          d.path)
-                  .code,
-              0);
-  ASSERT_EQ(run_command(exe() + " merge p0.h5 p1.h5 --out m.h5", d.path).code, 0);
-  const auto a = test::dataset_digest(d.file("a.h5"), "/variants");
-  EXPECT_TRUE(
-      test::differing(a, test::dataset_digest(d.file("b.h5"), "/variants")).empty());
-  EXPECT_TRUE(
-      test::differing(a, test::dataset_digest(d.file("m.h5"), "/variants")).empty());
+  const auto a = same_for_threads_and_shards(d, "s.ini");
+  ASSERT_FALSE(a.empty());
   // The lag and the delay change the results (they are not ignored) ...
   d.write("off.ini", std::string(kStudy).substr(0, std::string(kStudy).find("[sample]")) +
                          "[sample]\nvehicle.mass = fixed(0.65)\n");
@@ -63,20 +78,8 @@ TEST(WindCli, TurbulentStudyIsDeterministicAndReplayable) {
           "reference = lee\n[scenario]\nduration_s = 3\n[wind]\nmean_m_s = 4, 2, 0\n"
           "drag_kg_s = 0.3, 0.3, 0.1\n[sensor]\nposition_std_m = 0.01, 0.01, 0.02\n"
           "rate_std_rad_s = 0.01, 0.01, 0.01\n[sample]\nwind.w20_m_s = uniform(2, 8)\n");
-  ASSERT_EQ(run_command(exe() + " run w.ini -j 1 -q --out a.h5", d.path).code, 0);
-  ASSERT_EQ(run_command(exe() + " run w.ini -j 2 -q --out b.h5", d.path).code, 0);
-  for (const char* k : {"0/2", "1/2"})
-    ASSERT_EQ(run_command(exe() + " run w.ini -j 2 -q --shard " + k + " --out p" +
-                              std::string(1, k[0]) + ".h5",
-                          d.path)
-                  .code,
-              0);
-  ASSERT_EQ(run_command(exe() + " merge p0.h5 p1.h5 --out m.h5", d.path).code, 0);
-  const auto a = test::dataset_digest(d.file("a.h5"), "/variants");
-  EXPECT_TRUE(
-      test::differing(a, test::dataset_digest(d.file("b.h5"), "/variants")).empty());
-  EXPECT_TRUE(
-      test::differing(a, test::dataset_digest(d.file("m.h5"), "/variants")).empty());
+  const auto a = same_for_threads_and_shards(d, "w.ini");
+  ASSERT_FALSE(a.empty());
   const auto r =
       run_command(exe() + " simulate w.ini --variant lee --sample 5 --out r.h5", d.path);
   ASSERT_EQ(r.code, 0) << r.err;
