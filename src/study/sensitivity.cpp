@@ -52,6 +52,12 @@ void estimate(const std::vector<double>& fa, const std::vector<double>& fb,
   for (std::size_t r : rows)
     var += (fa[r] - mean) * (fa[r] - mean) + (fb[r] - mean) * (fb[r] - mean);
   var /= 2.0 * n - 1.0;
+  // A constant output has no variance to apportion: the rounding of the mean must not
+  // make it "fully explained" (S1 = 1) by every parameter.
+  bool constant = true;
+  for (std::size_t r : rows)
+    constant = constant && fa[r] == fa[rows.front()] && fb[r] == fa[rows.front()];
+  if (constant) var = 0.0;
   for (std::size_t i = 0; i < k; ++i) {
     double first = 0.0, total = 0.0;
     for (std::size_t r : rows) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "quadmc/io/study_reader.hpp"
@@ -70,6 +71,33 @@ TEST(SensitivityCli, AnIgnoredParameterHasZeroTotalIndexAndTheOtherFirstOrderOne
   const auto sum = run_command(exe() + " summarize s.h5", d.path);
   EXPECT_EQ(sum.code, 0) << sum.err;
   EXPECT_NE(sum.out.find("saltelli sampler"), std::string::npos) << sum.out;
+}
+
+// With turbulence and sensor noise the rows of one base point share their realisation
+// (common random numbers), so parameters that cannot act still get ST = 0 exactly and
+// the noise is not attributed to anything.
+TEST(SensitivityCli, NoiseIsNotAttributedToParametersThatCannotAct) {
+  TempDir d;
+  d.write("n.ini",
+          "[study]\nname = noisy\nseed = 5\nvariants = rteel+sbs\n[scenario]\n"
+          "duration_s = 2\n[wind]\nmean_m_s = 5, 0, 0\ndrag_kg_s = 0.25, 0.25, 0.1\n"
+          "w20_m_s = 12\n[sensor]\nposition_std_m = 0.01, 0.01, 0.01\n[sample]\n"
+          "vehicle.mass = scale_uniform(0.8, 1.2)\n"
+          "disturbance.torque.phase = uniform(0, 6)\n"
+          "disturbance.force.phase = uniform(0, 6)\n");
+  const auto r = run_command(exe() + " sensitivity n.ini -n 8 -q --out n.h5", d.path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const StudySensitivity s = read_sensitivity(d.file("n.h5"));
+  for (const char* m : {"pos_rms", "pos_tail_max", "effort_l2"}) {
+    const SensitivityTable& t = table(s, "rteel+sbs", m);
+    EXPECT_EQ(t.index[1].st, 0.0) << m;  // torque phase: no torque
+    EXPECT_EQ(t.index[2].st, 0.0) << m;  // force phase: no force sinusoid
+    EXPECT_GT(t.index[0].st, 0.0) << m;
+  }
+  // A metric constant over the design (no rotor ever clips without the mixer) has no
+  // indices, not S1 = 1 of every parameter.
+  const SensitivityTable& sat = table(s, "rteel+sbs", "sat_fraction");
+  for (const SobolIndex& x : sat.index) EXPECT_TRUE(std::isnan(x.s1) && std::isnan(x.st));
 }
 
 TEST(SensitivityCli, SameIndicesForAnyThreadCountAndAfterAResume) {

@@ -132,7 +132,13 @@ class SampleGenerator {
   /// dimensions of group g from B) of the 2d-dimensional sobol point j. Thread safe.
   void unit_point(std::uint64_t i, double* out) const;
   /// Per-sample generator seed (replayable), stored in /samples/seed.
-  std::uint64_t seed_of(std::uint64_t i) const { return sample_seed(plan_->seed, i); }
+  /// For `saltelli` the seed of the base row (i mod N): the rows A_j, B_j and AB_g,j
+  /// of one base point meet the same turbulence and sensor noise (common random
+  /// numbers), so the noise is not attributed to the parameters (docs/design.md,
+  /// "Sensitivity indices").
+  std::uint64_t seed_of(std::uint64_t i) const {
+    return sample_seed(plan_->seed, base_n_ > 0 ? i % base_n_ : i);
+  }
 
  private:
   const StudyPlan* plan_;
