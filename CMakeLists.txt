@@ -18,8 +18,15 @@ set_property(CACHE QUADMC_MPI PROPERTY STRINGS AUTO ON OFF)
 option(QUADMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
 option(QUADMC_FUZZ "Build the libFuzzer harnesses of tests/fuzz with clang (scripts/fuzz.sh)" OFF)
 
-# Determinism and NaN detection need IEEE semantics: never -ffast-math.
-add_compile_options(-Wall -Wextra -fno-fast-math)
+# Determinism and NaN detection need IEEE semantics: never -ffast-math, and no fused
+# multiply-add (the scalar and the batched engine, built for different instruction sets,
+# must round every operation alike: docs/design.md, "Batched engine").
+add_compile_options(-Wall -Wextra -fno-fast-math -ffp-contract=off)
+if(QUADMC_SANITIZE OR QUADMC_FUZZ)
+  # The batched engine on the generic batch type, built for the baseline (docs/design.md,
+  # "Batched engine"): the instrumented loop is not flattened.
+  add_compile_definitions(QUADMC_BATCH_GENERIC)
+endif()
 if(QUADMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
@@ -35,6 +42,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Highway (Debian libhwy-dev): the vector math of the batched engine and, one lane of it,
+# the scalar engine's (math/simd.hpp; chosen by measurement, docs/design.md).
+find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
+find_library(HWY_LIBRARY hwy REQUIRED)
 
 # Provenance: version and git commit baked into the binary.
 execute_process(
@@ -50,6 +61,7 @@ configure_file(cmake/build_info.hpp.in
 
 file(GLOB_RECURSE QUADMC_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/math/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/simd/*.cpp
      ${CMAKE_SOURCE_DIR}/src/model/*.cpp
      ${CMAKE_SOURCE_DIR}/src/control/*.cpp
      ${CMAKE_SOURCE_DIR}/src/sim/*.cpp
@@ -68,7 +80,21 @@ target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(quadmc_core PUBLIC
   Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
-  OpenMP::OpenMP_CXX)
+  OpenMP::OpenMP_CXX ${HWY_LIBRARY})
+target_include_directories(quadmc_core SYSTEM PUBLIC ${HWY_INCLUDE_DIR})
+# One translation unit per instruction-set path (src/simd/path_*.cpp), each built for its
+# instruction set only; the others are built for the x86-64 baseline.
+set(QUADMC_SIMD_FLAGS_AVX2 -mavx2 -mfma -mbmi -mbmi2 -mf16c -maes -mpclmul)
+set(QUADMC_SIMD_FLAGS_AVX512 ${QUADMC_SIMD_FLAGS_AVX2} -mavx512f -mavx512vl -mavx512dq
+    -mavx512bw)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/simd/path_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "${QUADMC_SIMD_FLAGS_AVX2}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/simd/path_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "${QUADMC_SIMD_FLAGS_AVX512}")
+# Eigen's own packet code would order double expressions differently from batch ones,
+# and differently per instruction set: the kernels' Eigen expressions are plain scalar
+# code, vectorised across samples by the batch type instead.
+target_compile_definitions(quadmc_core PUBLIC EIGEN_DONT_VECTORIZE)
 
 file(GLOB QUADMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(quadmc ${QUADMC_CLI_SOURCES})

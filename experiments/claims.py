@@ -874,9 +874,13 @@ for _v, (_d, _l) in MARGIN_EXPECTED.items():
               0.0021),
     ]
 
-# The chapter 8 limit cycle against the motor lag (last 10 s of 30 s).
+# The chapter 8 limit cycle against the motor lag (last 10 s of 30 s). At 50 ms the cycle is
+# irregular and round-off sensitive: when the vector math changed in its last bits (glibc to
+# Highway, docs/design.md "Batched engine") its roll amplitude moved from 0.447 to 0.463 rad
+# and its pos_rms from 0.0690 to 0.0686 m (the 0-20 ms rows did not move); the values below
+# are those of the current math.
 LAG_EXPECTED = {0: (0.205, 0.210, 3.00, 35.84, 0.0404), 10: (0.214, 0.221, 3.00, 30.22, 0.0429),
-                20: (0.217, 0.227, 3.10, 37.8, 0.0463), 50: (0.447, 0.328, 3.20, 53.06, 0.0690)}
+                20: (0.217, 0.227, 3.10, 37.8, 0.0463), 50: (0.463, 0.332, 3.20, 53.47, 0.0686)}
 for _ms, _e in LAG_EXPECTED.items():
     _r = "c8_lag_%d" % _ms
     CLAIMS += [

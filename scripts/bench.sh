@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds Release and measures speed: the Google Benchmark programs (plant derivative, one
-# closed-loop step per attitude law with rteel, a whole 10 s hover), the reference study
-# experiments/bench64.ini with 1 and 2 threads (wall-time speedup), peak memory for two
+# closed-loop step per attitude law with rteel, a whole 10 s hover), both engines
+# (--engine scalar|batched) on every quadrotor variant in steps per CPU-second, the
+# reference study experiments/bench64.ini with 1 and 2 threads (wall-time speedup, the
+# default batched engine), peak memory for two
 # simulated durations, and the per-simulation overhead of short simulations (20 000
 # ten-step runs on the quadrotor and on integrator3, one thread), the set-up cost per
 # sample (sampling, /samples, result rows) of a 1e6-sample study. Prints the targets of the
@@ -18,6 +20,7 @@ trap 'rm -rf "$T"' EXIT
 cd "$QUADMC_ROOT"
 
 echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+echo "== $("$Q" --version | grep 'vector math')"
 echo "== Google Benchmark (single thread)"
 "$B" --benchmark_min_time=1 "$@" | tee "$T/bench.txt"
 
@@ -25,7 +28,7 @@ echo "== reference study experiments/bench64.ini"
 run() {  # threads duration label -> prints quadmc's throughput line, stores wall and peak RSS
   /usr/bin/time -f "%e %M" -o "$T/time_$3" \
     "$Q" run experiments/bench64.ini --threads "$1" --set "scenario.duration_s=$2" \
-    --out "$T/$3.h5" --force --quiet
+    --out "$T/$3.h5" --force --quiet | tee "$T/line_$3"
 }
 run 1 30 t1
 run 2 30 t2
@@ -33,6 +36,20 @@ run 2 5 short
 read -r w1 m1 < "$T/time_t1"
 read -r w2 m2 < "$T/time_t2"
 read -r ws ms < "$T/time_short"
+
+# Both engines on every quadrotor variant: closed-loop steps per CPU-second of quadmc run's
+# throughput line (bench64's sampled cases, 10 s each, one thread).
+engines() {  # variant engine -> steps per CPU-second
+  "$Q" run experiments/bench64.ini --threads 1 --set "study.variants=$1" \
+    --set "study.reference=$1" --set scenario.duration_s=10 --engine "$2" \
+    --out "$T/eng.h5" --force --quiet |
+    sed -E 's/.* ([0-9.e+]+) closed-loop steps per CPU-second.*/\1/'
+}
+VARIANTS=$("$Q" list | sed -n 's/^  quadrotor: //p')
+: > "$T/engines.txt"
+for v in $VARIANTS; do
+  echo "$v $(engines "$v" scalar) $(engines "$v" batched)" >> "$T/engines.txt"
+done
 
 # Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
 # wall and CPU seconds cover the simulations (and their file writing), not the set-up.
@@ -60,13 +77,19 @@ read -r _ sm2 < <(setup 1000000 rteel+asbs2,teel+asbs2 two)
 
 steps=$(grep -E '^BM_ClosedLoopStep/rteel\+asbs2' "$T/bench.txt" | grep -oE 'steps_per_s=[0-9.]+[kMG]?' | cut -d= -f2)
 speedup=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.2f", a / b }')
+# The run's own wall time (its throughput line: the simulations and their file writing,
+# without process start-up, set-up and the summary statistics).
+rw1=$(sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$T/line_t1")
+rw2=$(sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$T/line_t2")
+run_speedup=$(awk -v a="$rw1" -v b="$rw2" 'BEGIN { printf "%.2f", a / b }')
 echo
 echo "== targets"
 echo "single thread rteel+asbs2 hover, 1 kHz, RK4 1 substep: ${steps} closed-loop steps/s (target >= 1M)"
-echo "quadmc run, 64 samples: 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x (target >= 1.7x)"
+echo "quadmc run, 64 samples (batched engine): whole process 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x; simulations (throughput line) ${rw1} s vs ${rw2} s: speedup ${run_speedup}x (target >= 1.9x)"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
 awk -v n="$nq" -v w="$wq" -v c="$cq" -v s="$steps" 'BEGIN {
-  sub(/M$/, "e6", s); step = 1 / s;  # seconds per closed-loop step
+  if (s ~ /M$/) { sub(/M$/, "", s); s *= 1e6 } else if (s ~ /k$/) { sub(/k$/, "", s); s *= 1e3 }
+  step = 1 / s;  # seconds per closed-loop step
   printf "short simulations, quadrotor rteel+asbs2 (%d x 10 steps, 1 thread): %.0f per CPU-second, %.0f per wall-second; %.1f us CPU, %.1f us wall per simulation, of which %.1f us CPU / %.1f us wall beyond its steps (target <= 10 / 15; all %d in <= 0.3 s wall: %s)\n",
     n, n / c, n / w, 1e6 * c / n, 1e6 * w / n, 1e6 * (c / n - 10 * step), 1e6 * (w / n - 10 * step), n, (w <= 0.3 ? "met" : "NOT met") }'
 awk -v n="$ni" -v w="$wi" -v c="$ci" 'BEGIN {
@@ -76,4 +99,13 @@ awk -v w0="$sw0" -v w1="$sw1" -v m0="$sm0" -v m1="$sm1" -v m2="$sm2" 'BEGIN {
   n = 900000; rm = (m2 - m1) * 1024 / 1e6; t = 1e6 * (w1 - w0) / n;
   printf "set-up of 1e6 samples (random sampler, 1 variant, 1 thread): %.2f s, %.0f MB peak; per sample: %.0f B beyond its result row of %.0f B (target <= 100 B: %s), %.2f us including its row (target <= 1 us beyond the row: %s)\n",
     w1, m1 / 1024, (m1 - m0) * 1024 / n - rm, rm, ((m1 - m0) * 1024 / n - rm <= 100 ? "met" : "NOT met"), t, (t <= 1 ? "met" : "not shown") }'
-awk -v s="$speedup" 'BEGIN { exit !(s >= 1.7) }' && echo "speedup target: met" || echo "speedup target: NOT met"
+echo
+echo "== engines: closed-loop steps per CPU-second, one thread (bench64 cases, 10 s, hover, 1 kHz)"
+awk 'BEGIN { printf "%-12s %10s %10s %7s  %s\n", "variant", "scalar", "batched", "ratio", "target (batched)" }
+  { t = ($1 == "rteel+asbs2") ? 6e6 : 4e6;
+    printf "%-12s %9.2fM %9.2fM %6.2fx  >= %.0fM: %s\n", $1, $2 / 1e6, $3 / 1e6, $3 / $2, t / 1e6,
+      ($3 >= t ? "met" : "NOT met") }' "$T/engines.txt"
+for s in "whole process:$speedup" "simulations:$run_speedup"; do
+  awk -v s="${s#*:}" 'BEGIN { exit !(s >= 1.9) }' && echo "speedup target (>= 1.9x), ${s%%:*}: met (${s#*:}x)" ||
+    echo "speedup target (>= 1.9x), ${s%%:*}: NOT met (${s#*:}x)"
+done

@@ -8,7 +8,7 @@ QUADMC_BUILD="${QUADMC_BUILD:-$QUADMC_ROOT/build}"
 
 QUADMC_PACKAGES=(
   g++ cmake make git time
-  libeigen3-dev libhdf5-dev hdf5-tools
+  libeigen3-dev libhdf5-dev hdf5-tools libhwy-dev libsleef-dev libxsimd-dev
   libboost-dev libboost-program-options-dev
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin

@@ -41,6 +41,13 @@ add_test(NAME report_browser
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 180)
 
+# AVX code only inside the vector paths (src/simd/path_*.cpp): no shared inline function
+# compiled for AVX2 or AVX-512 reaches baseline code (docs/design.md, "Batched engine").
+add_test(NAME isa_isolation
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/isa_isolation_test.py
+                 $<TARGET_FILE:quadmc>)
+set_tests_properties(isa_isolation PROPERTIES SKIP_RETURN_CODE 77 LABELS perf TIMEOUT 120)
+
 # Every figure config's header lists each key it sets (stated / chosen with value / quadmc
 # settings) once, and its "defaults relied on" are real keys with quadmc's defaults.
 add_test(NAME figure_ini_headers
@@ -55,6 +62,19 @@ if(QUADMC_BUILD_BENCHMARKS)
     add_executable(quadmc_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/quadmc_bench.cpp)
     target_link_libraries(quadmc_bench PRIVATE quadmc_core benchmark::benchmark)
     target_include_directories(quadmc_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    # The vector-math library comparison behind the choice of Highway (docs/design.md,
+    # "Batched engine"): SLEEF, xsimd, Highway and glibc, speed and lane identity. Built
+    # for AVX2 (it measures the AVX2 variants); run by hand.
+    find_library(SLEEF_LIBRARY sleef)
+    find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
+    if(SLEEF_LIBRARY AND XSIMD_INCLUDE_DIR)
+      add_executable(vector_math_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/vector_math_bench.cpp)
+      target_compile_options(vector_math_bench PRIVATE ${QUADMC_SIMD_FLAGS_AVX2})
+      target_include_directories(vector_math_bench SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR}
+                                 ${HWY_INCLUDE_DIR})
+      target_link_libraries(vector_math_bench PRIVATE ${SLEEF_LIBRARY} ${HWY_LIBRARY}
+                            benchmark::benchmark)
+    endif()
   else()
     message(STATUS "Google Benchmark not found: quadmc_bench is not built")
   endif()

@@ -13,6 +13,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "mpi_run.hpp"
+#include "quadmc/sim/batched.hpp"
 #include "quadmc/workflow/errors.hpp"
 #include "quadmc/workflow/study_session.hpp"
 
@@ -74,19 +75,22 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
       "usage: quadmc run STUDY.ini [--samples N] [--threads T] [--seed S] [--out FILE]\n"
       "                  [--set section.key=value]... [--resume | --force] [--quiet]\n"
       "                  [--shard k/n] [--flush-interval S] [--require 'V: EXPR']...\n"
-      "                  [--junit FILE]\n"
+      "                  [--junit FILE] [--engine scalar|batched]\n"
       "\nRuns every study.variants entry on every sampled case (paired: the same "
       "sampled\nplant, disturbance and initial state for every variant) and writes "
       "statuses,\nmetrics, summaries and paired comparisons to FILE (default "
       "results/<name>.h5).\nCtrl-C flushes the results so far (exit 130); --resume "
       "finishes the study.\n\noptions");
   long samples = -1, threads = 0;
-  std::string seed;
+  std::string seed, engine_arg = "batched";
   bool resume = false, force = false;
   desc.add_options()("help,h", "show this help")(
       "samples,n", po::value(&samples), "number of samples (overrides study.samples)")(
       "threads,j", po::value(&threads), "OpenMP threads (default: all cores)")(
-      "seed", po::value(&seed), "master seed (overrides study.seed)")(
+      "engine", po::value(&engine_arg)->default_value("batched"),
+      "scalar: one sample at a time; batched: several samples per instruction where "
+      "supported (the same results bit for bit)")("seed", po::value(&seed),
+                                                  "master seed (overrides study.seed)")(
       "out,o", po::value(&rq.out), "output HDF5 file (default results/<study.name>.h5)")(
       "set", po::value(&rq.sets)->composing(),
       "override a config key: section.key=value")(
@@ -121,6 +125,11 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
     throw CliError{kExitInvalid, "--flush-interval " +
                                      std::to_string(rq.flush_interval_s) +
                                      " must be a number of seconds >= 0"};
+  try {
+    set_engine(parse_engine(engine_arg));
+  } catch (const std::invalid_argument& e) {
+    throw CliError{kExitInvalid, e.what()};
+  }
   if (vm.count("samples")) rq.samples = samples;
   if (vm.count("seed")) rq.seed = seed;
   rq.threads = static_cast<int>(threads);

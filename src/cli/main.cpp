@@ -12,6 +12,7 @@
 #include "io/h5.hpp"
 #include "mpi_run.hpp"
 #include "quadmc/build_info.hpp"
+#include "quadmc/math/simd.hpp"
 
 namespace {
 
@@ -123,7 +124,9 @@ int dispatch(int argc, char** argv) {
     return kExitOk;
   }
   if (cmd == "--version" || cmd == "-V") {
-    std::cout << "quadmc " << quadmc::kVersion << " (" << quadmc::kGitCommit << ")\n";
+    std::cout << "quadmc " << quadmc::kVersion << " (" << quadmc::kGitCommit << ")\n"
+              << "vector math: " << quadmc::simd::describe()
+              << ", Highway contrib math (QUADMC_SIMD selects a lower path)\n";
     return kExitOk;
   }
   // Sub-command argv: argv[1..] so the command name is argv[0] for Boost.

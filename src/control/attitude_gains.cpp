@@ -7,7 +7,8 @@
 
 namespace quadmc {
 
-void AttitudeGains::validate() const {
+template <>
+void AttitudeGainsT<double>::validate() const {
   auto fail = [](const std::string& key, double v, const char* what) {
     std::ostringstream os;
     os << "gains.attitude." << key << " = " << v << " violates " << what;

@@ -19,7 +19,8 @@ void CommandFilterParams::validate() const {
   check(zeta, "filter_zeta");
 }
 
-CommandFilter::CommandFilter(const CommandFilterParams& p, double dt_s)
+template <>
+CommandFilterT<double>::CommandFilterT(const CommandFilterParams& p, double dt_s)
     : wn2_(p.wn_rad_s * p.wn_rad_s), two_zeta_wn_(2.0 * p.zeta * p.wn_rad_s) {
   // Augmented system [x, xd, u]' = [[0,1,0],[-wn2,-2 zeta wn, wn2],[0,0,0]] [x, xd, u].
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();

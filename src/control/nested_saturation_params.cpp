@@ -6,7 +6,8 @@
 
 namespace quadmc {
 
-void NestedSaturationParams::validate() const {
+template <>
+void NestedSaturationParamsT<double>::validate() const {
   const char* axes = "xyz";
   for (int a = 0; a < 3; ++a) {
     for (int i = 0; i < 3; ++i) {

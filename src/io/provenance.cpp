@@ -2,6 +2,7 @@
 
 #include "io/provenance_attrs.hpp"
 #include "quadmc/build_info.hpp"
+#include "quadmc/math/simd.hpp"
 
 namespace quadmc {
 
@@ -17,6 +18,8 @@ std::string utc_now_iso8601() {
 void write_provenance(const H5::H5Object& obj, const Provenance& p) {
   h5::set_attr(obj, "quadmc_version", std::string(kVersion));
   h5::set_attr(obj, "git_commit", std::string(kGitCommit));
+  // The FMA paths and the baseline path differ in the last bits (math/simd.hpp).
+  h5::set_attr(obj, "vector_math", std::string(simd::describe()));
   h5::set_attr(obj, "created_utc", utc_now_iso8601());
   h5::set_attr(obj, "command_line", p.command_line);
   h5::set_attr(obj, "config", p.config);

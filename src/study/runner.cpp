@@ -3,10 +3,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
 
+#include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
 
 namespace quadmc {
@@ -31,6 +33,41 @@ SimulationResult simulate_sampled(const Scenario& sc, const Variant& v, Trace* t
     return r;
   }
   return simulate(sc, v, trace);
+}
+
+bool prepare_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
+                    Scenario& sc, SimulationResult& r) {
+  try {
+    gen.fill_scenario(i, p, sc);
+  } catch (const std::exception& e) {
+    r = SimulationResult{};
+    r.status = Status::kError;
+    r.message = e.what();
+    r.metrics.fill(NAN);
+    return false;
+  } catch (...) {
+    r = SimulationResult{};
+    r.status = Status::kError;
+    r.message = "unknown exception";
+    r.metrics.fill(NAN);
+    return false;
+  }
+  try {
+    sc.validate();
+  } catch (const std::invalid_argument& e) {
+    r = SimulationResult{};
+    r.status = Status::kInvalid;  // a physically impossible case, not a failure
+    r.message = std::string("sampled scenario invalid: ") + e.what();
+    r.metrics.fill(NAN);
+    return false;
+  } catch (const std::exception& e) {
+    r = SimulationResult{};
+    r.status = Status::kError;
+    r.message = e.what();
+    r.metrics.fill(NAN);
+    return false;
+  }
+  return true;
 }
 
 SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
@@ -85,23 +122,50 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
   for (std::size_t k = 0; k < items.size(); ++k)
     if (items[k].i < n_traces)
       item_trace[k] = &out.traces.find(items[k].p * N + items[k].i)->second[items[k].v];
+  // Work units: single items, or with the batched engine up to W untraced items of one
+  // (variant, point), consecutive samples (docs/design.md, "Batched engine"). Results are
+  // placed by row, so neither the grouping nor the scheduling changes them.
+  const bool batched =
+      engine() == Engine::kBatched && plan.config.scenario.plant == PlantKind::kQuadrotor;
+  const std::size_t W = batched ? static_cast<std::size_t>(batch_width()) : 1;
+  std::vector<std::pair<std::size_t, std::size_t>> units;  // [begin, end) of `order`
+  std::vector<std::size_t> order;
+  order.reserve(items.size());
+  if (W == 1) {
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      order.push_back(k);
+      units.push_back({k, k + 1});
+    }
+  } else {
+    // Traced items alone (the scalar engine), then per point the untraced items in
+    // chunks of W samples, the variants of a chunk next to each other (sample order, as
+    // the scalar engine's items: an interrupted study has run the first samples).
+    for (std::size_t k = 0; k < items.size(); ++k)
+      if (item_trace[k]) {
+        order.push_back(k);
+        units.push_back({order.size() - 1, order.size()});
+      }
+    std::vector<std::vector<std::size_t>> of_variant(V);
+    for (std::uint64_t p = 0; p < P; ++p) {
+      for (auto& l : of_variant) l.clear();
+      std::size_t longest = 0;
+      for (std::size_t k = 0; k < items.size(); ++k)
+        if (items[k].p == p && !item_trace[k]) {
+          of_variant[items[k].v].push_back(k);
+          longest = std::max(longest, of_variant[items[k].v].size());
+        }
+      for (std::size_t j = 0; j < longest; j += W)
+        for (std::size_t v = 0; v < V; ++v) {
+          const std::size_t open = order.size();
+          for (std::size_t m = j; m < std::min(j + W, of_variant[v].size()); ++m)
+            order.push_back(of_variant[v][m]);
+          if (order.size() > open) units.push_back({open, order.size()});
+        }
+    }
+  }
   std::atomic<std::uint64_t> done{0}, steps{0};
   std::atomic<long long> sim_us{0};
-  const long n_items = static_cast<long>(items.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long k = 0; k < n_items; ++k) {
-    if (cancelled && cancelled()) continue;
-    const Item it = items[static_cast<std::size_t>(k)];
-    // run_sample never throws; the guard keeps the parallel region exception free.
-    SimulationResult r;
-    try {
-      r = run_sample(gen, it.i, it.p, plan.variants[it.v],
-                     item_trace[static_cast<std::size_t>(k)]);
-    } catch (...) {
-      r.status = Status::kError;
-      r.message = "unexpected exception";
-      r.metrics.fill(NAN);
-    }
+  const auto store = [&](const Item& it, SimulationResult& r) {
     VariantResults& vr = out.rows.variants[it.v];
     std::copy(r.metrics.begin(), r.metrics.end(),
               vr.metrics.begin() + it.row * kMetricSlots);
@@ -111,7 +175,54 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
     sim_us.fetch_add(static_cast<long long>(std::llround(r.simulated_s * 1e6)),
                      std::memory_order_relaxed);
     const std::uint64_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (on_item && omp_get_thread_num() == 0) on_item(d);
+    if (on_item) on_item(d);
+  };
+  const long n_units = static_cast<long>(units.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long u = 0; u < n_units; ++u) {
+    if (cancelled && cancelled()) continue;
+    const auto [b, e] = units[static_cast<std::size_t>(u)];
+    if (e - b == 1) {
+      const std::size_t k = order[b];
+      const Item it = items[k];
+      // run_sample never throws; the guard keeps the parallel region exception free.
+      SimulationResult r;
+      try {
+        r = run_sample(gen, it.i, it.p, plan.variants[it.v], item_trace[k]);
+      } catch (...) {
+        r.status = Status::kError;
+        r.message = "unexpected exception";
+        r.metrics.fill(NAN);
+      }
+      store(it, r);
+      continue;
+    }
+    thread_local std::array<Scenario, kMaxBatchWidth> scs;
+    std::array<SimulationResult, kMaxBatchWidth> rs;
+    std::array<const Scenario*, kMaxBatchWidth> lane{};
+    std::array<std::size_t, kMaxBatchWidth> lane_of{};
+    int n = 0;
+    const Variant& var = plan.variants[items[order[b]].v];
+    for (std::size_t j = b; j < e; ++j) {
+      const Item& it = items[order[j]];
+      Scenario& sc = scs[j - b];
+      if (!prepare_sample(gen, it.i, it.p, sc, rs[j - b])) continue;  // invalid, error
+      if (batchable(sc, var) && (n == 0 || same_batch(sc, *lane[0]))) {
+        lane[static_cast<std::size_t>(n)] = &sc;
+        lane_of[static_cast<std::size_t>(n)] = j - b;
+        ++n;
+      } else {
+        rs[j - b] = simulate(sc, var, nullptr);
+      }
+    }
+    if (n > 0) {
+      std::array<SimulationResult, kMaxBatchWidth> br;
+      simulate_batch(lane.data(), n, var, br.data());
+      for (int l = 0; l < n; ++l)
+        rs[lane_of[static_cast<std::size_t>(l)]] =
+            std::move(br[static_cast<std::size_t>(l)]);
+    }
+    for (std::size_t j = b; j < e; ++j) store(items[order[j]], rs[j - b]);
   }
   out.rows.sim_steps = steps.load();
   out.rows.simulations = done.load();
@@ -221,9 +332,9 @@ bool run_study(const StudyPlan& plan, const SampleGenerator& gen, StudyResults& 
           }
     if (!any) continue;
     const std::uint64_t done_before = done;
-    auto on_item = [&](std::uint64_t d) {
+    auto on_item = [&](std::uint64_t d) {  // any thread
       if (opt.stop_after > 0 && done_before + d >= opt.stop_after) stop.store(true);
-      if (!opt.progress) return;
+      if (!opt.progress || omp_get_thread_num() != 0) return;
       const auto now = std::chrono::steady_clock::now();
       if (now - last_report > std::chrono::milliseconds(200)) {
         last_report = now;

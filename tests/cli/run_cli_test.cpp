@@ -33,9 +33,9 @@ TEST(RunCli, CiSmokeStudyIsSane) {
   EXPECT_NE(r.out.find("closed-loop steps per CPU-second"), std::string::npos) << r.out;
   h5::File f = h5::File::open(d.file("s.h5"), false);
   const H5::Group root = f.root();
-  for (const char* a :
-       {"quadmc_version", "git_commit", "created_utc", "command_line", "seed", "sampler",
-        "n_samples", "config", "wall_time_s", "cpu_time_s", "sim_steps"})
+  for (const char* a : {"quadmc_version", "git_commit", "vector_math", "created_utc",
+                        "command_line", "seed", "sampler", "n_samples", "config",
+                        "wall_time_s", "cpu_time_s", "sim_steps"})
     EXPECT_TRUE(h5::has_attr(root, a)) << a;
   EXPECT_EQ(h5::get_attr_uint64(root, "n_samples"), 12u);
   EXPECT_EQ(h5::get_attr_uint64(root, "sim_steps"), 36u * 5000u);

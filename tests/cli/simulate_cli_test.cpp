@@ -69,8 +69,8 @@ TEST(SimulateCli, WritesDocumentedLayout) {
   EXPECT_NE(r.out.find("status ok"), std::string::npos) << r.out;
   h5::File f = h5::File::open(d.file("hover.h5"), false);
   const H5::Group root = f.root();
-  for (const char* a :
-       {"quadmc_version", "git_commit", "created_utc", "command_line", "config"})
+  for (const char* a : {"quadmc_version", "git_commit", "vector_math", "created_utc",
+                        "command_line", "config"})
     EXPECT_TRUE(h5::has_attr(root, a)) << a;
   EXPECT_NE(h5::get_attr_string(root, "config").find("[gains.attitude]"),
             std::string::npos);
@@ -97,7 +97,12 @@ TEST(SimulateCli, WritesDocumentedLayout) {
 
 TEST(SimulateCli, HelpAndVersion) {
   TempDir d;
-  EXPECT_EQ(run_command(exe() + " --version", d.path).code, 0);
+  const auto v = run_command(exe() + " --version", d.path);
+  EXPECT_EQ(v.code, 0);
+  // The vector-math path chosen at start is named; QUADMC_SIMD selects a lower one.
+  EXPECT_NE(v.out.find("vector math: "), std::string::npos) << v.out;
+  const auto b = run_command("QUADMC_SIMD=baseline " + exe() + " --version", d.path);
+  EXPECT_NE(b.out.find("vector math: baseline"), std::string::npos) << b.out;
   EXPECT_NE(run_command(exe() + " --help", d.path).out.find("simulate"),
             std::string::npos);
   const auto h = run_command(exe() + " simulate --help", d.path);

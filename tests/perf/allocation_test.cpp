@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
+#include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/config.hpp"
 #include "quadmc/study/parameters.hpp"
@@ -74,6 +76,34 @@ TEST(Allocation, UntracedSimulationAllocatesNothingInTheLoop) {
       EXPECT_EQ(short_run, long_run) << plant_name(p) << " " << name;
       EXPECT_EQ(long_run, 0) << plant_name(p) << " " << name;
     }
+  }
+}
+
+// The batched engine (docs/design.md, "Batched engine"): a run of W lanes allocates
+// nothing once its thread has run one batch, whatever the length, for every cascade.
+TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
+  const int w = batch_width();
+  for (const auto& name : variant_names(PlantKind::kQuadrotor)) {
+    const Variant v = parse_variant(PlantKind::kQuadrotor, name);
+    std::vector<Scenario> shorts(w, busy(PlantKind::kQuadrotor, 0.5)),
+        longs(w, busy(PlantKind::kQuadrotor, 5.0));
+    std::vector<const Scenario*> ps, pl;
+    for (int i = 0; i < w; ++i) {
+      shorts[i].vehicle.mass_kg = longs[i].vehicle.mass_kg = 0.6 + 0.02 * i;
+      ps.push_back(&shorts[i]);
+      pl.push_back(&longs[i]);
+    }
+    if (!batchable(shorts[0], v)) continue;  // lee, pid: the scalar engine
+    std::vector<SimulationResult> out(w);
+    simulate_batch(ps.data(), w, v, out.data());  // this thread's buffers
+    const long before = g_allocations.load();
+    simulate_batch(ps.data(), w, v, out.data());
+    const long short_run = g_allocations.load() - before;
+    simulate_batch(pl.data(), w, v, out.data());
+    const long long_run = g_allocations.load() - before - short_run;
+    for (const SimulationResult& r : out) EXPECT_EQ(r.status, Status::kOk) << r.message;
+    EXPECT_EQ(short_run, 0) << name;
+    EXPECT_EQ(long_run, 0) << name;
   }
 }
 

@@ -15,14 +15,14 @@ namespace quadmc {
 
 /// One Euler step of Huang's law: K += dt gamma |s|.
 template <class S>
-inline void huang_update(S& K, const S& s, double gamma, double dt) {
+inline void huang_update(S& K, const S& s, const S& gamma, double dt) {
   K += (dt * gamma) * qm::abs(s);
 }
 
 /// One Euler step of Plestan's law, projected onto K >= mu.
 template <class S>
-inline void plestan_update(S& K, const S& s, double gamma, double epsilon, double mu,
-                           double dt) {
+inline void plestan_update(S& K, const S& s, const S& gamma, const S& epsilon,
+                           const S& mu, double dt) {
   const S a = qm::abs(s);
   const S direction =
       qm::select(a > epsilon, S(1.0), qm::select(a < epsilon, S(-1.0), S(0.0)));

@@ -103,7 +103,7 @@ template <class S>
 inline BacksteppingTermsT<S> backstepping_terms(const Mat3<S>& R, const Vec3<S>& w,
                                                 const Vec3<S>& chi,
                                                 const AttitudeReferenceT<S>& ref,
-                                                const AttitudeGains& g) {
+                                                const AttitudeGainsT<S>& g) {
   BacksteppingTermsT<S> t;
   const AttitudeKinematicsT<S> k = attitude_kinematics(R, w);
   t.eta = k.eta;
@@ -113,8 +113,8 @@ inline BacksteppingTermsT<S> backstepping_terms(const Mat3<S>& R, const Vec3<S>&
   t.e = k.eta - ref.eta;
   t.e.z() = wrap_angle(t.e.z());
   t.e_dot = k.G * w - ref.eta_dot;
-  const Eigen::Vector3d& L1 = g.lambda1;
-  const Eigen::Vector3d& L2 = g.lambda2;
+  const Vec3<S>& L1 = g.lambda1;
+  const Vec3<S>& L2 = g.lambda2;
   t.z1 = t.e + L1.cwiseProduct(chi);
   const Vec3<S> m = ref.eta_dot - L1.cwiseProduct(t.e) - chi - L2.cwiseProduct(t.z1);
   t.alpha2 = solve_G(k.G, m);
@@ -148,9 +148,8 @@ inline BacksteppingTerms backstepping_terms(const Eigen::Matrix3d& R,
 ///   u = u0 - K (.) sgn(z2)  [- f^(w) with model_compensation].
 template <class S>
 inline Vec3<S> sliding_attitude_command(const BacksteppingTermsT<S>& t,
-                                        const AttitudeGains& g,
-                                        const Eigen::Vector3d& a_nominal,
-                                        const Vec3<S>& gain) {
+                                        const AttitudeGainsT<S>& g,
+                                        const Vec3<S>& a_nominal, const Vec3<S>& gain) {
   Vec3<S> u;
   for (int i = 0; i < 3; ++i) u[i] = t.u0[i] - gain[i] * g.switching(t.z2[i]);
   if (g.model_compensation) u -= a_nominal.cwiseProduct(t.regressor);

@@ -14,8 +14,11 @@
 
 namespace quadmc {
 
-/// Exact ZOH discretisation of the filter for the two components (rho13d, rho23d).
-class CommandFilter {
+/// Exact ZOH discretisation of the filter for the two components (rho13d, rho23d); its
+/// coefficients in scalar type P (double; a batch type holding each lane's filter in the
+/// batched engine).
+template <class P = double>
+class CommandFilterT {
  public:
   /// Filter state (per simulation), in scalar type S.
   template <class S = double>
@@ -26,9 +29,13 @@ class CommandFilter {
   using State = StateT<double>;
   using Vec = Eigen::Vector2d;
 
-  CommandFilter() = default;
-  /// Precomputes the transition over one control period dt [s].
-  CommandFilter(const CommandFilterParams& p, double dt_s);
+  CommandFilterT() = default;
+  /// Precomputes the transition over one control period dt [s] (double filters).
+  CommandFilterT(const CommandFilterParams& p, double dt_s);
+  /// From its coefficients: wn^2, 2 zeta wn, the state transition and the input column.
+  CommandFilterT(const P& wn2, const P& two_zeta_wn, const Eigen::Matrix<P, 2, 2>& phi,
+                 const Vec2<P>& gamma)
+      : wn2_(wn2), two_zeta_wn_(two_zeta_wn), phi_(phi), gamma_(gamma) {}
   /// Filter acceleration x_f'' for the current state and input.
   template <class S>
   Vec2<S> acceleration(const StateT<S>& s, const Vec2<S>& u) const {
@@ -42,11 +49,18 @@ class CommandFilter {
     s.x = x;
     s.xd = xd;
   }
+  const P& wn2() const { return wn2_; }
+  const P& two_zeta_wn() const { return two_zeta_wn_; }
+  const Eigen::Matrix<P, 2, 2>& phi() const { return phi_; }
+  const Vec2<P>& gamma() const { return gamma_; }
 
  private:
-  double wn2_{0.0}, two_zeta_wn_{0.0};
-  Eigen::Matrix2d phi_{Eigen::Matrix2d::Identity()};
-  Eigen::Vector2d gamma_{Eigen::Vector2d::Zero()};
+  P wn2_{0.0}, two_zeta_wn_{0.0};
+  Eigen::Matrix<P, 2, 2> phi_{Eigen::Matrix<P, 2, 2>::Identity()};
+  Vec2<P> gamma_{Vec2<P>::Zero()};
 };
+template <>
+CommandFilterT<double>::CommandFilterT(const CommandFilterParams& p, double dt_s);
+using CommandFilter = CommandFilterT<double>;
 
 }  // namespace quadmc

@@ -25,17 +25,16 @@ struct NestedSaturationOutput {
 /// Evaluates law `Law` on one axis in the y coordinates.
 template <class Law, class S>
 inline NestedSaturationOutput<S> nested_saturation(const S& y1, const S& y2, const S& y3,
-                                                   const NestedSaturationAxis& g,
-                                                   const NestedSaturationParams& p) {
+                                                   const NestedSaturationAxisT<S>& g,
+                                                   const NestedSaturationParamsT<S>& p) {
   return Law::nu(y1, y2, y3, g, p);
 }
 
 /// Evaluates law `Law` from x = (chi, e_p, e_v) of one axis.
 template <class Law, class S>
-inline NestedSaturationOutput<S> nested_saturation_x(const S& chi, const S& ep,
-                                                     const S& ev,
-                                                     const NestedSaturationAxis& g,
-                                                     const NestedSaturationParams& p) {
+inline NestedSaturationOutput<S> nested_saturation_x(
+    const S& chi, const S& ep, const S& ev, const NestedSaturationAxisT<S>& g,
+    const NestedSaturationParamsT<S>& p) {
   return Law::nu(S(chi + 2.0 * ep + ev), S(ep + ev), ev, g, p);
 }
 

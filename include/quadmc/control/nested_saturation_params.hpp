@@ -17,23 +17,29 @@ enum class InnerSign {
   kAsPrinted,  ///< `as_printed`: the sign printed in (5.20)/(5.24) (erratum 2)
 };
 
-/// Gains of one axis by saturation level i = 1, 2, 3 (sigma1 innermost).
-struct NestedSaturationAxis {
-  std::array<SaturationLevel, 3> level{
+/// Gains of one axis by saturation level i = 1, 2, 3 (sigma1 innermost), in scalar type
+/// S (double; a batch type holding each lane's sampled gains in the batched engine).
+template <class S = double>
+struct NestedSaturationAxisT {
+  std::array<SaturationLevelT<S>, 3> level{
       {{1.2, 3.0}, {1.2, 3.0}, {1.2, 3.0}}};  ///< (L_i, M_i) [m/s^2]
-  std::array<double, 3> k{0.5, 0.3,
-                          1.5};  ///< sliding-term magnitudes k_i >= 0 (rteel only)
+  std::array<S, 3> k{0.5, 0.3, 1.5};  ///< sliding-term magnitudes k_i >= 0 (rteel only)
 };
+using NestedSaturationAxis = NestedSaturationAxisT<double>;
 
 /// Parameters of the law on three axes (x, y, z). Defaults: dissertation ch. 8.
-struct NestedSaturationParams {
-  std::array<NestedSaturationAxis, 3> axis{};
+template <class S = double>
+struct NestedSaturationParamsT {
+  std::array<NestedSaturationAxisT<S>, 3> axis{};
   SaturationKind saturation{SaturationKind::kExp};
-  Switching switching{SwitchingKind::kTanh, 0.001};  ///< width [m/s]
+  SwitchingT<S> switching{SwitchingKind::kTanh, 0.001};  ///< width [m/s]
   InnerSign inner_sign{InnerSign::kTheorem};
   /// Throws std::invalid_argument naming `gains.translational.<key>`: 0 < L_i <= M_i,
   /// k_i >= 0, width > 0.
   void validate() const;
 };
+template <>
+void NestedSaturationParamsT<double>::validate() const;
+using NestedSaturationParams = NestedSaturationParamsT<double>;
 
 }  // namespace quadmc

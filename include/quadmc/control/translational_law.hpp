@@ -27,11 +27,9 @@ struct TranslationalCommand {
 
 /// Evaluates the law. Pure; inline for the time-step loop.
 template <class Law, class S>
-inline TranslationalCommand<S> translational_command(const NestedSaturationParams& p,
-                                                     double mass0_kg, const Vec3<S>& chi,
-                                                     const Vec3<S>& e_p,
-                                                     const Vec3<S>& e_v,
-                                                     const Vec3<S>& a_ref) {
+inline TranslationalCommand<S> translational_command(
+    const NestedSaturationParamsT<S>& p, const S& mass0_kg, const Vec3<S>& chi,
+    const Vec3<S>& e_p, const Vec3<S>& e_v, const Vec3<S>& a_ref) {
   TranslationalCommand<S> c;
   c.outer_saturated = qm::Mask<S>(false);
   for (int i = 0; i < 3; ++i) {

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Root attributes every quadmc result file carries: version, commit, creation time,
+/// Root attributes every quadmc result file carries: version, commit, vector-math path
+/// (`vector_math`, math/simd.hpp), creation time,
 /// command line and the full resolved configuration text (and, for samples taken from
 /// a `[sample] design` file, its SHA-1).
 

@@ -9,11 +9,17 @@
 /// the kernels need no change to run several samples per instruction (docs/design.md,
 /// "Scalar-templated kernels").
 ///
-/// The double versions are exactly the <cmath> functions and the C++ conditional
-/// operator, so results are those of plain double code.
+/// The transcendental functions (sin, cos, tanh, exp, expm1, atan2) are one lane of the
+/// vector math the batch type uses (Highway's contrib math on the instruction-set path
+/// chosen at start, math/simd.hpp): a sample gives the same bits in the scalar and the
+/// batched engine. The rest is IEEE arithmetic (+ - * /, sqrt) and the C++ conditional
+/// operator.
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
+
+#include "quadmc/math/simd.hpp"
 
 namespace quadmc {
 
@@ -73,20 +79,24 @@ inline double copysign(double mag, double sgn) { return std::copysign(mag, sgn);
 inline double min(double a, double b) { return b < a ? b : a; }
 /// std::max semantics: `a < b ? b : a`.
 inline double max(double a, double b) { return a < b ? b : a; }
-/// IEEE fmax: the other operand when one is NaN.
-inline double fmax(double a, double b) { return std::fmax(a, b); }
+/// fmax: the other operand when one is NaN, else `a < b ? b : a` (as the batch type).
+inline double fmax(double a, double b) {
+  return std::isnan(a) ? b : (std::isnan(b) ? a : (a < b ? b : a));
+}
 /// Square root.
 inline double sqrt(double x) { return std::sqrt(x); }
-/// Sine [rad].
-inline double sin(double x) { return std::sin(x); }
-/// Cosine [rad].
-inline double cos(double x) { return std::cos(x); }
-/// Hyperbolic tangent.
-inline double tanh(double x) { return std::tanh(x); }
-/// Exponential.
-inline double exp(double x) { return std::exp(x); }
-/// Four-quadrant arctangent of y/x [rad].
-inline double atan2(double y, double x) { return std::atan2(y, x); }
+/// Sine [rad] (3 ULP).
+inline double sin(double x) { return simd::math().sin(x); }
+/// Cosine [rad] (3 ULP).
+inline double cos(double x) { return simd::math().cos(x); }
+/// Hyperbolic tangent (4 ULP).
+inline double tanh(double x) { return simd::math().tanh(x); }
+/// Exponential (1 ULP; x <= 706).
+inline double exp(double x) { return simd::math().exp(x); }
+/// exp(x) - 1, accurate near 0 (4 ULP; x <= 706).
+inline double expm1(double x) { return simd::math().expm1(x); }
+/// Four-quadrant arctangent of y/x [rad] (atan(y/x) with quadrant corrections).
+inline double atan2(double y, double x) { return simd::math().atan2(y, x); }
 /// Not NaN and not infinite.
 inline bool isfinite(double x) { return std::isfinite(x); }
 /// NaN test.
@@ -94,6 +104,7 @@ inline bool isnan(double x) { return std::isnan(x); }
 
 /// True when no coefficient of a fixed-size Eigen object of doubles is NaN or infinite.
 template <class Derived>
+requires std::is_same_v<typename Derived::Scalar, double>
 inline bool all_finite(const Eigen::MatrixBase<Derived>& x) {
   bool ok = true;
   for (Eigen::Index i = 0; i < x.size(); ++i) ok = ok && std::isfinite(x.coeff(i));

@@ -14,10 +14,12 @@ enum class SwitchingKind {
   kSat,   ///< clamp(s / w, -1, 1).
 };
 
-/// Switching function with boundary-layer width w (> 0, same units as s).
-struct Switching {
+/// Switching function with boundary-layer width w (> 0, same units as s), in scalar
+/// type P (double; a batch type for per-sample widths in the batched engine).
+template <class P = double>
+struct SwitchingT {
   SwitchingKind kind{SwitchingKind::kTanh};
-  double width{0.001};
+  P width{0.001};
 
   /// Evaluates sgn(s). Inline: it sits in the time-step loop.
   template <class S>
@@ -35,5 +37,6 @@ struct Switching {
     }
   }
 };
+using Switching = SwitchingT<double>;
 
 }  // namespace quadmc

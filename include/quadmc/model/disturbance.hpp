@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "quadmc/math/scalar.hpp"
 
@@ -43,58 +44,65 @@ using DisturbanceStages = DisturbanceStagesT<double>;
 
 /// Evaluates a SinusoidalDisturbance at the RK4 stage times of steps of length h with one
 /// sin/cos pair per axis per step: the values at t + h/2 and t + h follow from the angle
-/// addition formulas with cos/sin(w h/2) and cos/sin(w h) precomputed once. Template on
-/// the scalar type of the time and the values (docs/design.md, scalar-templated kernels).
-class DisturbanceStepper {
- public:
-  DisturbanceStepper() = default;
+/// addition formulas with cos/sin(w h/2) and cos/sin(w h) precomputed once. Coefficients
+/// in scalar type P (double; a batch type holding each lane's sampled disturbance in the
+/// batched engine); time is shared (double).
+template <class P = double>
+struct DisturbanceStepperT {
+  Vec3<P> amplitude{Vec3<P>::Zero()}, frequency_rad_s{Vec3<P>::Ones()},
+      phase_rad{Vec3<P>::Zero()}, bias{Vec3<P>::Zero()};
+  /// cos/sin of w h/2 and of w h.
+  Vec3<P> ch{Vec3<P>::Ones()}, sh{Vec3<P>::Zero()}, cf{Vec3<P>::Ones()},
+      sf{Vec3<P>::Zero()};
+
+  DisturbanceStepperT() = default;
   /// Precomputes the rotation constants for step length h [s].
-  DisturbanceStepper(const SinusoidalDisturbance& d, double h) : d_(d) {
+  DisturbanceStepperT(const SinusoidalDisturbance& d,
+                      double h) requires std::is_same_v<P, double>
+      : amplitude(d.amplitude),
+        frequency_rad_s(d.frequency_rad_s),
+        phase_rad(d.phase_rad),
+        bias(d.bias) {
     for (int i = 0; i < 3; ++i) {
       const double w = d.frequency_rad_s[i];
-      ch_[i] = std::cos(0.5 * w * h);
-      sh_[i] = std::sin(0.5 * w * h);
-      cf_[i] = std::cos(w * h);
-      sf_[i] = std::sin(w * h);
+      ch[i] = std::cos(0.5 * w * h);
+      sh[i] = std::sin(0.5 * w * h);
+      cf[i] = std::cos(w * h);
+      sf[i] = std::sin(w * h);
     }
   }
-  /// Values at t, t + h/2, t + h. Allocation free.
-  template <class S = double>
-  DisturbanceStagesT<S> at(const S& t) const {
-    const Vec3<S> b = d_.bias.template cast<S>();
-    DisturbanceStagesT<S> s{b, b, b};
+  /// Values at t, t + h/2, t + h [s]. Allocation free. An axis whose amplitude is 0 in
+  /// every lane is skipped (a lane with amplitude 0 among others adds a*sin = +-0 to its
+  /// bias: the same value).
+  DisturbanceStagesT<P> at(double t) const {
+    DisturbanceStagesT<P> s{bias, bias, bias};
     for (int i = 0; i < 3; ++i) {
-      const double a = d_.amplitude[i];
-      if (a == 0.0) continue;
-      const S ph = d_.frequency_rad_s[i] * t + d_.phase_rad[i];
-      const S sn = qm::sin(ph), cs = qm::cos(ph);
+      const P a = amplitude[i];
+      if (qm::all(a == 0.0)) continue;
+      const P ph = frequency_rad_s[i] * t + phase_rad[i];
+      const P sn = qm::sin(ph), cs = qm::cos(ph);
       s.start[i] += a * sn;
-      s.half[i] += a * (sn * ch_[i] + cs * sh_[i]);
-      s.end[i] += a * (sn * cf_[i] + cs * sf_[i]);
+      s.half[i] += a * (sn * ch[i] + cs * sh[i]);
+      s.end[i] += a * (sn * cf[i] + cs * sf[i]);
     }
     return s;
   }
   /// Values at t, t + hh/2, t + hh for a step of any length hh [s] (a plant step split
   /// at an actuator switching instant): three direct sin evaluations per axis.
-  template <class S = double>
-  DisturbanceStagesT<S> at_span(const S& t, double hh) const {
-    const Vec3<S> b = d_.bias.template cast<S>();
-    DisturbanceStagesT<S> s{b, b, b};
+  DisturbanceStagesT<P> at_span(double t, double hh) const {
+    DisturbanceStagesT<P> s{bias, bias, bias};
     for (int i = 0; i < 3; ++i) {
-      const double a = d_.amplitude[i];
-      if (a == 0.0) continue;
-      const double w = d_.frequency_rad_s[i], ph = d_.phase_rad[i];
-      s.start[i] += a * qm::sin(w * t + ph);
-      s.half[i] += a * qm::sin(w * (t + 0.5 * hh) + ph);
-      s.end[i] += a * qm::sin(w * (t + hh) + ph);
+      const P a = amplitude[i];
+      if (qm::all(a == 0.0)) continue;
+      const P w = frequency_rad_s[i], ph = phase_rad[i];
+      s.start[i] += a * qm::sin(P(w * t + ph));
+      s.half[i] += a * qm::sin(P(w * (t + 0.5 * hh) + ph));
+      s.end[i] += a * qm::sin(P(w * (t + hh) + ph));
     }
     return s;
   }
-
- private:
-  SinusoidalDisturbance d_;
-  Eigen::Vector3d ch_{1, 1, 1}, sh_{0, 0, 0}, cf_{1, 1, 1}, sf_{0, 0, 0};
 };
+using DisturbanceStepper = DisturbanceStepperT<double>;
 
 /// Force and torque disturbances of one scenario.
 struct Disturbances {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <type_traits>
 
 #include "quadmc/math/scalar.hpp"
 #include "quadmc/model/quadrotor_state.hpp"
@@ -15,16 +16,19 @@
 
 namespace quadmc {
 
-/// Constant data of the true plant, precomputed once per simulation.
-struct QuadrotorModel {
-  double mass_kg{1.0};
-  Eigen::Matrix3d J{Eigen::Matrix3d::Identity()};      ///< Inertia [kg m^2].
-  Eigen::Matrix3d J_inv{Eigen::Matrix3d::Identity()};  ///< Its inverse.
+/// Constant data of the true plant, precomputed once per simulation, in scalar type S
+/// (double; a batch type holding each lane's sampled vehicle in the batched engine).
+template <class S = double>
+struct QuadrotorModelT {
+  S mass_kg{1.0};                      ///< Mass [kg].
+  Mat3<S> J{Mat3<S>::Identity()};      ///< Inertia [kg m^2], body axes.
+  Mat3<S> J_inv{Mat3<S>::Identity()};  ///< Its inverse.
 
-  QuadrotorModel() = default;
-  explicit QuadrotorModel(const VehicleParams& v)
+  QuadrotorModelT() = default;
+  explicit QuadrotorModelT(const VehicleParams& v) requires std::is_same_v<S, double>
       : mass_kg(v.mass_kg), J(v.inertia()), J_inv(v.inertia().inverse()) {}
 };
+using QuadrotorModel = QuadrotorModelT<double>;
 
 /// Applied inputs held over one integration step plus the disturbances at the stage time.
 template <class S = double>
@@ -51,7 +55,7 @@ inline void quaternion_rate(const S* q, const Vec3<S>& w, S* out) {
 
 /// Body angular acceleration w' = J^-1 (tau - w x J w) + Delta_tau [rad/s^2].
 template <class S>
-inline Vec3<S> angular_acceleration(const QuadrotorModel& m, const Vec3<S>& w,
+inline Vec3<S> angular_acceleration(const QuadrotorModelT<S>& m, const Vec3<S>& w,
                                     const Vec3<S>& tau, const Vec3<S>& torque_dist) {
   return m.J_inv * (tau - w.cross(m.J * w)) + torque_dist;
 }
@@ -62,7 +66,7 @@ using QuadrotorVector = Eigen::Matrix<S, 13, 1>;
 
 /// Time derivative of the plant state. Allocation free; inline for the integrator.
 template <class S>
-inline QuadrotorVector<S> quadrotor_derivative(const QuadrotorModel& m,
+inline QuadrotorVector<S> quadrotor_derivative(const QuadrotorModelT<S>& m,
                                                const QuadrotorVector<S>& x,
                                                const QuadrotorInputT<S>& u) {
   const S qx = x[6], qy = x[7], qz = x[8], qw = x[9];
@@ -87,7 +91,7 @@ using RotationalState = RotationalVector<double>;
 
 /// Time derivative of the rotational dynamics alone.
 template <class S>
-inline RotationalVector<S> rotational_derivative(const QuadrotorModel& m,
+inline RotationalVector<S> rotational_derivative(const QuadrotorModelT<S>& m,
                                                  const RotationalVector<S>& x,
                                                  const Vec3<S>& tau,
                                                  const Vec3<S>& torque_dist) {

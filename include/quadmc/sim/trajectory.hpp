@@ -37,6 +37,7 @@ struct TrajectoryParams {
   double yaw_rad{0.0};         ///< Yaw reference psi_d(0) [rad].
   double yaw_rate_rad_s{0.0};  ///< Constant yaw rate: psi_d = yaw + yaw_rate t [rad/s].
   void validate() const;       ///< Throws std::invalid_argument naming `reference.<key>`.
+  bool operator==(const TrajectoryParams&) const = default;
 };
 
 /// Reference at one instant.

@@ -74,9 +74,11 @@ void store_block(const BlockResults& block, std::uint64_t n_samples,
 
 /// Runs, for samples [i0, i1), every (point, sample, variant) item whose flag in
 /// `todo[v][row]` (rows as in BlockResults) is nonzero; other rows stay `not_run`.
-/// OpenMP over items with dynamic scheduling; exception free. `cancelled` is polled
-/// before each item; `on_item` (may be empty) is called from thread 0 with the number of
-/// items finished in this block. Returns the number of items run.
+/// OpenMP over work units (an item, or with the batched engine up to batch_width()
+/// untraced items of one variant and point) with dynamic scheduling; exception free.
+/// `cancelled` is polled before each unit; `on_item` (may be empty) is called from the
+/// thread that finished an item (thread safe) with the number of items finished in this
+/// block. Returns the number of items run.
 std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
                         std::uint64_t i0, std::uint64_t i1,
                         const std::vector<std::vector<std::uint8_t>>& todo, int threads,

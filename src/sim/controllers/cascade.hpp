@@ -15,6 +15,11 @@
 
 namespace quadmc {
 
+/// Messages of the two singular conditions (status `singular`).
+inline constexpr const char* kB3dSingular = "b3d undefined: |g e3 - a_d - nu| = 0";
+inline constexpr const char* kGSingular =
+    "attitude map G singular (|phi| or |theta| at 90 deg)";
+
 template <class TL, class AL>
 struct Cascade {
   using Plant = QuadrotorPlant;
@@ -71,7 +76,7 @@ struct Cascade {
     out.tc =
         translational_command<TL>(p.translational, p.m0, s.chi, y.e_p, y.e_v, y.ref.a);
     if (out.tc.singular) {
-      out.singular = "b3d undefined: |g e3 - a_d - nu| = 0";
+      out.singular = kB3dSingular;
       return;
     }
     out.b3d_xy = out.tc.b3d.template head<2>();
@@ -82,7 +87,7 @@ struct Cascade {
     aref.eta_ddot << xdd, y.ref.yaw_acc;
     out.bt = backstepping_terms(y.R, y.w, s.att_chi, aref, p.attitude);
     if (out.bt.singular) {
-      out.singular = "attitude map G singular (|phi| or |theta| at 90 deg)";
+      out.singular = kGSingular;
       return;
     }
     const Eigen::Vector3d u = AL::command(out.bt, p.attitude, p.a0, s.gain);

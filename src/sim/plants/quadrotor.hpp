@@ -122,9 +122,7 @@ struct QuadrotorPlant {
     double error;              ///< |e_p| [m]
     Eigen::Vector4d act;       ///< actuator states (used with the motor lag)
     /// Heading error: ZYX yaw of R minus psi_d, wrapped to (-pi, pi] [rad].
-    double yaw_error() const {
-      return wrap_angle(std::atan2(R(1, 0), R(0, 0)) - ref.yaw);
-    }
+    double yaw_error() const { return wrap_angle(qm::atan2(R(1, 0), R(0, 0)) - ref.yaw); }
   };
   /// Input at an RK4 stage: the rigid body's (wrench and disturbances), the actuator
   /// target and the air velocity (with drag).
@@ -201,21 +199,28 @@ struct QuadrotorPlant {
   }
 
   static bool check(const Model& m, const Output& y, double t, SimulationResult& res) {
-    const double rate = y.w.cwiseAbs().maxCoeff();
-    if (y.error > m.fail.position_m || rate > m.fail.rate_rad_s) {
+    return check_values(m.fail, y.error, y.w, y.R(2, 2), t, res);
+  }
+  /// The failure checks on a sample's |e_p| [m], body rate [rad/s] and R33 (shared with
+  /// the batched engine, which calls it for a lane that fails).
+  static bool check_values(const FailureLimits& fail, double error,
+                           const Eigen::Vector3d& w, double r33, double t,
+                           SimulationResult& res) {
+    const double rate = w.cwiseAbs().maxCoeff();
+    if (error > fail.position_m || rate > fail.rate_rad_s) {
       res.fail(
           Status::kDiverged, t,
-          y.error > m.fail.position_m
+          error > fail.position_m
               ? failure_message("|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
-                                y.error, m.fail.position_m, t)
+                                error, fail.position_m, t)
               : failure_message(
                     "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s", rate,
-                    m.fail.rate_rad_s, t));
+                    fail.rate_rad_s, t));
       return true;
     }
-    if (m.fail.overturn && !(y.R(2, 2) > 0.0)) {
+    if (fail.overturn && !(r33 > 0.0)) {
       res.fail(Status::kOverturned, t,
-               failure_message("R33 = %.6g <= 0 at t = %.6g s", y.R(2, 2), t));
+               failure_message("R33 = %.6g <= 0 at t = %.6g s", r33, t));
       return true;
     }
     return false;

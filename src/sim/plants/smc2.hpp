@@ -29,7 +29,7 @@ struct Smc2Plant : ScalarInputPlant<2> {
     return State(sc.initial.x[0], sc.initial.x[1]);
   }
   static State derivative(const Model& m, const State& s, const Input& in) {
-    return State(s[1], m.I * std::sin(s[0]) + in.delta + in.u);
+    return State(s[1], m.I * qm::sin(s[0]) + in.delta + in.u);
   }
 
   static void declare(Trace& tr, const Model&, Columns& c) {

@@ -14,17 +14,17 @@ struct Abs {
   /// dimensionless).
   static constexpr const char* kGainUnit = "1";
   template <class S>
-  static Vec3<S> initial_gain(const AttitudeGains&, const Eigen::Vector3d& a_nominal) {
+  static Vec3<S> initial_gain(const AttitudeGainsT<S>&, const Vec3<S>& a_nominal) {
     return a_nominal.template cast<S>();
   }
   template <class S>
-  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains& g,
-                         const Eigen::Vector3d&, const Vec3<S>& a_hat) {
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGainsT<S>& g,
+                         const Vec3<S>&, const Vec3<S>& a_hat) {
     return t.u0 - a_hat.cwiseProduct(t.regressor) - g.K.cwiseProduct(t.z2);
   }
   template <class S>
   static void update(Vec3<S>& a_hat, const BacksteppingTermsT<S>& t,
-                     const AttitudeGains& g, double dt) {
+                     const AttitudeGainsT<S>& g, double dt) {
     a_hat += (dt * g.gamma) * t.z2.cwiseProduct(t.regressor);
   }
 };

@@ -14,17 +14,17 @@ struct Asbs2 {
   /// Unit of the gain the gain metrics report (K-hat).
   static constexpr const char* kGainUnit = "rad/s^2";
   template <class S>
-  static Vec3<S> initial_gain(const AttitudeGains& g, const Eigen::Vector3d&) {
+  static Vec3<S> initial_gain(const AttitudeGainsT<S>& g, const Vec3<S>&) {
     return g.K.template cast<S>();
   }
   template <class S>
-  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains& g,
-                         const Eigen::Vector3d& a_nominal, const Vec3<S>& K_hat) {
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGainsT<S>& g,
+                         const Vec3<S>& a_nominal, const Vec3<S>& K_hat) {
     return sliding_attitude_command(t, g, a_nominal, K_hat);
   }
   template <class S>
   static void update(Vec3<S>& K_hat, const BacksteppingTermsT<S>& t,
-                     const AttitudeGains& g, double dt) {
+                     const AttitudeGainsT<S>& g, double dt) {
     for (int i = 0; i < 3; ++i)
       plestan_update(K_hat[i], t.z2[i], g.gamma, g.epsilon, g.mu, dt);
   }

@@ -16,16 +16,16 @@ struct Bs {
   static constexpr const char* kGainUnit = "1";
   /// No adaptive gain: NaN (the gain metrics are then not defined).
   template <class S>
-  static Vec3<S> initial_gain(const AttitudeGains&, const Eigen::Vector3d&) {
+  static Vec3<S> initial_gain(const AttitudeGainsT<S>&, const Vec3<S>&) {
     return Vec3<S>::Constant(S(NAN));
   }
   template <class S>
-  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains&,
-                         const Eigen::Vector3d& a_nominal, const Vec3<S>&) {
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGainsT<S>&,
+                         const Vec3<S>& a_nominal, const Vec3<S>&) {
     return t.u0 - a_nominal.cwiseProduct(t.regressor);
   }
   template <class S>
-  static void update(Vec3<S>&, const BacksteppingTermsT<S>&, const AttitudeGains&,
+  static void update(Vec3<S>&, const BacksteppingTermsT<S>&, const AttitudeGainsT<S>&,
                      double) {}
 };
 

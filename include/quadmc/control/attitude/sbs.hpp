@@ -12,16 +12,16 @@ struct Sbs {
   /// Unit of the gain the gain metrics report (K: the fixed switching gain).
   static constexpr const char* kGainUnit = "rad/s^2";
   template <class S>
-  static Vec3<S> initial_gain(const AttitudeGains& g, const Eigen::Vector3d&) {
+  static Vec3<S> initial_gain(const AttitudeGainsT<S>& g, const Vec3<S>&) {
     return g.K.template cast<S>();
   }
   template <class S>
-  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGains& g,
-                         const Eigen::Vector3d& a_nominal, const Vec3<S>& K) {
+  static Vec3<S> command(const BacksteppingTermsT<S>& t, const AttitudeGainsT<S>& g,
+                         const Vec3<S>& a_nominal, const Vec3<S>& K) {
     return sliding_attitude_command(t, g, a_nominal, K);
   }
   template <class S>
-  static void update(Vec3<S>&, const BacksteppingTermsT<S>&, const AttitudeGains&,
+  static void update(Vec3<S>&, const BacksteppingTermsT<S>&, const AttitudeGainsT<S>&,
                      double) {}
 };
 

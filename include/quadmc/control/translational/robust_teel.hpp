@@ -14,11 +14,11 @@ struct RobustTeel {
   static constexpr const char* kName = "rteel";
   template <class S>
   static NestedSaturationOutput<S> nu(const S& y1, const S& y2, const S& y3,
-                                      const NestedSaturationAxis& g,
-                                      const NestedSaturationParams& p) {
+                                      const NestedSaturationAxisT<S>& g,
+                                      const NestedSaturationParamsT<S>& p) {
     const SaturationKind kind = p.saturation;
     const double c = p.inner_sign == InnerSign::kTheorem ? 1.0 : -1.0;
-    const Switching& sw = p.switching;
+    const SwitchingT<S>& sw = p.switching;
     const S a2 = y2 + c * g.k[0] * sw(y1) + saturate(y1, g.level[0], kind);
     const S a3 = y3 + c * g.k[1] * sw(y2) + saturate(a2, g.level[1], kind);
     return {-saturate(a3, g.level[2], kind) - g.k[2] * sw(y3),

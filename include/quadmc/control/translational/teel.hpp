@@ -13,8 +13,8 @@ struct Teel {
   static constexpr const char* kName = "teel";
   template <class S>
   static NestedSaturationOutput<S> nu(const S& y1, const S& y2, const S& y3,
-                                      const NestedSaturationAxis& g,
-                                      const NestedSaturationParams& p) {
+                                      const NestedSaturationAxisT<S>& g,
+                                      const NestedSaturationParamsT<S>& p) {
     const SaturationKind kind = p.saturation;
     const S a2 = y2 + saturate(y1, g.level[0], kind);
     const S a3 = y3 + saturate(a2, g.level[1], kind);

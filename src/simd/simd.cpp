@@ -1,0 +1,140 @@
+// Run-time choice of the vector-math path (docs/design.md, "Batched engine").
+#include "quadmc/math/simd.hpp"
+
+#include <hwy/targets.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+
+namespace quadmc::simd {
+
+const MathTable& math_table_baseline();
+const MathTable& math_table_avx2();
+const MathTable& math_table_avx512();
+void apply_lanes_baseline(Function, const double*, const double*, double*, std::size_t);
+void apply_lanes_avx2(Function, const double*, const double*, double*, std::size_t);
+void apply_lanes_avx512(Function, const double*, const double*, double*, std::size_t);
+
+namespace {
+
+Path resolve_path() {
+  Path best = Path::kBaseline;
+  if (supported(Path::kAvx512))
+    best = Path::kAvx512;
+  else if (supported(Path::kAvx2))
+    best = Path::kAvx2;
+  const char* env = std::getenv("QUADMC_SIMD");
+  if (env && *env) {
+    Path want = best;
+    if (std::strcmp(env, "baseline") == 0)
+      want = Path::kBaseline;
+    else if (std::strcmp(env, "avx2") == 0)
+      want = Path::kAvx2;
+    else if (std::strcmp(env, "avx512") == 0)
+      want = Path::kAvx512;
+    else
+      std::fprintf(stderr,
+                   "quadmc: QUADMC_SIMD=%s is not avx512, avx2 or baseline; using %s\n",
+                   env, path_name(best));
+    if (static_cast<int>(want) < static_cast<int>(best)) best = want;
+  }
+  return best;
+}
+
+Path g_path;
+std::once_flag g_once;
+void resolve() {
+  std::call_once(g_once, [] {
+    g_path = resolve_path();
+    detail::active_math.store(&math_table(g_path), std::memory_order_relaxed);
+  });
+}
+
+// The initial table: resolves the path on the first call of any function.
+double r_sin(double x) { return resolve(), math().sin(x); }
+double r_cos(double x) { return resolve(), math().cos(x); }
+double r_tanh(double x) { return resolve(), math().tanh(x); }
+double r_exp(double x) { return resolve(), math().exp(x); }
+double r_expm1(double x) { return resolve(), math().expm1(x); }
+double r_atan2(double y, double x) { return resolve(), math().atan2(y, x); }
+constexpr MathTable kResolver{&r_sin, &r_cos, &r_tanh, &r_exp, &r_expm1, &r_atan2};
+
+}  // namespace
+
+namespace detail {
+std::atomic<const MathTable*> active_math{&kResolver};
+}  // namespace detail
+
+Path path() {
+  resolve();
+  return g_path;
+}
+
+const char* path_name(Path p) {
+  switch (p) {
+    case Path::kAvx512:
+      return "avx512";
+    case Path::kAvx2:
+      return "avx2";
+    case Path::kBaseline:
+    default:
+      return "baseline";
+  }
+}
+
+int lanes(Path p) { return p == Path::kAvx512 ? 8 : p == Path::kAvx2 ? 4 : 2; }
+
+bool supported(Path p) {
+  const std::int64_t t = hwy::SupportedTargets();
+  switch (p) {
+    case Path::kAvx512:
+      return (t & HWY_AVX3) != 0;
+    case Path::kAvx2:
+      return (t & HWY_AVX2) != 0;
+    case Path::kBaseline:
+    default:
+      return true;
+  }
+}
+
+const char* describe() {
+  switch (path()) {
+    case Path::kAvx512:
+      return "avx512 (8 lanes, FMA)";
+    case Path::kAvx2:
+      return "avx2 (4 lanes, FMA)";
+    case Path::kBaseline:
+    default:
+      return "baseline (x86-64 SSE2, 2 lanes, no FMA)";
+  }
+}
+
+const MathTable& math_table(Path p) {
+  switch (p) {
+    case Path::kAvx512:
+      return math_table_avx512();
+    case Path::kAvx2:
+      return math_table_avx2();
+    case Path::kBaseline:
+    default:
+      return math_table_baseline();
+  }
+}
+
+void apply_lanes(Path p, Function f, const double* x, const double* x2, double* out,
+                 std::size_t n) {
+  switch (p) {
+    case Path::kAvx512:
+      return apply_lanes_avx512(f, x, x2, out, n);
+    case Path::kAvx2:
+      return apply_lanes_avx2(f, x, x2, out, n);
+    case Path::kBaseline:
+    default:
+      return apply_lanes_baseline(f, x, x2, out, n);
+  }
+}
+
+}  // namespace quadmc::simd

@@ -1,0 +1,173 @@
+// The vector-math paths (math/simd.hpp): on every path the CPU supports, W lanes give
+// each value the bits of one lane (whatever its neighbours hold), the functions are
+// accurate against glibc, the FMA paths agree with each other, and atan2 has std::atan2's
+// quadrants.
+#include "quadmc/math/simd.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "quadmc/math/scalar.hpp"
+
+namespace quadmc::simd {
+namespace {
+
+using Fn = Function;
+
+std::vector<Path> supported_paths() {
+  std::vector<Path> ps;
+  for (Path p : {Path::kBaseline, Path::kAvx2, Path::kAvx512})
+    if (supported(p)) ps.push_back(p);
+  return ps;
+}
+
+double one_lane(const MathTable& t, Fn f, double x, double x2) {
+  switch (f) {
+    case Fn::kSin:
+      return t.sin(x);
+    case Fn::kCos:
+      return t.cos(x);
+    case Fn::kTanh:
+      return t.tanh(x);
+    case Fn::kExp:
+      return t.exp(x);
+    case Fn::kExpm1:
+      return t.expm1(x);
+    case Fn::kAtan2:
+    default:
+      return t.atan2(x, x2);
+  }
+}
+
+// Realistic arguments mixed with extreme neighbours (huge, NaN, inf, signed zeros,
+// subnormals): a lane's result must not depend on the other lanes.
+std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const double range = f == Fn::kSin || f == Fn::kCos ? 60.0
+                       : f == Fn::kTanh               ? 25.0
+                                                      : 8.0;
+  std::uniform_real_distribution<double> u(-range, range);
+  const double special[] = {0.0,       -0.0,  1e-310, -1e-310, 1e-17,
+                            5e4,       -1e8,  1e15,   NAN,     INFINITY,
+                            -INFINITY, 700.0, -745.0, 3.9e4,   39001.0};
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = rng() % 16 == 0 ? special[rng() % std::size(special)] : u(rng);
+  return x;
+}
+
+TEST(SimdPaths, BatchedLanesEqualOneLaneBitForBit) {
+  for (Path p : supported_paths()) {
+    const MathTable& t = math_table(p);
+    for (Fn f : {Fn::kSin, Fn::kCos, Fn::kTanh, Fn::kExp, Fn::kExpm1, Fn::kAtan2}) {
+      const std::size_t n = 200003;  // not a multiple of the lane count: the tail too
+      const std::vector<double> x = arguments(f, n, 7 + static_cast<int>(f));
+      const std::vector<double> x2 = arguments(f, n, 99 + static_cast<int>(f));
+      std::vector<double> out(n);
+      apply_lanes(p, f, x.data(), x2.data(), out.data(), n);
+      std::size_t bad = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ref = one_lane(t, f, x[i], x2[i]);
+        if (std::bit_cast<std::uint64_t>(ref) != std::bit_cast<std::uint64_t>(out[i]) &&
+            !(std::isnan(ref) && std::isnan(out[i])))
+          ++bad;
+      }
+      EXPECT_EQ(bad, 0u) << path_name(p) << " function " << static_cast<int>(f);
+    }
+  }
+}
+
+// Distance in units in the last place between two finite doubles.
+double ulps(double a, double b) {
+  if (a == b) return 0.0;
+  const double scale = std::max(std::fabs(b), std::numeric_limits<double>::min());
+  return std::fabs(a - b) / (std::nextafter(scale, INFINITY) - scale);
+}
+
+TEST(SimdPaths, AccurateAgainstGlibc) {
+  std::mt19937_64 rng(3);
+  for (Path p : supported_paths()) {
+    const MathTable& t = math_table(p);
+    double worst[6] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < 100000; ++i) {
+      const double a = std::uniform_real_distribution<double>(-50.0, 50.0)(rng);
+      const double e = std::uniform_real_distribution<double>(-30.0, 5.0)(rng);
+      const double y = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
+      worst[0] = std::max(worst[0], ulps(t.sin(a), std::sin(a)));
+      worst[1] = std::max(worst[1], ulps(t.cos(a), std::cos(a)));
+      worst[2] = std::max(worst[2], ulps(t.tanh(a / 5), std::tanh(a / 5)));
+      worst[3] = std::max(worst[3], ulps(t.exp(e), std::exp(e)));
+      worst[4] = std::max(worst[4], ulps(t.expm1(e / 10), std::expm1(e / 10)));
+      worst[5] = std::max(worst[5], ulps(t.atan2(y, a / 25), std::atan2(y, a / 25)));
+    }
+    // Highway's stated bounds (3, 3, 4, 1, 4 ULP; atan 3 ULP plus the rounding of y/x and
+    // the added pi), plus glibc's own error (< 1 ULP).
+    EXPECT_LE(worst[0], 4.0) << path_name(p);
+    EXPECT_LE(worst[1], 4.0) << path_name(p);
+    EXPECT_LE(worst[2], 5.0) << path_name(p);
+    EXPECT_LE(worst[3], 2.0) << path_name(p);
+    EXPECT_LE(worst[4], 5.0) << path_name(p);
+    EXPECT_LE(worst[5], 6.0) << path_name(p);
+  }
+}
+
+TEST(SimdPaths, LargeTrigArgumentsAreReducedFirst) {
+  // Beyond Highway's valid |x| <= 39000 the argument is reduced by fmod(x, 2 pi): the
+  // only error left is that of 2 pi's rounding, |x| / (2 pi) * 2.4e-16.
+  for (Path p : supported_paths()) {
+    const MathTable& t = math_table(p);
+    for (double x : {39000.5, -52000.25, 1.0e6 + 0.1, 3.0e7}) {
+      const double tol = std::fabs(x) / 6.28 * 2.5e-16 + 1e-15;
+      EXPECT_NEAR(t.sin(x), std::sin(x), tol) << path_name(p) << " " << x;
+      EXPECT_NEAR(t.cos(x), std::cos(x), tol) << path_name(p) << " " << x;
+    }
+  }
+}
+
+TEST(SimdPaths, Atan2HasTheQuadrantsOfStd) {
+  const double v[] = {0.0, -0.0, 1.0, -1.0, 1e-300, -2.5, 1e300};
+  for (Path p : supported_paths()) {
+    const MathTable& t = math_table(p);
+    for (double y : v)
+      for (double x : v) {
+        const double r = t.atan2(y, x), s = std::atan2(y, x);
+        EXPECT_NEAR(r, s, 4e-16 * std::fabs(s) + 1e-300) << y << " " << x;
+        EXPECT_EQ(std::signbit(r), std::signbit(s)) << y << " " << x;
+      }
+  }
+}
+
+TEST(SimdPaths, FmaPathsAgreeBitForBit) {
+  // AVX2 and AVX-512 both fuse the multiply-adds inside the math: the same bits (checked
+  // where the CPU has both).
+  if (!supported(Path::kAvx512) || !supported(Path::kAvx2)) GTEST_SKIP() << "no AVX-512";
+  const MathTable& a = math_table(Path::kAvx2);
+  const MathTable& b = math_table(Path::kAvx512);
+  for (Fn f : {Fn::kSin, Fn::kCos, Fn::kTanh, Fn::kExp, Fn::kExpm1, Fn::kAtan2}) {
+    const std::vector<double> x = arguments(f, 50000, 5), x2 = arguments(f, 50000, 6);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double ra = one_lane(a, f, x[i], x2[i]), rb = one_lane(b, f, x[i], x2[i]);
+      if (!(std::isnan(ra) && std::isnan(rb))) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(ra), std::bit_cast<std::uint64_t>(rb));
+      }
+    }
+  }
+}
+
+TEST(SimdPaths, TheScalarFunctionsUseTheActivePath) {
+  const MathTable& t = math_table(path());
+  EXPECT_EQ(qm::sin(0.7), t.sin(0.7));
+  EXPECT_EQ(qm::tanh(-0.3), t.tanh(-0.3));
+  EXPECT_EQ(qm::atan2(0.2, -0.9), t.atan2(0.2, -0.9));
+  EXPECT_GE(lanes(path()), 2);
+  EXPECT_NE(std::string(describe()).find(path_name(path())), std::string::npos);
+}
+
+}  // namespace
+}  // namespace quadmc::simd

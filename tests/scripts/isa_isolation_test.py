@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+"""Instruction-set isolation of the vector paths (docs/design.md, "Batched engine").
+
+The AVX2 and AVX-512 code of quadmc lives only in its path units (src/simd/path_*.cpp),
+which run after the CPU check. An inline function shared with baseline code and compiled
+into a path unit could be linked in place of the baseline copy and execute AVX
+instructions on a CPU without them. This test disassembles the binary and fails naming
+every function that uses AVX instructions (VEX or EVEX encoded: every mnemonic "v...";
+AVX-512 also zmm or mask registers) but does not belong to a path: Highway's
+per-target namespaces (N_AVX2, N_AVX3), the path's batch type (Batch<4, 2>, Batch<8, 3>)
+or the path's exported functions.
+
+usage: isa_isolation_test.py BINARY
+"""
+import re
+import subprocess
+import sys
+
+ALLOWED = {
+    "avx": re.compile(r"N_AVX2|N_AVX3|Batch<4, 2>|Batch<8, 3>|_avx2\b|_avx512\b|"
+                      r"_avx2\(|_avx512\("),
+    "avx512": re.compile(r"N_AVX3|Batch<8, 3>|_avx512\b|_avx512\("),
+}
+INSN = re.compile(r"^\s*[0-9a-f]+:\s+(\S+)\s*(.*)$")
+AVX512_OPERAND = re.compile(r"%zmm|%k[0-7]\b|\{%k")
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    try:
+        dis = subprocess.run(["objdump", "-d", "-C", "--no-show-raw-insn", sys.argv[1]],
+                             check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        print("isa_isolation_test: cannot disassemble %s: %s" % (sys.argv[1], e))
+        return 77
+    leaks, paths, name = [], 0, None
+    used = set()
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <(.*)>:$", line)
+        if m:
+            name, used = m.group(1), set()
+            continue
+        if name is None:
+            continue
+        i = INSN.match(line)
+        if not i:
+            continue
+        mnemonic, operands = i.group(1), i.group(2)
+        kinds = []
+        if mnemonic.startswith("v"):
+            kinds.append("avx")
+        if AVX512_OPERAND.search(operands):
+            kinds.append("avx512")
+        for kind in kinds:
+            if kind in used:
+                continue
+            used.add(kind)
+            if ALLOWED[kind].search(name):
+                paths += 1
+            else:
+                leaks.append("%s uses %s (%s %s)" % (name, kind, mnemonic, operands))
+    for l in leaks[:40]:
+        print("leak:", l)
+    if leaks:
+        print("isa_isolation_test: %d function(s) outside the vector paths use AVX registers"
+              % len(leaks))
+        return 1
+    if paths == 0:
+        print("isa_isolation_test: no AVX code found at all (are the path units built?)")
+        return 1
+    print("isa_isolation_test: %d AVX uses, all inside the vector paths" % paths)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,119 @@
+// The batched engine against the scalar one (docs/design.md, "Batched engine"), one batch
+// at a time on the active path: every cascade variant, lanes that differ in mass,
+// inertia, gains, disturbances and initial attitude, one lane that diverges early, one
+// that goes singular, a partial batch; every field of every lane's result equal bit for
+// bit to simulate()'s. And which cases are batchable.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "quadmc/sim/batched.hpp"
+#include "quadmc/sim/simulate.hpp"
+
+namespace quadmc {
+namespace {
+
+bool same(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+void expect_same(const SimulationResult& a, const SimulationResult& b,
+                 const std::string& w) {
+  EXPECT_EQ(a.status, b.status) << w;
+  EXPECT_EQ(a.message, b.message) << w;
+  EXPECT_EQ(a.steps, b.steps) << w;
+  EXPECT_TRUE(same(a.simulated_s, b.simulated_s)) << w;
+  EXPECT_TRUE(same(a.fail_time_s, b.fail_time_s)) << w;
+  for (std::size_t m = 0; m < a.metrics.size(); ++m)
+    EXPECT_TRUE(same(a.metrics[m], b.metrics[m]) ||
+                (std::isnan(a.metrics[m]) && std::isnan(b.metrics[m])))
+        << w << " metric " << m << ": " << a.metrics[m] << " vs " << b.metrics[m];
+}
+
+std::vector<Scenario> lanes(int n) {
+  std::vector<Scenario> s(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Scenario& sc = s[static_cast<std::size_t>(i)];
+    sc.sim.duration_s = 3.0;
+    sc.sim.substeps = 2;  // the lanes share the time grid
+    sc.vehicle.mass_kg = 0.55 + 0.05 * i;
+    sc.vehicle.inertia_kgm2.x() *= 1.0 + 0.1 * i;
+    sc.disturbance.force.amplitude = {0.3 * i, 0.5, 0.2};
+    sc.disturbance.force.frequency_rad_s = {1.0 + i, 2.0, 0.5};
+    sc.disturbance.torque.amplitude = {0.2, 0.1 * i, 0.0};
+    sc.translational.axis[0].k[2] = 1.0 + 0.2 * i;
+    sc.translational.switching.width = 0.001 * (1 + i);
+    sc.attitude.K = Eigen::Vector3d::Constant(4.0 + i);
+    sc.attitude.gamma = 3.0 + i;
+    sc.filter.wn_rad_s *= 1.0 + 0.05 * i;
+    sc.initial.euler_rad = {0.05 * i, -0.03 * i, 0.1};
+    sc.initial.position_m = {0.2, -0.1 * i, 0.0};
+  }
+  if (n > 1) s[1].fail.position_m = 0.21;  // diverges within the first samples
+  if (n > 2) s[2].initial.euler_rad = {1.5707963, 0.0, 0.0};  // det G = cos^2 phi ~ 0
+  for (auto& sc : s) sc.validate();
+  return s;
+}
+
+TEST(BatchedEngine, EveryCascadeGivesTheScalarResultsBitForBit) {
+  const int w = batch_width();
+  for (int n : {w, w - 1}) {
+    if (n < 1) continue;
+    const std::vector<Scenario> s = lanes(n);
+    std::vector<const Scenario*> ps;
+    for (const Scenario& sc : s) ps.push_back(&sc);
+    int cascades = 0;
+    for (const auto& name : variant_names(PlantKind::kQuadrotor)) {
+      const Variant v = parse_variant(PlantKind::kQuadrotor, name);
+      if (!batchable(s[0], v)) continue;
+      ++cascades;
+      std::vector<SimulationResult> out(static_cast<std::size_t>(n));
+      simulate_batch(ps.data(), n, v, out.data());
+      for (int i = 0; i < n; ++i)
+        expect_same(out[static_cast<std::size_t>(i)],
+                    simulate(s[static_cast<std::size_t>(i)], v),
+                    name + " lane " + std::to_string(i));
+      if (n > 1) EXPECT_EQ(out[1].status, Status::kDiverged) << name;
+      if (n > 2) EXPECT_EQ(out[2].status, Status::kSingular) << name;
+    }
+    EXPECT_EQ(cascades, 10);
+  }
+}
+
+TEST(BatchedEngine, BatchableCases) {
+  Scenario sc;
+  const Variant cas = parse_variant(PlantKind::kQuadrotor, "rteel+asbs2");
+  EXPECT_TRUE(batchable(sc, cas));
+  EXPECT_FALSE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "lee")));
+  EXPECT_FALSE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "pid")));
+  Scenario m = sc;
+  m.vehicle.mixer = true;
+  EXPECT_FALSE(batchable(m, cas));
+  Scenario l = sc;
+  l.actuator.motor_tau_s = 0.02;
+  EXPECT_FALSE(batchable(l, cas));
+  Scenario d = sc;
+  d.actuator.delay_s = 0.01;
+  EXPECT_FALSE(batchable(d, cas));
+  Scenario n = sc;
+  n.sensor.rate_std_rad_s = {0.01, 0.01, 0.01};
+  EXPECT_FALSE(batchable(n, cas));
+  Scenario r = sc;
+  r.wind.drag_kg_s = {0.1, 0.1, 0.1};
+  EXPECT_FALSE(batchable(r, cas));
+  // Lanes share the time grid, the reference and the code-selecting settings.
+  Scenario t = sc;
+  t.sim.duration_s = 2.0;
+  EXPECT_FALSE(same_batch(sc, t));
+  Scenario k = sc;
+  k.attitude.switching.kind = SwitchingKind::kSign;
+  EXPECT_FALSE(same_batch(sc, k));
+  Scenario g = sc;
+  g.attitude.gamma = 9.0;  // a gain: per lane
+  EXPECT_TRUE(same_batch(sc, g));
+}
+
+}  // namespace
+}  // namespace quadmc
