@@ -11,56 +11,16 @@
 #include "plants/quadrotor.hpp"
 #if defined(QUADMC_BATCH_GENERIC)
 #include "batched_cascade.hpp"
-#include "quadmc/control/attitude/abs.hpp"
-#include "quadmc/control/attitude/asbs1.hpp"
-#include "quadmc/control/attitude/asbs2.hpp"
-#include "quadmc/control/attitude/bs.hpp"
-#include "quadmc/control/attitude/sbs.hpp"
-#include "quadmc/control/translational/robust_teel.hpp"
-#include "quadmc/control/translational/teel.hpp"
 #endif
 #include "quadmc/control/attitude_backstepping.hpp"
 #include "quadmc/math/simd.hpp"
 
 namespace quadmc {
 
-#if defined(QUADMC_BATCH_GENERIC)
-// Sanitizer and fuzzing builds: the loops on the generic batch type (lane-by-lane math
-// through the active path's one-lane functions: the same bits), built here for the
-// baseline instruction set.
-namespace {
-template <int W>
-void run_generic(std::size_t cascade, const batched::CascadeLane* in, int n) {
-  using B = qm::Batch<W, 0>;
-  using translational::RobustTeel;
-  using translational::Teel;
-  switch (cascade) {
-    case 0:
-      return batched::run_cascade<B, Teel, attitude::Bs>(in, n);
-    case 1:
-      return batched::run_cascade<B, Teel, attitude::Abs>(in, n);
-    case 2:
-      return batched::run_cascade<B, Teel, attitude::Sbs>(in, n);
-    case 3:
-      return batched::run_cascade<B, Teel, attitude::Asbs1>(in, n);
-    case 4:
-      return batched::run_cascade<B, Teel, attitude::Asbs2>(in, n);
-    case 5:
-      return batched::run_cascade<B, RobustTeel, attitude::Bs>(in, n);
-    case 6:
-      return batched::run_cascade<B, RobustTeel, attitude::Abs>(in, n);
-    case 7:
-      return batched::run_cascade<B, RobustTeel, attitude::Sbs>(in, n);
-    case 8:
-      return batched::run_cascade<B, RobustTeel, attitude::Asbs1>(in, n);
-    case 9:
-      return batched::run_cascade<B, RobustTeel, attitude::Asbs2>(in, n);
-    default:
-      return;
-  }
-}
-}  // namespace
-#else
+// Sanitizer and fuzzing builds (QUADMC_BATCH_GENERIC) run the loops on the generic batch
+// type (lane-by-lane math through the active path's one-lane functions: the same bits),
+// built here for the baseline instruction set; other builds those of the path units.
+#if !defined(QUADMC_BATCH_GENERIC)
 namespace simd {
 void run_cascade_batch_baseline(std::size_t cascade, const batched::CascadeLane*, int);
 void run_cascade_batch_avx2(std::size_t cascade, const batched::CascadeLane*, int);
@@ -139,11 +99,11 @@ void simulate_batch(const Scenario* const* scs, int n, const Variant& v,
 #if defined(QUADMC_BATCH_GENERIC)
     switch (batch_width()) {
       case 8:
-        return run_generic<8>(v.index, lanes.data(), n);
+        return batched::run_cascade_index<qm::Batch<8, 0>>(v.index, lanes.data(), n);
       case 4:
-        return run_generic<4>(v.index, lanes.data(), n);
+        return batched::run_cascade_index<qm::Batch<4, 0>>(v.index, lanes.data(), n);
       default:
-        return run_generic<2>(v.index, lanes.data(), n);
+        return batched::run_cascade_index<qm::Batch<2, 0>>(v.index, lanes.data(), n);
     }
 #else
     switch (simd::path()) {

@@ -24,6 +24,13 @@
 #include "closed_loop.hpp"
 #include "controllers/cascade.hpp"
 #include "plants/quadrotor.hpp"
+#include "quadmc/control/attitude/abs.hpp"
+#include "quadmc/control/attitude/asbs1.hpp"
+#include "quadmc/control/attitude/asbs2.hpp"
+#include "quadmc/control/attitude/bs.hpp"
+#include "quadmc/control/attitude/sbs.hpp"
+#include "quadmc/control/translational/robust_teel.hpp"
+#include "quadmc/control/translational/teel.hpp"
 #include "quadmc/math/batch.hpp"
 #include "quadmc/sim/batched.hpp"
 #include "rk4.hpp"
@@ -209,6 +216,38 @@ for (int i = 0; i < n; ++i) {
   r.metrics = acc[i].finish(r.status, r.fail_time_s);
   *lane[i]->out = std::move(r);
 }
+}
+
+/// run_cascade of the registry's cascade number `cascade` (translational law slowest:
+/// teel, rteel; attitude law: bs, abs, sbs, asbs1, asbs2).
+template <class B>
+void run_cascade_index(std::size_t cascade, const CascadeLane* in, int n) {
+  using translational::RobustTeel;
+  using translational::Teel;
+  switch (cascade) {
+    case 0:
+      return run_cascade<B, Teel, attitude::Bs>(in, n);
+    case 1:
+      return run_cascade<B, Teel, attitude::Abs>(in, n);
+    case 2:
+      return run_cascade<B, Teel, attitude::Sbs>(in, n);
+    case 3:
+      return run_cascade<B, Teel, attitude::Asbs1>(in, n);
+    case 4:
+      return run_cascade<B, Teel, attitude::Asbs2>(in, n);
+    case 5:
+      return run_cascade<B, RobustTeel, attitude::Bs>(in, n);
+    case 6:
+      return run_cascade<B, RobustTeel, attitude::Abs>(in, n);
+    case 7:
+      return run_cascade<B, RobustTeel, attitude::Sbs>(in, n);
+    case 8:
+      return run_cascade<B, RobustTeel, attitude::Asbs1>(in, n);
+    case 9:
+      return run_cascade<B, RobustTeel, attitude::Asbs2>(in, n);
+    default:
+      return;
+  }
 }
 
 }  // namespace quadmc::batched

@@ -57,47 +57,13 @@ inline simd::HWY_NAMESPACE::PathBatch atan2(simd::HWY_NAMESPACE::PathBatch y,
 }
 }  // namespace quadmc::qm
 
-#include "quadmc/control/attitude/abs.hpp"
-#include "quadmc/control/attitude/asbs1.hpp"
-#include "quadmc/control/attitude/asbs2.hpp"
-#include "quadmc/control/attitude/bs.hpp"
-#include "quadmc/control/attitude/sbs.hpp"
-#include "quadmc/control/translational/robust_teel.hpp"
-#include "quadmc/control/translational/teel.hpp"
 #include "sim/batched_cascade.hpp"
 
-/// Defines run_cascade_batch_<suffix>(cascade index, lanes, n): the registry's order,
-/// translational law slowest (teel, rteel) x attitude law (bs, abs, sbs, asbs1, asbs2).
+/// Defines run_cascade_batch_<suffix>(cascade index, lanes, n) on this path's batch type.
 #define QUADMC_DEFINE_BATCH_ENGINE(suffix)                                             \
   namespace quadmc::simd {                                                             \
   void run_cascade_batch_##suffix(std::size_t cascade, const batched::CascadeLane* in, \
                                   int n) {                                             \
-    using B = HWY_NAMESPACE::PathBatch;                                                \
-    using translational::RobustTeel;                                                   \
-    using translational::Teel;                                                         \
-    switch (cascade) {                                                                 \
-      case 0:                                                                          \
-        return batched::run_cascade<B, Teel, attitude::Bs>(in, n);                     \
-      case 1:                                                                          \
-        return batched::run_cascade<B, Teel, attitude::Abs>(in, n);                    \
-      case 2:                                                                          \
-        return batched::run_cascade<B, Teel, attitude::Sbs>(in, n);                    \
-      case 3:                                                                          \
-        return batched::run_cascade<B, Teel, attitude::Asbs1>(in, n);                  \
-      case 4:                                                                          \
-        return batched::run_cascade<B, Teel, attitude::Asbs2>(in, n);                  \
-      case 5:                                                                          \
-        return batched::run_cascade<B, RobustTeel, attitude::Bs>(in, n);               \
-      case 6:                                                                          \
-        return batched::run_cascade<B, RobustTeel, attitude::Abs>(in, n);              \
-      case 7:                                                                          \
-        return batched::run_cascade<B, RobustTeel, attitude::Sbs>(in, n);              \
-      case 8:                                                                          \
-        return batched::run_cascade<B, RobustTeel, attitude::Asbs1>(in, n);            \
-      case 9:                                                                          \
-        return batched::run_cascade<B, RobustTeel, attitude::Asbs2>(in, n);            \
-      default:                                                                         \
-        return;                                                                        \
-    }                                                                                  \
+    batched::run_cascade_index<HWY_NAMESPACE::PathBatch>(cascade, in, n);              \
   }                                                                                    \
   }  // namespace quadmc::simd

@@ -35,40 +35,43 @@ SimulationResult simulate_sampled(const Scenario& sc, const Variant& v, Trace* t
   return simulate(sc, v, trace);
 }
 
+namespace {
+// The result of a sample that was not simulated (status error or invalid).
+SimulationResult not_simulated(Status st, std::string message) {
+  SimulationResult r;
+  r.status = st;
+  r.message = std::move(message);
+  r.metrics.fill(NAN);
+  return r;
+}
+
+// Fills and validates the scenario of sample i at point p; false (with r set) when the
+// sample cannot be simulated: the results run_sample gives for it.
 bool prepare_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
                     Scenario& sc, SimulationResult& r) {
   try {
     gen.fill_scenario(i, p, sc);
   } catch (const std::exception& e) {
-    r = SimulationResult{};
-    r.status = Status::kError;
-    r.message = e.what();
-    r.metrics.fill(NAN);
+    r = not_simulated(Status::kError, e.what());
     return false;
   } catch (...) {
-    r = SimulationResult{};
-    r.status = Status::kError;
-    r.message = "unknown exception";
-    r.metrics.fill(NAN);
+    r = not_simulated(Status::kError, "unknown exception");
     return false;
   }
   try {
     sc.validate();
-  } catch (const std::invalid_argument& e) {
-    r = SimulationResult{};
-    r.status = Status::kInvalid;  // a physically impossible case, not a failure
-    r.message = std::string("sampled scenario invalid: ") + e.what();
-    r.metrics.fill(NAN);
-    return false;
+    return true;
+  } catch (const std::invalid_argument& e) {  // a physically impossible case
+    r = not_simulated(Status::kInvalid,
+                      std::string("sampled scenario invalid: ") + e.what());
   } catch (const std::exception& e) {
-    r = SimulationResult{};
-    r.status = Status::kError;
-    r.message = e.what();
-    r.metrics.fill(NAN);
-    return false;
+    r = not_simulated(Status::kError, e.what());
+  } catch (...) {
+    r = not_simulated(Status::kError, "unknown exception");
   }
-  return true;
+  return false;
 }
+}  // namespace
 
 SimulationResult run_sample(const SampleGenerator& gen, std::uint64_t i, std::uint64_t p,
                             const Variant& v, Trace* trace) {
