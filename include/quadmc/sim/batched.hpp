@@ -10,6 +10,10 @@
 #include <Eigen/Core>
 #include <string>
 
+// The batch type first: the kernels' qualified qm:: calls find the batch overloads only
+// when they are declared before the kernel templates.
+#include "quadmc/math/batch.hpp"
+// (clang-format off keeps this order)
 #include "quadmc/control/command_filter.hpp"
 #include "quadmc/model/disturbance.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
