@@ -4,6 +4,8 @@
 #include "quadmc/sim/batched.hpp"
 
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <exception>
 #include <stdexcept>
 #include <vector>
@@ -55,11 +57,35 @@ bool batchable(const Scenario& sc, const Variant& v) {
          !sc.actuator.delay() && !sc.sensor.active() && !sc.wind.drag();
 }
 
+namespace {
+void fail_all(SimulationResult* out, int n, const char* what) {
+  for (int i = 0; i < n; ++i) {
+    out[i] = SimulationResult{};
+    out[i].status = Status::kError;
+    out[i].message = what;
+    out[i].metrics.fill(NAN);
+  }
+}
+// Bitwise equality of the reference parameters (lane 0's serve every lane, so -0 and +0
+// must not be confused).
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+bool same_trajectory(const TrajectoryParams& a, const TrajectoryParams& b) {
+  return a.kind == b.kind && same_bits(a.climb_m, b.climb_m) &&
+         same_bits(a.climb_tau_s, b.climb_tau_s) && same_bits(a.ax_m, b.ax_m) &&
+         same_bits(a.ay_m, b.ay_m) && same_bits(a.px_s, b.px_s) &&
+         same_bits(a.py_s, b.py_s) && same_bits(a.t0_s, b.t0_s) &&
+         same_bits(a.yaw_rad, b.yaw_rad) && same_bits(a.yaw_rate_rad_s, b.yaw_rate_rad_s);
+}
+}  // namespace
+
 bool same_batch(const Scenario& a, const Scenario& b) {
   return a.sim.duration_s == b.sim.duration_s &&
          a.sim.controller_rate_hz == b.sim.controller_rate_hz &&
          a.sim.substeps == b.sim.substeps && a.steps() == b.steps() &&
-         a.trajectory == b.trajectory && a.fail.overturn == b.fail.overturn &&
+         same_trajectory(a.trajectory, b.trajectory) &&
+         a.fail.overturn == b.fail.overturn &&
          a.translational.saturation == b.translational.saturation &&
          a.translational.switching.kind == b.translational.switching.kind &&
          a.translational.inner_sign == b.translational.inner_sign &&
@@ -117,12 +143,9 @@ void simulate_batch(const Scenario* const* scs, int n, const Variant& v,
     }
 #endif
   } catch (const std::exception& e) {
-    for (int i = 0; i < n; ++i) {
-      out[i] = SimulationResult{};
-      out[i].status = Status::kError;
-      out[i].message = e.what();
-      out[i].metrics.fill(NAN);
-    }
+    fail_all(out, n, e.what());
+  } catch (...) {
+    fail_all(out, n, "unknown exception");
   }
 }
 

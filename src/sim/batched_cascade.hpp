@@ -19,6 +19,9 @@
 // baseline unit src/sim/batched.cpp.
 
 #include <array>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "batch_gather.hpp"
 #include "closed_loop.hpp"
@@ -36,6 +39,14 @@
 #include "rk4.hpp"
 
 namespace quadmc::batched {
+
+/// One metric accumulator per lane, as the scalar loop builds its own.
+template <std::size_t... I>
+std::array<MetricAccumulator, sizeof...(I)> accumulators(
+    const std::array<const CascadeLane*, sizeof...(I)>& lane, std::index_sequence<I...>) {
+  return {MetricAccumulator(lane[I]->sc->metrics, lane[I]->sc->sim.duration_s,
+                            QuadrotorPlant::hover_thrust(*lane[I]->sc))...};
+}
 
 /// Runs lanes [0, n) of `in` (n <= W; the unused lanes repeat lane 0 and are discarded).
 template <class B, class TL, class AL>
@@ -92,130 +103,128 @@ QUADMC_FLATTEN void run_cascade(const CascadeLane* in, int n) {
   typename CommandFilterT<B>::template StateT<B> fs;
   V3 gain = AL::template initial_gain<B>(patt, a0);
 
-  std::array<MetricAccumulator, W> acc{[&]<std::size_t... I>(std::index_sequence<I...>){
-      return std::array<MetricAccumulator, W>{
-          MetricAccumulator(lane[I]->sc->metrics, lane[I]->sc->sim.duration_s,
-                            QuadrotorPlant::hover_thrust(*lane[I]->sc))...};
-}
-(std::make_index_sequence<W>{})
-};  // namespace quadmc::batched
-std::array<SimulationResult, W> res;
-for (auto& r : res) r.status = Status::kOk;
-Mask alive(true);
-for (int i = n; i < W; ++i) alive.m[i] = 0;  // padding lanes never count
-const auto fail_lanes = [&](Mask m, Status st, double t, const char* msg) {
-  for (int i = 0; i < W; ++i)
-    if (m[i]) res[i].fail(st, t, failure_message(msg, t));
-  alive = alive && !m;
-};
-
-for (long k = 0; k <= steps; ++k) {
-  const double t = static_cast<double>(k) * dt;
-  const Mask bad_state = alive && !qm::all_finite(x);
-  if (qm::any(bad_state))
-    fail_lanes(bad_state, Status::kNonfinite, t, "non-finite plant state at t = %.6g s");
-  if (!qm::any(alive)) break;
-
-  // Plant output (QuadrotorPlant::output).
-  const V3 p = x.template segment<3>(0), v = x.template segment<3>(3),
-           w = x.template segment<3>(10);
-  const Mat3<B> R =
-      Eigen::Map<const Eigen::Quaternion<B>>(x.data() + 6).toRotationMatrix();
-  const ReferencePoint ref = evaluate_trajectory(sc0.trajectory, t);
-  const V3 e_p = p - ref.p.template cast<B>();
-  const V3 e_v = v - ref.v.template cast<B>();
-  const B error = e_p.norm();
-
-  // Failure checks (QuadrotorPlant::check), lane by lane where one fires.
-  const B rate = qm::max(qm::max(qm::abs(w[0]), qm::abs(w[1])), qm::abs(w[2]));
-  Mask check = (error > pos_lim) || (rate > rate_lim);
-  if (overturn) check = check || !(R(2, 2) > 0.0);
-  check = check && alive;
-  if (qm::any(check)) {
+  std::array<MetricAccumulator, W> acc =
+      accumulators(lane, std::make_index_sequence<W>{});
+  std::array<SimulationResult, W> res;
+  for (auto& r : res) r.status = Status::kOk;
+  Mask alive(true);
+  for (int i = n; i < W; ++i) alive.m[i] = 0;  // padding lanes never count
+  // Lanes of m fail with status st at t: message `what` (a literal), or `fmt` with t.
+  const auto fail_lanes = [&](Mask m, Status st, double t, const char* fmt,
+                              const char* what = nullptr) {
     for (int i = 0; i < W; ++i)
-      if (check[i] && check_lane(lane[i]->sc->fail, error[i], lanes::lane(w, i),
-                                 R(2, 2)[i], t, res[i]))
-        alive.m[i] = 0;
+      if (m[i]) res[i].fail(st, t, what ? std::string(what) : failure_message(fmt, t));
+    alive = alive && !m;
+  };
+
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const Mask bad_state = alive && !qm::all_finite(x);
+    if (qm::any(bad_state))
+      fail_lanes(bad_state, Status::kNonfinite, t,
+                 "non-finite plant state at t = %.6g s");
     if (!qm::any(alive)) break;
-  }
 
-  // Controller command (Cascade::start at k = 0, Cascade::command).
-  const TranslationalCommand<B> tc =
-      translational_command<TL>(ptr, m0, chi, e_p, e_v, V3(ref.a.template cast<B>()));
-  if (k == 0) fs.x = tc.b3d.template head<2>();
-  const Vec2<B> b3d_xy = tc.b3d.template head<2>();
-  const Vec2<B> xdd = filter.acceleration(fs, b3d_xy);
-  AttitudeReferenceT<B> aref;
-  aref.eta << fs.x[0], fs.x[1], B(ref.yaw);
-  aref.eta_dot << fs.xd[0], fs.xd[1], B(ref.yaw_rate);
-  aref.eta_ddot << xdd[0], xdd[1], B(ref.yaw_acc);
-  const BacksteppingTermsT<B> bt = backstepping_terms(R, w, att_chi, aref, patt);
-  const Mask s1 = alive && tc.singular;
-  if (qm::any(s1)) fail_lanes(s1, Status::kSingular, t, kB3dSingular);
-  const Mask s2 = alive && bt.singular;
-  if (qm::any(s2)) fail_lanes(s2, Status::kSingular, t, kGSingular);
-  const V3 u = AL::command(bt, patt, a0, gain);
-  const B thrust = tc.thrust_n;
-  const V3 torque = J0.cwiseProduct(u);
-  // QuadrotorPlant::actuate without the mixer, QuadrotorPlant::finite.
-  const Mask bad_cmd = alive && !(qm::isfinite(thrust) && qm::all_finite(torque));
-  if (qm::any(bad_cmd))
-    fail_lanes(bad_cmd, Status::kNonfinite, t, "non-finite command at t = %.6g s");
-  if (!qm::any(alive)) break;
+    // Plant output (QuadrotorPlant::output).
+    const V3 p = x.template segment<3>(0), v = x.template segment<3>(3),
+             w = x.template segment<3>(10);
+    const Mat3<B> R =
+        Eigen::Map<const Eigen::Quaternion<B>>(x.data() + 6).toRotationMatrix();
+    const ReferencePoint ref = evaluate_trajectory(sc0.trajectory, t);
+    const V3 e_p = p - ref.p.template cast<B>();
+    const V3 e_v = v - ref.v.template cast<B>();
+    const B error = e_p.norm();
 
-  // Metrics (QuadrotorPlant::observe, Cascade::observe), per live lane.
-  const B att_error = (R.col(2) - tc.b3d).norm();
-  for (int i = 0; i < W; ++i) {
-    if (!alive[i]) continue;
-    StepObservation ob;
-    ob.t = t;
-    ob.interval_s = k < steps ? dt : 0.0;
-    ob.error = error[i];
-    ob.thrust = thrust[i];
-    ob.torque = lanes::lane(torque, i);
-    ob.rotor_clipped = false;
-    ob.r33 = R(2, 2)[i];
-    ob.yaw_error = bt.e[2][i];
-    ob.att_error = att_error[i];
-    ob.nu_saturated = tc.outer_saturated[i];
-    ob.gain = lanes::lane(gain, i);
-    acc[i].observe(ob);
-  }
-  if (k == steps) break;
+    // Failure checks (QuadrotorPlant::check), lane by lane where one fires.
+    const B rate = qm::max(qm::max(qm::abs(w[0]), qm::abs(w[1])), qm::abs(w[2]));
+    Mask check = (error > pos_lim) || (rate > rate_lim);
+    if (overturn) check = check || !(R(2, 2) > 0.0);
+    check = check && alive;
+    if (qm::any(check)) {
+      for (int i = 0; i < W; ++i)
+        if (check[i] && check_lane(lane[i]->sc->fail, error[i], lanes::lane(w, i),
+                                   R(2, 2)[i], t, res[i]))
+          alive.m[i] = 0;
+      if (!qm::any(alive)) break;
+    }
 
-  // Cascade::update, then the plant under the held command.
-  chi += dt * e_p;
-  filter.step(fs, b3d_xy);
-  att_chi += dt * bt.e;
-  AL::update(gain, bt, patt, dt);
-  for (int j = 0; j < sub; ++j) {
-    const double t0 = t + j * h;
-    const DisturbanceStagesT<B> fst = force_d.at(t0), tst = torque_d.at(t0);
-    const auto f = [&](int stage, const State& s) {
-      QuadrotorInputT<B> in;
-      in.thrust_n = thrust;
-      in.torque_nm = torque;
-      in.force_dist = stage == 0 ? fst.start : stage == 1 ? fst.half : fst.end;
-      in.torque_dist = stage == 0 ? tst.start : stage == 1 ? tst.half : tst.end;
-      return quadrotor_derivative(mbody, s, in);
-    };
-    x = rk4_step_staged(f, x, h);
-    // QuadrotorPlant::project: the quaternion normalised (Eigen's normalize()).
-    Eigen::Map<Eigen::Matrix<B, 4, 1>> q(x.data() + 6);
-    const B z = q.squaredNorm();
-    const B nz = qm::sqrt(z);
-    const Mask pos = z > 0.0;
-    for (int c = 0; c < 4; ++c) q[c] = qm::select(pos, B(q[c] / nz), q[c]);
+    // Controller command (Cascade::start at k = 0, Cascade::command).
+    const TranslationalCommand<B> tc =
+        translational_command<TL>(ptr, m0, chi, e_p, e_v, V3(ref.a.template cast<B>()));
+    if (k == 0) fs.x = tc.b3d.template head<2>();
+    const Vec2<B> b3d_xy = tc.b3d.template head<2>();
+    const Vec2<B> xdd = filter.acceleration(fs, b3d_xy);
+    AttitudeReferenceT<B> aref;
+    aref.eta << fs.x[0], fs.x[1], B(ref.yaw);
+    aref.eta_dot << fs.xd[0], fs.xd[1], B(ref.yaw_rate);
+    aref.eta_ddot << xdd[0], xdd[1], B(ref.yaw_acc);
+    const BacksteppingTermsT<B> bt = backstepping_terms(R, w, att_chi, aref, patt);
+    const Mask s1 = alive && tc.singular;
+    if (qm::any(s1)) fail_lanes(s1, Status::kSingular, t, nullptr, kB3dSingular);
+    const Mask s2 = alive && bt.singular;
+    if (qm::any(s2)) fail_lanes(s2, Status::kSingular, t, nullptr, kGSingular);
+    const V3 u = AL::command(bt, patt, a0, gain);
+    const B thrust = tc.thrust_n;
+    const V3 torque = J0.cwiseProduct(u);
+    // QuadrotorPlant::actuate without the mixer, QuadrotorPlant::finite.
+    const Mask bad_cmd = alive && !(qm::isfinite(thrust) && qm::all_finite(torque));
+    if (qm::any(bad_cmd))
+      fail_lanes(bad_cmd, Status::kNonfinite, t, "non-finite command at t = %.6g s");
+    if (!qm::any(alive)) break;
+
+    // Metrics (QuadrotorPlant::observe, Cascade::observe), per live lane.
+    const B att_error = (R.col(2) - tc.b3d).norm();
+    for (int i = 0; i < W; ++i) {
+      if (!alive[i]) continue;
+      StepObservation ob;
+      ob.t = t;
+      ob.interval_s = k < steps ? dt : 0.0;
+      ob.error = error[i];
+      ob.thrust = thrust[i];
+      ob.torque = lanes::lane(torque, i);
+      ob.rotor_clipped = false;
+      ob.r33 = R(2, 2)[i];
+      ob.yaw_error = bt.e[2][i];
+      ob.att_error = att_error[i];
+      ob.nu_saturated = tc.outer_saturated[i];
+      ob.gain = lanes::lane(gain, i);
+      acc[i].observe(ob);
+    }
+    if (k == steps) break;
+
+    // Cascade::update, then the plant under the held command.
+    chi += dt * e_p;
+    filter.step(fs, b3d_xy);
+    att_chi += dt * bt.e;
+    AL::update(gain, bt, patt, dt);
+    for (int j = 0; j < sub; ++j) {
+      const double t0 = t + j * h;
+      const DisturbanceStagesT<B> fst = force_d.at(t0), tst = torque_d.at(t0);
+      const auto f = [&](int stage, const State& s) {
+        QuadrotorInputT<B> in;
+        in.thrust_n = thrust;
+        in.torque_nm = torque;
+        in.force_dist = stage == 0 ? fst.start : stage == 1 ? fst.half : fst.end;
+        in.torque_dist = stage == 0 ? tst.start : stage == 1 ? tst.half : tst.end;
+        return quadrotor_derivative(mbody, s, in);
+      };
+      x = rk4_step_staged(f, x, h);
+      // QuadrotorPlant::project: the quaternion normalised (Eigen's normalize()).
+      Eigen::Map<Eigen::Matrix<B, 4, 1>> q(x.data() + 6);
+      const B z = q.squaredNorm();
+      const B nz = qm::sqrt(z);
+      const Mask pos = z > 0.0;
+      for (int c = 0; c < 4; ++c) q[c] = qm::select(pos, B(q[c] / nz), q[c]);
+    }
+    for (int i = 0; i < W; ++i)
+      if (alive[i]) ++res[i].steps;
   }
-  for (int i = 0; i < W; ++i)
-    if (alive[i]) ++res[i].steps;
-}
-for (int i = 0; i < n; ++i) {
-  SimulationResult& r = res[i];
-  r.simulated_s = static_cast<double>(r.steps) * dt;
-  r.metrics = acc[i].finish(r.status, r.fail_time_s);
-  *lane[i]->out = std::move(r);
-}
+  for (int i = 0; i < n; ++i) {
+    SimulationResult& r = res[i];
+    r.simulated_s = static_cast<double>(r.steps) * dt;
+    r.metrics = acc[i].finish(r.status, r.fail_time_s);
+    *lane[i]->out = std::move(r);
+  }
 }
 
 /// run_cascade of the registry's cascade number `cascade` (translational law slowest:
@@ -246,7 +255,8 @@ void run_cascade_index(std::size_t cascade, const CascadeLane* in, int n) {
     case 9:
       return run_cascade<B, RobustTeel, attitude::Asbs2>(in, n);
     default:
-      return;
+      throw std::logic_error("batched engine: no cascade number " +
+                             std::to_string(cascade));
   }
 }
 

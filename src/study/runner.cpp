@@ -148,20 +148,20 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
         order.push_back(k);
         units.push_back({order.size() - 1, order.size()});
       }
-    std::vector<std::vector<std::size_t>> of_variant(V);
+    std::vector<std::vector<std::size_t>> bucket(P *
+                                                 V);  // (point, variant), sample order
+    for (std::size_t k = 0; k < items.size(); ++k)
+      if (!item_trace[k]) bucket[items[k].p * V + items[k].v].push_back(k);
     for (std::uint64_t p = 0; p < P; ++p) {
-      for (auto& l : of_variant) l.clear();
       std::size_t longest = 0;
-      for (std::size_t k = 0; k < items.size(); ++k)
-        if (items[k].p == p && !item_trace[k]) {
-          of_variant[items[k].v].push_back(k);
-          longest = std::max(longest, of_variant[items[k].v].size());
-        }
+      for (std::size_t v = 0; v < V; ++v)
+        longest = std::max(longest, bucket[p * V + v].size());
       for (std::size_t j = 0; j < longest; j += W)
         for (std::size_t v = 0; v < V; ++v) {
+          const std::vector<std::size_t>& b = bucket[p * V + v];
           const std::size_t open = order.size();
-          for (std::size_t m = j; m < std::min(j + W, of_variant[v].size()); ++m)
-            order.push_back(of_variant[v][m]);
+          for (std::size_t m = j; m < std::min(j + W, b.size()); ++m)
+            order.push_back(b[m]);
           if (order.size() > open) units.push_back({open, order.size()});
         }
     }

@@ -7,11 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 
+#include "io/h5.hpp"
 #include "quadmc/math/simd.hpp"
+#include "quadmc/sim/status.hpp"
 #include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 
@@ -45,7 +49,8 @@ const char* kStudy =
     "scale_uniform(0.5, 2)\n"
     "gains.attitude.gamma = scale_loguniform(0.2, 5)\ngains.attitude.filter_wn = "
     "scale_uniform(0.7, 1.3)\ninitial.euler = uniform(-0.4, 0.4)\n"
-    "fail.position_m = uniform(0.2, 1.5)\n";
+    "fail.position_m = uniform(0.2, 1.5)\nfail.rate_rad_s = uniform(3, 60)\n"
+    "nominal.mass = scale_uniform(0.9, 1.1)\n";
 
 std::map<std::string, std::string> run_digest(const TempDir& d, const std::string& ini,
                                               const std::string& args,
@@ -60,10 +65,24 @@ TEST(EngineCli, BatchedEqualsScalarBitForBitOnEveryVariantAndPath) {
   d.write("s.ini", kStudy);
   const auto scalar = run_digest(d, "s.ini", "--engine scalar -j 1 --out s.h5");
   ASSERT_FALSE(scalar.empty());
-  // The study exercises what it should: failures and invalid samples.
-  const auto sum = run_command(exe() + " summarize s.h5", d.path);
-  EXPECT_NE(sum.out.find("invalid"), std::string::npos) << sum.out;
-  EXPECT_NE(sum.out.find("diverged"), std::string::npos) << sum.out;
+  // The study exercises what it should: lanes that finish, lanes that diverge at
+  // different samples, invalid samples.
+  {
+    h5::File f = h5::File::open(d.file("s.h5"), false);
+    const H5::Group g = f.root().openGroup("variants/rteel+asbs2");
+    const auto st = h5::read_uint8(g, "status");
+    const auto count = [&](Status s) {
+      return std::count(st.begin(), st.end(), static_cast<std::uint8_t>(s));
+    };
+    EXPECT_GT(count(Status::kOk), 0);
+    EXPECT_GT(count(Status::kDiverged), 1);
+    EXPECT_GT(count(Status::kInvalid), 0);
+    // Failure messages end "at t = T s": distinct ones fail at different samples.
+    std::set<std::string> times;
+    for (const std::string& m : h5::read_strings(g, "messages"))
+      if (m.find("fail.") != std::string::npos) times.insert(m.substr(m.rfind("at t =")));
+    EXPECT_GT(times.size(), 1u) << "the lanes fail at different samples";
+  }
   for (const char* j : {"1", "2"}) {
     const auto b = run_digest(
         d, "s.ini", std::string("--engine batched -j ") + j + " --out b" + j + ".h5");
@@ -90,17 +109,28 @@ TEST(EngineCli, BatchedEqualsScalarBitForBitOnEveryVariantAndPath) {
 }
 
 TEST(EngineCli, UnsupportedCasesFallBackToTheScalarEngine) {
-  // Mixer, motor lag, sensor noise: the scalar engine runs them inside batched studies.
+  // Each case the batched loop does not model, alone: were it batched, the feature would
+  // be ignored and the datasets would differ from the scalar engine's.
   TempDir d;
-  d.write("m.ini",
-          "[study]\nname = m\nsamples = 6\nseed = 2\nvariants = rteel+asbs2, teel+sbs\n"
-          "reference = teel+sbs\n[scenario]\nduration_s = 2\n[vehicle]\nmixer = true\n"
-          "[actuator]\nmotor_tau_s = 0.01\n[sensor]\nrate_std_rad_s = 0.01\n"
-          "[sample]\nvehicle.mass = scale_uniform(0.9, 1.1)\n");
-  const auto s = run_digest(d, "m.ini", "--engine scalar --out s.h5");
-  const auto b = run_digest(d, "m.ini", "--engine batched --out b.h5");
-  ASSERT_FALSE(s.empty());
-  EXPECT_TRUE(test::differing(s, b).empty());
+  const std::string head =
+      "[study]\nname = m\nsamples = 6\nseed = 2\nvariants = rteel+asbs2, teel+sbs\n"
+      "reference = teel+sbs\n[scenario]\nduration_s = 2\n[sample]\n"
+      "vehicle.mass = scale_uniform(0.9, 1.1)\n";
+  const std::map<std::string, std::string> cases = {
+      {"mixer", "[vehicle]\nmixer = true\n"},
+      {"lag", "[actuator]\nmotor_tau_s = 0.01\n"},
+      {"delay", "[actuator]\ndelay_s = 0.004\n"},
+      {"sensor", "[sensor]\nrate_std_rad_s = 0.01\n"},
+      {"drag", "[wind]\ndrag_kg_s = 0.2, 0.2, 0.3\nmean_m_s = 2, 0, 0\n"}};
+  for (const auto& [name, section] : cases) {
+    d.write(name + ".ini", head + section);
+    const auto s =
+        run_digest(d, name + ".ini", "--engine scalar --out s_" + name + ".h5");
+    const auto b =
+        run_digest(d, name + ".ini", "--engine batched --out b_" + name + ".h5");
+    ASSERT_FALSE(s.empty()) << name;
+    EXPECT_TRUE(test::differing(s, b).empty()) << name;
+  }
 }
 
 TEST(EngineCli, BadEngineIsRefused) {

@@ -83,6 +83,7 @@ TEST(Allocation, UntracedSimulationAllocatesNothingInTheLoop) {
 // nothing once its thread has run one batch, whatever the length, for every cascade.
 TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
   const int w = batch_width();
+  int cascades = 0;
   for (const auto& name : variant_names(PlantKind::kQuadrotor)) {
     const Variant v = parse_variant(PlantKind::kQuadrotor, name);
     std::vector<Scenario> shorts(w, busy(PlantKind::kQuadrotor, 0.5)),
@@ -94,6 +95,7 @@ TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
       pl.push_back(&longs[i]);
     }
     if (!batchable(shorts[0], v)) continue;  // lee, pid: the scalar engine
+    ++cascades;
     std::vector<SimulationResult> out(w);
     simulate_batch(ps.data(), w, v, out.data());  // this thread's buffers
     const long before = g_allocations.load();
@@ -105,6 +107,7 @@ TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
     EXPECT_EQ(short_run, 0) << name;
     EXPECT_EQ(long_run, 0) << name;
   }
+  EXPECT_EQ(cascades, 10);
 }
 
 TEST(Allocation, RotorMixerPathAllocatesNothing) {

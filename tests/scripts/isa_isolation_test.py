@@ -21,6 +21,10 @@ ALLOWED = {
                       r"_avx2\(|_avx512\("),
     "avx512": re.compile(r"N_AVX3|Batch<8, 3>|_avx512\b|_avx512\("),
 }
+# The AVX2 unit's other extensions (BMI1/2, LZCNT). Not tzcnt: GCC emits `rep bsf` for
+# baseline code (objdump shows it as tzcnt; older CPUs run it as bsf, the same result).
+BMI = {"andn", "bextr", "blsi", "blsmsk", "blsr", "bzhi", "lzcnt", "mulx", "pdep", "pext",
+       "rorx", "sarx", "shlx", "shrx"}
 INSN = re.compile(r"^\s*[0-9a-f]+:\s+(\S+)\s*(.*)$")
 AVX512_OPERAND = re.compile(r"%zmm|%k[0-7]\b|\{%k")
 
@@ -49,7 +53,7 @@ def main():
             continue
         mnemonic, operands = i.group(1), i.group(2)
         kinds = []
-        if mnemonic.startswith("v"):
+        if mnemonic.startswith("v") or mnemonic in BMI:
             kinds.append("avx")
         if AVX512_OPERAND.search(operands):
             kinds.append("avx512")

@@ -71,9 +71,9 @@ struct DisturbanceStepperT {
       sf[i] = std::sin(w * h);
     }
   }
-  /// Values at t, t + h/2, t + h [s]. Allocation free. An axis whose amplitude is 0 in
-  /// every lane is skipped (a lane with amplitude 0 among others adds a*sin = +-0 to its
-  /// bias: the same value).
+  /// Values at t, t + h/2, t + h [s]. Allocation free. An axis whose amplitude is 0 is
+  /// skipped: in every lane by a branch, in some lanes of a batch by a select (the bias
+  /// itself, bit for bit, also a -0 one).
   DisturbanceStagesT<P> at(double t) const {
     DisturbanceStagesT<P> s{bias, bias, bias};
     for (int i = 0; i < 3; ++i) {
@@ -81,9 +81,10 @@ struct DisturbanceStepperT {
       if (qm::all(a == 0.0)) continue;
       const P ph = frequency_rad_s[i] * t + phase_rad[i];
       const P sn = qm::sin(ph), cs = qm::cos(ph);
-      s.start[i] += a * sn;
-      s.half[i] += a * (sn * ch[i] + cs * sh[i]);
-      s.end[i] += a * (sn * cf[i] + cs * sf[i]);
+      const auto on = !(a == 0.0);
+      s.start[i] = qm::select(on, P(s.start[i] + a * sn), s.start[i]);
+      s.half[i] = qm::select(on, P(s.half[i] + a * (sn * ch[i] + cs * sh[i])), s.half[i]);
+      s.end[i] = qm::select(on, P(s.end[i] + a * (sn * cf[i] + cs * sf[i])), s.end[i]);
     }
     return s;
   }
@@ -95,9 +96,12 @@ struct DisturbanceStepperT {
       const P a = amplitude[i];
       if (qm::all(a == 0.0)) continue;
       const P w = frequency_rad_s[i], ph = phase_rad[i];
-      s.start[i] += a * qm::sin(P(w * t + ph));
-      s.half[i] += a * qm::sin(P(w * (t + 0.5 * hh) + ph));
-      s.end[i] += a * qm::sin(P(w * (t + hh) + ph));
+      const auto on = !(a == 0.0);
+      s.start[i] = qm::select(on, P(s.start[i] + a * qm::sin(P(w * t + ph))), s.start[i]);
+      s.half[i] = qm::select(on, P(s.half[i] + a * qm::sin(P(w * (t + 0.5 * hh) + ph))),
+                             s.half[i]);
+      s.end[i] =
+          qm::select(on, P(s.end[i] + a * qm::sin(P(w * (t + hh) + ph))), s.end[i]);
     }
     return s;
   }
