@@ -3,7 +3,9 @@
 // (QUADMC_SIMD_FLAGS_BASELINE).
 #include <hwy/highway.h>
 
-static_assert(HWY_STATIC_TARGET == HWY_SCALAR,
+// GCC's baseline static target is SCALAR, clang's EMU128; one lane of either is portable
+// C++ without FMA (the project builds with -ffp-contract=off).
+static_assert(HWY_STATIC_TARGET == HWY_SCALAR || HWY_STATIC_TARGET == HWY_EMU128,
               "built without the flags of the baseline path");
 
 namespace quadmc::simd::HWY_NAMESPACE {
