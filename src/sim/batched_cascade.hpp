@@ -40,14 +40,6 @@
 
 namespace quadmc::batched {
 
-/// One metric accumulator per lane, as the scalar loop builds its own.
-template <std::size_t... I>
-std::array<MetricAccumulator, sizeof...(I)> accumulators(
-    const std::array<const CascadeLane*, sizeof...(I)>& lane, std::index_sequence<I...>) {
-  return {MetricAccumulator(lane[I]->sc->metrics, lane[I]->sc->sim.duration_s,
-                            QuadrotorPlant::hover_thrust(*lane[I]->sc))...};
-}
-
 /// Runs lanes [0, n) of `in` (n <= W; the unused lanes repeat lane 0 and are discarded).
 template <class B, class TL, class AL>
 QUADMC_FLATTEN void run_cascade(const CascadeLane* in, int n) {
@@ -103,8 +95,14 @@ QUADMC_FLATTEN void run_cascade(const CascadeLane* in, int n) {
   typename CommandFilterT<B>::template StateT<B> fs;
   V3 gain = AL::template initial_gain<B>(patt, a0);
 
-  std::array<MetricAccumulator, W> acc =
-      accumulators(lane, std::make_index_sequence<W>{});
+  B settle_tol, tail_start, hover;
+  for (int i = 0; i < W; ++i) {
+    const Scenario& s = *lane[i]->sc;
+    settle_tol.set(i, s.metrics.settle_tol_m);
+    tail_start.set(i, (1.0 - s.metrics.tail_fraction) * s.sim.duration_s);
+    hover.set(i, QuadrotorPlant::hover_thrust(s));
+  }
+  MetricAccumulatorT<B> acc(settle_tol, tail_start, hover);
   std::array<SimulationResult, W> res;
   for (auto& r : res) r.status = Status::kOk;
   Mask alive(true);
@@ -174,22 +172,19 @@ QUADMC_FLATTEN void run_cascade(const CascadeLane* in, int n) {
 
     // Metrics (QuadrotorPlant::observe, Cascade::observe), per live lane.
     const B att_error = (R.col(2) - tc.b3d).norm();
-    for (int i = 0; i < W; ++i) {
-      if (!alive[i]) continue;
-      StepObservation ob;
-      ob.t = t;
-      ob.interval_s = k < steps ? dt : 0.0;
-      ob.error = error[i];
-      ob.thrust = thrust[i];
-      ob.torque = lanes::lane(torque, i);
-      ob.rotor_clipped = false;
-      ob.r33 = R(2, 2)[i];
-      ob.yaw_error = bt.e[2][i];
-      ob.att_error = att_error[i];
-      ob.nu_saturated = tc.outer_saturated[i];
-      ob.gain = lanes::lane(gain, i);
-      acc[i].observe(ob);
-    }
+    StepObservationT<B> ob;
+    ob.t = t;
+    ob.interval_s = k < steps ? dt : 0.0;
+    ob.error = error;
+    ob.thrust = thrust;
+    ob.torque = torque;
+    ob.rotor_clipped = Mask(false);
+    ob.r33 = R(2, 2);
+    ob.yaw_error = bt.e[2];
+    ob.att_error = att_error;
+    ob.nu_saturated = tc.outer_saturated;
+    ob.gain = gain;
+    acc.observe(ob, alive);
     if (k == steps) break;
 
     // Cascade::update, then the plant under the held command.
@@ -222,7 +217,8 @@ QUADMC_FLATTEN void run_cascade(const CascadeLane* in, int n) {
   for (int i = 0; i < n; ++i) {
     SimulationResult& r = res[i];
     r.simulated_s = static_cast<double>(r.steps) * dt;
-    r.metrics = acc[i].finish(r.status, r.fail_time_s);
+    r.metrics = MetricAccumulator(acc.lane(i), lane[i]->sc->sim.duration_s)
+                    .finish(r.status, r.fail_time_s);
     *lane[i]->out = std::move(r);
   }
 }

@@ -4,7 +4,9 @@
 
 namespace quadmc {
 
-MetricValues MetricAccumulator::finish(Status status, double fail_time_s) const {
+template <>
+MetricValues MetricAccumulatorT<double>::finish(Status status, double fail_time_s,
+                                                double duration_s) const {
   MetricValues v;
   v.fill(NAN);
   auto set = [&](Metric m, double x) { v[metric_offset(m)] = x; };
@@ -35,7 +37,7 @@ MetricValues MetricAccumulator::finish(Status status, double fail_time_s) const 
   }
   set(Metric::kTorqueMax, torque_max_);
   set(Metric::kEffortL2, effort_);
-  const double span = status == Status::kOk ? duration_s_ : last_t_;
+  const double span = status == Status::kOk ? duration_s : last_t_;
   set(Metric::kTorqueTv, span > 0.0 ? tv_ / span : 0.0);
   set(Metric::kSatFraction, n_clipped_ / n);
   set(Metric::kNuSatFraction, n_nu_sat_ / n);

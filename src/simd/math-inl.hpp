@@ -46,8 +46,13 @@ template <class D, class V>
 HWY_INLINE V cos_v(D d, V x) {
   return hn::Cos(d, reduce_trig_argument(d, x));
 }
+/// Highway's tanh; when every lane lies beyond its limit 18.714973875 (where it returns
+/// +-1 without using its expm1), the same +-1 without the expm1.
 template <class D, class V>
 HWY_INLINE V tanh_v(D d, V x) {
+  const V sign = hn::And(hn::SignBit(d), x);
+  if (hn::AllTrue(d, hn::Xor(x, sign) > hn::Set(d, 18.714973875)))
+    return hn::Xor(hn::Set(d, 1.0), sign);
   return hn::Tanh(d, x);
 }
 template <class D, class V>

@@ -63,6 +63,26 @@ lanes::Of<W, T> pointers(const std::array<T, W>& a) {
   return p;
 }
 
+TEST(Batch, SelectLazyEvaluatesOnlyTheSideEveryLaneTakes) {
+  int na = 0, nb = 0;
+  const B a_val(2.0), b_val(-3.0);
+  const auto a = [&] { return ++na, a_val; };
+  const auto b = [&] { return ++nb, b_val; };
+  EXPECT_EQ(qm::select_lazy(B::Mask(true), a, b)[1], 2.0);
+  EXPECT_EQ(na, 1);
+  EXPECT_EQ(nb, 0);
+  EXPECT_EQ(qm::select_lazy(B::Mask(false), a, b)[W - 1], -3.0);
+  EXPECT_EQ(na, 1);
+  EXPECT_EQ(nb, 1);
+  B x(0.0);
+  x.set(0, 1.0);  // lane 0 selects a, the others b: both sides, blended
+  const B r = qm::select_lazy(x > 0.5, a, b);
+  EXPECT_EQ(na, 2);
+  EXPECT_EQ(nb, 2);
+  EXPECT_EQ(r[0], 2.0);
+  for (int i = 1; i < W; ++i) EXPECT_EQ(r[i], -3.0);
+}
+
 TEST(Batch, ArithmeticComparisonsAndSelectsAreLaneWise) {
   B x, y;
   const double xs[W] = {1.5, -0.0, NAN, -3.0}, ys[W] = {2.0, 0.0, 1.0, -INFINITY};

@@ -117,6 +117,27 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
   }
 }
 
+TEST(SimdPaths, TanhIsExactlyPlusMinusOneWhereEveryLaneSaturates) {
+  // Every lane beyond 18.71 (the early return without expm1), and one lane below it.
+  const std::vector<double> big = {19.0,      -19.0, 25.0,  -1e300, INFINITY,
+                                   -INFINITY, 18.8,  -40.0, 30.0};
+  for (Path p : supported_paths()) {
+    const MathTable& t = math_table(p);
+    std::vector<double> out(big.size());
+    apply_lanes(p, Fn::kTanh, big.data(), big.data(), out.data(), big.size());
+    for (std::size_t i = 0; i < big.size(); ++i) {
+      EXPECT_EQ(out[i], std::copysign(1.0, big[i])) << path_name(p) << " " << big[i];
+      EXPECT_EQ(t.tanh(big[i]), out[i]) << path_name(p) << " " << big[i];
+      EXPECT_LE(ulps(out[i], std::tanh(big[i])), 1.0) << path_name(p) << " " << big[i];
+    }
+    std::vector<double> mixed = {20.0, 0.5, -30.0, -0.25, 19.5, 2.0, -22.0, 0.125};
+    apply_lanes(p, Fn::kTanh, mixed.data(), mixed.data(), out.data(), mixed.size());
+    for (std::size_t i = 0; i < mixed.size(); ++i)
+      EXPECT_LE(ulps(out[i], std::tanh(mixed[i])), 5.0)
+          << path_name(p) << " " << mixed[i];
+  }
+}
+
 TEST(SimdPaths, LargeTrigArgumentsAreReducedFirst) {
   // Beyond Highway's valid |x| <= 39000 the argument is reduced by fmod(x, 2 pi): the
   // only error left is that of 2 pi's rounding, |x| / (2 pi) * 2.4e-16.

@@ -164,9 +164,14 @@ inline typename Derived::PlainObject select(BatchMask<W, I> m,
     r.coeffRef(i) = select(m, a.coeff(i), b.coeff(i));
   return r;
 }
-/// Both sides are evaluated and blended (a lane cannot skip an instruction).
+/// Only a() when every lane selects it, only b() when none does; otherwise both sides
+/// are evaluated and blended (a lane cannot skip an instruction). Each lane gets the
+/// value of its side either way.
 template <int W, int I, class FA, class FB>
 inline auto select_lazy(BatchMask<W, I> m, const FA& a, const FB& b) {
+  using R = decltype(select(m, a(), b()));
+  if (all(m)) return R(a());
+  if (!any(m)) return R(b());
   return select(m, a(), b());
 }
 
