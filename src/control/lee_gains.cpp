@@ -6,7 +6,8 @@
 
 namespace quadmc {
 
-void LeeGains::validate() const {
+template <>
+void LeeGainsT<double>::validate() const {
   auto check = [](double v, const char* key) {
     if (std::isfinite(v) && v > 0.0) return;
     std::ostringstream os;

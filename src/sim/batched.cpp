@@ -1,6 +1,6 @@
 // The batched engine's baseline side (docs/design.md, "Batched engine"): which cases it
 // runs, the per-lane inputs in double, and the dispatch to the active instruction-set
-// path's loops (src/simd/path_*.cpp, src/sim/batched_cascade.hpp).
+// path's loops (src/simd/path_*.cpp, src/sim/batched_loop.hpp).
 #include "quadmc/sim/batched.hpp"
 
 #include <atomic>
@@ -12,7 +12,7 @@
 
 #include "plants/quadrotor.hpp"
 #if defined(QUADMC_BATCH_GENERIC)
-#include "batched_cascade.hpp"
+#include "batched_loop.hpp"
 #endif
 #include "quadmc/control/attitude_backstepping.hpp"
 #include "quadmc/math/simd.hpp"
@@ -24,16 +24,11 @@ namespace quadmc {
 // built here for the baseline instruction set; other builds those of the path units.
 #if !defined(QUADMC_BATCH_GENERIC)
 namespace simd {
-void run_cascade_batch_baseline(std::size_t cascade, const batched::CascadeLane*, int);
-void run_cascade_batch_avx2(std::size_t cascade, const batched::CascadeLane*, int);
-void run_cascade_batch_avx512(std::size_t cascade, const batched::CascadeLane*, int);
+void run_batch_baseline(std::size_t variant, const batched::QuadrotorLane*, int);
+void run_batch_avx2(std::size_t variant, const batched::QuadrotorLane*, int);
+void run_batch_avx512(std::size_t variant, const batched::QuadrotorLane*, int);
 }  // namespace simd
 #endif
-
-namespace {
-// The cascades are the first 2 x 5 variants of the quadrotor row (src/sim/registry.cpp).
-constexpr std::size_t kCascades = 10;
-}  // namespace
 
 const char* engine_name(Engine e) { return e == Engine::kScalar ? "scalar" : "batched"; }
 
@@ -52,9 +47,13 @@ void set_engine(Engine e) { g_engine.store(e, std::memory_order_relaxed); }
 int batch_width() { return simd::lanes(simd::path()); }
 
 bool batchable(const Scenario& sc, const Variant& v) {
-  return v.plant == PlantKind::kQuadrotor && sc.plant == PlantKind::kQuadrotor &&
-         v.index < kCascades && !sc.vehicle.mixer && !(sc.actuator.motor_tau_s > 0.0) &&
-         !sc.actuator.delay() && !sc.sensor.active() && !sc.wind.drag();
+  // The cascades are the first 2 x 5 variants of the quadrotor row, then lee
+  // (src/sim/registry.cpp); the name guards the number.
+  const bool law = v.index < batched::kBatchedCascades ||
+                   (v.index == batched::kBatchedLee && v.name == "lee");
+  return v.plant == PlantKind::kQuadrotor && sc.plant == PlantKind::kQuadrotor && law &&
+         !sc.vehicle.mixer && !(sc.actuator.motor_tau_s > 0.0) && !sc.actuator.delay() &&
+         !sc.sensor.active() && !sc.wind.drag();
 }
 
 namespace {
@@ -105,14 +104,14 @@ void simulate_batch(const Scenario* const* scs, int n, const Variant& v,
   try {
     if (n < 1 || n > batch_width())
       throw std::logic_error("simulate_batch: lane count out of range");
-    thread_local std::vector<batched::CascadeLane> lanes;
+    thread_local std::vector<batched::QuadrotorLane> lanes;
     lanes.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
       const Scenario& sc = *scs[i];
       if (!batchable(sc, v) || !same_batch(sc, *scs[0]))
         throw std::logic_error("simulate_batch: case not batchable with lane 0");
       const double h = sc.dt() / sc.sim.substeps;
-      batched::CascadeLane& l = lanes[static_cast<std::size_t>(i)];
+      batched::QuadrotorLane& l = lanes[static_cast<std::size_t>(i)];
       l.sc = &sc;
       l.body = QuadrotorModel(sc.vehicle);
       l.force = DisturbanceStepper(sc.disturbance.force, h);
@@ -125,21 +124,21 @@ void simulate_batch(const Scenario* const* scs, int n, const Variant& v,
 #if defined(QUADMC_BATCH_GENERIC)
     switch (batch_width()) {
       case 8:
-        return batched::run_cascade_index<qm::Batch<8, 0>>(v.index, lanes.data(), n);
+        return batched::run_batched_index<qm::Batch<8, 0>>(v.index, lanes.data(), n);
       case 4:
-        return batched::run_cascade_index<qm::Batch<4, 0>>(v.index, lanes.data(), n);
+        return batched::run_batched_index<qm::Batch<4, 0>>(v.index, lanes.data(), n);
       default:
-        return batched::run_cascade_index<qm::Batch<2, 0>>(v.index, lanes.data(), n);
+        return batched::run_batched_index<qm::Batch<2, 0>>(v.index, lanes.data(), n);
     }
 #else
     switch (simd::path()) {
       case simd::Path::kAvx512:
-        return simd::run_cascade_batch_avx512(v.index, lanes.data(), n);
+        return simd::run_batch_avx512(v.index, lanes.data(), n);
       case simd::Path::kAvx2:
-        return simd::run_cascade_batch_avx2(v.index, lanes.data(), n);
+        return simd::run_batch_avx2(v.index, lanes.data(), n);
       case simd::Path::kBaseline:
       default:
-        return simd::run_cascade_batch_baseline(v.index, lanes.data(), n);
+        return simd::run_batch_baseline(v.index, lanes.data(), n);
     }
 #endif
   } catch (const std::exception& e) {

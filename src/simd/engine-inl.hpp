@@ -1,6 +1,6 @@
 // The batched closed loops of one instruction-set path (docs/design.md, "Batched
 // engine"): the path's batch type, its W-lane math (the same templates as its one-lane
-// functions, math-inl.hpp) and the ten cascade loops (src/sim/batched_cascade.hpp)
+// functions, math-inl.hpp) and the batched quadrotor loops (src/sim/batched_loop.hpp)
 // instantiated on it. Included once by each path unit, after math-inl.hpp and
 // `kBatchLanes` / `kIsa`.
 
@@ -57,13 +57,13 @@ inline simd::HWY_NAMESPACE::PathBatch atan2(simd::HWY_NAMESPACE::PathBatch y,
 }
 }  // namespace quadmc::qm
 
-#include "sim/batched_cascade.hpp"
+#include "sim/batched_loop.hpp"
 
-/// Defines run_cascade_batch_<suffix>(cascade index, lanes, n) on this path's batch type.
-#define QUADMC_DEFINE_BATCH_ENGINE(suffix)                                             \
-  namespace quadmc::simd {                                                             \
-  void run_cascade_batch_##suffix(std::size_t cascade, const batched::CascadeLane* in, \
-                                  int n) {                                             \
-    batched::run_cascade_index<HWY_NAMESPACE::PathBatch>(cascade, in, n);              \
-  }                                                                                    \
+/// Defines run_batch_<suffix>(variant index, lanes, n) on this path's batch type.
+#define QUADMC_DEFINE_BATCH_ENGINE(suffix)                                       \
+  namespace quadmc::simd {                                                       \
+  void run_batch_##suffix(std::size_t variant, const batched::QuadrotorLane* in, \
+                          int n) {                                               \
+    batched::run_batched_index<HWY_NAMESPACE::PathBatch>(variant, in, n);        \
+  }                                                                              \
   }  // namespace quadmc::simd

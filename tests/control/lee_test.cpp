@@ -59,7 +59,7 @@ TEST(Lee, DesiredAngularVelocityAndAccelerationAreExactDerivativesOfRd) {
   const double h = 1e-5;
   for (double t : {0.0, 0.4, 1.7, 3.1}) {
     const auto a = desired_at(t - h), b = desired_at(t + h), c = desired_at(t);
-    ASSERT_EQ(c.singular, nullptr);
+    ASSERT_EQ(geometric::singular_message(c), nullptr);
     EXPECT_LT((c.Rd.transpose() * c.Rd - Eigen::Matrix3d::Identity()).norm(), 1e-14);
     EXPECT_NEAR(c.Rd.determinant(), 1.0, 1e-14);
     const Eigen::Matrix3d dRd = (b.Rd - a.Rd) / (2 * h);
@@ -94,8 +94,7 @@ AttitudeRun run_attitude_loop(const Eigen::Matrix3d& R0, double T) {
   const LeeGains g = lee_gains_for_preset(vehicle_preset("lee2010"));
   const Eigen::Vector3d J(0.0820, 0.0845, 0.1377);
   const Eigen::Matrix3d Rd = Eigen::Matrix3d::Identity();
-  geometric::DesiredAttitude d{Rd, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                               nullptr};
+  geometric::DesiredAttitude d{Rd, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Quaterniond q(R0);
   Eigen::Vector3d W = Eigen::Vector3d::Zero();
   auto deriv = [&](const Eigen::Quaterniond& qq, const Eigen::Vector3d& w,

@@ -16,6 +16,7 @@
 #include "quadmc/control/attitude/asbs2.hpp"
 #include "quadmc/control/attitude/bs.hpp"
 #include "quadmc/control/attitude/sbs.hpp"
+#include "quadmc/control/geometric/lee.hpp"
 #include "quadmc/control/translational/robust_teel.hpp"
 #include "quadmc/control/translational/teel.hpp"
 #include "quadmc/control/translational_law.hpp"
@@ -269,6 +270,77 @@ TEST(Batch, AttitudeLawsWithPerLaneGains) {
     check_attitude<attitude::Asbs1>(k, false);
     check_attitude<attitude::Asbs2>(k, true);
   }
+}
+
+TEST(Batch, LeeLawWithPerLaneGainsAndASingularLane) {
+  Random rnd;
+  std::array<LeeGains, W> gs;
+  std::array<double, W> m0s;
+  std::array<Eigen::Matrix3d, W> Rs;
+  std::array<Eigen::Vector3d, W> J0s, xs, vs, ws;
+  LeeGainsT<B> g;
+  B m0;
+  Vec3<B> J0, x, v, w;
+  Mat3<B> R;
+  geometric::LeeReference r{rnd.vec(-1, 1),
+                            rnd.vec(-1, 1),
+                            rnd.vec(-2, 2),
+                            rnd.vec(-3, 3),
+                            rnd.vec(-5, 5),
+                            0.4,
+                            0.3,
+                            -0.2};
+  for (int i = 0; i < W; ++i) {
+    gs[i].kx_per_kg = rnd(8, 20);
+    gs[i].kv_per_kg = rnd(3, 8);
+    gs[i].kR = rnd(0.3, 1.2);
+    gs[i].kW = rnd(0.1, 0.4);
+    m0s[i] = rnd(0.4, 1.2);
+    J0s[i] = rnd.vec(0.005, 0.02);
+    Rs[i] = euler_to_rotation(rnd.vec(-0.6, 0.6));
+    xs[i] = r.x + rnd.vec(-0.5, 0.5);
+    vs[i] = r.v + rnd.vec(-1, 1);
+    ws[i] = rnd.vec(-2, 2);
+    if (i == 1) {  // at rest g / kx below a reference with no acceleration: A ~ 0
+      r.a.setZero();
+      xs[i] = r.x - Eigen::Vector3d(0, 0, kGravity / gs[i].kx_per_kg);
+      vs[i] = r.v;
+    }
+  }
+  for (int i = 0; i < W; ++i) {
+    g.kx_per_kg.set(i, gs[i].kx_per_kg);
+    g.kv_per_kg.set(i, gs[i].kv_per_kg);
+    g.kR.set(i, gs[i].kR);
+    g.kW.set(i, gs[i].kW);
+    m0.set(i, m0s[i]);
+    for (int k = 0; k < 9; ++k) R.coeffRef(k).set(i, Rs[i].coeff(k));
+    for (int k = 0; k < 3; ++k) {
+      J0[k].set(i, J0s[i][k]);
+      x[k].set(i, xs[i][k]);
+      v[k].set(i, vs[i][k]);
+      w[k].set(i, ws[i][k]);
+    }
+  }
+  const geometric::LeeCommandT<B> c = geometric::lee_command<B>(g, m0, J0, x, v, R, w, r);
+  int singular = 0;
+  for (int i = 0; i < W; ++i) {
+    const geometric::LeeCommand cs =
+        geometric::lee_command(gs[i], m0s[i], J0s[i], xs[i], vs[i], Rs[i], ws[i], r);
+    EXPECT_EQ(c.desired.no_thrust[i], cs.desired.no_thrust) << i;
+    EXPECT_EQ(c.desired.parallel[i], cs.desired.parallel) << i;
+    EXPECT_LANE(c.thrust_n, i, cs.thrust_n);
+    if (geometric::singular_message(cs.desired)) {
+      ++singular;
+      continue;  // the moment of a singular lane is meaningless
+    }
+    expect_lanes(c.desired.Rd, i, cs.desired.Rd, "Rd");
+    expect_lanes(c.desired.dWd, i, cs.desired.dWd, "dWd");
+    expect_lanes(c.error.eR, i, cs.error.eR, "eR");
+    EXPECT_LANE(c.error.psi, i, cs.error.psi);
+    expect_lanes(c.moment_nm, i, cs.moment_nm, "M");
+  }
+  EXPECT_EQ(singular, 1);
+  EXPECT_TRUE(c.desired.no_thrust[1]);
 }
 
 TEST(Batch, CommandFilterWithPerLaneCoefficients) {

@@ -80,7 +80,8 @@ TEST(Allocation, UntracedSimulationAllocatesNothingInTheLoop) {
 }
 
 // The batched engine (docs/design.md, "Batched engine"): a run of W lanes allocates
-// nothing once its thread has run one batch, whatever the length, for every cascade.
+// nothing once its thread has run one batch, whatever the length, for every cascade and
+// lee.
 TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
   const int w = batch_width();
   int cascades = 0;
@@ -94,7 +95,7 @@ TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
       ps.push_back(&shorts[i]);
       pl.push_back(&longs[i]);
     }
-    if (!batchable(shorts[0], v)) continue;  // lee, pid: the scalar engine
+    if (!batchable(shorts[0], v)) continue;  // pid: the scalar engine
     ++cascades;
     std::vector<SimulationResult> out(w);
     simulate_batch(ps.data(), w, v, out.data());  // this thread's buffers
@@ -107,7 +108,7 @@ TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
     EXPECT_EQ(short_run, 0) << name;
     EXPECT_EQ(long_run, 0) << name;
   }
-  EXPECT_EQ(cascades, 10);
+  EXPECT_EQ(cascades, 11);
 }
 
 TEST(Allocation, RotorMixerPathAllocatesNothing) {

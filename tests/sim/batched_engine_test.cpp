@@ -1,5 +1,5 @@
 // The batched engine against the scalar one (docs/design.md, "Batched engine"), one batch
-// at a time on the active path: every cascade variant, lanes that differ in mass,
+// at a time on the active path: every cascade variant and lee, lanes that differ in mass,
 // inertia, gains, disturbances and initial attitude, one lane that diverges early, one
 // that goes singular, a partial batch; every field of every lane's result equal bit for
 // bit to simulate()'s. And which cases are batchable.
@@ -11,6 +11,7 @@
 
 #include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/sim/trajectory.hpp"
 
 namespace quadmc {
 namespace {
@@ -47,28 +48,40 @@ std::vector<Scenario> lanes(int n) {
     sc.translational.switching.width = 0.001 * (1 + i);
     sc.attitude.K = Eigen::Vector3d::Constant(4.0 + i);
     sc.attitude.gamma = 3.0 + i;
+    sc.lee.kx_per_kg *= 1.0 + 0.1 * i;
+    sc.lee.kR *= 1.0 + 0.05 * i;
     sc.filter.wn_rad_s *= 1.0 + 0.05 * i;
     sc.initial.euler_rad = {0.05 * i, -0.03 * i, 0.1};
     sc.initial.position_m = {0.2, -0.1 * i, 0.0};
   }
   if (n > 1) s[1].fail.position_m = 0.21;  // diverges within the first samples
-  if (n > 2) s[2].initial.euler_rad = {1.5707963, 0.0, 0.0};  // det G = cos^2 phi ~ 0
+  if (n > 2) {
+    // Cascades: det G = cos^2 phi ~ 0. Lee: on the reference's velocity, offset so that
+    // A = -kx ex - kv ev - m0 g e3 + m0 a_d ~ 0 (no thrust direction).
+    Scenario& sc = s[2];
+    const ReferencePoint r = evaluate_trajectory(sc.trajectory, 0.0);
+    sc.initial.euler_rad = {1.5707963, 0.0, 0.0};
+    sc.initial.velocity_m_s = r.v;
+    sc.initial.position_m =
+        r.p + Eigen::Vector3d(r.a.x() / sc.lee.kx_per_kg, r.a.y() / sc.lee.kx_per_kg,
+                              (r.a.z() - kGravity) / sc.lee.kx_per_kg);
+  }
   for (auto& sc : s) sc.validate();
   return s;
 }
 
-TEST(BatchedEngine, EveryCascadeGivesTheScalarResultsBitForBit) {
+TEST(BatchedEngine, EveryBatchedVariantGivesTheScalarResultsBitForBit) {
   const int w = batch_width();
   for (int n : {w, w - 1}) {
     if (n < 1) continue;
     const std::vector<Scenario> s = lanes(n);
     std::vector<const Scenario*> ps;
     for (const Scenario& sc : s) ps.push_back(&sc);
-    int cascades = 0;
+    int batched = 0;
     for (const auto& name : variant_names(PlantKind::kQuadrotor)) {
       const Variant v = parse_variant(PlantKind::kQuadrotor, name);
       if (!batchable(s[0], v)) continue;
-      ++cascades;
+      ++batched;
       std::vector<SimulationResult> out(static_cast<std::size_t>(n));
       simulate_batch(ps.data(), n, v, out.data());
       for (int i = 0; i < n; ++i)
@@ -77,8 +90,9 @@ TEST(BatchedEngine, EveryCascadeGivesTheScalarResultsBitForBit) {
                     name + " lane " + std::to_string(i));
       if (n > 1) EXPECT_EQ(out[1].status, Status::kDiverged) << name;
       if (n > 2) EXPECT_EQ(out[2].status, Status::kSingular) << name;
+      if (n > 0) EXPECT_EQ(out[0].status, Status::kOk) << name;
     }
-    EXPECT_EQ(cascades, 10);
+    EXPECT_EQ(batched, 11);  // the ten cascades and lee
   }
 }
 
@@ -86,7 +100,7 @@ TEST(BatchedEngine, BatchableCases) {
   Scenario sc;
   const Variant cas = parse_variant(PlantKind::kQuadrotor, "rteel+asbs2");
   EXPECT_TRUE(batchable(sc, cas));
-  EXPECT_FALSE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "lee")));
+  EXPECT_TRUE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "lee")));
   EXPECT_FALSE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "pid")));
   Scenario m = sc;
   m.vehicle.mixer = true;

@@ -31,6 +31,11 @@ inline Eigen::Matrix3d hat(const Eigen::Vector3d& w) { return hat<double>(w); }
 
 /// Inverse of hat for a skew-symmetric matrix (uses the antisymmetric part).
 Eigen::Vector3d vee(const Eigen::Matrix3d& S);
+/// vee in any scalar type (the same arithmetic).
+template <class S>
+inline Vec3<S> vee(const Mat3<S>& M) {
+  return S(0.5) * Vec3<S>(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
+}
 
 /// Rotation matrix R_IB of ZYX Euler angles (phi, theta, psi) [rad], eq. (3.3).
 Eigen::Matrix3d euler_to_rotation(const Eigen::Vector3d& euler);

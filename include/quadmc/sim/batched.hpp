@@ -4,8 +4,8 @@
 /// per run, one per SIMD lane of the instruction-set path chosen at start
 /// (math/simd.hpp), each lane giving the scalar engine's result bit for bit. Supported:
 /// the ten cascade variants of the quadrotor (`teel|rteel + bs|abs|sbs|asbs1|asbs2`)
-/// without rotor mixer, motor lag, transport delay, sensor noise, drag or wind; other
-/// cases run on the scalar engine.
+/// and `lee`, without rotor mixer, motor lag, transport delay, sensor noise, drag or
+/// wind; other cases run on the scalar engine.
 
 #include <Eigen/Core>
 #include <string>
@@ -55,8 +55,13 @@ void simulate_batch(const Scenario* const* scs, int n, const Variant& v,
 
 namespace batched {
 
+/// Registry numbers of the quadrotor variants with a batched loop: the cascades
+/// [0, kBatchedCascades) and lee.
+inline constexpr std::size_t kBatchedCascades = 10;
+inline constexpr std::size_t kBatchedLee = 10;
+
 /// One lane's inputs, built in double by the baseline unit.
-struct CascadeLane {
+struct QuadrotorLane {
   const Scenario* sc;
   QuadrotorModel body;               ///< the true rigid body
   DisturbanceStepper force, torque;  ///< for the plant step h

@@ -45,7 +45,7 @@ struct Lee {
     const geometric::LeeReference r{y.ref.p, y.ref.v,   y.ref.a,        y.ref.j,
                                     y.ref.s, y.ref.yaw, y.ref.yaw_rate, y.ref.yaw_acc};
     out.law = geometric::lee_command(p.gains, p.m0, p.J0, y.p, y.v, y.R, y.w, r);
-    out.singular = out.law.singular;
+    out.singular = geometric::singular_message(out.law.desired);
     if (out.singular) return;
     out.command = {out.law.thrust_n, out.law.moment_nm};
   }
