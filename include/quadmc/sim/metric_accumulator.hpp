@@ -136,8 +136,8 @@ class MetricAccumulatorT {
   }
 
   /// Final values of a run planned for duration_s [s]; fail_time_s is NaN for status ok.
-  MetricValues finish(Status status, double fail_time_s,
-                      double duration_s) const requires std::is_same_v<S, double>;
+  /// Defined for double only (src/sim/metric_accumulator.cpp).
+  MetricValues finish(Status status, double fail_time_s, double duration_s) const;
 
  private:
   template <class>
