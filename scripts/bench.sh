@@ -30,11 +30,19 @@ run() {  # threads duration label -> prints quadmc's throughput line, stores wal
     "$Q" run experiments/bench64.ini --threads "$1" --set "scenario.duration_s=$2" \
     --out "$T/$3.h5" --force --quiet | tee "$T/line_$3"
 }
-run 1 30 t1
-run 2 30 t2
+# Three alternating 1- and 2-thread pairs (this VM's speed drifts): the medians count.
+for r in 1 2 3; do
+  run 1 30 "t1_$r"
+  run 2 30 "t2_$r"
+done
 run 2 5 short
-read -r w1 m1 < "$T/time_t1"
-read -r w2 m2 < "$T/time_t2"
+median() {  # file... -> the median of their first fields
+  for f in "$@"; do cut -d' ' -f1 "$f"; done | sort -g | sed -n 2p
+}
+w1=$(median "$T"/time_t1_*)
+w2=$(median "$T"/time_t2_*)
+m1=$(cut -d' ' -f2 "$T/time_t1_1")
+m2=$(cut -d' ' -f2 "$T/time_t2_1")
 read -r ws ms < "$T/time_short"
 
 # Both engines on every quadrotor variant: closed-loop steps per CPU-second of quadmc run's
@@ -79,13 +87,36 @@ steps=$(grep -E '^BM_ClosedLoopStep/rteel\+asbs2' "$T/bench.txt" | grep -oE 'ste
 speedup=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.2f", a / b }')
 # The run's own wall time (its throughput line: the simulations and their file writing,
 # without process start-up, set-up and the summary statistics).
-rw1=$(sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$T/line_t1")
-rw2=$(sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$T/line_t2")
+rw1=$(for f in "$T"/line_t1_*; do sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$f"; done | sort -g | sed -n 2p)
+rw2=$(for f in "$T"/line_t2_*; do sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$f"; done | sort -g | sed -n 2p)
+# Lane occupancy of the batched engine in that study: the lane-steps of the samples over
+# those the batches ran (a batch runs as long as its longest lane; a failed lane idles).
+# Refilling a failed lane with the next sample could gain at most the idle share.
+occupancy=$(/usr/bin/python3 - "$T/t1_1.h5" 30 <<'PY'
+import re, sys
+import h5py
+import numpy as np
+f = h5py.File(sys.argv[1], "r")
+duration = float(sys.argv[2])
+w = int(re.search(r"\((\d+) lanes", f.attrs["vector_math"]).group(1))
+used = run = 0.0
+for name in f["variants"]:
+    g = f["variants"][name]
+    ok = g["status"][()] == 0
+    t = np.where(ok, duration, g["metrics/fail_time_s"][()])
+    for i in range(0, len(t), w):
+        used += t[i:i + w].sum()
+        run += w * t[i:i + w].max()  # a partial batch computes its padding lanes too
+print(f"{100 * used / run:.2f} % of lane-steps busy ({w} lanes; refill could gain at most {100 * (run / used - 1):.2f} %)")
+PY
+)
 run_speedup=$(awk -v a="$rw1" -v b="$rw2" 'BEGIN { printf "%.2f", a / b }')
 echo
 echo "== targets"
 echo "single thread rteel+asbs2 hover, 1 kHz, RK4 1 substep: ${steps} closed-loop steps/s (target >= 1M)"
 echo "quadmc run, 64 samples (batched engine): whole process 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x; simulations (throughput line) ${rw1} s vs ${rw2} s: speedup ${run_speedup}x (target >= 1.9x)"
+echo "quadmc run, 64 samples, 1 and 2 threads: medians of three alternating pairs"
+echo "batched engine lane occupancy (bench64, 30 s): ${occupancy}"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
 awk -v n="$nq" -v w="$wq" -v c="$cq" -v s="$steps" 'BEGIN {
   if (s ~ /M$/) { sub(/M$/, "", s); s *= 1e6 } else if (s ~ /k$/) { sub(/k$/, "", s); s *= 1e3 }

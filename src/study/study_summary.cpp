@@ -1,7 +1,9 @@
 #include "quadmc/study/study_summary.hpp"
 
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <optional>
 
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/parameters.hpp"
@@ -113,27 +115,42 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
     if (st == static_cast<std::uint8_t>(Status::kOk)) return x;
     return excluded_status(st) ? NAN : kWorst;
   };
-  for (std::size_t k = 0; k < cols.size(); ++k) {
-    const auto& c = cols[k];
-    std::vector<double> a, r, a_all, r_all;
-    for (std::uint64_t i = 0; i < n; ++i) {
-      const double x = metrics[i * kMetricSlots + c.slot];
-      const double y = ref_metrics[i * kMetricSlots + c.slot];
-      a_all.push_back(ranked(status[i], x));
-      r_all.push_back(ranked(ref_status[i], y));
-      if (status[i] != static_cast<std::uint8_t>(Status::kOk) ||
-          ref_status[i] != static_cast<std::uint8_t>(Status::kOk))
-        continue;
-      a.push_back(x);
-      r.push_back(y);
+  // The metrics are independent (each its own bootstrap seed): computed in parallel,
+  // kept in column order, so the rows are the same for any thread count.
+  std::vector<std::optional<ComparisonRow>> out(cols.size());
+  std::vector<std::exception_ptr> error(cols.size());
+  const long n_cols = static_cast<long>(cols.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long kk = 0; kk < n_cols; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
+    try {
+      const auto& c = cols[k];
+      std::vector<double> a, r, a_all, r_all;
+      for (std::uint64_t i = 0; i < n; ++i) {
+        const double x = metrics[i * kMetricSlots + c.slot];
+        const double y = ref_metrics[i * kMetricSlots + c.slot];
+        a_all.push_back(ranked(status[i], x));
+        r_all.push_back(ranked(ref_status[i], y));
+        if (status[i] != static_cast<std::uint8_t>(Status::kOk) ||
+            ref_status[i] != static_cast<std::uint8_t>(Status::kOk))
+          continue;
+        a.push_back(x);
+        r.push_back(y);
+      }
+      const std::uint64_t boot_seed = sample_seed(seed, 1000003u + k);
+      const PairedComparison pc = compare_paired(a, r, boot_seed, kBootstrapResamples);
+      const WorstRankComparison all = compare_worst_rank(a_all, r_all);
+      // As for summary rows: no statistics from a single pair.
+      if (pc.n < 2 && all.n < 2) continue;
+      out[k] = ComparisonRow{c.name, pc, all, boot_seed};
+    } catch (...) {
+      error[k] = std::current_exception();
     }
-    const std::uint64_t boot_seed = sample_seed(seed, 1000003u + k);
-    const PairedComparison pc = compare_paired(a, r, boot_seed, kBootstrapResamples);
-    const WorstRankComparison all = compare_worst_rank(a_all, r_all);
-    // As for summary rows: no statistics from a single pair.
-    if (pc.n < 2 && all.n < 2) continue;
-    rows.push_back({c.name, pc, all, boot_seed});
   }
+  for (const auto& e : error)
+    if (e) std::rethrow_exception(e);
+  for (auto& row : out)
+    if (row) rows.push_back(std::move(*row));
   return rows;
 }
 
