@@ -114,8 +114,7 @@ run_speedup=$(awk -v a="$rw1" -v b="$rw2" 'BEGIN { printf "%.2f", a / b }')
 echo
 echo "== targets"
 echo "single thread rteel+asbs2 hover, 1 kHz, RK4 1 substep: ${steps} closed-loop steps/s (target >= 1M)"
-echo "quadmc run, 64 samples (batched engine): whole process 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x; simulations (throughput line) ${rw1} s vs ${rw2} s: speedup ${run_speedup}x (target >= 1.9x)"
-echo "quadmc run, 64 samples, 1 and 2 threads: medians of three alternating pairs"
+echo "quadmc run, 64 samples (batched engine; medians of three alternating 1/2-thread pairs): whole process 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x; simulations (throughput line) ${rw1} s vs ${rw2} s: speedup ${run_speedup}x (target >= 1.9x)"
 echo "batched engine lane occupancy (bench64, 30 s): ${occupancy}"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
 awk -v n="$nq" -v w="$wq" -v c="$cq" -v s="$steps" 'BEGIN {
