@@ -5,7 +5,10 @@
 //   Adding a law:   its header (control/<family>/<law>.hpp) + its type in the law list
 //                   below (+ its gains keys in src/study/parameters.cpp).
 //   Adding a quadrotor controller that is not a cascade (lee, pid): its controller type
-//                   (src/sim/controllers/) concatenated to the quadrotor row.
+//                   (src/sim/controllers/) concatenated to the quadrotor row; to run it
+//                   on the batched engine too, a batched law adapter (LeeLaw in
+//                   src/sim/batched_loop.hpp), its registry number in
+//                   include/quadmc/sim/batched.hpp and batchable() (src/sim/batched.cpp).
 //   Adding a plant: its header (src/sim/plants/) + a PlantKind value + a row of Table.
 //
 // This is the only translation unit that instantiates the closed loop.
