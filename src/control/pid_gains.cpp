@@ -7,7 +7,8 @@
 
 namespace quadmc {
 
-void PidGains::validate() const {
+template <>
+void PidGainsT<double>::validate() const {
   auto fail = [](const std::string& key, double v, const char* what) {
     std::ostringstream os;
     os << "gains.pid." << key << " = " << v << " violates " << what;

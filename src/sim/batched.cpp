@@ -47,10 +47,11 @@ void set_engine(Engine e) { g_engine.store(e, std::memory_order_relaxed); }
 int batch_width() { return simd::lanes(simd::path()); }
 
 bool batchable(const Scenario& sc, const Variant& v) {
-  // The cascades are the first 2 x 5 variants of the quadrotor row, then lee
+  // The cascades are the first 2 x 5 variants of the quadrotor row, then lee and pid
   // (src/sim/registry.cpp); the name guards the number.
   const bool law = v.index < batched::kBatchedCascades ||
-                   (v.index == batched::kBatchedLee && v.name == "lee");
+                   (v.index == batched::kBatchedLee && v.name == "lee") ||
+                   (v.index == batched::kBatchedPid && v.name == "pid");
   return v.plant == PlantKind::kQuadrotor && sc.plant == PlantKind::kQuadrotor && law &&
          !sc.vehicle.mixer && !(sc.actuator.motor_tau_s > 0.0) && !sc.actuator.delay() &&
          !sc.sensor.active() && !sc.wind.drag();

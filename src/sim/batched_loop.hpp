@@ -2,9 +2,10 @@
 // The batched closed loop (docs/design.md, "Batched engine"): W samples of one quadrotor
 // variant advance together, one per lane of batch type B, each with its own vehicle,
 // gains and disturbances, in lockstep time. The variant's law is a batched adapter
-// (CascadeLaw<B, TL, AL> for the ten cascades, LeeLaw<B> for `lee`): lane by lane the
-// loop and the law perform the arithmetic of run_closed_loop<QuadrotorPlant, C>
-// (src/sim/closed_loop.hpp) with C = Cascade<TL, AL> or Lee on the same values, so each
+// (CascadeLaw<B, TL, AL> for the ten cascades, LeeLaw<B> for `lee`, PidLaw<B> for `pid`):
+// lane by lane the loop and the law perform the arithmetic of
+// run_closed_loop<QuadrotorPlant, C> (src/sim/closed_loop.hpp) with C = Cascade<TL, AL>,
+// Lee or Pid on the same values, so each
 // lane's result is the scalar engine's bit for bit: the same failure checks and messages
 // at the same sample, the same metrics. A lane that fails is masked: its arithmetic goes
 // on (lanes cannot skip instructions) but nothing of it is recorded; the batch ends when
@@ -29,6 +30,7 @@
 #include "closed_loop.hpp"
 #include "controllers/cascade.hpp"
 #include "controllers/lee.hpp"
+#include "controllers/pid.hpp"
 #include "plants/quadrotor.hpp"
 #include "quadmc/control/attitude/abs.hpp"
 #include "quadmc/control/attitude/asbs1.hpp"
@@ -36,6 +38,7 @@
 #include "quadmc/control/attitude/bs.hpp"
 #include "quadmc/control/attitude/sbs.hpp"
 #include "quadmc/control/geometric/lee.hpp"
+#include "quadmc/control/px4/px4_cascade.hpp"
 #include "quadmc/control/translational/robust_teel.hpp"
 #include "quadmc/control/translational/teel.hpp"
 #include "quadmc/math/batch.hpp"
@@ -190,6 +193,65 @@ struct LeeLaw {
   void update(double) {}
 };
 
+/// Pid (src/sim/controllers/pid.hpp) on W lanes: each lane's gains, limits and
+/// integrator and derivative states.
+template <class B>
+struct PidLaw {
+  using V3 = Vec3<B>;
+  PidGainsT<B> g;
+  px4::PidConstantsT<B> c;
+  double dt;
+  px4::PidStateT<B> s;
+  px4::PidStepT<B> step;
+  V3 v, w;  // this period's measured velocity and rate, for update()
+
+  explicit PidLaw(const Lanes<B::kWidth>& lane) : dt(lane[0]->sc->dt()) {
+    for (int i = 0; i < B::kWidth; ++i) {
+      const Scenario& sc = *lane[i]->sc;
+      g.for_each_field(sc.pid,
+                       [i](auto& dst, const auto& src) { set_lane(dst, i, src); });
+      const px4::PidConstantsT<double> ci = Pid::Params::constants(sc);
+      c.limits.min_n.set(i, ci.limits.min_n);
+      c.limits.max_n.set(i, ci.limits.max_n);
+      c.limits.xy_margin_n.set(i, ci.limits.xy_margin_n);
+      c.limits.m0.set(i, ci.limits.m0);
+      set_lane(c.torque_max, i, ci.torque_max);
+      c.alpha.set(i, ci.alpha);
+    }
+  }
+  /// Pid::start at k = 0, Pid::command, Pid::observe (with
+  /// QuadrotorPlant::Output::yaw_error).
+  LawStep<B> command(long k, const LoopOutput<B>& y) {
+    const ReferencePoint& r = y.ref;
+    if (k == 0) {
+      s.v_prev = y.v;
+      s.w_prev = y.w;
+    }
+    step = px4::pid_step<B>(g, c, s, dt, y.p, y.v, y.w, y.R, r.p, r.v, r.a, r.yaw,
+                            r.yaw_rate);
+    v = y.v;
+    w = y.w;
+    LawStep<B> o;
+    o.thrust = step.thrust_n;
+    o.torque = step.torque_nm;
+    o.singular = {typename B::Mask(false), typename B::Mask(false)};
+    o.singular_what = {nullptr, nullptr};
+    o.yaw_error = wrap_angle(B(qm::atan2(y.R(1, 0), y.R(0, 0)) - r.yaw));
+    o.att_error = (y.R.col(2) - step.Rd.col(2)).norm();
+    o.nu_saturated = typename B::Mask(false);
+    o.gain = V3::Constant(B(NAN));
+    return o;
+  }
+  /// Pid::update.
+  void update(double) { px4::pid_update<B>(g, dt, v, w, step, s); }
+
+ private:
+  static void set_lane(B& dst, int i, double src) { dst.set(i, src); }
+  static void set_lane(V3& dst, int i, const Eigen::Vector3d& src) {
+    for (int k = 0; k < 3; ++k) dst[k].set(i, src[k]);
+  }
+};
+
 /// Runs lanes [0, n) of `in` (n <= W; the unused lanes repeat lane 0 and are discarded)
 /// under the batched law Law.
 template <class B, class Law>
@@ -337,7 +399,7 @@ QUADMC_FLATTEN void run_quadrotor(const QuadrotorLane* in, int n) {
 
 /// run_quadrotor of the registry's quadrotor variant number `variant`: the ten cascades
 /// (translational law slowest: teel, rteel; attitude law: bs, abs, sbs, asbs1, asbs2),
-/// then lee (kBatchedLee).
+/// then lee (kBatchedLee) and pid (kBatchedPid).
 template <class B>
 void run_batched_index(std::size_t variant, const QuadrotorLane* in, int n) {
   using translational::RobustTeel;
@@ -365,6 +427,8 @@ void run_batched_index(std::size_t variant, const QuadrotorLane* in, int n) {
       return run_quadrotor<B, CascadeLaw<B, RobustTeel, attitude::Asbs2>>(in, n);
     case kBatchedLee:
       return run_quadrotor<B, LeeLaw<B>>(in, n);
+    case kBatchedPid:
+      return run_quadrotor<B, PidLaw<B>>(in, n);
     default:
       throw std::logic_error("batched engine: no quadrotor variant number " +
                              std::to_string(variant));

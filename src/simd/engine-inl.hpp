@@ -40,6 +40,8 @@ QUADMC_PATH_FN1(cos)
 QUADMC_PATH_FN1(tanh)
 QUADMC_PATH_FN1(exp)
 QUADMC_PATH_FN1(expm1)
+QUADMC_PATH_FN1(acos)
+QUADMC_PATH_FN1(asin)
 #undef QUADMC_PATH_FN1
 inline simd::HWY_NAMESPACE::PathBatch atan2(simd::HWY_NAMESPACE::PathBatch y,
                                             simd::HWY_NAMESPACE::PathBatch x) {

@@ -63,6 +63,15 @@ template <class D, class V>
 HWY_INLINE V expm1_v(D d, V x) {
   return hn::Expm1(d, x);
 }
+/// Highway's acos and asin (valid on [-1, 1]; the callers clamp).
+template <class D, class V>
+HWY_INLINE V acos_v(D d, V x) {
+  return hn::Acos(d, x);
+}
+template <class D, class V>
+HWY_INLINE V asin_v(D d, V x) {
+  return hn::Asin(d, x);
+}
 /// atan2 as std::atan2 on finite arguments: atan(y/x), plus copysign(pi, y) for x < 0
 /// (or x = -0), copysign(pi/2, y) for x = 0 and y != 0, y itself (signed zero) for
 /// x = +0 and y = 0.
@@ -92,6 +101,8 @@ QUADMC_SCALAR1(cos)
 QUADMC_SCALAR1(tanh)
 QUADMC_SCALAR1(exp)
 QUADMC_SCALAR1(expm1)
+QUADMC_SCALAR1(acos)
+QUADMC_SCALAR1(asin)
 #undef QUADMC_SCALAR1
 inline double atan2_1(double y, double x) {
   const D1 d;
@@ -99,8 +110,8 @@ inline double atan2_1(double y, double x) {
 }
 
 /// The table of this path (qm's double functions call through it).
-inline constexpr MathTable kMathTable{&sin_1, &cos_1,   &tanh_1,
-                                      &exp_1, &expm1_1, &atan2_1};
+inline constexpr MathTable kMathTable{&sin_1,   &cos_1,   &tanh_1, &exp_1,
+                                      &expm1_1, &atan2_1, &acos_1, &asin_1};
 
 /// Applies function f to n values (W lanes at a time, the tail one lane at a time): the
 /// batch form, for tests and benchmarks of lane identity.
@@ -136,6 +147,10 @@ inline void apply_lanes(F1 f1, FW fw, const double* x, double* out, std::size_t 
         return each(N::exp_1, [](auto d, auto v) { return N::exp_v(d, v); });           \
       case Function::kExpm1:                                                            \
         return each(N::expm1_1, [](auto d, auto v) { return N::expm1_v(d, v); });       \
+      case Function::kAcos:                                                             \
+        return each(N::acos_1, [](auto d, auto v) { return N::acos_v(d, v); });         \
+      case Function::kAsin:                                                             \
+        return each(N::asin_1, [](auto d, auto v) { return N::asin_v(d, v); });         \
       case Function::kAtan2: {                                                          \
         const hn::FixedTag<double, N::kLanes> d;                                        \
         std::size_t i = 0;                                                              \

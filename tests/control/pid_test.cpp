@@ -159,5 +159,19 @@ TEST(Pid, AntiWindupKeepsTheVelocityIntegratorBoundedUnderSaturatedThrust) {
   EXPECT_LT(s.final_error, 1e-3);
 }
 
+TEST(PidGains, ForEachFieldVisitsEveryField) {
+  // The batched engine sets each lane's gains through for_each_field: a field it missed
+  // would keep its default in every lane.
+  PidGains g;
+  std::size_t bytes = 0;
+  int fields = 0;
+  g.for_each_field(PidGains{}, [&](auto& a, const auto&) {
+    bytes += sizeof(a);
+    ++fields;
+  });
+  EXPECT_EQ(bytes, sizeof(PidGains));
+  EXPECT_EQ(fields, 19);
+}
+
 }  // namespace
 }  // namespace quadmc

@@ -17,6 +17,7 @@
 #include "quadmc/control/attitude/bs.hpp"
 #include "quadmc/control/attitude/sbs.hpp"
 #include "quadmc/control/geometric/lee.hpp"
+#include "quadmc/control/px4/px4_cascade.hpp"
 #include "quadmc/control/translational/robust_teel.hpp"
 #include "quadmc/control/translational/teel.hpp"
 #include "quadmc/control/translational_law.hpp"
@@ -341,6 +342,155 @@ TEST(Batch, LeeLawWithPerLaneGainsAndASingularLane) {
   }
   EXPECT_EQ(singular, 1);
   EXPECT_TRUE(c.desired.no_thrust[1]);
+}
+
+TEST(Batch, PidConstrainXyTakesEachBranchPerLane) {
+  // v0 + v1 within the limit; |v0| beyond it; v1 ~ v0; v0 ~ 0; the general case; with
+  // per-lane limits, in two batches (the branches in different lane orders).
+  const std::array<std::array<double, 5>, 5> cases = {{{0.5, 0.2, 0.3, -0.1, 2.0},
+                                                       {3.0, 0.0, 0.2, 0.1, 2.0},
+                                                       {1.5, 0.0, 1.5002, 0.0, 2.0},
+                                                       {0.0, 0.0005, 3.0, 1.0, 2.0},
+                                                       {1.0, 0.5, 2.0, 1.0, 2.5}}};
+  for (int first : {0, 1}) {
+    Vec2<B> v0, v1;
+    B max;
+    std::array<int, W> which;
+    for (int i = 0; i < W; ++i) {
+      which[i] = (first + i) % 5;
+      const auto& c = cases[which[i]];
+      v0[0].set(i, c[0]);
+      v0[1].set(i, c[1]);
+      v1[0].set(i, c[2]);
+      v1[1].set(i, c[3]);
+      max.set(i, c[4]);
+    }
+    const Vec2<B> r = px4::constrain_xy<B>(v0, v1, max);
+    for (int i = 0; i < W; ++i) {
+      const auto& c = cases[which[i]];
+      const Eigen::Vector2d e =
+          px4::constrain_xy<double>({c[0], c[1]}, {c[2], c[3]}, c[4]);
+      expect_lanes(r, i, e, "constrain_xy");
+      EXPECT_LE(e.norm(), c[4] * (1 + 1e-15)) << which[i];
+    }
+  }
+}
+
+TEST(Batch, PidCascadeWithPerLaneGainsAndStates) {
+  // Lane 0 near the reference; lane 1 upside down exactly over it (the reduced attitude's
+  // opposite-vector case); lane 2 far away (velocity limit, tilt limit, thrust and rate
+  // saturation); lane 3 with wound-up integrators.
+  Random rnd;
+  const Eigen::Vector3d pd = rnd.vec(-1, 1), vd(1.0, -0.5, 0.2), ad(0.0, 0.0, 0.3);
+  const double yaw = 0.4, yaw_rate = 0.3, dt = 0.002;
+  std::array<PidGains, W> gs;
+  std::array<px4::PidConstantsT<double>, W> cs;
+  std::array<px4::PidStateT<double>, W> ss;
+  std::array<Eigen::Vector3d, W> ps, vs, ws;
+  std::array<Eigen::Matrix3d, W> Rs;
+  PidGainsT<B> g;
+  px4::PidConstantsT<B> c;
+  px4::PidStateT<B> s;
+  Vec3<B> p, v, w;
+  Mat3<B> R;
+  const auto set3 = [](Vec3<B>& dst, int i, const Eigen::Vector3d& src) {
+    for (int k = 0; k < 3; ++k) dst[k].set(i, src[k]);
+  };
+  for (int i = 0; i < W; ++i) {
+    const double f = 1.0 + 0.07 * i;  // every gain differs per lane
+    gs[i].for_each_field(PidGains{}, [f](auto& dst, const auto& def) { dst = def * f; });
+    gs[i].thrust_min = 0.1 + 0.01 * i;
+    gs[i].thrust_max = 0.9 + 0.02 * i;
+    gs[i].thrust_xy_margin = 0.3;
+    gs[i].yaw_weight = 0.4 + 0.1 * i;
+    const double m0 = rnd(0.5, 1.0), full = 2.5 * m0 * kGravity;
+    cs[i].limits = {gs[i].thrust_min * full, gs[i].thrust_max * full,
+                    gs[i].thrust_xy_margin * full, m0};
+    cs[i].torque_max = rnd.vec(0.2, 0.5);
+    cs[i].alpha = rnd(0.1, 0.5);
+    ss[i].v_prev = rnd.vec(-1, 1);
+    ss[i].w_prev = rnd.vec(-1, 1);
+    ss[i].v_dot = rnd.vec(-1, 1);
+    ss[i].w_dot = rnd.vec(-1, 1);
+    ss[i].vel_int = rnd.vec(-0.5, 0.5);
+    ss[i].rate_int = rnd.vec(-0.2, 0.2);
+    ps[i] = pd + rnd.vec(-0.3, 0.3);
+    vs[i] = vd + rnd.vec(-0.5, 0.5);
+    ws[i] = rnd.vec(-1, 1);
+    Rs[i] = euler_to_rotation(rnd.vec(-0.3, 0.3));
+  }
+  // Lane 1: on the reference, at its velocity, no derivative or integral: a vertical
+  // thrust vector, and the body's z axis exactly opposite it.
+  ps[1] = pd;
+  vs[1] = ss[1].v_prev = vd;
+  ss[1].v_dot.setZero();
+  ss[1].vel_int.setZero();
+  Rs[1] = euler_to_rotation(Eigen::Vector3d(3.141592653589793, 0.0, 0.0));
+  // Lane 2: 30 m off, falling, tumbling.
+  ps[2] = pd + Eigen::Vector3d(30.0, -20.0, 5.0);
+  vs[2] = Eigen::Vector3d(0.0, 0.0, 8.0);
+  ws[2] = Eigen::Vector3d(6.0, -5.0, 4.0);
+  Rs[2] = euler_to_rotation(Eigen::Vector3d(1.2, -0.9, 2.5));
+  // Lane 3: integrators at their limits.
+  ss[3].vel_int = Eigen::Vector3d(3.0, -3.0, 20.0);
+  ss[3].rate_int = gs[3].rate_int_lim;
+  for (int i = 0; i < W; ++i) {
+    g.for_each_field(gs[i], [i](auto& dst, const auto& src) {
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(src)>, double>)
+        dst.set(i, src);
+      else
+        for (int k = 0; k < 3; ++k) dst[k].set(i, src[k]);
+    });
+    c.limits.min_n.set(i, cs[i].limits.min_n);
+    c.limits.max_n.set(i, cs[i].limits.max_n);
+    c.limits.xy_margin_n.set(i, cs[i].limits.xy_margin_n);
+    c.limits.m0.set(i, cs[i].limits.m0);
+    set3(c.torque_max, i, cs[i].torque_max);
+    c.alpha.set(i, cs[i].alpha);
+    set3(s.v_prev, i, ss[i].v_prev);
+    set3(s.w_prev, i, ss[i].w_prev);
+    set3(s.v_dot, i, ss[i].v_dot);
+    set3(s.w_dot, i, ss[i].w_dot);
+    set3(s.vel_int, i, ss[i].vel_int);
+    set3(s.rate_int, i, ss[i].rate_int);
+    set3(p, i, ps[i]);
+    set3(v, i, vs[i]);
+    set3(w, i, ws[i]);
+    for (int k = 0; k < 9; ++k) R.coeffRef(k).set(i, Rs[i].coeff(k));
+  }
+  const px4::PidStepT<B> o =
+      px4::pid_step<B>(g, c, s, dt, p, v, w, R, pd, vd, ad, yaw, yaw_rate);
+  px4::PidStateT<B> next = s;
+  px4::pid_update<B>(g, dt, v, w, o, next);
+  for (int i = 0; i < W; ++i) {
+    const px4::PidStepT<double> e = px4::pid_step<double>(
+        gs[i], cs[i], ss[i], dt, ps[i], vs[i], ws[i], Rs[i], pd, vd, ad, yaw, yaw_rate);
+    px4::PidStateT<double> en = ss[i];
+    px4::pid_update<double>(gs[i], dt, vs[i], ws[i], e, en);
+    expect_lanes(o.v_sp, i, e.v_sp, "v_sp");
+    expect_lanes(o.integral, i, e.integral, "integral");
+    expect_lanes(o.v_dot, i, e.v_dot, "v_dot");
+    expect_lanes(o.w_dot, i, e.w_dot, "w_dot");
+    expect_lanes(o.vel.thrust, i, e.vel.thrust, "thrust");
+    expect_lanes(o.vel.acc_sp, i, e.vel.acc_sp, "acc_sp");
+    expect_lanes(o.vel.int_error, i, e.vel.int_error, "int_error");
+    expect_lanes(o.Rd, i, e.Rd, "Rd");
+    expect_lanes(o.rate_sp, i, e.rate_sp, "rate_sp");
+    expect_lanes(o.rate.torque_n, i, e.rate.torque_n, "torque_n");
+    expect_lanes(o.rate.integral, i, e.rate.integral, "rate integral");
+    EXPECT_LANE(o.thrust_n, i, e.thrust_n);
+    expect_lanes(o.torque_nm, i, e.torque_nm, "torque_nm");
+    expect_lanes(next.vel_int, i, en.vel_int, "vel_int");
+    expect_lanes(next.rate_int, i, en.rate_int, "rate_int");
+    EXPECT_TRUE(e.thrust_n <= cs[i].limits.max_n * (1 + 1e-12)) << i;
+  }
+  // The cases the lanes were built for.
+  const Eigen::Vector3d ez1 = Rs[1].col(2);
+  EXPECT_LT(ez1.dot(Eigen::Vector3d(o.Rd(0, 2)[1], o.Rd(1, 2)[1], o.Rd(2, 2)[1])),
+            -1 + 1e-12);
+  EXPECT_NEAR(Eigen::Vector2d(o.v_sp[0][2], o.v_sp[1][2]).norm(), gs[2].vel_max_xy, 1e-9);
+  EXPECT_NEAR(o.thrust_n[2], cs[2].limits.max_n, 1e-9 * cs[2].limits.max_n);
+  EXPECT_EQ(std::abs(o.rate.torque_n[0][2]), 1.0);
 }
 
 TEST(Batch, CommandFilterWithPerLaneCoefficients) {

@@ -19,6 +19,8 @@ namespace quadmc::simd {
 namespace {
 
 using Fn = Function;
+const Fn kAll[] = {Fn::kSin,   Fn::kCos,   Fn::kTanh, Fn::kExp,
+                   Fn::kExpm1, Fn::kAtan2, Fn::kAcos, Fn::kAsin};
 
 std::vector<Path> supported_paths() {
   std::vector<Path> ps;
@@ -39,6 +41,10 @@ double one_lane(const MathTable& t, Fn f, double x, double x2) {
       return t.exp(x);
     case Fn::kExpm1:
       return t.expm1(x);
+    case Fn::kAcos:
+      return t.acos(x);
+    case Fn::kAsin:
+      return t.asin(x);
     case Fn::kAtan2:
     default:
       return t.atan2(x, x2);
@@ -49,9 +55,10 @@ double one_lane(const MathTable& t, Fn f, double x, double x2) {
 // subnormals): a lane's result must not depend on the other lanes.
 std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  const double range = f == Fn::kSin || f == Fn::kCos ? 60.0
-                       : f == Fn::kTanh               ? 25.0
-                                                      : 8.0;
+  const double range = f == Fn::kSin || f == Fn::kCos     ? 60.0
+                       : f == Fn::kTanh                   ? 25.0
+                       : f == Fn::kAcos || f == Fn::kAsin ? 1.0
+                                                          : 8.0;
   std::uniform_real_distribution<double> u(-range, range);
   const double special[] = {0.0,       -0.0,  1e-310, -1e-310, 1e-17,
                             5e4,       -1e8,  1e15,   NAN,     INFINITY,
@@ -65,7 +72,7 @@ std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
 TEST(SimdPaths, BatchedLanesEqualOneLaneBitForBit) {
   for (Path p : supported_paths()) {
     const MathTable& t = math_table(p);
-    for (Fn f : {Fn::kSin, Fn::kCos, Fn::kTanh, Fn::kExp, Fn::kExpm1, Fn::kAtan2}) {
+    for (Fn f : kAll) {
       const std::size_t n = 200003;  // not a multiple of the lane count: the tail too
       const std::vector<double> x = arguments(f, n, 7 + static_cast<int>(f));
       const std::vector<double> x2 = arguments(f, n, 99 + static_cast<int>(f));
@@ -94,7 +101,7 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
   std::mt19937_64 rng(3);
   for (Path p : supported_paths()) {
     const MathTable& t = math_table(p);
-    double worst[6] = {0, 0, 0, 0, 0, 0};
+    double worst[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (int i = 0; i < 100000; ++i) {
       const double a = std::uniform_real_distribution<double>(-50.0, 50.0)(rng);
       const double e = std::uniform_real_distribution<double>(-30.0, 5.0)(rng);
@@ -105,6 +112,9 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
       worst[3] = std::max(worst[3], ulps(t.exp(e), std::exp(e)));
       worst[4] = std::max(worst[4], ulps(t.expm1(e / 10), std::expm1(e / 10)));
       worst[5] = std::max(worst[5], ulps(t.atan2(y, a / 25), std::atan2(y, a / 25)));
+      const double c = a / 50;  // [-1, 1]
+      worst[6] = std::max(worst[6], ulps(t.acos(c), std::acos(c)));
+      worst[7] = std::max(worst[7], ulps(t.asin(c), std::asin(c)));
     }
     // Highway's stated bounds (3, 3, 4, 1, 4 ULP; atan 3 ULP plus the rounding of y/x and
     // the added pi), plus glibc's own error (< 1 ULP).
@@ -114,6 +124,8 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
     EXPECT_LE(worst[3], 2.0) << path_name(p);
     EXPECT_LE(worst[4], 5.0) << path_name(p);
     EXPECT_LE(worst[5], 6.0) << path_name(p);
+    EXPECT_LE(worst[6], 3.0) << path_name(p);  // Highway: 2 ULP
+    EXPECT_LE(worst[7], 3.0) << path_name(p);
   }
 }
 
@@ -170,7 +182,7 @@ TEST(SimdPaths, FmaPathsAgreeBitForBit) {
   if (!supported(Path::kAvx512) || !supported(Path::kAvx2)) GTEST_SKIP() << "no AVX-512";
   const MathTable& a = math_table(Path::kAvx2);
   const MathTable& b = math_table(Path::kAvx512);
-  for (Fn f : {Fn::kSin, Fn::kCos, Fn::kTanh, Fn::kExp, Fn::kExpm1, Fn::kAtan2}) {
+  for (Fn f : kAll) {
     const std::vector<double> x = arguments(f, 50000, 5), x2 = arguments(f, 50000, 6);
     for (std::size_t i = 0; i < x.size(); ++i) {
       const double ra = one_lane(a, f, x[i], x2[i]), rb = one_lane(b, f, x[i], x2[i]);
@@ -186,6 +198,8 @@ TEST(SimdPaths, TheScalarFunctionsUseTheActivePath) {
   EXPECT_EQ(qm::sin(0.7), t.sin(0.7));
   EXPECT_EQ(qm::tanh(-0.3), t.tanh(-0.3));
   EXPECT_EQ(qm::atan2(0.2, -0.9), t.atan2(0.2, -0.9));
+  EXPECT_EQ(qm::acos(0.3), t.acos(0.3));
+  EXPECT_EQ(qm::asin(-0.6), t.asin(-0.6));
   EXPECT_GE(lanes(path()), 2);
   EXPECT_NE(std::string(describe()).find(path_name(path())), std::string::npos);
 }

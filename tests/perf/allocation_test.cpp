@@ -80,8 +80,8 @@ TEST(Allocation, UntracedSimulationAllocatesNothingInTheLoop) {
 }
 
 // The batched engine (docs/design.md, "Batched engine"): a run of W lanes allocates
-// nothing once its thread has run one batch, whatever the length, for every cascade and
-// lee.
+// nothing once its thread has run one batch, whatever the length, for every cascade, lee
+// and pid.
 TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
   const int w = batch_width();
   int cascades = 0;
@@ -95,7 +95,7 @@ TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
       ps.push_back(&shorts[i]);
       pl.push_back(&longs[i]);
     }
-    if (!batchable(shorts[0], v)) continue;  // pid: the scalar engine
+    ASSERT_TRUE(batchable(shorts[0], v)) << name;
     ++cascades;
     std::vector<SimulationResult> out(w);
     simulate_batch(ps.data(), w, v, out.data());  // this thread's buffers
@@ -108,7 +108,7 @@ TEST(Allocation, BatchedSimulationAllocatesNothingInTheLoop) {
     EXPECT_EQ(short_run, 0) << name;
     EXPECT_EQ(long_run, 0) << name;
   }
-  EXPECT_EQ(cascades, 11);
+  EXPECT_EQ(cascades, 12);
 }
 
 TEST(Allocation, RotorMixerPathAllocatesNothing) {

@@ -1,7 +1,8 @@
 // The batched engine against the scalar one (docs/design.md, "Batched engine"), one batch
-// at a time on the active path: every cascade variant and lee, lanes that differ in mass,
-// inertia, gains, disturbances and initial attitude, one lane that diverges early, one
-// that goes singular, a partial batch; every field of every lane's result equal bit for
+// at a time on the active path: every cascade variant, lee and pid, lanes that differ in
+// mass, inertia, gains (pid: every one), disturbances and initial attitude, one lane that
+// diverges early, one that goes singular (pid: has no singularity), one upside down, a
+// partial batch; every field of every lane's result equal bit for
 // bit to simulate()'s. And which cases are batchable.
 #include <gtest/gtest.h>
 
@@ -50,6 +51,10 @@ std::vector<Scenario> lanes(int n) {
     sc.attitude.gamma = 3.0 + i;
     sc.lee.kx_per_kg *= 1.0 + 0.1 * i;
     sc.lee.kR *= 1.0 + 0.05 * i;
+    sc.pid.for_each_field(PidGains{},
+                          [i](auto& g, const auto& def) { g = def * (1.0 + 0.03 * i); });
+    sc.pid.thrust_max = 1.0 - 0.02 * i;
+    sc.pid.yaw_weight = 0.4 + 0.1 * i;
     sc.filter.wn_rad_s *= 1.0 + 0.05 * i;
     sc.initial.euler_rad = {0.05 * i, -0.03 * i, 0.1};
     sc.initial.position_m = {0.2, -0.1 * i, 0.0};
@@ -66,6 +71,8 @@ std::vector<Scenario> lanes(int n) {
         r.p + Eigen::Vector3d(r.a.x() / sc.lee.kx_per_kg, r.a.y() / sc.lee.kx_per_kg,
                               (r.a.z() - kGravity) / sc.lee.kx_per_kg);
   }
+  // Upside down: the pid's reduced attitude takes its opposite-vector case.
+  if (n > 3) s[3].initial.euler_rad = {3.141592653589793, 0.0, 0.0};
   for (auto& sc : s) sc.validate();
   return s;
 }
@@ -89,10 +96,10 @@ TEST(BatchedEngine, EveryBatchedVariantGivesTheScalarResultsBitForBit) {
                     simulate(s[static_cast<std::size_t>(i)], v),
                     name + " lane " + std::to_string(i));
       if (n > 1) EXPECT_EQ(out[1].status, Status::kDiverged) << name;
-      if (n > 2) EXPECT_EQ(out[2].status, Status::kSingular) << name;
+      if (n > 2 && name != "pid") EXPECT_EQ(out[2].status, Status::kSingular) << name;
       if (n > 0) EXPECT_EQ(out[0].status, Status::kOk) << name;
     }
-    EXPECT_EQ(batched, 11);  // the ten cascades and lee
+    EXPECT_EQ(batched, 12);  // the ten cascades, lee and pid
   }
 }
 
@@ -101,7 +108,7 @@ TEST(BatchedEngine, BatchableCases) {
   const Variant cas = parse_variant(PlantKind::kQuadrotor, "rteel+asbs2");
   EXPECT_TRUE(batchable(sc, cas));
   EXPECT_TRUE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "lee")));
-  EXPECT_FALSE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "pid")));
+  EXPECT_TRUE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "pid")));
   Scenario m = sc;
   m.vehicle.mixer = true;
   EXPECT_FALSE(batchable(m, cas));

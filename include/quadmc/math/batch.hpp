@@ -276,6 +276,8 @@ QUADMC_BATCH_LANEWISE1(cos)
 QUADMC_BATCH_LANEWISE1(tanh)
 QUADMC_BATCH_LANEWISE1(exp)
 QUADMC_BATCH_LANEWISE1(expm1)
+QUADMC_BATCH_LANEWISE1(acos)
+QUADMC_BATCH_LANEWISE1(asin)
 #undef QUADMC_BATCH_LANEWISE1
 /// Four-quadrant arctangent of y/x [rad], lane by lane.
 template <int W, int I>

@@ -9,7 +9,8 @@
 /// the kernels need no change to run several samples per instruction (docs/design.md,
 /// "Scalar-templated kernels").
 ///
-/// The transcendental functions (sin, cos, tanh, exp, expm1, atan2) are one lane of the
+/// The transcendental functions (sin, cos, tanh, exp, expm1, atan2, acos,
+/// asin) are one lane of the
 /// vector math the batch type uses (Highway's contrib math on the instruction-set path
 /// chosen at start, math/simd.hpp): a sample gives the same bits in the scalar and the
 /// batched engine. The rest is IEEE arithmetic (+ - * /, sqrt) and the C++ conditional
@@ -97,6 +98,10 @@ inline double exp(double x) { return simd::math().exp(x); }
 inline double expm1(double x) { return simd::math().expm1(x); }
 /// Four-quadrant arctangent of y/x [rad] (atan(y/x) with quadrant corrections).
 inline double atan2(double y, double x) { return simd::math().atan2(y, x); }
+/// Arc cosine [rad] on [-1, 1] (2 ULP).
+inline double acos(double x) { return simd::math().acos(x); }
+/// Arc sine [rad] on [-1, 1] (2 ULP).
+inline double asin(double x) { return simd::math().asin(x); }
 /// Not NaN and not infinite.
 inline bool isfinite(double x) { return std::isfinite(x); }
 /// NaN test.

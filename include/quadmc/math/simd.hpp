@@ -27,6 +27,8 @@ struct MathTable {
   double (*exp)(double);
   double (*expm1)(double);
   double (*atan2)(double, double);
+  double (*acos)(double);
+  double (*asin)(double);
 };
 
 /// The path in use (resolved on first use; thread safe).
@@ -54,7 +56,7 @@ inline const MathTable& math() {
 }
 
 /// Which function apply_lanes evaluates.
-enum class Function { kSin, kCos, kTanh, kExp, kExpm1, kAtan2 };
+enum class Function { kSin, kCos, kTanh, kExp, kExpm1, kAtan2, kAcos, kAsin };
 /// Evaluates f on path p, W lanes at a time (the batch form; the last n mod W values one
 /// lane at a time). atan2 takes y from x and x from x2. For the lane-identity tests.
 void apply_lanes(Path p, Function f, const double* x, const double* x2, double* out,

@@ -3,8 +3,8 @@
 /// The batched engine (docs/design.md, "Batched engine"): several samples of one variant
 /// per run, one per SIMD lane of the instruction-set path chosen at start
 /// (math/simd.hpp), each lane giving the scalar engine's result bit for bit. Supported:
-/// the ten cascade variants of the quadrotor (`teel|rteel + bs|abs|sbs|asbs1|asbs2`)
-/// and `lee`, without rotor mixer, motor lag, transport delay, sensor noise, drag or
+/// every quadrotor variant (the ten cascades `teel|rteel + bs|abs|sbs|asbs1|asbs2`,
+/// `lee` and `pid`), without rotor mixer, motor lag, transport delay, sensor noise, drag or
 /// wind; other cases run on the scalar engine.
 
 #include <Eigen/Core>
@@ -56,9 +56,10 @@ void simulate_batch(const Scenario* const* scs, int n, const Variant& v,
 namespace batched {
 
 /// Registry numbers of the quadrotor variants with a batched loop: the cascades
-/// [0, kBatchedCascades) and lee.
+/// [0, kBatchedCascades), lee and pid.
 inline constexpr std::size_t kBatchedCascades = 10;
 inline constexpr std::size_t kBatchedLee = 10;
+inline constexpr std::size_t kBatchedPid = 11;
 
 /// One lane's inputs, built in double by the baseline unit.
 struct QuadrotorLane {

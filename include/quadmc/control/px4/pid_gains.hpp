@@ -10,34 +10,66 @@
 
 #include <Eigen/Core>
 
+#include "quadmc/math/scalar.hpp"
+
 namespace quadmc {
 
-/// Gains and limits of the `pid` cascade, per axis (x, y, z) or (roll, pitch, yaw).
-struct PidGains {
-  Eigen::Vector3d pos_p{0.95, 0.95, 1.0};   ///< MPC_XY_P, MPC_Z_P [1/s]
-  Eigen::Vector3d vel_p{1.8, 1.8, 4.0};     ///< MPC_XY_VEL_P_ACC, MPC_Z_VEL_P_ACC [1/s]
-  Eigen::Vector3d vel_i{0.4, 0.4, 2.0};     ///< MPC_XY_VEL_I_ACC, MPC_Z_VEL_I_ACC [1/s^2]
-  Eigen::Vector3d vel_d{0.2, 0.2, 0.0};     ///< MPC_XY_VEL_D_ACC, MPC_Z_VEL_D_ACC [1]
-  double vel_max_xy{12.0};                  ///< MPC_XY_VEL_MAX [m/s]
-  double vel_max_up{3.0};                   ///< MPC_Z_VEL_MAX_UP [m/s]
-  double vel_max_down{1.5};                 ///< MPC_Z_VEL_MAX_DN [m/s]
-  double tilt_max_rad{0.7853981633974483};  ///< MPC_TILTMAX_AIR = 45 deg [rad]
-  double thrust_min{0.12};                  ///< MPC_THR_MIN [fraction of full thrust]
-  double thrust_max{1.0};                   ///< MPC_THR_MAX [fraction of full thrust]
-  double thrust_xy_margin{0.3};             ///< MPC_THR_XY_MARG [fraction]
-  Eigen::Vector3d att_p{6.5, 6.5, 2.8};     ///< MC_ROLL_P, MC_PITCH_P, MC_YAW_P [1/s]
-  double yaw_weight{0.4};                   ///< MC_YAW_WEIGHT [1]
+/// Gains and limits of the `pid` cascade, per axis (x, y, z) or (roll, pitch, yaw), in
+/// scalar type S (double; a batch type holding each lane's gains in the batched engine).
+template <class S = double>
+struct PidGainsT {
+  Vec3<S> pos_p{0.95, 0.95, 1.0};      ///< MPC_XY_P, MPC_Z_P [1/s]
+  Vec3<S> vel_p{1.8, 1.8, 4.0};        ///< MPC_XY_VEL_P_ACC, MPC_Z_VEL_P_ACC [1/s]
+  Vec3<S> vel_i{0.4, 0.4, 2.0};        ///< MPC_XY_VEL_I_ACC, MPC_Z_VEL_I_ACC [1/s^2]
+  Vec3<S> vel_d{0.2, 0.2, 0.0};        ///< MPC_XY_VEL_D_ACC, MPC_Z_VEL_D_ACC [1]
+  S vel_max_xy{12.0};                  ///< MPC_XY_VEL_MAX [m/s]
+  S vel_max_up{3.0};                   ///< MPC_Z_VEL_MAX_UP [m/s]
+  S vel_max_down{1.5};                 ///< MPC_Z_VEL_MAX_DN [m/s]
+  S tilt_max_rad{0.7853981633974483};  ///< MPC_TILTMAX_AIR = 45 deg [rad]
+  S thrust_min{0.12};                  ///< MPC_THR_MIN [fraction of full thrust]
+  S thrust_max{1.0};                   ///< MPC_THR_MAX [fraction of full thrust]
+  S thrust_xy_margin{0.3};             ///< MPC_THR_XY_MARG [fraction]
+  Vec3<S> att_p{6.5, 6.5, 2.8};        ///< MC_ROLL_P, MC_PITCH_P, MC_YAW_P [1/s]
+  S yaw_weight{0.4};                   ///< MC_YAW_WEIGHT [1]
   /// MC_ROLLRATE_MAX, MC_PITCHRATE_MAX = 220 deg/s, MC_YAWRATE_MAX = 200 deg/s [rad/s]
-  Eigen::Vector3d rate_max{3.839724354387525, 3.839724354387525, 3.490658503988659};
-  Eigen::Vector3d rate_p{0.15, 0.15, 0.2};      ///< MC_*RATE_P [1/(rad/s)]
-  Eigen::Vector3d rate_i{0.2, 0.2, 0.1};        ///< MC_*RATE_I [1/rad]
-  Eigen::Vector3d rate_d{0.003, 0.003, 0.0};    ///< MC_*RATE_D [1/(rad/s^2)]
-  Eigen::Vector3d rate_int_lim{0.3, 0.3, 0.3};  ///< MC_RR/PR/YR_INT_LIM [1]
+  Vec3<S> rate_max{3.839724354387525, 3.839724354387525, 3.490658503988659};
+  Vec3<S> rate_p{0.15, 0.15, 0.2};      ///< MC_*RATE_P [1/(rad/s)]
+  Vec3<S> rate_i{0.2, 0.2, 0.1};        ///< MC_*RATE_I [1/rad]
+  Vec3<S> rate_d{0.003, 0.003, 0.0};    ///< MC_*RATE_D [1/(rad/s^2)]
+  Vec3<S> rate_int_lim{0.3, 0.3, 0.3};  ///< MC_RR/PR/YR_INT_LIM [1]
   /// Low-pass cutoff of the derivative terms (finite differences of the measured rate
   /// and velocity): IMU_DGYRO_CUTOFF [Hz].
-  double dterm_cutoff_hz{30.0};
+  S dterm_cutoff_hz{30.0};
   /// Throws std::invalid_argument naming `gains.pid.<key>`.
   void validate() const;
+
+  /// Calls f(this field, o's field) for every field, in declaration order (the batched
+  /// engine sets a lane's gains with it).
+  template <class O, class F>
+  void for_each_field(const PidGainsT<O>& o, F&& f) {
+    f(pos_p, o.pos_p);
+    f(vel_p, o.vel_p);
+    f(vel_i, o.vel_i);
+    f(vel_d, o.vel_d);
+    f(vel_max_xy, o.vel_max_xy);
+    f(vel_max_up, o.vel_max_up);
+    f(vel_max_down, o.vel_max_down);
+    f(tilt_max_rad, o.tilt_max_rad);
+    f(thrust_min, o.thrust_min);
+    f(thrust_max, o.thrust_max);
+    f(thrust_xy_margin, o.thrust_xy_margin);
+    f(att_p, o.att_p);
+    f(yaw_weight, o.yaw_weight);
+    f(rate_max, o.rate_max);
+    f(rate_p, o.rate_p);
+    f(rate_i, o.rate_i);
+    f(rate_d, o.rate_d);
+    f(rate_int_lim, o.rate_int_lim);
+    f(dterm_cutoff_hz, o.dterm_cutoff_hz);
+  }
 };
+template <>
+void PidGainsT<double>::validate() const;
+using PidGains = PidGainsT<double>;
 
 }  // namespace quadmc
