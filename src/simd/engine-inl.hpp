@@ -43,6 +43,21 @@ QUADMC_PATH_FN1(expm1)
 QUADMC_PATH_FN1(acos)
 QUADMC_PATH_FN1(asin)
 #undef QUADMC_PATH_FN1
+/// Square root, W lanes per instruction (IEEE sqrt: correctly rounded, as std::sqrt).
+/// batch.hpp's lane-by-lane template stays scalar: with errno-setting sqrt GCC keeps each
+/// lane's call.
+inline simd::HWY_NAMESPACE::PathBatch sqrt(simd::HWY_NAMESPACE::PathBatch x) {
+  namespace N = simd::HWY_NAMESPACE;
+  N::PathBatch r;
+  if constexpr (N::kLanes == static_cast<std::size_t>(N::kBatchLanes)) {
+    const N::hn::FixedTag<double, N::kLanes> d;
+    N::hn::StoreU(N::hn::Sqrt(N::hn::LoadU(d, reinterpret_cast<const double*>(&x.v))), d,
+                  reinterpret_cast<double*>(&r.v));
+  } else {
+    for (int i = 0; i < N::kBatchLanes; ++i) r.v[i] = std::sqrt(x.v[i]);
+  }
+  return r;
+}
 inline simd::HWY_NAMESPACE::PathBatch atan2(simd::HWY_NAMESPACE::PathBatch y,
                                             simd::HWY_NAMESPACE::PathBatch x) {
   namespace N = simd::HWY_NAMESPACE;
