@@ -3,7 +3,8 @@
 # closed-loop step per attitude law with rteel, a whole 10 s hover), both engines
 # (--engine scalar|batched) on every quadrotor variant in steps per CPU-second, the
 # reference study experiments/bench64.ini with 1 and 2 threads (wall-time speedup, the
-# default batched engine), peak memory for two
+# default batched engine; and two independent 1-thread runs at once, the machine's own
+# ceiling for that speedup), peak memory for two
 # simulated durations, and the per-simulation overhead of short simulations (20 000
 # ten-step runs on the quadrotor and on integrator3, one thread), the set-up cost per
 # sample (sampling, /samples, result rows) of a 1e6-sample study. Prints the targets of the
@@ -44,19 +45,37 @@ w2=$(median "$T"/time_t2_*)
 m1=$(cut -d' ' -f2 "$T/time_t1_1")
 m2=$(cut -d' ' -f2 "$T/time_t2_1")
 read -r ws ms < "$T/time_short"
+# The machine's own ceiling for two threads: two independent 1-thread processes at once
+# (nothing shared but the machine), their aggregate speedup over one alone. On a VM whose
+# two vCPUs slow each other down it is below 2, and no threading can beat it.
+for r in 1 2 3; do
+  /usr/bin/time -f "%e" -o "$T/pa_$r" "$Q" run experiments/bench64.ini --threads 1 \
+    --set scenario.duration_s=30 --out "$T/pa_$r.h5" --force --quiet >/dev/null &
+  /usr/bin/time -f "%e" -o "$T/pb_$r" "$Q" run experiments/bench64.ini --threads 1 \
+    --set scenario.duration_s=30 --out "$T/pb_$r.h5" --force --quiet >/dev/null
+  wait
+  cat "$T/pa_$r" "$T/pb_$r" | sort -g | tail -1 > "$T/pair_$r"
+done
+wp=$(median "$T"/pair_*)
+ceiling=$(awk -v a="$w1" -v b="$wp" 'BEGIN { printf "%.2f", 2 * a / b }')
 
 # Both engines on every quadrotor variant: closed-loop steps per CPU-second of quadmc run's
-# throughput line (bench64's sampled cases, 10 s each, one thread).
+# throughput line (bench64's sampled cases, 10 s each, one thread), the median of three
+# runs of each engine taken in alternation (single runs on a shared VM vary by +-30 %).
 engines() {  # variant engine -> steps per CPU-second
   "$Q" run experiments/bench64.ini --threads 1 --set "study.variants=$1" \
     --set "study.reference=$1" --set scenario.duration_s=10 --engine "$2" \
     --out "$T/eng.h5" --force --quiet |
     sed -E 's/.* ([0-9.e+]+) closed-loop steps per CPU-second.*/\1/'
 }
+median3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
 VARIANTS=$("$Q" list | sed -n 's/^  quadrotor: //p')
 : > "$T/engines.txt"
 for v in $VARIANTS; do
-  echo "$v $(engines "$v" scalar) $(engines "$v" batched)" >> "$T/engines.txt"
+  s1=$(engines "$v" scalar) b1=$(engines "$v" batched)
+  s2=$(engines "$v" scalar) b2=$(engines "$v" batched)
+  s3=$(engines "$v" scalar) b3=$(engines "$v" batched)
+  echo "$v $(median3 "$s1" "$s2" "$s3") $(median3 "$b1" "$b2" "$b3")" >> "$T/engines.txt"
 done
 
 # Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
@@ -115,6 +134,7 @@ echo
 echo "== targets"
 echo "single thread rteel+asbs2 hover, 1 kHz, RK4 1 substep: ${steps} closed-loop steps/s (target >= 1M)"
 echo "quadmc run, 64 samples (batched engine; medians of three alternating 1/2-thread pairs): whole process 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x; simulations (throughput line) ${rw1} s vs ${rw2} s: speedup ${run_speedup}x (target >= 1.9x)"
+echo "two independent 1-thread runs at once (this machine's ceiling for 2 threads): the slower ${wp} s wall against ${w1} s alone: aggregate ${ceiling}x"
 echo "batched engine lane occupancy (bench64, 30 s): ${occupancy}"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
 awk -v n="$nq" -v w="$wq" -v c="$cq" -v s="$steps" 'BEGIN {
@@ -130,7 +150,7 @@ awk -v w0="$sw0" -v w1="$sw1" -v m0="$sm0" -v m1="$sm1" -v m2="$sm2" 'BEGIN {
   printf "set-up of 1e6 samples (random sampler, 1 variant, 1 thread): %.2f s, %.0f MB peak; per sample: %.0f B beyond its result row of %.0f B (target <= 100 B: %s), %.2f us including its row (target <= 1 us beyond the row: %s)\n",
     w1, m1 / 1024, (m1 - m0) * 1024 / n - rm, rm, ((m1 - m0) * 1024 / n - rm <= 100 ? "met" : "NOT met"), t, (t <= 1 ? "met" : "not shown") }'
 echo
-echo "== engines: closed-loop steps per CPU-second, one thread (bench64 cases, 10 s, hover, 1 kHz)"
+echo "== engines: closed-loop steps per CPU-second, one thread (bench64 cases, 10 s, hover, 1 kHz; medians of 3)"
 awk 'BEGIN { printf "%-12s %10s %10s %7s  %s\n", "variant", "scalar", "batched", "ratio", "target (batched)" }
   { t = ($1 == "rteel+asbs2") ? 6e6 : 4e6;
     printf "%-12s %9.2fM %9.2fM %6.2fx  >= %.0fM: %s\n", $1, $2 / 1e6, $3 / 1e6, $3 / $2, t / 1e6,
