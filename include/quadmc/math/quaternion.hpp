@@ -51,6 +51,10 @@ class FirstCase {
     }
     return *this;
   }
+  /// True while some lane has taken no case (for double: no case taken yet).
+  bool open() const { return !all(done_); }
+  /// The value so far (every lane decided when !open()).
+  const T& value() const { return value_; }
   /// The remaining lanes take f().
   template <class F>
   T otherwise(F&& f) {

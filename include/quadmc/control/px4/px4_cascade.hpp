@@ -44,11 +44,12 @@ inline S clamp(const S& v, const S& lo, const S& hi) {
 template <class S>
 inline Vec2<S> constrain_xy(const Vec2<S>& v0, const Vec2<S>& v1, const S& max) {
   const Vec2<S> sum = v0 + v1;
+  qm::FirstCase<S, Vec2<S>> r(sum);
+  r.when(sum.norm() <= max, [&] { return sum; });
+  if (!r.open()) return r.value();  // within the limit (in every lane)
   const S n0 = v0.norm();
   const auto along_v0 = [&] { return Vec2<S>(normalized(v0) * max); };
-  return qm::FirstCase<S, Vec2<S>>(sum)
-      .when(sum.norm() <= max, [&] { return sum; })
-      .when(n0 >= max, along_v0)
+  return r.when(n0 >= max, along_v0)
       .when((v1 - v0).norm() < 0.001, along_v0)
       .when(n0 < 0.001, [&] { return Vec2<S>(normalized(v1) * max); })
       .otherwise([&] {
