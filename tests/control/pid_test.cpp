@@ -162,10 +162,18 @@ TEST(Pid, AntiWindupKeepsTheVelocityIntegratorBoundedUnderSaturatedThrust) {
 TEST(PidGains, ForEachFieldVisitsEveryField) {
   // The batched engine sets each lane's gains through for_each_field: a field it missed
   // would keep its default in every lane.
+  // Each field is paired with the same field of the other (the same offset) and every
+  // byte of the struct is visited once.
   PidGains g;
+  const PidGains o;
   std::size_t bytes = 0;
   int fields = 0;
-  g.for_each_field(PidGains{}, [&](auto& a, const auto&) {
+  g.for_each_field(o, [&](auto& a, const auto& b) {
+    const auto offset = [](const void* field, const void* base) {
+      return static_cast<const char*>(field) - static_cast<const char*>(base);
+    };
+    EXPECT_EQ(offset(&a, &g), offset(&b, &o)) << "field " << fields;
+    EXPECT_EQ(offset(&a, &g), static_cast<std::ptrdiff_t>(bytes)) << "field " << fields;
     bytes += sizeof(a);
     ++fields;
   });

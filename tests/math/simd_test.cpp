@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -60,9 +61,10 @@ std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
                        : f == Fn::kAcos || f == Fn::kAsin ? 1.0
                                                           : 8.0;
   std::uniform_real_distribution<double> u(-range, range);
-  const double special[] = {0.0,       -0.0,  1e-310, -1e-310, 1e-17,
-                            5e4,       -1e8,  1e15,   NAN,     INFINITY,
-                            -INFINITY, 700.0, -745.0, 3.9e4,   39001.0};
+  const double special[] = {0.0,    -0.0,      1e-310,   -1e-310,  1e-17,     5e4,
+                            -1e8,   1e15,      NAN,      INFINITY, -INFINITY, 700.0,
+                            -745.0, 3.9e4,     39001.0,  1.0,      -1.0,      0.5,
+                            -0.5,   0.4999999, 0.9999999};
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
     x[i] = rng() % 16 == 0 ? special[rng() % std::size(special)] : u(rng);
@@ -147,6 +149,21 @@ TEST(SimdPaths, TanhIsExactlyPlusMinusOneWhereEveryLaneSaturates) {
     for (std::size_t i = 0; i < mixed.size(); ++i)
       EXPECT_LE(ulps(out[i], std::tanh(mixed[i])), 5.0)
           << path_name(p) << " " << mixed[i];
+  }
+}
+
+TEST(SimdPaths, AcosAndAsinAtTheEndsAndWhereTheirFormulaSwitches) {
+  // The PX4 stages clamp to [-1, 1], so the ends are frequent arguments; Highway switches
+  // formula at |x| = 0.5.
+  for (Path p : supported_paths()) {
+    const MathTable& t = math_table(p);
+    EXPECT_EQ(t.acos(1.0), 0.0) << path_name(p);
+    for (double x : {1.0, -1.0, 0.5, -0.5, 0.5000001, 0.4999999, -0.9999999, 0.0, -0.0}) {
+      EXPECT_LE(ulps(t.acos(x), std::acos(x)), 3.0) << path_name(p) << " acos " << x;
+      EXPECT_LE(ulps(t.asin(x), std::asin(x)), 3.0) << path_name(p) << " asin " << x;
+    }
+    EXPECT_NEAR(t.asin(1.0), std::numbers::pi / 2, 4.5e-16) << path_name(p);
+    EXPECT_NEAR(t.acos(-1.0), std::numbers::pi, 9e-16) << path_name(p);
   }
 }
 

@@ -1,9 +1,10 @@
 // The batched engine against the scalar one (docs/design.md, "Batched engine"), one batch
 // at a time on the active path: every cascade variant, lee and pid, lanes that differ in
 // mass, inertia, gains (pid: every one), disturbances and initial attitude, one lane that
-// diverges early, one that goes singular (pid: has no singularity), one upside down, a
-// partial batch; every field of every lane's result equal bit for
-// bit to simulate()'s. And which cases are batchable.
+// diverges early, one that goes singular (pid: has no singularity), a partial batch, and
+// a pid batch with a lane upside down at rest on the reference (Eigen's opposite-vector
+// case of FromTwoVectors on the path's batch type); every field of every lane's result
+// equal bit for bit to simulate()'s. And which cases are batchable.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -13,6 +14,9 @@
 #include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/sim/trajectory.hpp"
+// The scalar pid's first step (after the batch type: the kernels' qm:: calls).
+#include "quadmc/control/px4/px4_cascade.hpp"
+#include "sim/controllers/pid.hpp"
 
 namespace quadmc {
 namespace {
@@ -71,8 +75,6 @@ std::vector<Scenario> lanes(int n) {
         r.p + Eigen::Vector3d(r.a.x() / sc.lee.kx_per_kg, r.a.y() / sc.lee.kx_per_kg,
                               (r.a.z() - kGravity) / sc.lee.kx_per_kg);
   }
-  // Upside down: the pid's reduced attitude takes its opposite-vector case.
-  if (n > 3) s[3].initial.euler_rad = {3.141592653589793, 0.0, 0.0};
   for (auto& sc : s) sc.validate();
   return s;
 }
@@ -101,6 +103,52 @@ TEST(BatchedEngine, EveryBatchedVariantGivesTheScalarResultsBitForBit) {
     }
     EXPECT_EQ(batched, 12);  // the ten cascades, lee and pid
   }
+}
+
+TEST(BatchedEngine, PidUpsideDownOnTheReferenceTakesTheOppositeVectorCase) {
+  // The last lane (not lane 0: a lane mix-up would go unseen) at rest upside down exactly
+  // on the reference: the commanded thrust is vertical and the body's z axis exactly
+  // opposite it, so the reduced attitude is Eigen's SVD construction (lane by lane in
+  // double inside the batch). The overturn check is off in every lane (a batch shares
+  // it); the other lanes vary as in lanes().
+  const int w = batch_width();
+  std::vector<Scenario> s = lanes(w);
+  const ReferencePoint r = evaluate_trajectory(s[0].trajectory, 0.0);
+  ASSERT_EQ(r.a.x(), 0.0);
+  ASSERT_EQ(r.a.y(), 0.0);
+  const std::size_t u = static_cast<std::size_t>(w - 1);
+  for (Scenario& sc : s) sc.fail.overturn = false;
+  s[u].initial.position_m = r.p;
+  s[u].initial.velocity_m_s = r.v;
+  s[u].initial.euler_rad = {3.141592653589793, 0.0, 0.0};
+  s[u].initial.omega_rad_s.setZero();
+  for (auto& sc : s) sc.validate();
+  // The case is taken: the first command's desired z axis against the body's.
+  {
+    const Pid::Params p(s[u]);
+    const auto x = QuadrotorPlant::body_initial_state(s[u]);
+    const Eigen::Vector3d p0 = x.segment<3>(0), v0 = x.segment<3>(3),
+                          w0 = x.segment<3>(10);
+    const Eigen::Matrix3d R0 =
+        Eigen::Map<const Eigen::Quaterniond>(x.data() + 6).toRotationMatrix();
+    px4::PidStateT<double> st;
+    st.v_prev = v0;
+    st.w_prev = w0;
+    const px4::PidStepT<double> o = px4::pid_step<double>(
+        p.gains, p.c, st, p.dt, p0, v0, w0, R0, r.p, r.v, r.a, r.yaw, r.yaw_rate);
+    EXPECT_LT(R0.col(2).dot(o.Rd.col(2)), -1.0 + 1e-12);
+  }
+  std::vector<const Scenario*> ps;
+  for (const Scenario& sc : s) ps.push_back(&sc);
+  const Variant v = parse_variant(PlantKind::kQuadrotor, "pid");
+  ASSERT_TRUE(batchable(s[0], v));
+  std::vector<SimulationResult> out(static_cast<std::size_t>(w));
+  simulate_batch(ps.data(), w, v, out.data());
+  for (int i = 0; i < w; ++i)
+    expect_same(out[static_cast<std::size_t>(i)],
+                simulate(s[static_cast<std::size_t>(i)], v),
+                "pid lane " + std::to_string(i));
+  EXPECT_GT(out[u].steps, 10) << out[u].message;  // it flies on past the first samples
 }
 
 TEST(BatchedEngine, BatchableCases) {

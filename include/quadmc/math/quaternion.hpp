@@ -6,7 +6,8 @@
 /// Eigen::Quaterniond's bits and each lane of a batch the double's bits. Eigen's branches
 /// on values (the four cases of the rotation-matrix conversion, the opposite-vector case
 /// of FromTwoVectors, the zero norm of inverse) become per-lane selections; a batch
-/// evaluates only the cases some lane takes (docs/design.md, "Scalar-templated kernels").
+/// evaluates only the cases some lane takes (docs/design.md, "Scalar-templated kernels"
+/// and "Batched engine").
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
