@@ -10,8 +10,13 @@ source "$(dirname "$0")/setup_env.sh"
 quadmc_install_deps
 B="${QUADMC_FUZZ_BUILD:-$QUADMC_ROOT/build-fuzz}"
 S="${FUZZ_SECONDS:-30}"
+# -O1, as libFuzzer's documentation builds its harnesses: the harnesses parse and
+# sample, they never run the closed loop, and -O3 costs the instrumented library's two
+# largest units twice and 1.5 times the compile time (measured with clang 14: the generic
+# batched engine 343 s at -O3 against 172 s at -O1, the registry 118 s against 79 s).
 CC=clang CXX=clang++ cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_CXX_FLAGS=-g1 -DQUADMC_FUZZ=ON -DQUADMC_MPI=OFF >/dev/null
+  -DCMAKE_CXX_FLAGS=-g1 "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
+  -DQUADMC_FUZZ=ON -DQUADMC_MPI=OFF >/dev/null
 cmake --build "$B" -j"$(nproc)" --target fuzz_config fuzz_distribution fuzz_study_reader
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT

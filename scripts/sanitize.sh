@@ -8,7 +8,10 @@ quadmc_install_deps
 B="${QUADMC_ASAN_BUILD:-$QUADMC_ROOT/build-asan}"
 # -O1, as AddressSanitizer's documentation advises: half the compile time of -O3 for the
 # large registry unit, and IEEE arithmetic either way (no -ffast-math), so the golden
-# digests hold in this tree too.
+# digests hold in this tree too. -O2, measured: the registry unit 135 s to compile against
+# 87 s, and the instrumented closed loop hardly faster (experiments/bench64.ini, 5 s, one
+# thread: scalar engine 19.8 s against 19.1 s, batched 9.5 s against 11.7 s); the
+# sanitizers' checks, not the optimisation level, make the tests slow here.
 cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 \
   "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
   -DQUADMC_SANITIZE=ON -DQUADMC_BUILD_BENCHMARKS=OFF >/dev/null
