@@ -75,7 +75,9 @@ for v in $VARIANTS; do
   s1=$(engines "$v" scalar) b1=$(engines "$v" batched)
   s2=$(engines "$v" scalar) b2=$(engines "$v" batched)
   s3=$(engines "$v" scalar) b3=$(engines "$v" batched)
-  echo "$v $(median3 "$s1" "$s2" "$s3") $(median3 "$b1" "$b2" "$b3")" >> "$T/engines.txt"
+  echo "$v $(median3 "$s1" "$s2" "$s3") $(median3 "$b1" "$b2" "$b3")" \
+    "$(printf '%s\n' "$b1" "$b2" "$b3" | sort -g | sed -n '1p;3p' | tr '\n' ' ')" \
+    >> "$T/engines.txt"
 done
 
 # Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
@@ -134,6 +136,13 @@ echo
 echo "== targets"
 echo "single thread rteel+asbs2 hover, 1 kHz, RK4 1 substep: ${steps} closed-loop steps/s (target >= 1M)"
 echo "quadmc run, 64 samples (batched engine; medians of three alternating 1/2-thread pairs): whole process 1 thread ${w1} s, 2 threads ${w2} s wall: speedup ${speedup}x; simulations (throughput line) ${rw1} s vs ${rw2} s: speedup ${run_speedup}x (target >= 1.9x)"
+# Amdahl: the whole process adds a part the threads do not share (start-up, set-up, file
+# creation, the summary statistics' serial parts); with it, even a perfect 2x simulation
+# part bounds the whole-process speedup.
+awk -v a="$w1" -v b="$w2" -v c="$rw1" -v d="$rw2" 'BEGIN {
+  s1 = a - c; s2 = b - d;
+  printf "whole process beyond the simulations: %.3f s at 1 thread, %.3f s at 2 threads; with a perfect 2.00x simulation part the whole process would reach at most %.2fx\n",
+    s1, s2, a / (c / 2 + s2) }'
 echo "two independent 1-thread runs at once (this machine's ceiling for 2 threads): the slower ${wp} s wall against ${w1} s alone: aggregate ${ceiling}x"
 echo "batched engine lane occupancy (bench64, 30 s): ${occupancy}"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
@@ -151,10 +160,10 @@ awk -v w0="$sw0" -v w1="$sw1" -v m0="$sm0" -v m1="$sm1" -v m2="$sm2" 'BEGIN {
     w1, m1 / 1024, (m1 - m0) * 1024 / n - rm, rm, ((m1 - m0) * 1024 / n - rm <= 100 ? "met" : "NOT met"), t, (t <= 1 ? "met" : "not shown") }'
 echo
 echo "== engines: closed-loop steps per CPU-second, one thread (bench64 cases, 10 s, hover, 1 kHz; medians of 3)"
-awk 'BEGIN { printf "%-12s %10s %10s %7s  %s\n", "variant", "scalar", "batched", "ratio", "target (batched)" }
+awk 'BEGIN { printf "%-12s %10s %10s %13s %7s  %s\n", "variant", "scalar", "batched", "(its 3 runs)", "ratio", "target (batched)" }
   { t = ($1 == "rteel+asbs2") ? 6e6 : 4e6;
-    printf "%-12s %9.2fM %9.2fM %6.2fx  >= %.0fM: %s\n", $1, $2 / 1e6, $3 / 1e6, $3 / $2, t / 1e6,
-      ($3 >= t ? "met" : "NOT met") }' "$T/engines.txt"
+    printf "%-12s %9.2fM %9.2fM %13s %6.2fx  >= %.0fM: %s\n", $1, $2 / 1e6, $3 / 1e6,
+      sprintf("%.2f-%.2fM", $4 / 1e6, $5 / 1e6), $3 / $2, t / 1e6, ($3 >= t ? "met" : "NOT met") }' "$T/engines.txt"
 for s in "whole process:$speedup" "simulations:$run_speedup"; do
   awk -v s="${s#*:}" 'BEGIN { exit !(s >= 1.9) }' && echo "speedup target (>= 1.9x), ${s%%:*}: met (${s#*:}x)" ||
     echo "speedup target (>= 1.9x), ${s%%:*}: NOT met (${s#*:}x)"
