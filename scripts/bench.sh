@@ -139,10 +139,15 @@ echo "quadmc run, 64 samples (batched engine; medians of three alternating 1/2-t
 # Amdahl: the whole process adds a part the threads do not share (start-up, set-up, file
 # creation, the summary statistics' serial parts); with it, even a perfect 2x simulation
 # part bounds the whole-process speedup.
-awk -v a="$w1" -v b="$w2" -v c="$rw1" -v d="$rw2" 'BEGIN {
+# Process start-up alone (loading the shared libraries: Debian's HDF5 brings libcurl and
+# its TLS, Kerberos and LDAP libraries; OpenMPI its own): 20 runs of `quadmc --version`.
+TIMEFORMAT=%R
+startup=$( { time for _ in $(seq 20); do "$Q" --version >/dev/null; done; } 2>&1 )
+unset TIMEFORMAT
+awk -v a="$w1" -v b="$w2" -v c="$rw1" -v d="$rw2" -v u="$startup" 'BEGIN {
   s1 = a - c; s2 = b - d;
-  printf "whole process beyond the simulations: %.3f s at 1 thread, %.3f s at 2 threads; with a perfect 2.00x simulation part the whole process would reach at most %.2fx\n",
-    s1, s2, a / (c / 2 + s2) }'
+  printf "whole process beyond the simulations: %.3f s at 1 thread, %.3f s at 2 threads (process start-up alone, quadmc --version: %.3f s); with a perfect 2.00x simulation part the whole process would reach at most %.2fx\n",
+    s1, s2, u / 20, a / (c / 2 + s2) }'
 echo "two independent 1-thread runs at once (this machine's ceiling for 2 threads): the slower ${wp} s wall against ${w1} s alone: aggregate ${ceiling}x"
 echo "batched engine lane occupancy (bench64, 30 s): ${occupancy}"
 echo "peak memory, 2 threads: ${m2} KB with 30 s runs, ${ms} KB with 5 s runs (independent of duration)"
