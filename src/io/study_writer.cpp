@@ -1,5 +1,7 @@
 #include "quadmc/io/study_writer.hpp"
 
+#include <omp.h>
+
 #include <deque>
 #include <iostream>
 #include <stdexcept>
@@ -23,6 +25,7 @@ struct StudyWriter::Impl {
     std::vector<std::pair<H5::DataSet, int>> metrics;  // dataset, metric id
   };
   std::vector<VariantSets> sets;
+  int threads = 0;  ///< OpenMP threads of the parallel parts; 0: OpenMP's default
   void open_datasets();
 };
 
@@ -91,11 +94,14 @@ std::string trace_path(const StudyPlan& plan, const std::string& v, std::uint64_
   return "traces/" + v + "/p" + std::to_string(row / N) + "/" + std::to_string(row % N);
 }
 
+// The thread count of a parallel part: the caller's, or OpenMP's default for 0.
+int omp_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
 // /samples: index, per-sample seed and every sampled value, a pure function of (seed, i,
 // sampler), written up front in blocks of samples computed in parallel, so set-up memory
 // stays O(block) and set-up time O(N / threads) beyond the result rows.
 void write_samples(const H5::Group& root, const StudyPlan& plan,
-                   const SampleGenerator& gen) {
+                   const SampleGenerator& gen, int threads) {
   const std::uint64_t N = plan.n_samples, P = plan.n_points();
   const std::size_t D = plan.params.size();
   H5::Group sg = h5::ensure_group(root, "samples");
@@ -135,7 +141,7 @@ void write_samples(const H5::Group& root, const StudyPlan& plan,
     for (std::uint64_t i0 = 0; i0 < N; i0 += kBlock) {
       const std::uint64_t n = std::min(kBlock, N - i0);
       const long ln = static_cast<long>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
       for (long k = 0; k < ln; ++k)
         gen.values(i0 + static_cast<std::uint64_t>(k), p,
                    values.data() + static_cast<std::size_t>(k) * D);
@@ -164,8 +170,9 @@ void write_samples(const H5::Group& root, const StudyPlan& plan,
 
 StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
                                 const SampleGenerator& gen, const Provenance& prov,
-                                const Shard& shard) {
+                                const Shard& shard, int threads) {
   StudyWriter w(std::make_unique<Impl>(Impl{h5::File::create(path), &plan, {}}));
+  w.impl_->threads = omp_threads(threads);
   H5::Group root = w.impl_->file.root();
   // The design's hash comes from the plan that generates the samples.
   Provenance p = prov;
@@ -211,7 +218,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
     h5::set_attr(pt, "columns", cols);
   }
 
-  write_samples(w.impl_->file.root(), plan, gen);
+  write_samples(w.impl_->file.root(), plan, gen, w.impl_->threads);
 
   const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
   const double nan = NAN;
@@ -265,7 +272,7 @@ void StudyWriter::Impl::open_datasets() {
 }
 
 StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
-                                StudyResults& results, const Shard& shard) {
+                                StudyResults& results, const Shard& shard, int threads) {
   // Every check on a read-only handle first: a refused --resume leaves the file
   // untouched.
   {
@@ -306,6 +313,7 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
     }
   }
   StudyWriter w(std::make_unique<Impl>(Impl{h5::File::open(path, true), &plan, {}}));
+  w.impl_->threads = omp_threads(threads);
   H5::Group root = w.impl_->file.root();
   h5::set_attr(root, "config", plan.config.resolved_ini());  // this run's criteria
   w.impl_->open_datasets();
@@ -604,7 +612,7 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
         const auto cmp = comparison_rows(
             plant, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
             rr.status.data() + p * N, rr.metrics.data() + p * N * kMetricSlots, N,
-            impl_->plan->seed + 7919 * v + 104729 * p);
+            impl_->plan->seed + 7919 * v + 104729 * p, impl_->threads);
         for (const auto& c : cmp) {
           auto& vec = by_metric[c.metric];
           if (vec.empty())

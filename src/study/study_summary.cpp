@@ -1,5 +1,7 @@
 #include "quadmc/study/study_summary.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -106,8 +108,9 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
                                            const double* metrics,
                                            const std::uint8_t* ref_status,
                                            const double* ref_metrics, std::uint64_t n,
-                                           std::uint64_t seed) {
+                                           std::uint64_t seed, int threads) {
   std::vector<ComparisonRow> rows;
+  const int n_threads = threads > 0 ? threads : omp_get_max_threads();
   const auto cols = summary_columns(p);
   constexpr double kWorst = std::numeric_limits<double>::infinity();
   // A failed run's value in the worst-rank comparison; NaN: the pair is not valid.
@@ -120,7 +123,7 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
   std::vector<std::optional<ComparisonRow>> out(cols.size());
   std::vector<std::exception_ptr> error(cols.size());
   const long n_cols = static_cast<long>(cols.size());
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
   for (long kk = 0; kk < n_cols; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
     try {

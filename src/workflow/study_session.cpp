@@ -151,11 +151,12 @@ void StudySession::open() {
                                    std::filesystem::copy_options::overwrite_existing);
         copied = true;
       }
-      writer_.emplace(StudyWriter::resume(partial_, *plan_, results_, shard_));
+      writer_.emplace(StudyWriter::resume(partial_, *plan_, results_, shard_, threads_));
     } else {
       writer_.emplace(StudyWriter::create(
           partial_, *plan_, *gen_,
-          Provenance{request_.command_line, plan_->config.resolved_ini()}, shard_));
+          Provenance{request_.command_line, plan_->config.resolved_ini()}, shard_,
+          threads_));
     }
   } catch (...) {
     // A refused resume leaves the files as they were.

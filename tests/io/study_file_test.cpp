@@ -3,16 +3,19 @@
 // holds, and a resume that does not fit the file is refused without touching it.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "io/h5.hpp"
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/study/config.hpp"
 #include "quadmc/study/statistics.hpp"
+#include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 
 namespace quadmc {
@@ -138,6 +141,53 @@ TEST(StudyFile, WriterAndReaderAgreeOnEveryRecord) {
   EXPECT_EQ(h5::read_uint64(vg.openGroup("failures"), "sample"),
             (std::vector<std::uint64_t>{9, 10, 11}));
   EXPECT_EQ(h5::read_strings(vg.openGroup("failures"), "message")[1], "diverged at 10");
+}
+
+// Threads of this process ("Threads:" of /proc/self/status), -1 if unreadable.
+int process_threads() {
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "Threads:") {
+      int n = -1;
+      f >> n;
+      return n;
+    }
+  }
+  return -1;
+}
+
+// `quadmc run --threads 1` means one thread: told 1, the writer's parallel parts (the
+// samples in create, the comparisons in finish) start no OpenMP thread beside the
+// caller's (a second one would spin after its region, its CPU counted as the run's), and
+// they write the datasets OpenMP's default count writes.
+TEST(StudyFile, OneThreadWritesWithOneThreadTheDatasetsOfTheDefaultCount) {
+  if (omp_get_max_threads() < 2) GTEST_SKIP() << "OpenMP runs one thread here";
+  const int before = process_threads();
+  if (before != 1) GTEST_SKIP() << "threads already run in this process: run alone";
+  test::TempDir d;
+  const StudyPlan plan = plan_of();
+  const SampleGenerator gen(plan);
+  const StudyResults r = synthetic(plan);
+  auto write = [&](const std::string& path, int threads) {
+    StudyWriter w = StudyWriter::create(path, plan, gen, prov(plan), Shard{}, threads);
+    w.write_block(r, 0, kN);
+    w.finish(r, Throughput{}, true);
+  };
+  write(d.file("one.h5"), 1);
+  EXPECT_EQ(process_threads(), 1);
+  write(d.file("default.h5"), 0);
+  EXPECT_GT(process_threads(), 1);  // OpenMP's pool stays: the check above can fail
+  const auto one = test::dataset_digest(d.file("one.h5"));
+  auto has = [&](const std::string& part) {
+    for (const auto& [k, v] : one)
+      if (k.find(part) != std::string::npos && !v.empty()) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("comparison/rteel+sbs/pos_rms"));  // what the parallel parts wrote
+  EXPECT_TRUE(has("samples/vehicle.mass"));
+  EXPECT_EQ(test::differing(one, test::dataset_digest(d.file("default.h5"))),
+            std::vector<std::string>{});
 }
 
 TEST(StudyFile, IncompleteFileResumesWithItsRowsAndAddsThroughput) {

@@ -50,14 +50,17 @@ struct Throughput {
 class StudyWriter {
  public:
   /// Creates `path` (truncating): provenance, /samples, and all-not-run result datasets.
+  /// `threads` bounds the OpenMP threads of its parallel parts (the samples here, the
+  /// comparisons in finish()); 0: OpenMP's default. The file is the same for any value.
   static StudyWriter create(const std::string& path, const StudyPlan& plan,
                             const SampleGenerator& gen, const Provenance& prov,
-                            const Shard& shard = Shard{});
+                            const Shard& shard = Shard{}, int threads = 0);
   /// Opens `path` to finish an interrupted study: checks that it was written by the same
   /// resolved config and design file contents (throws ConfigError naming the difference
   /// or the design otherwise) and loads the results done so far into `results`.
   static StudyWriter resume(const std::string& path, const StudyPlan& plan,
-                            StudyResults& results, const Shard& shard = Shard{});
+                            StudyResults& results, const Shard& shard = Shard{},
+                            int threads = 0);
 
   /// Writes result rows [i0, i1) of every variant (every sweep point); flush() makes them
   /// durable.

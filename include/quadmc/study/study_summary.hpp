@@ -82,12 +82,13 @@ std::vector<SummaryRow> summary_rows(PlantKind p, const std::uint8_t* status,
 /// worst (`all`: a run that did not end ok counts as +inf; pairs with an invalid or
 /// not-run side, or an ok side with a NaN metric, are left out). A column is omitted
 /// when neither comparison has 2 pairs. The bootstrap seed derives from `seed` and the
-/// column, so results are reproducible.
+/// column, so results are reproducible. The columns are computed on `threads` OpenMP
+/// threads (0: OpenMP's default); the rows are the same for any count.
 std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* status,
                                            const double* metrics,
                                            const std::uint8_t* ref_status,
                                            const double* ref_metrics, std::uint64_t n,
-                                           std::uint64_t seed);
+                                           std::uint64_t seed, int threads = 0);
 
 /// The paired failure-rate difference of a variant against the reference over the
 /// samples valid on both sides (failed = valid and not ok).
