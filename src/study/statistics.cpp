@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "study/bootstrap.hpp"
+
 namespace quadmc {
 namespace {
 
@@ -87,62 +89,7 @@ std::vector<double> average_ranks(const std::vector<double>& v,
   return ranks;
 }
 
-// Bootstrap generator: xoshiro256** (Blackman & Vigna), state filled by splitmix64.
-class Xoshiro256StarStar {
- public:
-  explicit Xoshiro256StarStar(std::uint64_t seed) {
-    std::uint64_t x = seed;
-    for (auto& s : s_) s = splitmix64(x);
-  }
-
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-
-  // Uniform integer in [0, range), range >= 1 (Lemire 2019, "Fast random integer
-  // generation in an interval"; unbiased, with rejection).
-  std::uint64_t bounded(std::uint64_t range) {
-    std::uint64_t hi, lo;
-    mul128(next(), range, hi, lo);
-    if (lo < range) {
-      const std::uint64_t threshold = (0 - range) % range;
-      while (lo < threshold) mul128(next(), range, hi, lo);
-    }
-    return hi;
-  }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-  static std::uint64_t splitmix64(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-
-  // Full 64 x 64 -> 128-bit product without compiler extensions.
-  static void mul128(std::uint64_t a, std::uint64_t b, std::uint64_t& hi,
-                     std::uint64_t& lo) {
-    constexpr std::uint64_t kMask = 0xffffffffULL;
-    const std::uint64_t a0 = a & kMask, a1 = a >> 32;
-    const std::uint64_t b0 = b & kMask, b1 = b >> 32;
-    const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
-    const std::uint64_t mid = (p00 >> 32) + (p01 & kMask) + (p10 & kMask);
-    hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
-    lo = (mid << 32) | (p00 & kMask);
-  }
-
-  std::uint64_t s_[4];
-};
+using bootstrap::Xoshiro256StarStar;
 
 // Two-sided Wilcoxon signed-rank p-value of the differences `d` (no NaN).
 double wilcoxon_signed_rank_p(const std::vector<double>& d) {
@@ -365,11 +312,18 @@ PairedComparison compare_paired(const std::vector<double>& a,
   out.wilcoxon_p = wilcoxon_signed_rank_p(d);
 
   Xoshiro256StarStar rng(seed);
-  std::vector<double> resample(d.size());
   std::vector<double> medians(static_cast<std::size_t>(n_boot));
-  for (double& med : medians) {
-    for (double& v : resample) v = d[rng.bounded(d.size())];
-    med = median_inplace(resample);
+  // Each resample's median from its index counts (O(n), the same bits), or by selection
+  // when d holds a -0.0 (bootstrap.hpp).
+  if (std::none_of(d.begin(), d.end(), bootstrap::is_negative_zero)) {
+    std::vector<std::uint32_t> count;
+    const auto mid = [](double lo, double hi) { return lerp(lo, hi, 0.5); };
+    for (double& med : medians)
+      med = bootstrap::resample_median_count(d, rng, count, mid);
+  } else {
+    std::vector<double> resample;
+    for (double& med : medians)
+      med = bootstrap::resample_median_select(d, rng, resample, median_inplace);
   }
   std::sort(medians.begin(), medians.end());
   out.ci_lo = quantile_sorted(medians, 0.025);
