@@ -4,7 +4,8 @@
 # (--engine scalar|batched) on every quadrotor variant in steps per CPU-second, the
 # reference study experiments/bench64.ini with 1 and 2 threads (wall-time speedup, the
 # default batched engine; and two independent 1-thread runs at once, the machine's own
-# ceiling for that speedup), peak memory for two
+# ceiling for that speedup; the part of the whole process beyond the simulations, process
+# start-up alone and the whole-process speedup that part allows), peak memory for two
 # simulated durations, and the per-simulation overhead of short simulations (20 000
 # ten-step runs on the quadrotor and on integrator3, one thread), the set-up cost per
 # sample (sampling, /samples, result rows) of a 1e6-sample study. Prints the targets of the
@@ -110,6 +111,16 @@ speedup=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.2f", a / b }')
 # without process start-up, set-up and the summary statistics).
 rw1=$(for f in "$T"/line_t1_*; do sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$f"; done | sort -g | sed -n 2p)
 rw2=$(for f in "$T"/line_t2_*; do sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$f"; done | sort -g | sed -n 2p)
+# The whole process beyond the simulations, per run (the process's wall time less its
+# throughput line's), median of three per thread count.
+serial() {  # t1|t2 -> median over runs of whole - simulations
+  for r in 1 2 3; do
+    awk -v a="$(cut -d' ' -f1 "$T/time_$1_$r")" \
+      -v b="$(sed -E 's/.*wall ([0-9.]+) s.*/\1/' "$T/line_$1_$r")" 'BEGIN { print a - b }'
+  done | sort -g | sed -n 2p
+}
+s1=$(serial t1)
+s2=$(serial t2)
 # Lane occupancy of the batched engine in that study: the lane-steps of the samples over
 # those the batches ran (a batch runs as long as its longest lane; a failed lane idles).
 # Refilling a failed lane with the next sample could gain at most the idle share.
@@ -142,10 +153,9 @@ echo "quadmc run, 64 samples (batched engine; medians of three alternating 1/2-t
 # Process start-up alone (loading the shared libraries: Debian's HDF5 brings libcurl and
 # its TLS, Kerberos and LDAP libraries; OpenMPI its own): 20 runs of `quadmc --version`.
 TIMEFORMAT=%R
-startup=$( { time for _ in $(seq 20); do "$Q" --version >/dev/null; done; } 2>&1 )
+startup=$( { time for _ in $(seq 20); do "$Q" --version >/dev/null 2>&1; done; } 2>&1 )
 unset TIMEFORMAT
-awk -v a="$w1" -v b="$w2" -v c="$rw1" -v d="$rw2" -v u="$startup" 'BEGIN {
-  s1 = a - c; s2 = b - d;
+awk -v a="$w1" -v c="$rw1" -v s1="$s1" -v s2="$s2" -v u="$startup" 'BEGIN {
   printf "whole process beyond the simulations: %.3f s at 1 thread, %.3f s at 2 threads (process start-up alone, quadmc --version: %.3f s); with a perfect 2.00x simulation part the whole process would reach at most %.2fx\n",
     s1, s2, u / 20, a / (c / 2 + s2) }'
 echo "two independent 1-thread runs at once (this machine's ceiling for 2 threads): the slower ${wp} s wall against ${w1} s alone: aggregate ${ceiling}x"

@@ -12,11 +12,13 @@ namespace quadmc::bootstrap {
 /// xoshiro256** (Blackman & Vigna), state filled by splitmix64 from the seed.
 class Xoshiro256StarStar {
  public:
+  /// Generator seeded with `seed` (its four state words: splitmix64 from it).
   explicit Xoshiro256StarStar(std::uint64_t seed) {
     std::uint64_t x = seed;
     for (auto& s : s_) s = splitmix64(x);
   }
 
+  /// The next 64 random bits.
   std::uint64_t next() {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
     const std::uint64_t t = s_[1] << 17;
@@ -97,6 +99,7 @@ double resample_median_select(const std::vector<double>& d, Xoshiro256StarStar& 
 /// element of d is -0.0 (equal values then have equal bits, so every order statistic is
 /// one bit pattern; with -0.0 and +0.0 both present a selection may return either).
 /// `lerp(lo, hi)` combines the two middle values of an even count. `count` is scratch.
+/// d must not be empty.
 template <class Lerp>
 double resample_median_count(const std::vector<double>& d, Xoshiro256StarStar& rng,
                              std::vector<std::uint32_t>& count, const Lerp& lerp) {

@@ -162,6 +162,7 @@ int process_threads() {
 // caller's (a second one would spin after its region, its CPU counted as the run's), and
 // they write the datasets OpenMP's default count writes.
 TEST(StudyFile, OneThreadWritesWithOneThreadTheDatasetsOfTheDefaultCount) {
+  omp_set_dynamic(0);  // teams of the size asked for, whatever the machine's load
   if (omp_get_max_threads() < 2) GTEST_SKIP() << "OpenMP runs one thread here";
   const int before = process_threads();
   if (before != 1) GTEST_SKIP() << "threads already run in this process: run alone";

@@ -99,16 +99,56 @@ TEST(BootstrapMedian, EvenCountsInterpolateTheTwoMiddleDraws) {
   EXPECT_TRUE(saw_mid && saw_end);
 }
 
-TEST(BootstrapMedian, NegativeZeroTakesSelectionAndGivesTheSameValues) {
-  // A pair at -0.0 - (+0.0) = -0.0: compare_paired selects instead of counting; the
-  // values (not the sign of a zero) equal those of the same pairs at +0.0.
-  std::vector<double> a{-0.0, 0.3, 0.0, -0.2, 1.1, 0.0, 0.7}, ref(7, 0.0);
-  const PairedComparison neg = compare_paired(a, ref, 9, 300);
-  a[0] = 0.0;
-  const PairedComparison pos = compare_paired(a, ref, 9, 300);
-  EXPECT_EQ(neg.ci_lo, pos.ci_lo);
-  EXPECT_EQ(neg.ci_hi, pos.ci_hi);
-  EXPECT_EQ(neg.median_diff, pos.median_diff);
+// statistics.cpp's median by selection (median_inplace): nth_element for the upper
+// middle value, the largest below it for the lower one.
+double select_median(std::vector<double>& buf) {
+  const std::size_t n = buf.size(), upper = n / 2;
+  const auto mid = buf.begin() + static_cast<std::ptrdiff_t>(upper);
+  std::nth_element(buf.begin(), mid, buf.end());
+  if (n % 2 == 1) return *mid;
+  return middle(*std::max_element(buf.begin(), mid), *mid);
+}
+
+struct Interval2 {
+  double lo, hi;
+};
+// compare_paired's percentile interval of the median difference with the resample
+// median by selection (select = true) or by counts.
+Interval2 bootstrap_interval(const std::vector<double>& a, const std::vector<double>& ref,
+                             std::uint64_t seed, int n_boot, bool select) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < a.size(); ++i) d.push_back(a[i] - ref[i]);
+  std::sort(d.begin(), d.end());
+  Xoshiro256StarStar rng(seed);
+  std::vector<double> medians, buf;
+  std::vector<std::uint32_t> count;
+  for (int r = 0; r < n_boot; ++r)
+    medians.push_back(select
+                          ? bootstrap::resample_median_select(d, rng, buf, select_median)
+                          : bootstrap::resample_median_count(d, rng, count, middle));
+  std::sort(medians.begin(), medians.end());
+  return {quantile_sorted(medians, 0.025), quantile_sorted(medians, 0.975)};
+}
+
+TEST(BootstrapMedian, NegativeZeroTakesSelectionBitForBit) {
+  // Differences -0.0 (= -0.0 - 0.0) and +0.0 around the median: the two zeros compare
+  // equal, so counts and selection may return different ones and a bound's sign differs.
+  // compare_paired must then give selection's bits. Find such a case first (so that the
+  // check below fails if compare_paired counted regardless).
+  const std::vector<double> ref(6, 0.0);
+  int differing = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    std::vector<double> a{-0.0, 0.0, -0.0, 0.0, 1.0, -1.0};
+    std::rotate(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(seed % 6), a.end());
+    const Interval2 sel = bootstrap_interval(a, ref, seed, 40, true);
+    const Interval2 cnt = bootstrap_interval(a, ref, seed, 40, false);
+    if (bits(sel.lo) == bits(cnt.lo) && bits(sel.hi) == bits(cnt.hi)) continue;
+    ++differing;
+    const PairedComparison c = compare_paired(a, ref, seed, 40);
+    EXPECT_EQ(bits(c.ci_lo), bits(sel.lo)) << "seed " << seed;
+    EXPECT_EQ(bits(c.ci_hi), bits(sel.hi)) << "seed " << seed;
+  }
+  EXPECT_GT(differing, 0) << "no case where counting and selection differ: not tested";
   EXPECT_TRUE(bootstrap::is_negative_zero(-0.0));
   EXPECT_FALSE(bootstrap::is_negative_zero(0.0));
 }
