@@ -43,7 +43,9 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Highway (Debian libhwy-dev): the vector math of the batched engine and, one lane of it,
-# the scalar engine's (math/simd.hpp; chosen by measurement, docs/design.md).
+# the scalar engine's (math/simd.hpp; chosen by measurement, docs/design.md). Its headers
+# only: quadmc checks the CPU itself (src/simd/simd.cpp); libhwy is linked by the tests
+# that compare that check with Highway's and by the vector-math benchmark.
 find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 find_library(HWY_LIBRARY hwy REQUIRED)
 
@@ -80,7 +82,7 @@ target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(quadmc_core PUBLIC
   Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
-  OpenMP::OpenMP_CXX ${HWY_LIBRARY})
+  OpenMP::OpenMP_CXX)
 target_include_directories(quadmc_core SYSTEM PUBLIC ${HWY_INCLUDE_DIR})
 # One translation unit per instruction-set path (src/simd/path_*.cpp), each built for its
 # instruction set only; the others are built for the x86-64 baseline.

@@ -25,6 +25,8 @@ foreach(layer ${QUADMC_TEST_LAYERS})
   endif()
   gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
+# Highway's own CPU check, against which tests/math/simd_test.cpp compares quadmc's.
+target_link_libraries(math_tests PRIVATE ${HWY_LIBRARY})
 
 # The plotting scripts on real quadmc output (skipped when the Python modules are absent).
 add_test(NAME plot_scripts_smoke

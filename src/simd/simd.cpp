@@ -1,7 +1,7 @@
 // Run-time choice of the vector-math path (docs/design.md, "Batched engine").
 #include "quadmc/math/simd.hpp"
 
-#include <hwy/targets.h>
+#include <cpuid.h>
 
 #include <atomic>
 #include <cstdio>
@@ -19,6 +19,43 @@ void apply_lanes_avx2(Function, const double*, const double*, double*, std::size
 void apply_lanes_avx512(Function, const double*, const double*, double*, std::size_t);
 
 namespace {
+
+// What the CPU and the OS support, read once with CPUID and XGETBV (docs/design.md,
+// "Batched engine"): a path needs every extension its unit is compiled for
+// (CMakeLists.txt, QUADMC_SIMD_FLAGS_*) and those of Highway's target of the same name
+// (SSE3, SSSE3, SSE4.1/4.2, POPCNT, CLMUL, AES, AVX, AVX2, FMA, F16C, BMI1/2, LZCNT; for
+// AVX-512 also F, VL, DQ, BW), and the OS must save the registers (XCR0: XMM and YMM
+// state; for AVX-512 also the opmask and ZMM state). Highway's own check
+// (hwy::SupportedTargets) lives in libhwy, whose load-time timer calibration cost
+// every process 3-5 ms; the tests compare the two on the machine they run on.
+struct CpuPaths {
+  bool avx2 = false;
+  bool avx512 = false;
+};
+
+CpuPaths detect_cpu() {
+  CpuPaths p;
+  auto bit = [](unsigned reg, int i) { return ((reg >> i) & 1u) != 0; };
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return p;
+  const unsigned ecx1 = c;
+  const bool sse4 = bit(ecx1, 0) && bit(ecx1, 1) && bit(ecx1, 9) && bit(ecx1, 19) &&
+                    bit(ecx1, 20) && bit(ecx1, 23) && bit(ecx1, 25);  // .. POPCNT, AES
+  const bool avx = bit(ecx1, 27) && bit(ecx1, 28);                    // OSXSAVE, AVX
+  if (!sse4 || !avx || !bit(ecx1, 12) || !bit(ecx1, 29)) return p;    // FMA, F16C
+  unsigned xcr0 = 0, xcr0_hi = 0;
+  __asm__("xgetbv" : "=a"(xcr0), "=d"(xcr0_hi) : "c"(0));
+  if ((xcr0 & 0x6u) != 0x6u) return p;  // XMM and YMM state
+  if (__get_cpuid_max(0, nullptr) < 7) return p;
+  __cpuid_count(7, 0, a, b, c, d);
+  const unsigned ebx7 = b;
+  if (!__get_cpuid(0x80000001u, &a, &b, &c, &d) || !bit(c, 5)) return p;  // LZCNT
+  p.avx2 = bit(ebx7, 3) && bit(ebx7, 5) && bit(ebx7, 8);  // BMI1, AVX2, BMI2
+  p.avx512 = p.avx2 && (xcr0 & 0xE6u) == 0xE6u &&         // opmask, ZMM state
+             bit(ebx7, 16) && bit(ebx7, 17) && bit(ebx7, 30) &&
+             bit(ebx7, 31);  // F DQ BW VL
+  return p;
+}
 
 Path resolve_path() {
   Path best = Path::kBaseline;
@@ -91,12 +128,12 @@ const char* path_name(Path p) {
 int lanes(Path p) { return p == Path::kAvx512 ? 8 : p == Path::kAvx2 ? 4 : 2; }
 
 bool supported(Path p) {
-  const std::int64_t t = hwy::SupportedTargets();
+  static const CpuPaths cpu = detect_cpu();
   switch (p) {
     case Path::kAvx512:
-      return (t & HWY_AVX3) != 0;
+      return cpu.avx512;
     case Path::kAvx2:
-      return (t & HWY_AVX2) != 0;
+      return cpu.avx2;
     case Path::kBaseline:
     default:
       return true;

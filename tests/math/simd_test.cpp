@@ -5,6 +5,7 @@
 #include "quadmc/math/simd.hpp"
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <bit>
 #include <cmath>
@@ -69,6 +70,16 @@ std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
   for (std::size_t i = 0; i < n; ++i)
     x[i] = rng() % 16 == 0 ? special[rng() % std::size(special)] : u(rng);
   return x;
+}
+
+// quadmc's own CPU check (src/simd/simd.cpp, CPUID and XGETBV) gives Highway's answer for
+// the targets of its paths on this machine, and the baseline always runs.
+TEST(SimdPaths, CpuCheckAgreesWithHighway) {
+  const std::int64_t t = hwy::SupportedTargets();
+  EXPECT_EQ(supported(Path::kAvx2), (t & HWY_AVX2) != 0);
+  EXPECT_EQ(supported(Path::kAvx512), (t & HWY_AVX3) != 0);
+  EXPECT_TRUE(supported(Path::kBaseline));
+  if (supported(Path::kAvx512)) EXPECT_TRUE(supported(Path::kAvx2));
 }
 
 TEST(SimdPaths, BatchedLanesEqualOneLaneBitForBit) {

@@ -2,7 +2,7 @@
 /// @file
 /// The instruction-set path of the vector math, chosen once at start (docs/design.md,
 /// "Batched engine"): AVX-512 (8 lanes), AVX2 with FMA (4 lanes) or the x86-64 baseline
-/// (2 lanes), the best the CPU supports (Highway's run-time detection), or the one named
+/// (2 lanes), the best the CPU and OS support (CPUID and XGETBV), or the one named
 /// by the environment variable QUADMC_SIMD = avx512 | avx2 | baseline (capped at what the
 /// CPU supports). The scalar engine's transcendental functions (math/scalar.hpp) are one
 /// lane of the same path, so a sample gives the same bits in either engine.
