@@ -86,6 +86,24 @@ TEST(Lee, ErrorsVanishAtTheDesiredAttitudeAndMeasureTheAngle) {
   }
 }
 
+TEST(Lee, MomentOnTheDesiredAttitudeIsTheGyroscopicTermByHand) {
+  // R = Rd = I, W = Wd = (1, 2, 3) rad/s, Wd' = 0: eR = eW = 0 and the paper's moment
+  // reduces to its gyroscopic term W x J W = ((Jz - Jy) Wy Wz, (Jx - Jz) Wz Wx,
+  // (Jy - Jx) Wx Wy), here (0.03 * 6, -0.04 * 3, 0.01 * 2) N m for J = diag(0.1, 0.11,
+  // 0.14): the sign convention M = ... + W x J W (not - W x J W).
+  const LeeGains g;
+  const Eigen::Vector3d J(0.10, 0.11, 0.14), W(1.0, 2.0, 3.0);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const geometric::DesiredAttitude d{I, W, Eigen::Vector3d::Zero()};
+  const auto e = attitude_error(I, W, I, W);
+  ASSERT_EQ(e.eR.norm(), 0.0);
+  ASSERT_EQ(e.eW.norm(), 0.0);
+  const Eigen::Vector3d M = attitude_moment(g, J, I, W, d, e);
+  EXPECT_NEAR(M.x(), 0.18, 1e-15);
+  EXPECT_NEAR(M.y(), -0.12, 1e-15);
+  EXPECT_NEAR(M.z(), 0.02, 1e-15);
+}
+
 // Attitude loop alone: J W' = -W x J W + M(R, W) toward a constant Rd, RK4 at 1 ms.
 struct AttitudeRun {
   double psi0, psi_end, worst_rise, psi_max;

@@ -22,6 +22,23 @@ TEST(RotorMixer, WrenchWithinLimitsRoundTripsExactly) {
   EXPECT_NEAR(v.arm_m * (w.rotor_thrust_n[2] - w.rotor_thrust_n[0]), tau.y(), 1e-12);
 }
 
+TEST(RotorMixer, YawTorqueLoadsRotorsOneAndThreeByHand) {
+  // (3.40): tau_psi = c (T1 - T2 + T3 - T4). A pure yaw command tau_psi with total thrust
+  // T gives T1 = T3 = T/4 + tau_psi/(4c) and T2 = T4 = T/4 - tau_psi/(4c); os4: c =
+  // yaw_moment_ratio_m. With T = 4 N and tau_psi = 0.02 N m: 1 +- 0.005/c N.
+  const VehicleParams v;
+  const RotorMixer m(v);
+  const double c = v.yaw_moment_ratio_m, d = 0.005 / c;
+  const MixedWrench w = m.apply(4.0, Eigen::Vector3d(0.0, 0.0, 0.02));
+  ASSERT_FALSE(w.clipped);
+  EXPECT_NEAR(w.rotor_thrust_n[0], 1.0 + d, 1e-12);
+  EXPECT_NEAR(w.rotor_thrust_n[1], 1.0 - d, 1e-12);
+  EXPECT_NEAR(w.rotor_thrust_n[2], 1.0 + d, 1e-12);
+  EXPECT_NEAR(w.rotor_thrust_n[3], 1.0 - d, 1e-12);
+  EXPECT_NEAR(m.matrix()(3, 0), c, 0.0);
+  EXPECT_NEAR(m.matrix()(3, 1), -c, 0.0);
+}
+
 TEST(RotorMixer, ExcessiveWrenchClipsEachRotor) {
   const VehicleParams v;
   const RotorMixer m(v);

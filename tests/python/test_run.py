@@ -3,7 +3,9 @@ samples table, an interrupt that leaves a resumable file."""
 
 import os
 import signal
+import sys
 import threading
+import time
 
 import h5py
 import numpy as np
@@ -181,23 +183,34 @@ def test_an_existing_file_is_refused_without_force(tmp_path, smoke_cli):
 
 
 def test_the_gil_is_released_while_simulating(tmp_path):
-    # A Python thread keeps running while a study simulates in another one: between the
-    # first and the last progress report (simulations running, about a second) the main
-    # thread's counter advances by far more than a thread blocked on the GIL could.
+    # Decided by who holds the GIL, not by speed: with a switch interval of 1e6 s the
+    # interpreter never takes the GIL from the thread holding it, so it changes hands only
+    # where a thread releases it itself. The main thread counts, releasing the GIL at each
+    # sleep, while quadmc.run simulates in another thread: between two progress reports
+    # of the running study (the run polls every 50 ms; its count changes every 200 ms)
+    # the count advances only if quadmc.run released the GIL while simulating. Holding it
+    # (the mutation) leaves the count where it was until the run returns.
     counter = [0]
     seen = []
     done = []
-    t = threading.Thread(target=lambda: done.append(quadmc.run(
-        experiment("ci_smoke.ini"), samples=150, out=str(tmp_path / "gil.h5"), threads=1,
-        set={"study.traces": 0}, progress=lambda d, n: seen.append((d, n, counter[0])))))
-    t.start()
-    while t.is_alive():
-        counter[0] += 1
-    t.join()
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1e6)
+    try:
+        t = threading.Thread(target=lambda: done.append(quadmc.run(
+            experiment("ci_smoke.ini"), samples=300, out=str(tmp_path / "gil.h5"),
+            threads=1, set={"study.traces": 0, "scenario.duration_s": 10},
+            progress=lambda d, n: seen.append((d, n, counter[0])))))
+        t.start()
+        while t.is_alive():
+            counter[0] += 1
+            time.sleep(0.001)
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
     assert done and done[0].complete
     running = [c for d, n, c in seen if 0 < d < n]
-    assert len(running) >= 2, seen
-    assert running[-1] - running[0] > 250000, seen  # measured: ~1e6 released, ~8e4 held
+    assert len(running) >= 2, seen  # a run of ~1 s (a precondition, not the property)
+    assert running[-1] > running[0], seen
 
 
 def test_an_external_design_is_evaluated_as_written(tmp_path):
