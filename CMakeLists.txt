@@ -22,10 +22,15 @@ option(QUADMC_FUZZ "Build the libFuzzer harnesses of tests/fuzz with clang (scri
 # multiply-add (the scalar and the batched engine, built for different instruction sets,
 # must round every operation alike: docs/design.md, "Batched engine").
 add_compile_options(-Wall -Wextra -fno-fast-math -ffp-contract=off)
+# The instruction-set paths (docs/design.md, "Batched engine") are Highway's targets AVX3
+# (AVX-512), AVX2 and the static target (the x86-64 baseline), each unit of vector code
+# compiled once per target through hwy/foreach_target.h. Sanitizer and fuzzing builds
+# (whose loops are not flattened: a batch would then cross functions built for different
+# instruction sets) build the static target only.
 if(QUADMC_SANITIZE OR QUADMC_FUZZ)
-  # The batched engine on the generic batch type, built for the baseline (docs/design.md,
-  # "Batched engine"): the instrumented loop is not flattened.
-  add_compile_definitions(QUADMC_BATCH_GENERIC)
+  add_compile_definitions(HWY_COMPILE_ONLY_STATIC)
+else()
+  add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4|HWY_AVX3_DL)")
 endif()
 if(QUADMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
@@ -71,7 +76,11 @@ file(GLOB_RECURSE QUADMC_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/io/*.cpp
      ${CMAKE_SOURCE_DIR}/src/workflow/*.cpp)
 
-add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES})
+# The variant registry's units: one per variant, generated from src/sim/registry.def.
+include(cmake/registry.cmake)
+quadmc_registry_sources(${CMAKE_SOURCE_DIR}/src/sim/registry.def QUADMC_VARIANT_SOURCES)
+
+add_library(quadmc_core STATIC ${QUADMC_CORE_SOURCES} ${QUADMC_VARIANT_SOURCES})
 target_include_directories(quadmc_core PUBLIC
   ${CMAKE_SOURCE_DIR}/include
   ${CMAKE_BINARY_DIR}/generated)
@@ -84,15 +93,8 @@ target_link_libraries(quadmc_core PUBLIC
   Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
   OpenMP::OpenMP_CXX)
 target_include_directories(quadmc_core SYSTEM PUBLIC ${HWY_INCLUDE_DIR})
-# One translation unit per instruction-set path (src/simd/path_*.cpp), each built for its
-# instruction set only; the others are built for the x86-64 baseline.
+# Flags of the AVX2 path, for the benchmark that measures AVX2 vector-math libraries.
 set(QUADMC_SIMD_FLAGS_AVX2 -mavx2 -mfma -mbmi -mbmi2 -mf16c -maes -mpclmul)
-set(QUADMC_SIMD_FLAGS_AVX512 ${QUADMC_SIMD_FLAGS_AVX2} -mavx512f -mavx512vl -mavx512dq
-    -mavx512bw)
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/simd/path_avx2.cpp PROPERTIES
-  COMPILE_OPTIONS "${QUADMC_SIMD_FLAGS_AVX2}")
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/simd/path_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "${QUADMC_SIMD_FLAGS_AVX512}")
 # Eigen's own packet code would order double expressions differently from batch ones,
 # and differently per instruction set: the kernels' Eigen expressions are plain scalar
 # code, vectorised across samples by the batch type instead.

@@ -4,7 +4,8 @@
 
 namespace quadmc {
 
-RotorMixer::RotorMixer(const VehicleParams& v) : t_max_(v.max_rotor_thrust_n()) {
+template <>
+RotorMixerT<double>::RotorMixerT(const VehicleParams& v) : t_max_(v.max_rotor_thrust_n()) {
   const double l = v.arm_m, c = v.yaw_moment_ratio_m;
   M_ << 1.0, 1.0, 1.0, 1.0,  //
       0.0, l, 0.0, -l,       //

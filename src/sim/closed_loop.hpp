@@ -1,50 +1,58 @@
 #pragma once
-// The one closed-loop skeleton (docs/design.md, "Closed loop"): the time loop, the
-// zero-order hold at the controller rate, RK4 sub-steps of the plant, failure checks,
-// metric observation and trace decimation, for any (Plant, Controller) pair. Both are
-// types with static functions over their constant data (Model / Params, built once per
-// simulation) and their per-run state (Pinocchio's Model/Data split); the loop is a
-// template on both, so it is monomorphic: no virtual call, no std::function and no heap
-// allocation per step (traces are reserved up front).
+// The one closed loop (docs/design.md, "Closed loop"): the time loop, the zero-order hold
+// at the controller rate, RK4 sub-steps of the plant, failure checks, the sensor stage,
+// the transport delay, metric observation and traces, for any (Plant, Controller) pair
+// on any scalar type S: double runs one sample (the scalar engine), a batch type
+// (math/batch.hpp) W samples in lockstep, one per lane (the batched engine), with the
+// same arithmetic lane by lane, so each lane's result is the scalar engine's bit for bit.
+// A lane that fails is masked: its arithmetic goes on (lanes cannot skip instructions)
+// but nothing of it is recorded; the run ends when every lane has failed or finished.
 //
-// Plant concept (src/sim/plants/*.hpp):
-//   static constexpr PlantKind kKind;                       the scenario.plant it is
-//   using State = Eigen::Matrix<double, n, 1>;              integrated state
-//   struct Model { Model(const Scenario&, double h); };     constants, disturbance
-//   steppers struct Output;                                          what is observed at
-//   a sample using Command; struct Applied; struct Input;            controller command,
-//   applied
-//                                                           input (after the actuator
-//                                                           stage), input at an RK4 stage
-//   struct Columns;                                         trace column ids
-//   static double hover_thrust(const Scenario&);            m0 g of thrust_l2 (0: none)
-//   static State initial_state(const Model&, const Scenario&);
+// Plant and controller are types with a nested template On<S> of static functions over
+// their constant data (Model / Params, built once per run from the lanes' scenarios) and
+// their per-run state (Pinocchio's Model/Data split); the loop is a template on both, so
+// it is monomorphic: no virtual call, no std::function and no heap allocation per step
+// (traces are reserved up front).
+//
+// Plant::On<S> (src/sim/plants/*.hpp; Mask = qm::Mask<S>):
+//   using State;                                            integrated state (of S)
+//   struct Model { Model(const Lanes<S>&, double h); };     constants, disturbance steppers
+//   struct Output; Command; Applied; Input; Columns;        observed at a sample; the
+//                                                           controller's command, the
+//                                                           applied input (after the
+//                                                           actuator stage), input at an
+//                                                           RK4 stage; trace column ids
+//   static State initial_state(const Model&, const Lanes<S>&);
 //   static Output output(const Model&, const State&, double t);
-//   static bool check(const Model&, const Output&, double t, SimulationResult&);
+//   static Mask failing(const Model&, const Output&);        lanes a failure check fires in
+//   static bool check_lane(const Model&, const Output&, int lane, double t,
+//                          SimulationResult&);              records that lane's failure
 //   static Applied actuate(const Model&, const Command&);
-//   static bool finite(const Applied&);
+//   static Mask finite(const Applied&);
 //   static std::array<Input, 3> stage_inputs(const Model&, const Applied&, double t);
-//   static State derivative(const Model&, const State&, const Input&);
-//   static void project(State&);                            e.g. renormalise quaternions
-//   static void observe(const Model&, const Output&, const Applied&, StepObservation&);
-//   static void declare(Trace&, const Model&, Columns&);
-//   static void record(Trace&, const Columns&, const Model&, const Output&,
+//   static void advance(const Model&, State&, const std::array<Input, 3>&, double h);
+//                                                           one RK4 step (and projection)
+//   static void observe(const Model&, const Output&, const Applied&,
+//                       StepObservationT<S>&);
+//   static void declare(TraceSink<S>&, const Model&, Columns&);
+//   static void record(TraceSink<S>&, const Columns&, const Model&, const Output&,
 //                      const Applied&, double t);
+//   the plant type itself: static double hover_thrust(const Scenario&)  m0 g (0: none)
 //
-// Controller concept (src/sim/controllers/*.hpp):
-//   using Plant;                                            the plant type it drives
-//   static std::string name();                              variant name
-//   struct Params { explicit Params(const Scenario&); };    gains, nominal model, dt
-//   struct State; struct Output { Plant::Command command; const char* singular; ... };
-//   struct Columns;
-//   static State initial_state(const Params&, const Scenario&);
+// Controller::On<S> (src/sim/controllers/*.hpp), for the plant type Controller::Plant:
+//   struct Params { explicit Params(const Lanes<S>&); };    gains, nominal model, dt
+//   struct State; struct Output { Plant::On<S>::Command command; ... }; struct Columns;
+//   static State initial_state(const Params&, const Lanes<S>&);
 //   static void start(const Params&, State&, const Plant::Output&);    once, at t = 0
 //   static void command(const Params&, const State&, const Plant::Output&, Output&);
+//   template <class F> static void singular(const Output&, F&& fail);  fail(mask,
+//                                                           message) per singular
+//                                                           condition, in report order
 //   static void observe(const Params&, const State&, const Plant::Output&, const Output&,
-//                       StepObservation&);
+//                       StepObservationT<S>&);
 //   static void update(const Params&, State&, const Plant::Output&, const Output&);
-//   static void declare(Trace&, const Params&, Columns&);
-//   static void record(Trace&, const Columns&, const Params&, const State&,
+//   static void declare(TraceSink<S>&, const Params&, Columns&);
+//   static void record(TraceSink<S>&, const Columns&, const Params&, const State&,
 //                      const Plant::Output&, const Output&);
 //
 // A plant with an actuator stage (the quadrotor) also has
@@ -59,19 +67,30 @@
 //   static Output measure(const Model&, const Output&, long k);   Model::sensed
 // has a sensor stage: when `sensed`, the controller gets measure(y, k) (docs/design.md,
 // "Sensors"); the plant's metrics, checks and trace keep the true y.
+//
+// Lanes share what selects code and the time grid; those settings are read from lane 0
+// after lanes::uniform has checked them (NotUniform otherwise: simulate_batch then runs
+// the lanes one by one).
 
+#include <array>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "failure_message.hpp"
+#include "lanes.hpp"
 #include "quadmc/sim/metric_accumulator.hpp"
 #include "quadmc/sim/scenario.hpp"
 #include "quadmc/sim/simulation_result.hpp"
 #include "quadmc/sim/trace.hpp"
 #include "rk4.hpp"
+#include "trace_sink.hpp"
 
 // Sanitizer builds check correctness, not speed: flattening the instrumented loop makes
-// the registry's translation unit take many minutes to compile.
+// its translation units take many minutes to compile.
 #if defined(__SANITIZE_ADDRESS__) || defined(QUADMC_NO_FLATTEN)
 #define QUADMC_FLATTEN
 #else
@@ -80,52 +99,121 @@
 
 namespace quadmc {
 
-/// Runs one simulation of `sc` with plant P under controller C. `trace` (optional)
-/// receives the time series (every trace->stride-th sample and the last). Thread safe
-/// for distinct traces. Precondition: sc.validate() passed and sc.plant == P::kKind.
-/// `flatten` inlines every call of the loop body into one function, as a hand-written
-/// loop would be; without it GCC calls some of the small per-step functions out of line
-/// (measured: 2-5 % more instructions per step).
-template <class P, class C>
-QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace) {
-  static_assert(std::is_same_v<typename C::Plant, P>, "controller drives another plant");
-  const double dt = sc.dt();
-  const long n = sc.steps();
-  const int sub = sc.sim.substeps;
-  const double h = dt / sub;
-  const typename P::Model model(sc, h);
-  const typename C::Params params(sc);
-  typename P::State x = P::initial_state(model, sc);
-  typename C::State cs = C::initial_state(params, sc);
-  MetricAccumulator acc(sc.metrics, sc.sim.duration_s, P::hover_thrust(sc));
-  SimulationResult res;
-  res.status = Status::kOk;
+/// How the loop calls its cold parts (set-up, failures, sensors, traces): Out::call(f)
+/// runs f(). The variant units pass a policy whose call is a separate function built for
+/// their instruction set (src/sim/variant-inl.hpp), which keeps the flattened step small
+/// (compile time) without a batch crossing functions built for different instruction
+/// sets; this default inlines.
+struct InlineCalls {
+  template <class F>
+  static void call(const F& f) {
+    f();
+  }
+};
 
-  int c_t = 0;
-  typename P::Columns pcols{};
-  typename C::Columns ccols{};
-  if (trace) {
-    c_t = trace->add_column("t", 1, "s");
-    P::declare(*trace, model, pcols);
-    C::declare(*trace, params, ccols);
-    trace->reserve(static_cast<std::size_t>(n / trace->stride + 2));
+/// False for a controller that runs one sample at a time only (`static constexpr bool
+/// kBatched = false;`: its variant has no batched engine).
+template <class C>
+inline constexpr bool batched_controller = [] {
+  if constexpr (requires { C::kBatched; })
+    return static_cast<bool>(C::kBatched);
+  else
+    return true;
+}();
+
+/// Runs the lanes of `in` with plant P under controller C on scalar type S, writing each
+/// live lane's result to in.out[i] and its time series (every stride-th sample and the
+/// last) to in.trace[i] when set. Thread safe for distinct traces and results.
+/// Preconditions: every scenario passed validate(), has plant P::kKind and (for a batch)
+/// shares lane 0's time grid. Throws NotUniform (nothing written) when lanes differ in a
+/// setting they must share. Inlined into the flattened entry points of the variant units
+/// (src/sim/variant-inl.hpp), as a hand-written loop would be.
+template <class P, class C, class S, class Out = InlineCalls>
+inline void run_closed_loop(const Lanes<S>& in) {
+  static_assert(std::is_same_v<typename C::Plant, P>, "controller drives another plant");
+  using Pl = typename P::template On<S>;
+  using Ct = typename C::template On<S>;
+  using Mask = qm::Mask<S>;
+  constexpr int W = Lanes<S>::kWidth;
+
+  const Scenario& sc0 = in[0];
+  lanes::uniform(in, [](const Scenario& s) { return s.sim.duration_s; },
+                 "scenario.duration_s");
+  lanes::uniform(in, [](const Scenario& s) { return s.sim.controller_rate_hz; },
+                 "scenario.controller_rate_hz");
+  lanes::uniform(in, [](const Scenario& s) { return s.sim.substeps; }, "scenario.substeps");
+  const double delay_s =
+      lanes::uniform(in, [](const Scenario& s) { return s.actuator.delay_s; },
+                     "actuator.delay_s");
+  const double dt = sc0.dt();
+  const long n = sc0.steps();
+  const int sub = sc0.sim.substeps;
+  const double h = dt / sub;
+  // Set-up (once per run): the lanes' constants, initial states, accumulators, traces.
+  std::optional<typename Pl::Model> model_storage;
+  std::optional<typename Ct::Params> params_storage;
+  std::optional<MetricAccumulatorT<S>> acc_storage;
+  typename Pl::State x;
+  typename Ct::State cs;
+  Out::call([&] {
+    model_storage.emplace(in, h);
+    params_storage.emplace(in);
+    x = Pl::initial_state(*model_storage, in);
+    cs = Ct::initial_state(*params_storage, in);
+    acc_storage.emplace(
+        lanes::gather(in, [](const Scenario& s) { return s.metrics.settle_tol_m; }),
+        lanes::gather(in,
+                      [](const Scenario& s) {
+                        return (1.0 - s.metrics.tail_fraction) * s.sim.duration_s;
+                      }),
+        lanes::gather(in, [](const Scenario& s) { return P::hover_thrust(s); }));
+  });
+  const typename Pl::Model& model = *model_storage;
+  const typename Ct::Params& params = *params_storage;
+  MetricAccumulatorT<S>& acc = *acc_storage;
+  std::array<SimulationResult, W> res;
+  for (SimulationResult& r : res) r.status = Status::kOk;
+  Mask alive = qm::first_lanes<S>(in.n);  // padding lanes never count
+  // Lanes of m fail with status st at t and message `what` (message(t) makes it).
+  const auto fail_lanes = [&](const Mask& m, Status st, double t, const auto& message) {
+    Out::call([&] {
+      const std::string what = message(t);
+      for (int i = 0; i < W; ++i)
+        if (qm::lane(m, i)) res[static_cast<std::size_t>(i)].fail(st, t, what);
+      alive = alive && !m;
+    });
+  };
+
+  TraceSink<S> traces(in.trace);
+  const bool traced = traces.any();
+  int stride = 1, c_t = 0;
+  typename Pl::Columns pcols{};
+  typename Ct::Columns ccols{};
+  if (traced) {
+    Out::call([&] {
+      stride = traces.stride();
+      c_t = traces.add_column("t", 1, "s");
+      Pl::declare(traces, model, pcols);
+      Ct::declare(traces, params, ccols);
+      traces.reserve(static_cast<std::size_t>(n / stride + 2));
+    });
   }
 
   // Transport delay: a ring of the last m + 2 applied commands (allocated once).
   constexpr bool kDelayable =
-      requires(const typename P::Model& md, const typename P::Applied& ap) {
-    P::stage_inputs_span(md, ap, 0.0, 1.0);
+      requires(const typename Pl::Model& md, const typename Pl::Applied& ap) {
+    Pl::stage_inputs_span(md, ap, 0.0, 1.0);
     md.trim;
   };
   long delay_m = 0;      // whole control periods of the delay
   double delay_r = 0.0;  // the rest, in [0, dt)
   bool delayed = false;
-  std::vector<typename P::Applied> line;
+  std::vector<typename Pl::Applied> line;
   if constexpr (kDelayable) {
-    if (sc.actuator.delay()) {
+    if (delay_s > 0.0) {
       delayed = true;
-      delay_m = static_cast<long>(std::floor(sc.actuator.delay_s / dt));
-      delay_r = sc.actuator.delay_s - static_cast<double>(delay_m) * dt;
+      delay_m = static_cast<long>(std::floor(delay_s / dt));
+      delay_r = delay_s - static_cast<double>(delay_m) * dt;
       if (delay_r >= dt * (1.0 - 1e-12)) {  // d / dt rounded below an integer
         ++delay_m;
         delay_r = 0.0;
@@ -135,7 +223,7 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
       line.assign(static_cast<std::size_t>(delay_m + 2), model.trim);
     }
   }
-  const auto line_at = [&](long i) -> const typename P::Applied& {
+  const auto line_at = [&](long i) -> const typename Pl::Applied& {
     if constexpr (kDelayable) {
       if (i < 0) return model.trim;
     }
@@ -145,101 +233,136 @@ QUADMC_FLATTEN SimulationResult run_closed_loop(const Scenario& sc, Trace* trace
   // Sensor stage: the controller sees a measured copy of the output (metrics and
   // traces keep the true one).
   constexpr bool kSensed =
-      requires(const typename P::Model& md, const typename P::Output& yo) {
-    P::measure(md, yo, 0L);
+      requires(const typename Pl::Model& md, const typename Pl::Output& yo) {
+    Pl::measure(md, yo, 0L);
     md.sensed;
   };
   bool sensed = false;
   if constexpr (kSensed) sensed = model.sensed;
-  [[maybe_unused]] typename P::Output measured{};
+  [[maybe_unused]] typename Pl::Output measured{};
 
-  typename C::Output u{};
+  typename Ct::Output u{};
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
-    if (!qm::all_finite(x)) {
-      res.fail(Status::kNonfinite, t,
-               failure_message("non-finite plant state at t = %.6g s", t));
-      break;
+    const Mask bad_state = alive && !qm::all_finite(x);
+    if (qm::any(bad_state))
+      fail_lanes(bad_state, Status::kNonfinite, t, [](double tt) {
+        return failure_message("non-finite plant state at t = %.6g s", tt);
+      });
+    if (!qm::any(alive)) break;
+    const typename Pl::Output y = Pl::output(model, x, t);
+    // Failure checks (diverged, overturned), lane by lane where one fires.
+    const Mask check = alive && Pl::failing(model, y);
+    if (qm::any(check)) {
+      Out::call([&] {
+        for (int i = 0; i < W; ++i)
+          if (qm::lane(check, i) &&
+              Pl::check_lane(model, y, i, t, res[static_cast<std::size_t>(i)]))
+            qm::set_lane(alive, i, false);
+      });
+      if (!qm::any(alive)) break;
     }
-    const typename P::Output y = P::output(model, x, t);
-    if (P::check(model, y, t, res)) break;  // diverged, overturned
-    const typename P::Output* seen = &y;
+    const typename Pl::Output* seen = &y;
     if constexpr (kSensed) {
       if (sensed) {
-        measured = P::measure(model, y, k);
+        Out::call([&] { measured = Pl::measure(model, y, k); });
         seen = &measured;
       }
     }
-    if (k == 0) C::start(params, cs, *seen);
-    C::command(params, cs, *seen, u);
-    if (u.singular) {
-      res.fail(Status::kSingular, t, u.singular);
-      break;
-    }
-    const typename P::Applied computed = P::actuate(model, u.command);
-    if (!P::finite(computed)) {
-      res.fail(Status::kNonfinite, t,
-               failure_message("non-finite command at t = %.6g s", t));
-      break;
-    }
+    if (k == 0) Ct::start(params, cs, *seen);
+    Ct::command(params, cs, *seen, u);
+    Ct::singular(u, [&](const Mask& m, const char* what) {
+      const Mask s = alive && m;
+      if (qm::any(s))
+        fail_lanes(s, Status::kSingular, t, [what](double) { return std::string(what); });
+    });
+    if (!qm::any(alive)) break;
+    const typename Pl::Applied computed = Pl::actuate(model, u.command);
+    const Mask bad_command = alive && !Pl::finite(computed);
+    if (qm::any(bad_command))
+      fail_lanes(bad_command, Status::kNonfinite, t, [](double tt) {
+        return failure_message("non-finite command at t = %.6g s", tt);
+      });
+    if (!qm::any(alive)) break;
     // With a delay: `after` acts from t + delay_r to t + dt, `a` (acting now) before.
     if (delayed)
       line[static_cast<std::size_t>(k % static_cast<long>(line.size()))] = computed;
-    const typename P::Applied& after = delayed ? line_at(k - delay_m) : computed;
-    const typename P::Applied& a =
+    const typename Pl::Applied& after = delayed ? line_at(k - delay_m) : computed;
+    const typename Pl::Applied& a =
         delayed && delay_r > 0.0 ? line_at(k - delay_m - 1) : after;
 
-    StepObservation ob;
+    StepObservationT<S> ob;
     ob.t = t;
     ob.interval_s = k < n ? dt : 0.0;
-    P::observe(model, y, a, ob);
-    C::observe(params, cs, *seen, u, ob);
-    acc.observe(ob);
-    if (trace && (k % trace->stride == 0 || k == n)) {
-      trace->put(c_t, t);
-      P::record(*trace, pcols, model, y, a, t);
-      C::record(*trace, ccols, params, cs, *seen, u);
+    Pl::observe(model, y, a, ob);
+    Ct::observe(params, cs, *seen, u, ob);
+    acc.observe(ob, alive);
+    if (traced && (k % stride == 0 || k == n)) {
+      Out::call([&] {
+        traces.live(alive);
+        traces.put(c_t, t);
+        Pl::record(traces, pcols, model, y, a, t);
+        Ct::record(traces, ccols, params, cs, *seen, u);
+      });
     }
     if (k == n) break;
 
     // Controller states advance once per control period; the plant integrates with the
     // command held (zero-order hold), inputs at the RK4 stage times.
-    C::update(params, cs, *seen, u);
+    Ct::update(params, cs, *seen, u);
     for (int j = 0; j < sub; ++j) {
       const double t0 = t + j * h;
-      const typename P::Applied* held = &after;
+      // The step's parts: the whole step under one command, or (with a delay whose
+      // switching instant falls inside it) two, split there, their stage inputs
+      // evaluated directly (stage_inputs_span).
+      const typename Pl::Applied* held[2] = {&after, &after};
+      double t_part[2] = {t0, t0}, h_part[2] = {h, h};
+      int parts = 1;
+      bool split = false;
       if (delayed && delay_r > 0.0) {
         const double local = delay_r - j * h;  // the switching instant, from t0
         if (local >= h) {
-          held = &a;
+          held[0] = &a;
         } else if (local > 0.0) {
-          if constexpr (kDelayable) {  // split the step at the switching instant
-            for (int part = 0; part < 2; ++part) {
-              const double hh = part == 0 ? local : h - local;
-              const auto in = P::stage_inputs_span(model, part == 0 ? a : after,
-                                                   part == 0 ? t0 : t0 + local, hh);
-              const auto f = [&](int stage, const typename P::State& s) {
-                return P::derivative(model, s, in[stage]);
-              };
-              x = rk4_step_staged(f, x, hh);
-              P::project(x);
-            }
-          }
-          continue;
+          split = true;
+          parts = 2;
+          held[0] = &a;
+          h_part[0] = local;
+          t_part[1] = t0 + local;
+          h_part[1] = h - local;
         }
       }
-      const auto in = P::stage_inputs(model, *held, t0);
-      const auto f = [&](int stage, const typename P::State& s) {
-        return P::derivative(model, s, in[stage]);
-      };
-      x = rk4_step_staged(f, x, h);
-      P::project(x);
+      for (int part = 0; part < parts; ++part) {
+        std::array<typename Pl::Input, 3> stages;
+        if constexpr (kDelayable) {
+          stages = split ? Pl::stage_inputs_span(model, *held[part], t_part[part],
+                                                 h_part[part])
+                         : Pl::stage_inputs(model, *held[part], t_part[part]);
+        } else {
+          stages = Pl::stage_inputs(model, *held[part], t_part[part]);
+        }
+        Pl::advance(model, x, stages, h_part[part]);
+      }
     }
-    ++res.steps;
+    for (int i = 0; i < W; ++i)
+      if (qm::lane(alive, i)) ++res[static_cast<std::size_t>(i)].steps;
   }
-  res.simulated_s = static_cast<double>(res.steps) * dt;
-  res.metrics = acc.finish(res.status, res.fail_time_s);
-  return res;
+  for (int i = 0; i < in.n; ++i) {
+    SimulationResult& r = res[static_cast<std::size_t>(i)];
+    r.simulated_s = static_cast<double>(r.steps) * dt;
+    r.metrics = MetricAccumulator(acc.lane(i), in[i].sim.duration_s)
+                    .finish(r.status, r.fail_time_s);
+    *in.out[static_cast<std::size_t>(i)] = std::move(r);
+  }
+}
+
+/// One simulation of plant P under controller C on the scalar engine: for tests that pair
+/// a plant with a controller of their own (the registry's variants: simulate()).
+template <class P, class C>
+SimulationResult run_one(const Scenario& sc, Trace* trace = nullptr) {
+  SimulationResult r;
+  run_closed_loop<P, C, double>(Lanes<double>(sc, trace, r));
+  return r;
 }
 
 }  // namespace quadmc

@@ -1,113 +1,41 @@
-// The variant registry (docs/design.md, "Variant registry"): one table of plants and
-// the controllers each runs. Variant names, parsing, dispatch, metric applicability and
-// units, default variants and the plant-specific theory checks all derive from it.
+// The variant registry (docs/design.md, "Variant registry"): one table of plants and the
+// variants each runs, built at start-up from src/sim/registry.def (cmake/registry.cmake
+// generates the table, registry_table.inc, and one translation unit per variant, whose
+// entry carries its own entry points). Variant names, parsing, dispatch, metric
+// applicability and units, default variants and the plant-specific theory checks all
+// derive from it.
 //
-//   Adding a law:   its header (control/<family>/<law>.hpp) + its type in the law list
-//                   below (+ its gains keys in src/study/parameters.cpp).
-//   Adding a quadrotor controller that is not a cascade (lee, pid): its controller type
-//                   (src/sim/controllers/) concatenated to the quadrotor row; to run it
-//                   on the batched engine too, a batched law adapter (LeeLaw in
-//                   src/sim/batched_loop.hpp), its registry number in
-//                   include/quadmc/sim/batched.hpp and batchable() (src/sim/batched.cpp).
-//   Adding a plant: its header (src/sim/plants/) + a PlantKind value + a row of Table.
-//
-// This is the only translation unit that instantiates the closed loop.
+//   Adding a law:        its header + one QUADMC_LAW line in src/sim/registry.def (+ its
+//                        gains keys in src/study/parameters.cpp if it has new ones).
+//   Adding a plant:      its header (src/sim/plants/) + a PlantKind value + a QUADMC_PLANT
+//                        and a QUADMC_ROW line.
+//   At run time:         register_variant (tests, plug-ins).
 
 #include <cctype>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 
-#include "closed_loop.hpp"
-#include "controllers/attitude_tracker.hpp"
-#include "controllers/cascade.hpp"
-#include "controllers/chain_regulator.hpp"
-#include "controllers/lee.hpp"
-#include "controllers/pid.hpp"
-#include "controllers/smc_regulator.hpp"
 #include "plants/attitude.hpp"
 #include "plants/integrator3.hpp"
 #include "plants/quadrotor.hpp"
 #include "plants/smc2.hpp"
-#include "quadmc/control/attitude/abs.hpp"
-#include "quadmc/control/attitude/asbs1.hpp"
-#include "quadmc/control/attitude/asbs2.hpp"
-#include "quadmc/control/attitude/bs.hpp"
-#include "quadmc/control/attitude/sbs.hpp"
-#include "quadmc/control/smc2/asmc1.hpp"
-#include "quadmc/control/smc2/asmc2.hpp"
-#include "quadmc/control/smc2/sbs1.hpp"
-#include "quadmc/control/smc2/sbs2.hpp"
-#include "quadmc/control/smc2/smc.hpp"
-#include "quadmc/control/translational/robust_teel.hpp"
-#include "quadmc/control/translational/teel.hpp"
+#include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/sim/suggestion.hpp"
 #include "quadmc/sim/theory_checks.hpp"
+#include "variant_entry.hpp"
 
 namespace quadmc {
 
+// The variants' entry functions (one per generated translation unit).
+#define QUADMC_REGISTRY_PLANT(Type)
+#define QUADMC_REGISTRY_VARIANT(fn) const VariantEntry& fn();
+#include "variants/registry_table.inc"
+#undef QUADMC_REGISTRY_PLANT
+#undef QUADMC_REGISTRY_VARIANT
+
 namespace {
-
-// ---- type lists ---------------------------------------------------------------------
-
-template <class... T>
-struct TypeList {};
-template <class... A, class... B>
-constexpr TypeList<A..., B...> operator+(TypeList<A...>, TypeList<B...>) {
-  return {};
-}
-// The types of two lists, in order (e.g. a product row plus standalone controllers).
-template <class A, class B>
-using Concat = decltype(A{} + B{});
-// TypeList<C<L>...> for a list L.
-template <template <class> class C, class L>
-struct EachOf;
-template <template <class> class C, class... L>
-struct EachOf<C, TypeList<L...>> {
-  using type = TypeList<C<L>...>;
-};
-// TypeList<C<A1, B1>, C<A1, B2>, ..., C<A2, B1>, ...> (first list varying slowest).
-template <template <class, class> class C, class A>
-struct BindFirst {
-  template <class B>
-  using type = C<A, B>;
-};
-template <template <class, class> class C, class L1, class L2>
-struct ProductOf;
-template <template <class, class> class C, class... A, class L2>
-struct ProductOf<C, TypeList<A...>, L2> {
-  using type = decltype((TypeList<>{} + ... +
-                         typename EachOf<BindFirst<C, A>::template type, L2>::type{}));
-};
-
-// ---- the table ----------------------------------------------------------------------
-
-using TranslationalLaws = TypeList<translational::Teel, translational::RobustTeel>;
-using AttitudeLaws = TypeList<attitude::Bs, attitude::Abs, attitude::Sbs, attitude::Asbs1,
-                              attitude::Asbs2>;
-using SmcLaws = TypeList<smc2::Smc, smc2::Asmc1, smc2::Asmc2, smc2::Sbs1, smc2::Sbs2>;
-
-template <class Plant, class Controllers>
-struct PlantRow;
-
-// One row per plant, in PlantKind order.
-using Table =
-    TypeList<PlantRow<QuadrotorPlant,
-                      Concat<ProductOf<Cascade, TranslationalLaws, AttitudeLaws>::type,
-                             TypeList<Lee, Pid>>>,
-             PlantRow<Integrator3Plant, EachOf<ChainRegulator, TranslationalLaws>::type>,
-             PlantRow<AttitudePlant, EachOf<AttitudeTracker, AttitudeLaws>::type>,
-             PlantRow<Smc2Plant, EachOf<SmcRegulator, SmcLaws>::type>>;
-
-// ---- what the table becomes at run time ---------------------------------------------
-
-using RunFn = SimulationResult (*)(const Scenario&, Trace*);
-
-struct VariantEntry {
-  std::string name;
-  RunFn run;
-  const char* gain_unit;
-};
 
 struct PlantEntry {
   PlantKind kind;
@@ -119,33 +47,38 @@ struct PlantEntry {
   std::vector<VariantEntry> variants;
 };
 
-template <class Plant, class... C>
-struct PlantRow<Plant, TypeList<C...>> {
-  static PlantEntry entry() {
-    return {Plant::kKind,
-            Plant::kName,
-            Plant::kDefaultVariant,
-            Plant::kGainWidth,
-            &Plant::metric_applies,
-            &Plant::metric_unit,
-            &Plant::theory_checks,
-            {VariantEntry{C::name(), &run_closed_loop<Plant, C>, C::gain_unit()}...}};
-  }
-};
+template <class P>
+PlantEntry plant_entry() {
+  return {P::kKind,         P::kName,           P::kDefaultVariant, P::kGainWidth,
+          &P::metric_applies, &P::metric_unit, &P::theory_checks, {}};
+}
 
-template <class... Row>
-std::vector<PlantEntry> build(TypeList<Row...>) {
-  std::vector<PlantEntry> rows{Row::entry()...};
-  for (std::size_t i = 0; i < rows.size(); ++i)
+std::vector<PlantEntry> build() {
+  std::vector<PlantEntry> rows;
+#define QUADMC_REGISTRY_PLANT(Type) rows.push_back(plant_entry<Type>());
+#define QUADMC_REGISTRY_VARIANT(fn) rows.back().variants.push_back(fn());
+#include "variants/registry_table.inc"
+#undef QUADMC_REGISTRY_PLANT
+#undef QUADMC_REGISTRY_VARIANT
+  for (std::size_t i = 0; i < rows.size(); ++i) {
     if (static_cast<std::size_t>(rows[i].kind) != i)
       throw std::logic_error("variant registry: plant rows out of PlantKind order");
+    for (const VariantEntry& v : rows[i].variants)
+      if (v.plant != rows[i].kind)
+        throw std::logic_error("variant registry: " + v.name + " in the wrong plant row");
+  }
   return rows;
 }
 
-const std::vector<PlantEntry>& registry() {
-  static const std::vector<PlantEntry> rows = build(Table{});
+std::mutex& registry_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<PlantEntry>& mutable_registry() {
+  static std::vector<PlantEntry> rows = build();
   return rows;
 }
+const std::vector<PlantEntry>& registry() { return mutable_registry(); }
 
 const PlantEntry& row(PlantKind p) { return registry().at(static_cast<std::size_t>(p)); }
 
@@ -164,6 +97,20 @@ SimulationResult error_result(const std::string& message) {
 }
 
 }  // namespace
+
+void register_variant(const VariantEntry& e) {
+  const std::lock_guard<std::mutex> lock(registry_mutex());
+  PlantEntry& r = mutable_registry().at(static_cast<std::size_t>(e.plant));
+  for (const VariantEntry& v : r.variants)
+    if (v.name == e.name)
+      throw std::invalid_argument("variant '" + e.name + "' of plant " + r.name +
+                                  " is already registered");
+  r.variants.push_back(e);
+}
+
+const VariantEntry& variant_entry(const Variant& v) {
+  return row(v.plant).variants.at(v.index);
+}
 
 const std::vector<std::string>& plant_names() {
   static const std::vector<std::string> names = [] {
@@ -245,7 +192,9 @@ SimulationResult simulate(const Scenario& sc, const Variant& v, Trace* trace) {
   try {
     if (v.plant != sc.plant)
       throw std::logic_error("variant plant differs from scenario plant");
-    return row(sc.plant).variants.at(v.index).run(sc, trace);
+    SimulationResult r;
+    variant_entry(v).run(sc, trace, r);
+    return r;
   } catch (const std::exception& e) {
     return error_result(e.what());
   } catch (...) {

@@ -1,26 +1,54 @@
 // The vector math of one instruction-set path (docs/design.md, "Batched engine"):
 // Highway's contrib math (hwy/contrib/math) on lanes of doubles, for one lane (the scalar
 // engine's qm functions) and for W lanes (the batch type), from the same templates, so a
-// lane's result never depends on the lane count or on its neighbours. Included once by
-// each path's translation unit (path_*.cpp), compiled for that instruction set;
-// everything here lives in Highway's per-target namespace, so no inline function is
-// shared between paths (an AVX2 copy can never be linked into baseline code).
+// lane's result never depends on the lane count or on its neighbours. A per-target
+// header in Highway's sense: included once per instruction-set target by a unit that
+// re-includes itself through hwy/foreach_target.h (src/simd/simd.cpp, the variant units
+// through batch_math-inl.hpp), each time compiled for that target; everything here
+// lives in Highway's per-target namespace, so no inline function is shared between
+// paths (an AVX2 copy can never be linked into baseline code).
 //
 // Beyond Highway: sin and cos are valid on |x| <= 39000, so larger arguments are first
 // reduced exactly by fmod(x, 2 pi) (lane by lane, the rare path); atan2 is composed from
 // Atan with the quadrant corrections of std::atan2.
 
-#include <hwy/contrib/math/math-inl.h>
-#include <hwy/highway.h>
-
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 #include "quadmc/math/simd.hpp"
 
+// Per-target include guard (Highway's convention): toggled by foreach_target.h.
+#if defined(QUADMC_SIMD_MATH_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef QUADMC_SIMD_MATH_INL_H_
+#undef QUADMC_SIMD_MATH_INL_H_
+#else
+#define QUADMC_SIMD_MATH_INL_H_
+#endif
+
+#include <hwy/highway.h>
+// (after highway.h)
+#include <hwy/contrib/math/math-inl.h>
+
+HWY_BEFORE_NAMESPACE();
 namespace quadmc::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+
+/// Lanes of this target's batched math (1 on the baseline: Highway's scalar target) and
+/// of its batch type (math/batch.hpp; the baseline's 2 lanes call the one-lane math).
+#if HWY_TARGET == HWY_AVX3
+inline constexpr std::size_t kLanes = 8;
+inline constexpr int kBatchLanes = 8;
+#elif HWY_TARGET == HWY_AVX2
+inline constexpr std::size_t kLanes = 4;
+inline constexpr int kBatchLanes = 4;
+#elif HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
+inline constexpr std::size_t kLanes = 1;
+inline constexpr int kBatchLanes = 2;
+#else
+#error "quadmc: an instruction-set target without a path (math/simd.hpp)"
+#endif
 
 /// |x| above which Highway's sin and cos lose accuracy.
 inline constexpr double kTrigLimit = 39000.0;
@@ -123,43 +151,39 @@ inline void apply_lanes(F1 f1, FW fw, const double* x, double* out, std::size_t 
   for (; i < n; ++i) out[i] = f1(x[i]);
 }
 
+/// Evaluates f on n values, W lanes at a time (the batch form; the last n mod W values
+/// one lane at a time); atan2 takes y from x and x from x2.
+inline void apply_function(Function f, const double* x, const double* x2, double* out,
+                           std::size_t n) {
+  const auto each = [&](auto f1, auto fw) { apply_lanes(f1, fw, x, out, n); };
+  switch (f) {
+    case Function::kSin:
+      return each(sin_1, [](auto d, auto v) { return sin_v(d, v); });
+    case Function::kCos:
+      return each(cos_1, [](auto d, auto v) { return cos_v(d, v); });
+    case Function::kTanh:
+      return each(tanh_1, [](auto d, auto v) { return tanh_v(d, v); });
+    case Function::kExp:
+      return each(exp_1, [](auto d, auto v) { return exp_v(d, v); });
+    case Function::kExpm1:
+      return each(expm1_1, [](auto d, auto v) { return expm1_v(d, v); });
+    case Function::kAcos:
+      return each(acos_1, [](auto d, auto v) { return acos_v(d, v); });
+    case Function::kAsin:
+      return each(asin_1, [](auto d, auto v) { return asin_v(d, v); });
+    case Function::kAtan2: {
+      const hn::FixedTag<double, kLanes> d;
+      std::size_t i = 0;
+      for (; i + kLanes <= n; i += kLanes)
+        hn::StoreU(atan2_v(d, hn::LoadU(d, x + i), hn::LoadU(d, x2 + i)), d, out + i);
+      for (; i < n; ++i) out[i] = atan2_1(x[i], x2[i]);
+      return;
+    }
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace quadmc::simd
+HWY_AFTER_NAMESPACE();
 
-/// Defines a path's exported functions (math_table_<suffix>, apply_lanes_<suffix>), once
-/// per path translation unit, after `kLanes` (the batch width of the path's math).
-#define QUADMC_DEFINE_SIMD_PATH(suffix)                                                 \
-  namespace quadmc::simd {                                                              \
-  const MathTable& math_table_##suffix() { return HWY_NAMESPACE::kMathTable; }          \
-  void apply_lanes_##suffix(Function f, const double* x, const double* x2, double* out, \
-                            std::size_t n) {                                            \
-    namespace N = HWY_NAMESPACE;                                                        \
-    namespace hn = hwy::HWY_NAMESPACE;                                                  \
-    const auto each = [&](auto f1, auto fw) { N::apply_lanes(f1, fw, x, out, n); };     \
-    switch (f) {                                                                        \
-      case Function::kSin:                                                              \
-        return each(N::sin_1, [](auto d, auto v) { return N::sin_v(d, v); });           \
-      case Function::kCos:                                                              \
-        return each(N::cos_1, [](auto d, auto v) { return N::cos_v(d, v); });           \
-      case Function::kTanh:                                                             \
-        return each(N::tanh_1, [](auto d, auto v) { return N::tanh_v(d, v); });         \
-      case Function::kExp:                                                              \
-        return each(N::exp_1, [](auto d, auto v) { return N::exp_v(d, v); });           \
-      case Function::kExpm1:                                                            \
-        return each(N::expm1_1, [](auto d, auto v) { return N::expm1_v(d, v); });       \
-      case Function::kAcos:                                                             \
-        return each(N::acos_1, [](auto d, auto v) { return N::acos_v(d, v); });         \
-      case Function::kAsin:                                                             \
-        return each(N::asin_1, [](auto d, auto v) { return N::asin_v(d, v); });         \
-      case Function::kAtan2: {                                                          \
-        const hn::FixedTag<double, N::kLanes> d;                                        \
-        std::size_t i = 0;                                                              \
-        for (; i + N::kLanes <= n; i += N::kLanes)                                      \
-          hn::StoreU(N::atan2_v(d, hn::LoadU(d, x + i), hn::LoadU(d, x2 + i)), d,       \
-                     out + i);                                                          \
-        for (; i < n; ++i) out[i] = N::atan2_1(x[i], x2[i]);                            \
-        return;                                                                         \
-      }                                                                                 \
-    }                                                                                   \
-  }                                                                                     \
-  }  // namespace quadmc::simd
+#endif  // per-target include guard

@@ -1,6 +1,29 @@
-// Run-time choice of the vector-math path (docs/design.md, "Batched engine").
-#include "quadmc/math/simd.hpp"
+// The vector math's instruction-set paths and their run-time choice (docs/design.md,
+// "Batched engine"): this unit re-includes itself once per Highway target
+// (hwy/foreach_target.h; the targets are those of CMakeLists.txt, HWY_DISABLED_TARGETS),
+// each time defining that target's one-lane math table and lane-identity helper from
+// math-inl.hpp; the part below HWY_ONCE picks the path at run time.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd/simd.cpp"
+#include <hwy/foreach_target.h>
+// (foreach_target.h first)
+#include <hwy/highway.h>
 
+#include "simd/math-inl.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace quadmc::simd::HWY_NAMESPACE {
+/// This target's one-lane math (the scalar engine's qm functions on this path).
+const MathTable& target_math_table() { return kMathTable; }
+/// This target's batch form of f (the lane-identity tests).
+void target_apply_lanes(Function f, const double* x, const double* x2, double* out,
+                        std::size_t n) {
+  apply_function(f, x, x2, out, n);
+}
+}  // namespace quadmc::simd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 #include <cpuid.h>
 
 #include <atomic>
@@ -11,14 +34,18 @@
 
 namespace quadmc::simd {
 
-const MathTable& math_table_baseline();
-const MathTable& math_table_avx2();
-const MathTable& math_table_avx512();
-void apply_lanes_baseline(Function, const double*, const double*, double*, std::size_t);
-void apply_lanes_avx2(Function, const double*, const double*, double*, std::size_t);
-void apply_lanes_avx512(Function, const double*, const double*, double*, std::size_t);
-
 namespace {
+
+// Each path's entry points, in Path order (nullptr: the path is not built: a build of
+// the static target only, e.g. the sanitizer build).
+using TableFn = const MathTable& (*)();
+using ApplyFn = void (*)(Function, const double*, const double*, double*, std::size_t);
+constexpr TableFn kTables[3] = {&HWY_STATIC_DISPATCH(target_math_table),
+                                HWY_CHOOSE_AVX2(target_math_table),
+                                HWY_CHOOSE_AVX3(target_math_table)};
+constexpr ApplyFn kApply[3] = {&HWY_STATIC_DISPATCH(target_apply_lanes),
+                               HWY_CHOOSE_AVX2(target_apply_lanes),
+                               HWY_CHOOSE_AVX3(target_apply_lanes)};
 
 // What the CPU and the OS support, read once with CPUID and XGETBV (docs/design.md,
 // "Batched engine"): a path needs every extension its unit is compiled for
@@ -127,8 +154,11 @@ const char* path_name(Path p) {
 
 int lanes(Path p) { return p == Path::kAvx512 ? 8 : p == Path::kAvx2 ? 4 : 2; }
 
+bool built(Path p) { return kTables[static_cast<int>(p)] != nullptr; }
+
 bool supported(Path p) {
   static const CpuPaths cpu = detect_cpu();
+  if (!built(p)) return false;
   switch (p) {
     case Path::kAvx512:
       return cpu.avx512;
@@ -152,29 +182,12 @@ const char* describe() {
   }
 }
 
-const MathTable& math_table(Path p) {
-  switch (p) {
-    case Path::kAvx512:
-      return math_table_avx512();
-    case Path::kAvx2:
-      return math_table_avx2();
-    case Path::kBaseline:
-    default:
-      return math_table_baseline();
-  }
-}
+const MathTable& math_table(Path p) { return kTables[static_cast<int>(p)](); }
 
 void apply_lanes(Path p, Function f, const double* x, const double* x2, double* out,
                  std::size_t n) {
-  switch (p) {
-    case Path::kAvx512:
-      return apply_lanes_avx512(f, x, x2, out, n);
-    case Path::kAvx2:
-      return apply_lanes_avx2(f, x, x2, out, n);
-    case Path::kBaseline:
-    default:
-      return apply_lanes_baseline(f, x, x2, out, n);
-  }
+  kApply[static_cast<int>(p)](f, x, x2, out, n);
 }
 
 }  // namespace quadmc::simd
+#endif  // HWY_ONCE

@@ -125,11 +125,12 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
   for (std::size_t k = 0; k < items.size(); ++k)
     if (items[k].i < n_traces)
       item_trace[k] = &out.traces.find(items[k].p * N + items[k].i)->second[items[k].v];
-  // Work units: single items, or with the batched engine up to W untraced items of one
-  // (variant, point), consecutive samples (docs/design.md, "Batched engine"). Results are
-  // placed by row, so neither the grouping nor the scheduling changes them.
-  const bool batched =
-      engine() == Engine::kBatched && plan.config.scenario.plant == PlantKind::kQuadrotor;
+  // Work units: single items, or with the batched engine up to W items of one (variant,
+  // point), consecutive samples (docs/design.md, "Batched engine"), chunk by chunk in
+  // sample order with the variants of a chunk next to each other (as the scalar engine's
+  // items: an interrupted study has run the first samples). Results are placed by row,
+  // so neither the grouping nor the scheduling changes them.
+  const bool batched = engine() == Engine::kBatched;
   const std::size_t W = batched ? static_cast<std::size_t>(batch_width()) : 1;
   std::vector<std::pair<std::size_t, std::size_t>> units;  // [begin, end) of `order`
   std::vector<std::size_t> order;
@@ -140,18 +141,9 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
       units.push_back({k, k + 1});
     }
   } else {
-    // Traced items alone (the scalar engine), then per point the untraced items in
-    // chunks of W samples, the variants of a chunk next to each other (sample order, as
-    // the scalar engine's items: an interrupted study has run the first samples).
+    std::vector<std::vector<std::size_t>> bucket(P * V);  // (point, variant), sample order
     for (std::size_t k = 0; k < items.size(); ++k)
-      if (item_trace[k]) {
-        order.push_back(k);
-        units.push_back({order.size() - 1, order.size()});
-      }
-    std::vector<std::vector<std::size_t>> bucket(P *
-                                                 V);  // (point, variant), sample order
-    for (std::size_t k = 0; k < items.size(); ++k)
-      if (!item_trace[k]) bucket[items[k].p * V + items[k].v].push_back(k);
+      bucket[items[k].p * V + items[k].v].push_back(k);
     for (std::uint64_t p = 0; p < P; ++p) {
       std::size_t longest = 0;
       for (std::size_t v = 0; v < V; ++v)
@@ -203,24 +195,27 @@ std::uint64_t run_block(const StudyPlan& plan, const SampleGenerator& gen,
     thread_local std::array<Scenario, kMaxBatchWidth> scs;
     std::array<SimulationResult, kMaxBatchWidth> rs;
     std::array<const Scenario*, kMaxBatchWidth> lane{};
+    std::array<Trace*, kMaxBatchWidth> lane_trace{};
     std::array<std::size_t, kMaxBatchWidth> lane_of{};
     int n = 0;
     const Variant& var = plan.variants[items[order[b]].v];
     for (std::size_t j = b; j < e; ++j) {
       const Item& it = items[order[j]];
       Scenario& sc = scs[j - b];
+      Trace* tr = item_trace[order[j]];
       if (!prepare_sample(gen, it.i, it.p, sc, rs[j - b])) continue;  // invalid, error
-      if (batchable(sc, var) && (n == 0 || same_batch(sc, *lane[0]))) {
+      if (batchable(sc, var) && (n == 0 || same_batch(sc, *lane[0], var))) {
         lane[static_cast<std::size_t>(n)] = &sc;
+        lane_trace[static_cast<std::size_t>(n)] = tr;
         lane_of[static_cast<std::size_t>(n)] = j - b;
         ++n;
       } else {
-        rs[j - b] = simulate(sc, var, nullptr);
+        rs[j - b] = simulate(sc, var, tr);
       }
     }
     if (n > 0) {
       std::array<SimulationResult, kMaxBatchWidth> br;
-      simulate_batch(lane.data(), n, var, br.data());
+      simulate_batch(lane.data(), n, var, br.data(), lane_trace.data());
       for (int l = 0; l < n; ++l)
         rs[lane_of[static_cast<std::size_t>(l)]] =
             std::move(br[static_cast<std::size_t>(l)]);

@@ -1,20 +1,16 @@
 // Google Benchmark programs (built by CMake, not run by ctest; scripts/bench.sh runs
 // them): the plant derivative, one closed-loop step of each attitude law with the robust
-// translational law, and a whole 10 s hover simulation.
+// translational law (scalar engine), a batch of rteel+asbs2 (batched engine) and a whole
+// 10 s hover simulation.
 
 #include <benchmark/benchmark.h>
 
-#include "quadmc/control/attitude/abs.hpp"
-#include "quadmc/control/attitude/asbs1.hpp"
-#include "quadmc/control/attitude/asbs2.hpp"
-#include "quadmc/control/attitude/bs.hpp"
-#include "quadmc/control/attitude/sbs.hpp"
-#include "quadmc/control/translational/robust_teel.hpp"
+#include <vector>
+
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
+#include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
-#include "sim/closed_loop.hpp"
-#include "sim/controllers/cascade.hpp"
 
 namespace quadmc {
 namespace {
@@ -49,15 +45,14 @@ void BM_PlantDerivative(benchmark::State& st) {
 }
 BENCHMARK(BM_PlantDerivative);
 
-// One closed-loop step (controller + 4 RK4 stages + metrics), measured over a 1 s run.
-template <class AL>
-void BM_ClosedLoopStep(benchmark::State& st) {
+// One closed-loop step (controller + 4 RK4 stages + metrics) of the scalar engine,
+// measured over a 1 s run of the registry's variant (the product's code).
+void BM_ClosedLoopStep(benchmark::State& st, const char* variant) {
   const Scenario sc = reference_case(1.0);
+  const Variant v = parse_variant(PlantKind::kQuadrotor, variant);
   std::uint64_t steps = 0;
   for (auto _ : st) {
-    const SimulationResult r =
-        run_closed_loop<QuadrotorPlant, Cascade<translational::RobustTeel, AL>>(sc,
-                                                                                nullptr);
+    const SimulationResult r = simulate(sc, v);
     benchmark::DoNotOptimize(r.metrics);
     steps += r.steps;
   }
@@ -65,13 +60,39 @@ void BM_ClosedLoopStep(benchmark::State& st) {
   st.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Bs)->Name("BM_ClosedLoopStep/rteel+bs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Abs)->Name("BM_ClosedLoopStep/rteel+abs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Sbs)->Name("BM_ClosedLoopStep/rteel+sbs");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Asbs1)
+BENCHMARK_CAPTURE(BM_ClosedLoopStep, rteel_bs, "rteel+bs")->Name("BM_ClosedLoopStep/rteel+bs");
+BENCHMARK_CAPTURE(BM_ClosedLoopStep, rteel_abs, "rteel+abs")
+    ->Name("BM_ClosedLoopStep/rteel+abs");
+BENCHMARK_CAPTURE(BM_ClosedLoopStep, rteel_sbs, "rteel+sbs")
+    ->Name("BM_ClosedLoopStep/rteel+sbs");
+BENCHMARK_CAPTURE(BM_ClosedLoopStep, rteel_asbs1, "rteel+asbs1")
     ->Name("BM_ClosedLoopStep/rteel+asbs1");
-BENCHMARK_TEMPLATE(BM_ClosedLoopStep, attitude::Asbs2)
+BENCHMARK_CAPTURE(BM_ClosedLoopStep, rteel_asbs2, "rteel+asbs2")
     ->Name("BM_ClosedLoopStep/rteel+asbs2");
+
+// The batched engine: one batch of the active path's width (each lane its own mass),
+// 1 s, per lane-step.
+void BM_BatchedStep(benchmark::State& st, const char* variant) {
+  const int w = batch_width();
+  std::vector<Scenario> scs(static_cast<std::size_t>(w), reference_case(1.0));
+  std::vector<const Scenario*> ps;
+  for (int i = 0; i < w; ++i) {
+    scs[static_cast<std::size_t>(i)].vehicle.mass_kg *= 1.0 + 0.01 * i;
+    ps.push_back(&scs[static_cast<std::size_t>(i)]);
+  }
+  const Variant v = parse_variant(PlantKind::kQuadrotor, variant);
+  std::vector<SimulationResult> out(static_cast<std::size_t>(w));
+  std::uint64_t steps = 0;
+  for (auto _ : st) {
+    simulate_batch(ps.data(), w, v, out.data());
+    benchmark::DoNotOptimize(out.data());
+    for (const SimulationResult& r : out) steps += r.steps;
+  }
+  st.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_BatchedStep, rteel_asbs2, "rteel+asbs2")
+    ->Name("BM_BatchedStep/rteel+asbs2");
 
 // A whole 10 s hover through the public entry point (variant dispatch included).
 void BM_Hover10s(benchmark::State& st) {

@@ -22,7 +22,7 @@
 #include "quadmc/control/translational/teel.hpp"
 #include "quadmc/control/translational_law.hpp"
 #include "quadmc/math/rotation.hpp"
-#include "sim/batch_gather.hpp"
+#include "sim/lanes.hpp"
 #include "sim/rk4.hpp"
 
 namespace quadmc {
@@ -58,11 +58,25 @@ struct Random {
   }
 };
 
+// The batch whose lane i is a[i] (lanes::gather_by, as the closed loop gathers).
 template <class T>
-lanes::Of<W, T> pointers(const std::array<T, W>& a) {
-  lanes::Of<W, T> p;
-  for (int i = 0; i < W; ++i) p[i] = &a[i];
-  return p;
+auto gathered(const std::array<T, W>& a) {
+  return lanes::gather_by<B>([&](int i) -> const T& { return a[static_cast<std::size_t>(i)]; });
+}
+
+TEST(Batch, BroadcastKeepsTheBitsOfItsDoubleAndIsAlignedToItsSize) {
+  // A kernel's double literal or shared value (the reference, a yaw's -sin(0) = -0) is
+  // broadcast to every lane: -0 must stay -0 (0 + x would make it +0, and a lane's
+  // trace would then differ from the scalar engine's).
+  const B z(-0.0), n(std::nan("")), m(-1.5);
+  for (int i = 0; i < W; ++i) {
+    EXPECT_TRUE(std::signbit(z[i])) << i;
+    EXPECT_TRUE(std::isnan(n[i])) << i;
+    EXPECT_EQ(m[i], -1.5) << i;
+  }
+  // Aligned to its size in any function (AVX-512 code stores it with aligned moves).
+  static_assert(alignof(qm::Batch<8>) == 64 && alignof(qm::Batch<4>) == 32 &&
+                alignof(qm::Batch<16>) == 128);
 }
 
 TEST(Batch, SelectLazyEvaluatesOnlyTheSideEveryLaneTakes) {
@@ -181,7 +195,7 @@ void check_translational(InnerSign sign) {
       acc[k].set(i, accs[i][k]);
     }
   }
-  const auto pb = lanes::gather_translational<B>(pointers(ps));
+  const auto pb = gathered(ps);
   const TranslationalCommand<B> c = translational_command<Law>(pb, m0, chi, ep, ev, acc);
   for (int i = 0; i < W; ++i) {
     const TranslationalCommand<> s =
@@ -239,7 +253,7 @@ void check_attitude(SwitchingKind kind, bool compensation) {
       ref.eta_ddot[k].set(i, refs[i].eta_ddot[k]);
     }
   }
-  const auto gb = lanes::gather_attitude<B>(pointers(gs));
+  const auto gb = gathered(gs);
   gain = AL::template initial_gain<B>(gb, a0);
   for (int i = 0; i < W; ++i) gains[i] = AL::template initial_gain<double>(gs[i], an[i]);
   for (int step = 0; step < 3; ++step) {
@@ -258,7 +272,7 @@ void check_attitude(SwitchingKind kind, bool compensation) {
       EXPECT_EQ(t.singular[i], ts.singular);
     }
     chi += 1e-3 * t.e;
-    for (int i = 0; i < W; ++i) chis[i] = lanes::lane(chi, i);
+    for (int i = 0; i < W; ++i) chis[i] = qm::lane_of(chi, i);
   }
 }
 
@@ -508,7 +522,7 @@ TEST(Batch, CommandFilterWithPerLaneCoefficients) {
     us[i] = {rnd(-1, 1), rnd(-1, 1)};
     for (int k = 0; k < 2; ++k) ub[k].set(i, us[i][k]);
   }
-  const auto fb = lanes::gather_filter<B>(pointers(fs));
+  const auto fb = gathered(fs);
   for (int step = 0; step < 50; ++step) {
     const Vec2<B> acc = fb.acceleration(sb, ub);
     fb.step(sb, ub);
@@ -548,8 +562,8 @@ TEST(Batch, RigidBodyUnderRk4AndDisturbancesWithPerLaneVehicles) {
     xs[i] = s.x;
     for (int k = 0; k < 13; ++k) xb[k].set(i, xs[i][k]);
   }
-  const auto mb = lanes::gather_body<B>(pointers(ms));
-  const auto fb = lanes::gather_disturbance<B>(pointers(fs));
+  const auto mb = gathered(ms);
+  const auto fb = gathered(fs);
   for (int step = 0; step < 200; ++step) {
     const double t = step * h;
     const DisturbanceStagesT<B> d = fb.at(t);

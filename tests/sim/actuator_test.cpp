@@ -17,17 +17,20 @@
 namespace quadmc {
 namespace {
 
+using Plant = QuadrotorPlant::On<double>;
+
+// The plant of scenario sc (one lane).
+struct OneModel {
+  SimulationResult unused;
+  Lanes<double> in;
+  Plant::Model m;
+  OneModel(const Scenario& sc, double h) : in(sc, nullptr, unused), m(in, h) {}
+};
+
 // Integrates the quadrotor plant for `steps` steps of length h with the command held.
-QuadrotorPlant::State hold(const QuadrotorPlant::Model& m, QuadrotorPlant::State x,
-                           const QuadrotorPlant::Applied& a, double h, int steps) {
-  for (int k = 0; k < steps; ++k) {
-    const auto in = QuadrotorPlant::stage_inputs(m, a, k * h);
-    const auto f = [&](int stage, const QuadrotorPlant::State& s) {
-      return QuadrotorPlant::derivative(m, s, in[stage]);
-    };
-    x = rk4_step_staged(f, x, h);
-    QuadrotorPlant::project(x);
-  }
+Plant::State hold(const Plant::Model& m, Plant::State x, const Plant::Applied& a, double h,
+                  int steps) {
+  for (int k = 0; k < steps; ++k) Plant::advance(m, x, Plant::stage_inputs(m, a, k * h), h);
   return x;
 }
 
@@ -38,16 +41,17 @@ TEST(MotorLag, StepResponseIsFirstOrderForWrenchAndRotorStates) {
     sc.actuator.motor_tau_s = 0.04;
     sc.validate();
     const double h = 1e-3, tau = sc.actuator.motor_tau_s;
-    const QuadrotorPlant::Model m(sc, h);
-    const QuadrotorPlant::State x0 = QuadrotorPlant::initial_state(m, sc);
+    const OneModel one(sc, h);
+    const Plant::Model& m = one.m;
+    const Plant::State x0 = Plant::initial_state(m, one.in);
     // The actuator starts at the hover command of the nominal mass.
     EXPECT_NEAR(m.mixer.matrix().row(0).dot(x0.tail<4>()), sc.nominal.mass_kg * kGravity,
                 1e-12);
     // Step to 1.3 x hover thrust with a small roll torque.
-    const QuadrotorPlant::Applied step = QuadrotorPlant::actuate(
+    const Plant::Applied step = Plant::actuate(
         m, {1.3 * sc.nominal.mass_kg * kGravity, Eigen::Vector3d(0.01, 0.0, 0.0)});
     for (int steps : {10, 40, 200}) {
-      const QuadrotorPlant::State x = hold(m, x0, step, h, steps);
+      const Plant::State x = hold(m, x0, step, h, steps);
       const double t = steps * h, e = 1.0 - std::exp(-t / tau);
       for (int i = 0; i < 4; ++i) {
         const double expect = x0[13 + i] + (step.target[i] - x0[13 + i]) * e;
@@ -62,10 +66,11 @@ TEST(MotorLag, OffLeavesTheActuatorStatesAndTheBodyAsWithout) {
   Scenario sc;
   sc.validate();
   const double h = 1e-3;
-  const QuadrotorPlant::Model m(sc, h);
-  const QuadrotorPlant::State x0 = QuadrotorPlant::initial_state(m, sc);
-  const QuadrotorPlant::Applied a = QuadrotorPlant::actuate(m, {7.0, {0.01, 0.0, 0.0}});
-  const QuadrotorPlant::State x = hold(m, x0, a, h, 100);
+  const OneModel one(sc, h);
+  const Plant::Model& m = one.m;
+  const Plant::State x0 = Plant::initial_state(m, one.in);
+  const Plant::Applied a = Plant::actuate(m, {7.0, {0.01, 0.0, 0.0}});
+  const Plant::State x = hold(m, x0, a, h, 100);
   EXPECT_EQ(x.tail<4>(), x0.tail<4>());  // unused
   // The body feels the command at once: roll rate after 0.1 s = tau / Ixx * t.
   EXPECT_NEAR(x[10], 0.01 / sc.vehicle.inertia_kgm2.x() * 0.1, 1e-9);
@@ -76,40 +81,45 @@ TEST(MotorLag, OffLeavesTheActuatorStatesAndTheBodyAsWithout) {
 struct ThrustSchedule {
   using Plant = QuadrotorPlant;
   static std::string name() { return "thrust_schedule"; }
+  static const char* gain_unit() { return "1"; }
+  static bool same_batch(const Scenario&, const Scenario&) { return true; }
   static double thrust(long k, double m0) {
     return m0 * kGravity * (1.0 + 0.05 * static_cast<double>((k * 7) % 5 - 2));
   }
-  struct Params {
-    double m0;
-    explicit Params(const Scenario& sc) : m0(sc.nominal.mass_kg) {}
+  template <class S>
+  struct On {
+    using PlantOut = QuadrotorPlant::On<S>::Output;
+    struct Params {
+      double m0;
+      explicit Params(const Lanes<S>& in) : m0(in[0].nominal.mass_kg) {}
+    };
+    struct State {
+      long k{0};
+    };
+    struct Output {
+      typename QuadrotorPlant::On<S>::Command command;
+    };
+    struct Columns {
+      int cmd;
+    };
+    static State initial_state(const Params&, const Lanes<S>&) { return {}; }
+    static void start(const Params&, State&, const PlantOut&) {}
+    static void command(const Params& p, const State& s, const PlantOut&, Output& o) {
+      o.command = {S(thrust(s.k, p.m0)), Vec3<S>::Zero()};
+    }
+    template <class F>
+    static void singular(const Output&, F&&) {}
+    static void observe(const Params&, const State&, const PlantOut&, const Output&,
+                        StepObservationT<S>&) {}
+    static void update(const Params&, State& s, const PlantOut&, const Output&) { ++s.k; }
+    static void declare(TraceSink<S>& tr, const Params&, Columns& c) {
+      c.cmd = tr.add_column("thrust_cmd", 1, "N");
+    }
+    static void record(TraceSink<S>& tr, const Columns& c, const Params&, const State&,
+                       const PlantOut&, const Output& o) {
+      tr.put(c.cmd, o.command.thrust_n);
+    }
   };
-  struct State {
-    long k{0};
-  };
-  struct Output {
-    Plant::Command command;
-    const char* singular{nullptr};
-  };
-  struct Columns {
-    int cmd;
-  };
-  static State initial_state(const Params&, const Scenario&) { return {}; }
-  static void start(const Params&, State&, const Plant::Output&) {}
-  static void command(const Params& p, const State& s, const Plant::Output&, Output& o) {
-    o.command = {thrust(s.k, p.m0), Eigen::Vector3d::Zero()};
-  }
-  static void observe(const Params&, const State&, const Plant::Output&, const Output&,
-                      StepObservation&) {}
-  static void update(const Params&, State& s, const Plant::Output&, const Output&) {
-    ++s.k;
-  }
-  static void declare(Trace& tr, const Params&, Columns& c) {
-    c.cmd = tr.add_column("thrust_cmd", 1, "N");
-  }
-  static void record(Trace& tr, const Columns& c, const Params&, const State&,
-                     const Plant::Output&, const Output& o) {
-    tr.put(c.cmd, o.command.thrust_n);
-  }
 };
 
 struct DelayRun {
@@ -125,7 +135,7 @@ DelayRun run_schedule(double delay_s, int substeps) {
   sc.actuator.delay_s = delay_s;
   sc.validate();
   DelayRun out;
-  out.r = run_closed_loop<QuadrotorPlant, ThrustSchedule>(sc, &out.tr);
+  out.r = run_one<QuadrotorPlant, ThrustSchedule>(sc, &out.tr);
   return out;
 }
 
@@ -186,7 +196,7 @@ TEST(RotorDrag, HorizontalVelocityRelaxesToTheWindAsTheClosedForm) {
   sc.wind.drag_kg_s = {0.2, 0.6, 0.1};  // anisotropic (body axes)
   sc.validate();
   Trace tr;
-  const SimulationResult r = run_closed_loop<QuadrotorPlant, ThrustSchedule>(sc, &tr);
+  const SimulationResult r = run_one<QuadrotorPlant, ThrustSchedule>(sc, &tr);
   ASSERT_EQ(r.status, Status::kOk) << r.message;
   const auto& v = tr.find("velocity")->data;
   const Eigen::Vector3d vt(v[v.size() - 3], v[v.size() - 2], v[v.size() - 1]);

@@ -1,118 +1,127 @@
 // The batched engine against the scalar one (docs/design.md, "Batched engine"), one batch
-// at a time on the active path: every cascade variant, lee and pid, lanes that differ in
-// mass, inertia, gains (pid: every one), disturbances and initial attitude, one lane that
-// diverges early, one that goes singular (pid: has no singularity), a partial batch, and
-// a pid batch with a lane upside down at rest on the reference (Eigen's opposite-vector
-// case of FromTwoVectors on the path's batch type); every field of every lane's result
-// equal bit for bit to simulate()'s. And which cases are batchable.
+// at a time on the active path (ctest runs these tests again under every QUADMC_SIMD path
+// the machine has, tests/CMakeLists.txt): every variant of the registry that has a
+// batched engine (enumerated, not listed), with lanes that differ in vehicle, nominal
+// model, gains, disturbances, initial state and failure limits (valid for any lane count
+// from 1 to 16), one lane that diverges early and one that goes singular, full and
+// partial batches; every quadrotor feature (mixer, motor lag, transport delay, sensor
+// noise, wind and drag, Dryden turbulence, all of them at once) and traces; every field
+// of every lane's result, and every trace column, equal bit for bit to simulate()'s.
+// And which cases share a batch, and that lanes which cannot still get their results.
 #include <gtest/gtest.h>
 
 #include <bit>
 #include <cstdint>
+#include <cstdlib>
+#include <functional>
+#include <string>
 #include <vector>
 
+#include "quadmc/control/px4/px4_cascade.hpp"
+#include "quadmc/math/simd.hpp"
 #include "quadmc/sim/batched.hpp"
+#include "quadmc/sim/plant_info.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/sim/trajectory.hpp"
-// The scalar pid's first step (after the batch type: the kernels' qm:: calls).
-#include "quadmc/control/px4/px4_cascade.hpp"
 #include "sim/controllers/pid.hpp"
+#include "support/engine_lanes.hpp"
 
 namespace quadmc {
 namespace {
 
-bool same(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
+using test::expect_batch_equals_scalar;
+using test::expect_same;
+using test::Feature;
+using test::lanes;
+using test::quadrotor_features;
 
-void expect_same(const SimulationResult& a, const SimulationResult& b,
-                 const std::string& w) {
-  EXPECT_EQ(a.status, b.status) << w;
-  EXPECT_EQ(a.message, b.message) << w;
-  EXPECT_EQ(a.steps, b.steps) << w;
-  EXPECT_TRUE(same(a.simulated_s, b.simulated_s)) << w;
-  EXPECT_TRUE(same(a.fail_time_s, b.fail_time_s)) << w;
-  for (std::size_t m = 0; m < a.metrics.size(); ++m)
-    EXPECT_TRUE(same(a.metrics[m], b.metrics[m]) ||
-                (std::isnan(a.metrics[m]) && std::isnan(b.metrics[m])))
-        << w << " metric " << m << ": " << a.metrics[m] << " vs " << b.metrics[m];
-}
 
-std::vector<Scenario> lanes(int n) {
-  std::vector<Scenario> s(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    Scenario& sc = s[static_cast<std::size_t>(i)];
-    sc.sim.duration_s = 3.0;
-    sc.sim.substeps = 2;  // the lanes share the time grid
-    sc.vehicle.mass_kg = 0.55 + 0.05 * i;
-    sc.vehicle.inertia_kgm2.x() *= 1.0 + 0.1 * i;
-    sc.disturbance.force.amplitude = {0.3 * i, 0.5, 0.2};
-    sc.disturbance.force.frequency_rad_s = {1.0 + i, 2.0, 0.5};
-    sc.disturbance.torque.amplitude = {0.2, 0.1 * i, 0.0};
-    sc.translational.axis[0].k[2] = 1.0 + 0.2 * i;
-    sc.translational.switching.width = 0.001 * (1 + i);
-    sc.attitude.K = Eigen::Vector3d::Constant(4.0 + i);
-    sc.attitude.gamma = 3.0 + i;
-    sc.lee.kx_per_kg *= 1.0 + 0.1 * i;
-    sc.lee.kR *= 1.0 + 0.05 * i;
-    sc.pid.for_each_field(PidGains{},
-                          [i](auto& g, const auto& def) { g = def * (1.0 + 0.03 * i); });
-    sc.pid.thrust_max = 1.0 - 0.02 * i;
-    sc.pid.yaw_weight = 0.4 + 0.1 * i;
-    sc.filter.wn_rad_s *= 1.0 + 0.05 * i;
-    sc.initial.euler_rad = {0.05 * i, -0.03 * i, 0.1};
-    sc.initial.position_m = {0.2, -0.1 * i, 0.0};
-  }
-  if (n > 1) s[1].fail.position_m = 0.21;  // diverges within the first samples
-  if (n > 2) {
-    // Cascades: det G = cos^2 phi ~ 0. Lee: on the reference's velocity, offset so that
-    // A = -kx ex - kv ev - m0 g e3 + m0 a_d ~ 0 (no thrust direction).
-    Scenario& sc = s[2];
-    const ReferencePoint r = evaluate_trajectory(sc.trajectory, 0.0);
-    sc.initial.euler_rad = {1.5707963, 0.0, 0.0};
-    sc.initial.velocity_m_s = r.v;
-    sc.initial.position_m =
-        r.p + Eigen::Vector3d(r.a.x() / sc.lee.kx_per_kg, r.a.y() / sc.lee.kx_per_kg,
-                              (r.a.z() - kGravity) / sc.lee.kx_per_kg);
-  }
-  for (auto& sc : s) sc.validate();
-  return s;
-}
+// The path QUADMC_SIMD asks for, when the machine does not have it: the test is skipped
+// (and says so), not run on another path.
+#define SKIP_UNLESS_REQUESTED_PATH()                                                   \
+  do {                                                                                 \
+    const char* want = std::getenv("QUADMC_SIMD");                                     \
+    if (want && *want && std::string(want) != simd::path_name(simd::path()))           \
+      GTEST_SKIP() << "path " << want << " not available here (running "             \
+                   << simd::path_name(simd::path()) << ")";                            \
+  } while (0)
 
-TEST(BatchedEngine, EveryBatchedVariantGivesTheScalarResultsBitForBit) {
+TEST(BatchedEngine, EveryRegisteredVariantGivesTheScalarResultsBitForBit) {
+  SKIP_UNLESS_REQUESTED_PATH();
   const int w = batch_width();
-  for (int n : {w, w - 1}) {
-    if (n < 1) continue;
-    const std::vector<Scenario> s = lanes(n);
-    std::vector<const Scenario*> ps;
-    for (const Scenario& sc : s) ps.push_back(&sc);
-    int batched = 0;
-    for (const auto& name : variant_names(PlantKind::kQuadrotor)) {
-      const Variant v = parse_variant(PlantKind::kQuadrotor, name);
-      if (!batchable(s[0], v)) continue;
+  int batched = 0, scalar_only = 0;
+  for (const std::string& plant : plant_names()) {
+    const PlantKind p = parse_plant(plant);
+    for (const std::string& name : variant_names(p)) {
+      const Variant v = parse_variant(p, name);
+      if (!batched_variant(v)) {
+        ++scalar_only;
+        continue;
+      }
       ++batched;
-      std::vector<SimulationResult> out(static_cast<std::size_t>(n));
-      simulate_batch(ps.data(), n, v, out.data());
-      for (int i = 0; i < n; ++i)
-        expect_same(out[static_cast<std::size_t>(i)],
-                    simulate(s[static_cast<std::size_t>(i)], v),
-                    name + " lane " + std::to_string(i));
-      if (n > 1) EXPECT_EQ(out[1].status, Status::kDiverged) << name;
-      if (n > 2 && name != "pid") EXPECT_EQ(out[2].status, Status::kSingular) << name;
-      if (n > 0) EXPECT_EQ(out[0].status, Status::kOk) << name;
+      for (int n : {w, w - 1, 1}) {
+        if (n < 1) continue;
+        const std::vector<Scenario> s = lanes(p, n);
+        ASSERT_TRUE(batchable(s[0], v)) << name;
+        expect_batch_equals_scalar(s, v, false, plant);
+        // The lanes do what they are built for.
+        if (n > 2) {
+          SimulationResult r1 = simulate(s[1], v), r2 = simulate(s[2], v);
+          EXPECT_EQ(r1.status, Status::kDiverged) << name;
+          if (p != PlantKind::kIntegrator3 && name != "pid")
+            EXPECT_EQ(r2.status, Status::kSingular) << name << ": " << r2.message;
+        }
+      }
     }
-    EXPECT_EQ(batched, 12);  // the ten cascades, lee and pid
   }
+  // The smc2 laws keep their gains in double (control/smc_law.hpp): scalar only; every
+  // other variant has a batched engine.
+  EXPECT_EQ(scalar_only, static_cast<int>(variant_names(PlantKind::kSmc2).size()));
+  EXPECT_EQ(batched, static_cast<int>(variant_names(PlantKind::kQuadrotor).size() +
+                                      variant_names(PlantKind::kAttitude).size() +
+                                      variant_names(PlantKind::kIntegrator3).size()));
+}
+
+TEST(BatchedEngine, EveryQuadrotorFeatureAndTracesAreBatchedBitForBit) {
+  SKIP_UNLESS_REQUESTED_PATH();
+  const int w = batch_width();
+  for (const Feature& f : quadrotor_features()) {
+    const std::vector<Scenario> s = lanes(PlantKind::kQuadrotor, w, &f);
+    for (const std::string& name : variant_names(PlantKind::kQuadrotor)) {
+      const Variant v = parse_variant(PlantKind::kQuadrotor, name);
+      ASSERT_TRUE(batchable(s[0], v)) << f.name << " " << name;
+      expect_batch_equals_scalar(s, v, true, f.name);
+    }
+  }
+  // The attitude and integrator3 plants' traces too.
+  for (PlantKind p : {PlantKind::kAttitude, PlantKind::kIntegrator3}) {
+    const std::vector<Scenario> s = lanes(p, w);
+    for (const std::string& name : variant_names(p))
+      expect_batch_equals_scalar(s, parse_variant(p, name), true, plant_name(p));
+  }
+}
+
+TEST(BatchedEngine, LaneInputsAreValidForAnyWidthUpToSixteen) {
+  // lanes() validates every scenario it makes (a throw fails the test): the test holds
+  // for any SIMD width, AVX-512's 8 lanes and beyond.
+  for (int n = 1; n <= 16; ++n)
+    for (const std::string& plant : plant_names()) {
+      EXPECT_NO_THROW(lanes(parse_plant(plant), n)) << plant << " " << n;
+      if (plant == "quadrotor")
+        for (const Feature& f : quadrotor_features())
+          EXPECT_NO_THROW(lanes(PlantKind::kQuadrotor, n, &f)) << f.name << " " << n;
+    }
 }
 
 TEST(BatchedEngine, PidUpsideDownOnTheReferenceTakesTheOppositeVectorCase) {
+  SKIP_UNLESS_REQUESTED_PATH();
   // The last lane (not lane 0: a lane mix-up would go unseen) at rest upside down exactly
   // on the reference: the commanded thrust is vertical and the body's z axis exactly
   // opposite it, so the reduced attitude is Eigen's SVD construction (lane by lane in
   // double inside the batch). The overturn check is off in every lane (a batch shares
   // it); the other lanes vary as in lanes().
   const int w = batch_width();
-  std::vector<Scenario> s = lanes(w);
+  std::vector<Scenario> s = lanes(PlantKind::kQuadrotor, w);
   const ReferencePoint r = evaluate_trajectory(s[0].trajectory, 0.0);
   ASSERT_EQ(r.a.x(), 0.0);
   ASSERT_EQ(r.a.y(), 0.0);
@@ -125,7 +134,7 @@ TEST(BatchedEngine, PidUpsideDownOnTheReferenceTakesTheOppositeVectorCase) {
   for (auto& sc : s) sc.validate();
   // The case is taken: the first command's desired z axis against the body's.
   {
-    const Pid::Params p(s[u]);
+    const px4::PidConstantsT<double> c = Pid::constants(s[u]);
     const auto x = QuadrotorPlant::body_initial_state(s[u]);
     const Eigen::Vector3d p0 = x.segment<3>(0), v0 = x.segment<3>(3),
                           w0 = x.segment<3>(10);
@@ -135,53 +144,72 @@ TEST(BatchedEngine, PidUpsideDownOnTheReferenceTakesTheOppositeVectorCase) {
     st.v_prev = v0;
     st.w_prev = w0;
     const px4::PidStepT<double> o = px4::pid_step<double>(
-        p.gains, p.c, st, p.dt, p0, v0, w0, R0, r.p, r.v, r.a, r.yaw, r.yaw_rate);
+        s[u].pid, c, st, s[u].dt(), p0, v0, w0, R0, r.p, r.v, r.a, r.yaw, r.yaw_rate);
     EXPECT_LT(R0.col(2).dot(o.Rd.col(2)), -1.0 + 1e-12);
   }
-  std::vector<const Scenario*> ps;
-  for (const Scenario& sc : s) ps.push_back(&sc);
   const Variant v = parse_variant(PlantKind::kQuadrotor, "pid");
-  ASSERT_TRUE(batchable(s[0], v));
-  std::vector<SimulationResult> out(static_cast<std::size_t>(w));
-  simulate_batch(ps.data(), w, v, out.data());
-  for (int i = 0; i < w; ++i)
-    expect_same(out[static_cast<std::size_t>(i)],
-                simulate(s[static_cast<std::size_t>(i)], v),
-                "pid lane " + std::to_string(i));
-  EXPECT_GT(out[u].steps, 10) << out[u].message;  // it flies on past the first samples
+  expect_batch_equals_scalar(s, v, true, "upside down");
+  EXPECT_GT(simulate(s[u], v).steps, 10u);  // it flies on past the first samples
 }
 
-TEST(BatchedEngine, BatchableCases) {
+TEST(BatchedEngine, LanesThatCannotShareABatchStillGetTheScalarResults) {
+  SKIP_UNLESS_REQUESTED_PATH();
+  // Lane 1 differs in a setting that selects code: same_batch says so, and a batch of
+  // them anyway (a caller that did not ask) runs its lanes one by one: the same results.
+  const int w = std::max(2, batch_width());
+  if (batch_width() < 2) GTEST_SKIP() << "one lane per batch";
+  const Variant v = parse_variant(PlantKind::kQuadrotor, "rteel+asbs2");
+  const std::vector<std::function<void(Scenario&)>> differ = {
+      [](Scenario& s) { s.attitude.switching.kind = SwitchingKind::kSign; },
+      [](Scenario& s) { s.translational.saturation = SaturationKind::kHard; },
+      [](Scenario& s) { s.vehicle.mixer = true; },
+      [](Scenario& s) { s.actuator.delay_s = 0.002; },
+      [](Scenario& s) { s.trajectory.climb_m = 2.0; },
+  };
+  for (std::size_t d = 0; d < differ.size(); ++d) {
+    std::vector<Scenario> s = lanes(PlantKind::kQuadrotor, w);
+    differ[d](s[1]);
+    s[1].validate();
+    EXPECT_FALSE(same_batch(s[0], s[1], v)) << d;
+    EXPECT_TRUE(same_batch(s[0], s[2], v)) << d;
+    expect_batch_equals_scalar(s, v, true, "differing setting " + std::to_string(d));
+  }
+}
+
+TEST(BatchedEngine, BatchableAndSameBatchAskTheRegistry) {
   Scenario sc;
+  for (const std::string& name : variant_names(PlantKind::kQuadrotor))
+    EXPECT_TRUE(batchable(sc, parse_variant(PlantKind::kQuadrotor, name))) << name;
   const Variant cas = parse_variant(PlantKind::kQuadrotor, "rteel+asbs2");
-  EXPECT_TRUE(batchable(sc, cas));
-  EXPECT_TRUE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "lee")));
-  EXPECT_TRUE(batchable(sc, parse_variant(PlantKind::kQuadrotor, "pid")));
-  Scenario m = sc;
-  m.vehicle.mixer = true;
-  EXPECT_FALSE(batchable(m, cas));
-  Scenario l = sc;
-  l.actuator.motor_tau_s = 0.02;
-  EXPECT_FALSE(batchable(l, cas));
-  Scenario d = sc;
-  d.actuator.delay_s = 0.01;
-  EXPECT_FALSE(batchable(d, cas));
-  Scenario n = sc;
-  n.sensor.rate_std_rad_s = {0.01, 0.01, 0.01};
-  EXPECT_FALSE(batchable(n, cas));
-  Scenario r = sc;
-  r.wind.drag_kg_s = {0.1, 0.1, 0.1};
-  EXPECT_FALSE(batchable(r, cas));
+  for (const Feature& f : quadrotor_features()) {
+    Scenario g = sc;
+    f.set(g, 0.5);
+    EXPECT_TRUE(batchable(g, cas)) << f.name;
+  }
+  Scenario smc;
+  smc.plant = PlantKind::kSmc2;
+  EXPECT_FALSE(batchable(smc, parse_variant(PlantKind::kSmc2, "asmc2")));
+  EXPECT_FALSE(batched_variant(parse_variant(PlantKind::kSmc2, "asmc2")));
+  EXPECT_TRUE(batched_variant(parse_variant(PlantKind::kAttitude, "asbs2")));
   // Lanes share the time grid, the reference and the code-selecting settings.
   Scenario t = sc;
   t.sim.duration_s = 2.0;
-  EXPECT_FALSE(same_batch(sc, t));
+  EXPECT_FALSE(same_batch(sc, t, cas));
   Scenario k = sc;
   k.attitude.switching.kind = SwitchingKind::kSign;
-  EXPECT_FALSE(same_batch(sc, k));
+  EXPECT_FALSE(same_batch(sc, k, cas));
+  EXPECT_TRUE(same_batch(sc, k, parse_variant(PlantKind::kQuadrotor, "lee")));
   Scenario g = sc;
   g.attitude.gamma = 9.0;  // a gain: per lane
-  EXPECT_TRUE(same_batch(sc, g));
+  g.vehicle.mass_kg = 0.7;
+  g.actuator.motor_tau_s = 0.0;
+  EXPECT_TRUE(same_batch(sc, g, cas));
+  Scenario l = sc;
+  l.actuator.motor_tau_s = 0.02;  // the lag on: its code runs
+  EXPECT_FALSE(same_batch(sc, l, cas));
+  Scenario l2 = l;
+  l2.actuator.motor_tau_s = 0.03;  // its time constant: per lane
+  EXPECT_TRUE(same_batch(l, l2, cas));
 }
 
 }  // namespace

@@ -14,6 +14,17 @@
 namespace quadmc {
 namespace {
 
+using Plant = QuadrotorPlant::On<double>;
+
+// The plant of scenario sc (one lane) and its output at t = 0.
+struct OneModel {
+  SimulationResult unused;
+  Lanes<double> in;
+  Plant::Model m;
+  explicit OneModel(const Scenario& sc) : in(sc, nullptr, unused), m(in, sc.dt()) {}
+  Plant::Output y0() const { return Plant::output(m, Plant::initial_state(m, in), 0.0); }
+};
+
 Scenario noisy() {
   Scenario sc;
   sc.sensor.position_std_m = {0.1, 0.2, 0.3};
@@ -29,12 +40,13 @@ Scenario noisy() {
 
 TEST(Sensors, NoiseStdAndBiasAreTheConfiguredOnes) {
   const Scenario sc = noisy();
-  const QuadrotorPlant::Model m(sc, sc.dt());
-  const auto y = QuadrotorPlant::output(m, QuadrotorPlant::initial_state(m, sc), 0.0);
+  const OneModel one(sc);
+  const Plant::Model& m = one.m;
+  const auto y = one.y0();
   const int n = 40000;
   Eigen::Array<double, 12, 1> sum = Eigen::Array<double, 12, 1>::Zero(), sq = sum;
   for (int k = 0; k < n; ++k) {
-    const auto z = QuadrotorPlant::measure(m, y, k);
+    const auto z = Plant::measure(m, y, k);
     const Eigen::AngleAxisd aa(y.R.transpose() * z.R);
     Eigen::Array<double, 12, 1> e;
     e << z.p - y.p, z.v - y.v, aa.angle() * aa.axis(), z.w - y.w;
@@ -56,13 +68,14 @@ TEST(Sensors, NoiseStdAndBiasAreTheConfiguredOnes) {
 
 TEST(Sensors, SameSampleSameNoiseOtherSeedOtherNoise) {
   Scenario sc = noisy();
-  const QuadrotorPlant::Model m(sc, sc.dt());
-  const auto y = QuadrotorPlant::output(m, QuadrotorPlant::initial_state(m, sc), 0.0);
-  EXPECT_EQ(QuadrotorPlant::measure(m, y, 5).p, QuadrotorPlant::measure(m, y, 5).p);
-  EXPECT_NE(QuadrotorPlant::measure(m, y, 5).p, QuadrotorPlant::measure(m, y, 6).p);
+  const OneModel one(sc);
+  const Plant::Model& m = one.m;
+  const auto y = one.y0();
+  EXPECT_EQ(Plant::measure(m, y, 5).p, Plant::measure(m, y, 5).p);
+  EXPECT_NE(Plant::measure(m, y, 5).p, Plant::measure(m, y, 6).p);
   sc.noise_seed = 78;
-  const QuadrotorPlant::Model m2(sc, sc.dt());
-  EXPECT_NE(QuadrotorPlant::measure(m2, y, 5).p, QuadrotorPlant::measure(m, y, 5).p);
+  const OneModel two(sc);
+  EXPECT_NE(Plant::measure(two.m, y, 5).p, Plant::measure(m, y, 5).p);
 }
 
 TEST(Sensors, MetricsStayOnTheTrueState) {

@@ -1,9 +1,17 @@
 #pragma once
 /// @file
-/// `qm::Batch<W, I>`: W doubles, one independent sample per SIMD lane, with the scalar
-/// vocabulary of math/scalar.hpp (arithmetic, comparisons giving a `BatchMask<W, I>`,
+/// `qm::Batch<W, M>`: W doubles, one independent sample per SIMD lane, with the scalar
+/// vocabulary of math/scalar.hpp (arithmetic, comparisons giving a `BatchMask<W, M>`,
 /// `qm::select`, and the functions), so that every scalar-templated kernel runs W samples
-/// per instruction (docs/design.md, "Batched engine").
+/// per instruction (docs/design.md, "Batched engine"). Included by math/scalar.hpp at its
+/// end, so every kernel sees these overloads; include that header, not this one.
+///
+/// M is the batch's math: a type with static functions sqrt, sin, cos, tanh, exp, expm1,
+/// acos, asin and atan2 on Batch<W, M>. `LaneMath` (below) computes them lane by lane
+/// through the double functions; an instruction-set path's math
+/// (src/simd/batch_math-inl.hpp, `simd::<target>::BatchMath`) computes W lanes per
+/// instruction with the same bits. M also makes every instruction-set path's batch type
+/// its own type, so no template instantiation is shared between paths.
 ///
 /// Bit identity with the scalar engine: + - * / and sqrt are IEEE operations lane by
 /// lane (correctly rounded, as for double; the project builds with -ffp-contract=off so
@@ -15,42 +23,35 @@
 #include <Eigen/Core>
 #include <cstring>
 #include <numbers>
+#include <type_traits>
 
-#include "quadmc/math/rotation.hpp"
+// The double vocabulary first (when this header is included directly; scalar.hpp ends by
+// including this one).
 #include "quadmc/math/scalar.hpp"
 
-// A batch wider than the unit's instruction set is passed in two halves: only an ABI
-// note between units built for different sets, and batches never cross units by value.
+// A batch wider than the unit's instruction set is passed in memory by functions built
+// without it: only an ABI note, since every function taking a path's batch is inlined
+// into that path's flattened loop (docs/design.md, "Batched engine").
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace quadmc::qm {
 
-/// GCC vector types of W doubles and W 64-bit lane masks.
+/// GCC vector types of W doubles and W 64-bit lane masks (W a power of two, 1 ... 16),
+/// aligned to their size in every function: without the explicit alignment GCC aligns a
+/// vector only as far as the instruction set of the context that lays the type out
+/// allows (16 bytes on the baseline), so code built for AVX-512 and baseline code (an
+/// allocator, a copy) would disagree about a 64-byte batch's alignment.
 template <int W>
-struct LaneTypes;
-template <>
-struct LaneTypes<1> {
-  typedef double D __attribute__((vector_size(8)));
-  typedef long long M __attribute__((vector_size(8)));
-};
-template <>
-struct LaneTypes<2> {
-  typedef double D __attribute__((vector_size(16)));
-  typedef long long M __attribute__((vector_size(16)));
-};
-template <>
-struct LaneTypes<4> {
-  typedef double D __attribute__((vector_size(32)));
-  typedef long long M __attribute__((vector_size(32)));
-};
-template <>
-struct LaneTypes<8> {
-  typedef double D __attribute__((vector_size(64)));
-  typedef long long M __attribute__((vector_size(64)));
+struct LaneTypes {
+  static_assert(W >= 1 && W <= 16 && (W & (W - 1)) == 0, "W: a power of two, 1 ... 16");
+  typedef double D __attribute__((vector_size(8 * W), aligned(8 * W)));
+  typedef long long M __attribute__((vector_size(8 * W), aligned(8 * W)));
 };
 
+struct LaneMath;
+
 /// Result of comparing batches: lane i all ones (true) or zero (false).
-template <int W, int I = 0>
+template <int W, class Math = LaneMath>
 struct BatchMask {
   using M = typename LaneTypes<W>::M;
   M m;
@@ -71,17 +72,18 @@ struct BatchMask {
   }
 };
 
-/// W samples of a double quantity, one per lane. I distinguishes the batch types of the
-/// instruction-set paths (0: generic, lane-by-lane transcendental functions), so that a
-/// path's kernels never share an instantiation with another unit's.
-template <int W, int I = 0>
+/// W samples of a double quantity, one per lane, computing its transcendental functions
+/// with Math (by default lane by lane: LaneMath).
+template <int W, class Math = LaneMath>
 struct Batch {
   static constexpr int kWidth = W;
   using D = typename LaneTypes<W>::D;
   D v;
   Batch() = default;
-  /// The same value in every lane.
-  Batch(double x) : v(D{} + x) {}  // NOLINT: broadcast, as a double literal in a kernel
+  /// The same value in every lane (its bits: -0 stays -0, which D{} + x would not).
+  Batch(double x) {  // NOLINT: broadcast, as a double literal in a kernel
+    for (int i = 0; i < W; ++i) v[i] = x;
+  }
   explicit Batch(D x) : v(x) {}
   /// Lane i [0, W).
   double operator[](int i) const { return v[i]; }
@@ -118,7 +120,7 @@ struct Batch {
   friend Batch operator*(double a, Batch b) { return Batch(a * b.v); }
   friend Batch operator/(double a, Batch b) { return Batch(a / b.v); }
 
-  using Mask = BatchMask<W, I>;
+  using Mask = BatchMask<W, Math>;
   friend Mask operator<(Batch a, Batch b) { return Mask(a.v < b.v); }
   friend Mask operator<=(Batch a, Batch b) { return Mask(a.v <= b.v); }
   friend Mask operator>(Batch a, Batch b) { return Mask(a.v > b.v); }
@@ -136,27 +138,63 @@ struct Batch {
 };
 
 /// A batch's comparison result is a BatchMask.
-template <int W, int I>
-struct ScalarTraits<Batch<W, I>> {
-  using Mask = BatchMask<W, I>;
+template <int W, class M>
+struct ScalarTraits<Batch<W, M>> {
+  using Mask = BatchMask<W, M>;
 };
+template <int W, class M>
+inline constexpr int width<Batch<W, M>> = W;
+
+/// Lane i of a batch, of a mask.
+template <int W, class M>
+inline double lane(const Batch<W, M>& x, int i) {
+  return x.v[i];
+}
+template <int W, class M>
+inline bool lane(const BatchMask<W, M>& m, int i) {
+  return m.m[i] != 0;
+}
+template <int W, class M>
+inline void set_lane(Batch<W, M>& x, int i, double v) {
+  x.v[i] = v;
+}
+template <int W, class M>
+inline void set_lane(BatchMask<W, M>& m, int i, bool v) {
+  m.m[i] = v ? -1 : 0;
+}
+/// A mask of scalar type S whose lanes [0, n) are set (for double: n > 0).
+template <class S>
+inline Mask<S> first_lanes(int n) {
+  if constexpr (width<S> == 1) {
+    return n > 0;
+  } else {
+    Mask<S> m(false);
+    for (int i = 0; i < width<S> && i < n; ++i) m.m[i] = -1;
+    return m;
+  }
+}
 
 /// `m ? a : b` lane by lane.
-template <int W, int I>
-inline Batch<W, I> select(BatchMask<W, I> m, Batch<W, I> a, Batch<W, I> b) {
-  return Batch<W, I>(m.m ? a.v : b.v);
+template <int W, class M>
+inline Batch<W, M> select(BatchMask<W, M> m, Batch<W, M> a, Batch<W, M> b) {
+  return Batch<W, M>(m.m ? a.v : b.v);
 }
-template <int W, int I>
-inline Batch<W, I> select(BatchMask<W, I> m, double a, Batch<W, I> b) {
-  return select(m, Batch<W, I>(a), b);
+template <int W, class M>
+inline Batch<W, M> select(BatchMask<W, M> m, double a, Batch<W, M> b) {
+  return select(m, Batch<W, M>(a), b);
 }
-template <int W, int I>
-inline Batch<W, I> select(BatchMask<W, I> m, Batch<W, I> a, double b) {
-  return select(m, a, Batch<W, I>(b));
+template <int W, class M>
+inline Batch<W, M> select(BatchMask<W, M> m, Batch<W, M> a, double b) {
+  return select(m, a, Batch<W, M>(b));
+}
+/// `m ? a : b` lane by lane of masks.
+template <int W, class M>
+inline BatchMask<W, M> select(BatchMask<W, M> m, BatchMask<W, M> a, BatchMask<W, M> b) {
+  return BatchMask<W, M>((m.m & a.m) | (~m.m & b.m));
 }
 /// `m ? a : b` coefficient by coefficient of fixed-size Eigen objects of batches.
-template <int W, int I, class Derived>
-inline typename Derived::PlainObject select(BatchMask<W, I> m,
+template <int W, class M, class Derived>
+inline typename Derived::PlainObject select(BatchMask<W, M> m,
                                             const Eigen::MatrixBase<Derived>& a,
                                             const Eigen::MatrixBase<Derived>& b) {
   typename Derived::PlainObject r;
@@ -164,84 +202,85 @@ inline typename Derived::PlainObject select(BatchMask<W, I> m,
     r.coeffRef(i) = select(m, a.coeff(i), b.coeff(i));
   return r;
 }
+
+/// True when every lane of m is set.
+template <int W, class M>
+inline bool all(BatchMask<W, M> m) {
+  bool r = true;
+  for (int i = 0; i < W; ++i) r = r && m.m[i] != 0;
+  return r;
+}
+/// True when some lane of m is set.
+template <int W, class M>
+inline bool any(BatchMask<W, M> m) {
+  bool r = false;
+  for (int i = 0; i < W; ++i) r = r || m.m[i] != 0;
+  return r;
+}
+
 /// Only a() when every lane selects it, only b() when none does; otherwise both sides
 /// are evaluated and blended (a lane cannot skip an instruction). Each lane gets the
 /// value of its side either way.
-template <int W, int I, class FA, class FB>
-inline auto select_lazy(BatchMask<W, I> m, const FA& a, const FB& b) {
+template <int W, class M, class FA, class FB>
+inline auto select_lazy(BatchMask<W, M> m, const FA& a, const FB& b) {
   using R = decltype(select(m, a(), b()));
   if (all(m)) return R(a());
   if (!any(m)) return R(b());
   return select(m, a(), b());
 }
 
-/// True when every lane of m is set.
-template <int W, int I>
-inline bool all(BatchMask<W, I> m) {
-  bool r = true;
-  for (int i = 0; i < W; ++i) r = r && m.m[i] != 0;
-  return r;
-}
-/// True when some lane of m is set.
-template <int W, int I>
-inline bool any(BatchMask<W, I> m) {
-  bool r = false;
-  for (int i = 0; i < W; ++i) r = r || m.m[i] != 0;
-  return r;
-}
-
 /// The lanes' bit patterns (for sign operations).
-template <int W, int I>
-inline typename LaneTypes<W>::M bits(Batch<W, I> x) {
+template <int W, class M>
+inline typename LaneTypes<W>::M bits(Batch<W, M> x) {
   typename LaneTypes<W>::M r;
   std::memcpy(&r, &x.v, sizeof r);
   return r;
 }
-template <int W, int I>
-inline Batch<W, I> from_bits(typename LaneTypes<W>::M m) {
-  Batch<W, I> r;
+template <int W, class M>
+inline Batch<W, M> from_bits(typename LaneTypes<W>::M m) {
+  Batch<W, M> r;
   std::memcpy(&r.v, &m, sizeof m);
   return r;
 }
 inline constexpr long long kSignBit = static_cast<long long>(0x8000000000000000ULL);
 
 /// |x| (clears the sign bit, as fabs).
-template <int W, int I>
-inline Batch<W, I> abs(Batch<W, I> x) {
-  return from_bits<W, I>(bits(x) & ~kSignBit);
+template <int W, class M>
+inline Batch<W, M> abs(Batch<W, M> x) {
+  return from_bits<W, M>(bits(x) & ~kSignBit);
 }
 /// |mag| with the sign bit of sgn (as copysign).
-template <int W, int I>
-inline Batch<W, I> copysign(Batch<W, I> mag, Batch<W, I> sgn) {
-  return from_bits<W, I>((bits(mag) & ~kSignBit) | (bits(sgn) & kSignBit));
+template <int W, class M>
+inline Batch<W, M> copysign(Batch<W, M> mag, Batch<W, M> sgn) {
+  return from_bits<W, M>((bits(mag) & ~kSignBit) | (bits(sgn) & kSignBit));
 }
-template <int W, int I>
-inline Batch<W, I> copysign(double mag, Batch<W, I> sgn) {
-  return copysign(Batch<W, I>(mag), sgn);
+template <int W, class M>
+inline Batch<W, M> copysign(double mag, Batch<W, M> sgn) {
+  return copysign(Batch<W, M>(mag), sgn);
 }
 /// `b < a ? b : a` (std::min).
-template <int W, int I>
-inline Batch<W, I> min(Batch<W, I> a, Batch<W, I> b) {
+template <int W, class M>
+inline Batch<W, M> min(Batch<W, M> a, Batch<W, M> b) {
   return select(b < a, b, a);
 }
 /// `a < b ? b : a` (std::max).
-template <int W, int I>
-inline Batch<W, I> max(Batch<W, I> a, Batch<W, I> b) {
+template <int W, class M>
+inline Batch<W, M> max(Batch<W, M> a, Batch<W, M> b) {
   return select(a < b, b, a);
 }
 /// fmax as qm::fmax(double): the other operand when one is NaN.
-template <int W, int I>
-inline Batch<W, I> fmax(Batch<W, I> a, Batch<W, I> b) {
+template <int W, class M>
+inline Batch<W, M> fmax(Batch<W, M> a, Batch<W, M> b) {
   return select(a != a, b, select(b != b, a, select(a < b, b, a)));
 }
 /// Not NaN and not infinite.
-template <int W, int I>
-inline BatchMask<W, I> isfinite(Batch<W, I> x) {
-  return (x - x) == Batch<W, I>(0.0);
+template <int W, class M>
+inline BatchMask<W, M> isfinite(Batch<W, M> x) {
+  return (x - x) == Batch<W, M>(0.0);
 }
 /// NaN.
-template <int W, int I>
-inline BatchMask<W, I> isnan(Batch<W, I> x) {
+template <int W, class M>
+inline BatchMask<W, M> isnan(Batch<W, M> x) {
   return x != x;
 }
 /// Lanes where no coefficient of a fixed-size Eigen object of batches is NaN or infinite.
@@ -252,48 +291,63 @@ requires(!std::is_same_v<typename Derived::Scalar, double>) inline auto all_fini
   for (Eigen::Index i = 0; i < x.size(); ++i) ok = ok && isfinite(x.coeff(i));
   return ok;
 }
-/// Square root (correctly rounded lane by lane, as std::sqrt).
-template <int W, int I>
-inline Batch<W, I> sqrt(Batch<W, I> x) {
-  Batch<W, I> r;
-  for (int i = 0; i < W; ++i) r.v[i] = __builtin_sqrt(x.v[i]);
-  return r;
-}
 
-/// The transcendental functions, lane by lane through the scalar ones: bit-identical to
-/// the scalar engine by construction. A batched path's translation unit provides faster
-/// non-template overloads for its own width (W lanes per instruction, the same bits:
-/// src/simd/math-inl.hpp); a template never outranks them.
-#define QUADMC_BATCH_LANEWISE1(name)                               \
-  template <int W, int I>                                          \
-  inline Batch<W, I> name(Batch<W, I> x) {                         \
-    Batch<W, I> r;                                                 \
-    for (int i = 0; i < W; ++i) r.v[i] = qm::name(double(x.v[i])); \
-    return r;                                                      \
+/// The functions of the batch's math M (same bits per lane as the double functions).
+#define QUADMC_BATCH_MATH1(name)                   \
+  template <int W, class M>                        \
+  inline Batch<W, M> name(Batch<W, M> x) {         \
+    return M::name(x);                             \
   }
-QUADMC_BATCH_LANEWISE1(sin)
-QUADMC_BATCH_LANEWISE1(cos)
-QUADMC_BATCH_LANEWISE1(tanh)
-QUADMC_BATCH_LANEWISE1(exp)
-QUADMC_BATCH_LANEWISE1(expm1)
-QUADMC_BATCH_LANEWISE1(acos)
-QUADMC_BATCH_LANEWISE1(asin)
-#undef QUADMC_BATCH_LANEWISE1
-/// Four-quadrant arctangent of y/x [rad], lane by lane.
-template <int W, int I>
-inline Batch<W, I> atan2(Batch<W, I> y, Batch<W, I> x) {
-  Batch<W, I> r;
-  for (int i = 0; i < W; ++i) r.v[i] = qm::atan2(double(y.v[i]), double(x.v[i]));
-  return r;
+QUADMC_BATCH_MATH1(sqrt)
+QUADMC_BATCH_MATH1(sin)
+QUADMC_BATCH_MATH1(cos)
+QUADMC_BATCH_MATH1(tanh)
+QUADMC_BATCH_MATH1(exp)
+QUADMC_BATCH_MATH1(expm1)
+QUADMC_BATCH_MATH1(acos)
+QUADMC_BATCH_MATH1(asin)
+#undef QUADMC_BATCH_MATH1
+/// Four-quadrant arctangent of y/x [rad].
+template <int W, class M>
+inline Batch<W, M> atan2(Batch<W, M> y, Batch<W, M> x) {
+  return M::atan2(y, x);
 }
 
-/// wrap_angle (math/rotation.hpp) lane by lane: the lanes already in (-pi, pi] pass, the
+/// The generic math: lane by lane through the double functions (math/scalar.hpp), so
+/// bit-identical to the scalar engine by construction; for tests and for builds of one
+/// instruction-set path (sanitizers).
+struct LaneMath {
+#define QUADMC_LANE_MATH1(name, f)                      \
+  template <int W>                                      \
+  static Batch<W, LaneMath> name(Batch<W, LaneMath> x) { \
+    Batch<W, LaneMath> r;                               \
+    for (int i = 0; i < W; ++i) r.v[i] = f(x.v[i]);     \
+    return r;                                           \
+  }
+  QUADMC_LANE_MATH1(sqrt, __builtin_sqrt)
+  QUADMC_LANE_MATH1(sin, qm::sin)
+  QUADMC_LANE_MATH1(cos, qm::cos)
+  QUADMC_LANE_MATH1(tanh, qm::tanh)
+  QUADMC_LANE_MATH1(exp, qm::exp)
+  QUADMC_LANE_MATH1(expm1, qm::expm1)
+  QUADMC_LANE_MATH1(acos, qm::acos)
+  QUADMC_LANE_MATH1(asin, qm::asin)
+#undef QUADMC_LANE_MATH1
+  template <int W>
+  static Batch<W, LaneMath> atan2(Batch<W, LaneMath> y, Batch<W, LaneMath> x) {
+    Batch<W, LaneMath> r;
+    for (int i = 0; i < W; ++i) r.v[i] = qm::atan2(y.v[i], x.v[i]);
+    return r;
+  }
+};
+
+/// wrap_angle (math/scalar.hpp) lane by lane: the lanes already in (-pi, pi] pass, the
 /// others take the scalar function's fmod path.
-template <int W, int I>
-inline Batch<W, I> wrap_angle(Batch<W, I> a) {
+template <int W, class M>
+inline Batch<W, M> wrap_angle(Batch<W, M> a) {
   constexpr double kPi = std::numbers::pi;
   if (all((a > -kPi) && (a <= kPi))) return a;
-  Batch<W, I> r;
+  Batch<W, M> r;
   for (int i = 0; i < W; ++i) r.v[i] = quadmc::wrap_angle(double(a.v[i]));
   return r;
 }
@@ -305,11 +359,11 @@ namespace Eigen {
 /// Eigen sees a batch as a real scalar with the costs of double, so that it unrolls and
 /// orders every fixed-size expression as it does for double (bit identity per lane; the
 /// project builds Eigen without its own packet code, EIGEN_DONT_VECTORIZE).
-template <int W, int I>
-struct NumTraits<quadmc::qm::Batch<W, I>> : GenericNumTraits<double> {
-  using Real = quadmc::qm::Batch<W, I>;
-  using NonInteger = quadmc::qm::Batch<W, I>;
-  using Nested = quadmc::qm::Batch<W, I>;
+template <int W, class M>
+struct NumTraits<quadmc::qm::Batch<W, M>> : GenericNumTraits<double> {
+  using Real = quadmc::qm::Batch<W, M>;
+  using NonInteger = quadmc::qm::Batch<W, M>;
+  using Nested = quadmc::qm::Batch<W, M>;
   using Literal = double;
   enum {
     IsComplex = 0,
@@ -323,13 +377,13 @@ struct NumTraits<quadmc::qm::Batch<W, I>> : GenericNumTraits<double> {
 };
 
 /// double (constants, gains) combined with batches gives batches.
-template <int W, int I, class Op>
-struct ScalarBinaryOpTraits<double, quadmc::qm::Batch<W, I>, Op> {
-  using ReturnType = quadmc::qm::Batch<W, I>;
+template <int W, class M, class Op>
+struct ScalarBinaryOpTraits<double, quadmc::qm::Batch<W, M>, Op> {
+  using ReturnType = quadmc::qm::Batch<W, M>;
 };
-template <int W, int I, class Op>
-struct ScalarBinaryOpTraits<quadmc::qm::Batch<W, I>, double, Op> {
-  using ReturnType = quadmc::qm::Batch<W, I>;
+template <int W, class M, class Op>
+struct ScalarBinaryOpTraits<quadmc::qm::Batch<W, M>, double, Op> {
+  using ReturnType = quadmc::qm::Batch<W, M>;
 };
 
 }  // namespace Eigen

@@ -128,6 +128,11 @@ inline QuaternionT<S> quaternion_from_rotation(const Mat3<S>& m) {
       .otherwise([&] { return diagonal(0); });
 }
 
+/// Eigen::Quaterniond::FromTwoVectors(u, v) (src/math/quaternion.cpp: out of line, so
+/// that Eigen's SVD, which its opposite-vector case uses, is compiled once).
+QuaternionT<double> eigen_from_two_vectors(const Eigen::Vector3d& u,
+                                           const Eigen::Vector3d& v);
+
 /// Eigen's Quaternion::FromTwoVectors(a, b): the shortest rotation taking a's direction
 /// to b's. Nearly opposite vectors (cos < -1 + 1e-12) take Eigen's SVD construction, for
 /// a batch lane by lane in double.
@@ -137,8 +142,7 @@ inline QuaternionT<S> quaternion_from_two_vectors(const Vec3<S>& a, const Vec3<S
   const S c = v1.dot(v0);
   const auto opposite = c < -1.0 + Eigen::NumTraits<double>::dummy_precision();
   const auto eigen = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(u, v);
-    return QuaternionT<double>{q.w(), q.x(), q.y(), q.z()};
+    return eigen_from_two_vectors(u, v);
   };
   const auto regular = [&] {
     const Vec3<S> axis = v0.cross(v1);

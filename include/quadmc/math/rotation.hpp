@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Rotations: ZYX Euler angles <-> rotation matrix <-> unit quaternion, the Euler-rate
-/// matrix Psi(Theta) of dissertation (3.17), hat/vee and angle wrapping.
+/// matrix Psi(Theta) of dissertation (3.17), hat/vee (angle wrapping, wrap_angle, is in
+/// math/scalar.hpp with the other scalar functions).
 ///
 /// Conventions: R = R_IB maps body (FRD) coordinates to inertial (NED) coordinates and
 /// equals the ZYX matrix (3.3), R = Rz(psi) Ry(theta) Rx(phi). Euler angles are ordered
@@ -52,15 +53,5 @@ Eigen::Vector3d quaternion_to_euler(const Eigen::Quaterniond& q);
 
 /// Psi(Theta) of (3.17): Theta_dot = Psi(Theta) w_B. Singular at |theta| = pi/2.
 Eigen::Matrix3d euler_rate_matrix(const Eigen::Vector3d& euler);
-
-/// Wraps an angle [rad] to (-pi, pi].
-inline double wrap_angle(double a) {
-  constexpr double kPi = std::numbers::pi;
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  if (a > -kPi && a <= kPi) return a;
-  double r = std::fmod(a + kPi, kTwoPi);
-  if (r <= 0.0) r += kTwoPi;
-  return r - kPi;
-}
 
 }  // namespace quadmc

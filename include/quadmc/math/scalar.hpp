@@ -4,10 +4,10 @@
 /// functions, disturbances, metric accumulation). Every kernel is a template on its
 /// scalar type `S` and uses only the functions of namespace `quadmc::qm` below for
 /// arithmetic beyond + - * /, and `qm::select` instead of a branch on a value of type S.
-/// This file instantiates them for `double` (the scalar engine); a batch type holding
-/// several samples (one per SIMD lane) provides the same functions in its own header, so
-/// the kernels need no change to run several samples per instruction (docs/design.md,
-/// "Scalar-templated kernels").
+/// This file gives them for `double` (the scalar engine) and, at its end, includes the
+/// batch type (math/batch.hpp), which holds several samples (one per SIMD lane) and
+/// provides the same functions, so that every kernel sees both and needs no change to run
+/// several samples per instruction (docs/design.md, "Scalar-templated kernels").
 ///
 /// The transcendental functions (sin, cos, tanh, exp, expm1, atan2, acos,
 /// asin) are one lane of the
@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <numbers>
 #include <type_traits>
 
 #include "quadmc/math/simd.hpp"
@@ -116,5 +117,38 @@ inline bool all_finite(const Eigen::MatrixBase<Derived>& x) {
   return ok;
 }
 
+/// Lanes of scalar type S: 1 for double, W for a batch (math/batch.hpp).
+template <class S>
+inline constexpr int width = 1;
+
+/// Lane i of a value (the value itself for double).
+inline double lane(double x, int) { return x; }
+/// Lane i of a mask (the mask itself for bool).
+inline bool lane(bool m, int) { return m; }
+/// Sets lane i of x (x itself for double), of a mask.
+inline void set_lane(double& x, int, double v) { x = v; }
+inline void set_lane(bool& m, int, bool v) { m = v; }
+/// Lane i of a fixed-size Eigen object (the object itself, evaluated, for double).
+template <class Derived>
+inline auto lane_of(const Eigen::MatrixBase<Derived>& m, int i) {
+  Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> r;
+  for (Eigen::Index k = 0; k < m.size(); ++k) r.coeffRef(k) = lane(m.coeff(k), i);
+  return r;
+}
+
 }  // namespace qm
+
+/// Wraps an angle [rad] to (-pi, pi].
+inline double wrap_angle(double a) {
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  if (a > -kPi && a <= kPi) return a;
+  double r = std::fmod(a + kPi, kTwoPi);
+  if (r <= 0.0) r += kTwoPi;
+  return r - kPi;
+}
+
 }  // namespace quadmc
+
+// The batch type and its overloads of the functions above, declared before any kernel.
+#include "quadmc/math/batch.hpp"

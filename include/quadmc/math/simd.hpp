@@ -2,9 +2,10 @@
 /// @file
 /// The instruction-set path of the vector math, chosen once at start (docs/design.md,
 /// "Batched engine"): AVX-512 (8 lanes), AVX2 with FMA (4 lanes) or the x86-64 baseline
-/// (2 lanes), the best the CPU and OS support (CPUID and XGETBV), or the one named
-/// by the environment variable QUADMC_SIMD = avx512 | avx2 | baseline (capped at what the
-/// CPU supports). The scalar engine's transcendental functions (math/scalar.hpp) are one
+/// (2 lanes), the best the build has and the CPU and OS support (CPUID and XGETBV), or
+/// the one named by the environment variable QUADMC_SIMD = avx512 | avx2 | baseline
+/// (capped at that). The paths are Highway's targets AVX3, AVX2 and the static (scalar)
+/// target, each unit of vector code compiled once per target (hwy/foreach_target.h). The scalar engine's transcendental functions (math/scalar.hpp) are one
 /// lane of the same path, so a sample gives the same bits in either engine.
 ///
 /// Paths with FMA (avx2, avx512) share their results bit for bit; the baseline path
@@ -37,7 +38,10 @@ Path path();
 const char* path_name(Path p);
 /// Lanes of the batch type on path p (8, 4, 2).
 int lanes(Path p);
-/// True when the CPU can run path p.
+/// True when this build has path p (every path, but the sanitizer and fuzzing builds:
+/// the baseline only).
+bool built(Path p);
+/// True when this build has path p and the CPU can run it.
 bool supported(Path p);
 /// Description of the active path for `quadmc --version`, e.g. "avx2 (4 lanes, FMA)".
 const char* describe();

@@ -83,6 +83,19 @@ inline QuadrotorVector<S> quadrotor_derivative(const QuadrotorModelT<S>& m,
   return xd;
 }
 
+/// Normalises the quaternion coefficients q[0..3] as Eigen's normalize() does (divided by
+/// the square root of their squared norm, left alone at norm 0), lane by lane.
+template <class S>
+inline void normalize_quaternion(S* q) {
+  Eigen::Map<Eigen::Matrix<S, 4, 1>> c(q);
+  const S z = c.squaredNorm();
+  const qm::Mask<S> pos = z > 0.0;
+  if (qm::any(pos)) {
+    const S nz = qm::sqrt(z);
+    for (int i = 0; i < 4; ++i) c[i] = qm::select(pos, S(c[i] / nz), c[i]);
+  }
+}
+
 /// State of the rotational dynamics alone (`attitude` plant): quaternion coefficients
 /// (x, y, z, w) (0..3) and w_B [rad/s] (4..6).
 template <class S>

@@ -99,8 +99,23 @@ class MetricAccumulatorT {
     upd_if(!qm::isnan(o.r33), r33_min_, qm::min(r33_min_, o.r33));
   }
 
-  /// Lane i of a batch accumulator as a double one.
-  MetricAccumulatorT<double> lane(int i) const requires(!std::is_same_v<S, double>) {
+  /// Lane i of a batch accumulator as a double one (a double accumulator itself).
+  MetricAccumulatorT<double> lane(int i) const {
+    if constexpr (std::is_same_v<S, double>) {
+      return *this;
+    } else {
+      return lane_of_batch(i);
+    }
+  }
+
+  /// Final values of a run planned for duration_s [s]; fail_time_s is NaN for status ok.
+  /// Defined for double only (src/sim/metric_accumulator.cpp).
+  MetricValues finish(Status status, double fail_time_s, double duration_s) const;
+
+ private:
+  template <class>
+  friend class MetricAccumulatorT;
+  MetricAccumulatorT<double> lane_of_batch(int i) const {
     const auto v3 = [i](const Vec3<S>& v) {
       return Eigen::Vector3d(v[0][i], v[1][i], v[2][i]);
     };
@@ -134,14 +149,6 @@ class MetricAccumulatorT {
     a.last_t_ = last_t_[i];
     return a;
   }
-
-  /// Final values of a run planned for duration_s [s]; fail_time_s is NaN for status ok.
-  /// Defined for double only (src/sim/metric_accumulator.cpp).
-  MetricValues finish(Status status, double fail_time_s, double duration_s) const;
-
- private:
-  template <class>
-  friend class MetricAccumulatorT;
   S settle_tol_m_, tail_start_s_, hover_thrust_n_;
   S n_{0.0};
   S sum_e2_{0.0}, max_e_{0.0}, tail_max_e_{0.0}, sum_yaw2_{0.0}, sum_att2_{0.0};

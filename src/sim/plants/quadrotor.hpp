@@ -1,24 +1,29 @@
 #pragma once
 // The full rigid-body quadrotor (docs/design.md, "Plant"; dissertation (3.41)-(3.44))
-// tracking a reference trajectory, as a plant of the closed-loop skeleton
-// (src/sim/closed_loop.hpp): quaternion attitude renormalised after every RK4 step,
-// sinusoidal force and torque disturbances at the stage times, the rotor mixer as its
-// actuator stage. Failures: |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s
-// (diverged), R33 <= 0 (overturned,
-// unless fail.overturn = false). The actuator stage (docs/design.md, "Actuators"): four
-// actuator states after the rigid body's 13 (rotor thrusts with the mixer, else thrust
-// and torques) follow their commands with the motor lag under RK4; with the lag off they
-// are unused (derivative 0) and the held command acts directly, so the body's states
-// evolve bit for bit as without them.
+// tracking a reference trajectory, as a plant of the closed loop
+// (src/sim/closed_loop.hpp), on scalar type S (one sample for double, one per lane of a
+// batch): quaternion attitude renormalised after every RK4 step, sinusoidal force and
+// torque disturbances at the stage times, the rotor mixer as its actuator stage.
+// Failures: |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s (diverged), R33 <= 0
+// (overturned, unless fail.overturn = false). The actuator stage (docs/design.md,
+// "Actuators"): four actuator states after the rigid body's 13 (rotor thrusts with the
+// mixer, else thrust and torques) follow their commands with the motor lag under RK4;
+// with the lag off they are not integrated and the held command acts directly, so the
+// body's states evolve bit for bit as without them. Sensors, wind and drag: "Sensors",
+// "Wind and drag".
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "../failure_message.hpp"
+#include "../lanes.hpp"
+#include "../rk4.hpp"
+#include "../trace_sink.hpp"
 #include "quadmc/control/attitude_backstepping.hpp"
 #include "quadmc/math/counter_normal.hpp"
 #include "quadmc/math/rotation.hpp"
@@ -30,323 +35,41 @@
 #include "quadmc/sim/scenario.hpp"
 #include "quadmc/sim/simulation_result.hpp"
 #include "quadmc/sim/theory_checks.hpp"
-#include "quadmc/sim/trace.hpp"
 #include "quadmc/sim/trajectory.hpp"
 
 namespace quadmc {
+
+namespace lanes {
+template <>
+struct Gather<RotorMixer> {
+  template <class S, class G>
+  static RotorMixerT<S> to(const G& g) {
+    return RotorMixerT<S>(g([](const RotorMixer& m) -> const auto& { return m.matrix(); }),
+                          g([](const RotorMixer& m) -> const auto& { return m.inverse(); }),
+                          g([](const RotorMixer& m) { return m.max_rotor_thrust_n(); }));
+  }
+};
+}  // namespace lanes
 
 struct QuadrotorPlant {
   static constexpr PlantKind kKind = PlantKind::kQuadrotor;
   static constexpr const char* kName = "quadrotor";
   static constexpr const char* kDefaultVariant = "rteel+asbs2";
   static constexpr int kGainWidth = 3;  ///< defined elements of the gain_* metrics
-  /// Rigid body (0..12: p, v, q, w as QuadrotorState) and actuator states (13..16).
-  using State = Eigen::Matrix<double, 17, 1>;
 
-  /// Commanded wrench.
-  struct Command {
-    double thrust_n{0.0};
-    Eigen::Vector3d torque_nm{Eigen::Vector3d::Zero()};
-  };
-  /// Wrench after the rotor limits (the actuator command).
-  struct Applied {
-    double thrust_n;
-    Eigen::Vector3d torque_nm;
-    Eigen::Vector4d rotor_n;  ///< rotor thrusts (NaN without the mixer)
-    bool clipped;
-    /// What the actuator states follow: rotor thrusts with the mixer, else (T, tau).
-    Eigen::Vector4d target;
-  };
-
-  /// Constants of one simulation: the true rigid body, mixer, disturbances, reference,
-  /// actuator stage.
-  struct Model {
-    QuadrotorModel body;
-    bool use_mixer;
-    RotorMixer mixer;  ///< identity matrix without the mixer
-    DisturbanceStepper force, torque;
-    const TrajectoryParams& trajectory;
-    const FailureLimits& fail;
-    double motor_tau_s;  ///< 0: no lag
-    Applied trim;        ///< hover command of the nominal mass (before t = delay_s)
-    bool drag;           ///< rotor drag on (then the wind acts)
-    Eigen::Vector3d drag_kg_s, wind_mean;
-    double gust_h;  ///< spacing of `gust` [s] (the plant step)
-    /// Dryden gust velocity (NED) at t = j gust_h, j = 0 .. steps substeps + 1: one
-    /// realisation per case, from the case's noise_seed (empty without turbulence).
-    std::vector<Eigen::Vector3d> gust;
-    SensorParams sensor;        ///< measurement noise and gyro bias
-    bool sensed;                ///< the controller sees measure(), not the true state
-    std::uint64_t sensor_seed;  ///< counter stream of the measurement noise
-    Model(const Scenario& sc, double h)
-        : body(sc.vehicle),
-          use_mixer(sc.vehicle.mixer),
-          mixer(use_mixer ? RotorMixer(sc.vehicle) : RotorMixer()),
-          force(sc.disturbance.force, h),
-          torque(sc.disturbance.torque, h),
-          trajectory(sc.trajectory),
-          fail(sc.fail),
-          motor_tau_s(sc.actuator.motor_tau_s),
-          trim(actuate_with(use_mixer, mixer,
-                            Command{hover_thrust(sc), Eigen::Vector3d::Zero()})),
-          drag(sc.wind.drag()),
-          drag_kg_s(sc.wind.drag_kg_s),
-          wind_mean(sc.wind.mean_m_s),
-          gust_h(h),
-          gust(wind_gusts(sc.wind, h,
-                          static_cast<std::size_t>(sc.steps()) *
-                                  static_cast<std::size_t>(sc.sim.substeps) +
-                              2,
-                          sc.noise_seed ^ 0x647279'64656eULL)),
-          sensor(sc.sensor),
-          sensed(sc.sensor.active()),
-          sensor_seed(splitmix_mix(sc.noise_seed ^ 0x73656e736f72ULL)) {}
-    /// Air velocity (NED) at time t [s]: the mean wind plus the gust, linearly
-    /// interpolated between its samples.
-    Eigen::Vector3d air(double t) const {
-      if (gust.empty()) return wind_mean;
-      const double pos = std::max(0.0, t / gust_h);
-      const std::size_t i =
-          std::min(static_cast<std::size_t>(pos + 1e-9), gust.size() - 2);
-      const double f = std::clamp(pos - static_cast<double>(i), 0.0, 1.0);
-      return wind_mean + (1.0 - f) * gust[i] + f * gust[i + 1];
-    }
-  };
-
-  /// What the loop, the metrics and the controller see at a control sample.
-  struct Output {
-    Eigen::Vector3d p, v, w;   ///< position, velocity (inertial), body rate
-    Eigen::Matrix3d R;         ///< R_IB
-    ReferencePoint ref;        ///< reference trajectory at t
-    Eigen::Vector3d e_p, e_v;  ///< tracking errors p - p_d, v - p_d'
-    double error;              ///< |e_p| [m]
-    Eigen::Vector4d act;       ///< actuator states (used with the motor lag)
-    /// Heading error: ZYX yaw of R minus psi_d, wrapped to (-pi, pi] [rad].
-    double yaw_error() const { return wrap_angle(qm::atan2(R(1, 0), R(0, 0)) - ref.yaw); }
-  };
-  /// Input at an RK4 stage: the rigid body's (wrench and disturbances), the actuator
-  /// target and the air velocity (with drag).
-  struct Input {
-    QuadrotorInput body;
-    Eigen::Vector4d target;
-    Eigen::Vector3d air;
-  };
-  struct Columns {
-    int p, pr, v, eu, w, T, tau, rot;
-  };
-
+  /// m0 g: the hover thrust of the nominal mass [N] (thrust_l2's reference).
   static double hover_thrust(const Scenario& sc) { return sc.nominal.mass_kg * kGravity; }
-
-  static State initial_state(const Model& m, const Scenario& sc) {
-    State x;
-    x.head<13>() = body_initial_state(sc);
-    x.tail<4>() = m.trim.target;  // motors at the hover command
-    return x;
-  }
-
-  static QuadrotorState::Vector body_initial_state(const Scenario& sc) {
-    QuadrotorState s;
-    s.p() = sc.initial.position_m;
-    s.v() = sc.initial.velocity_m_s;
-    s.q() = euler_to_quaternion(sc.initial.euler_rad);
-    s.w() = sc.initial.omega_mode == OmegaInit::kValue ? sc.initial.omega_rad_s
-                                                       : Eigen::Vector3d::Zero();
-    if (sc.initial.omega_mode == OmegaInit::kReference) {
-      // Start on the reference rate: eta' = (0, 0, psi_d') with the filter at rest.
-      const ReferencePoint r0 = evaluate_trajectory(sc.trajectory, 0.0);
-      const AttitudeKinematics k0 = attitude_kinematics(s.R(), Eigen::Vector3d::Zero());
-      s.w() = solve_G(k0.G, Eigen::Vector3d(0.0, 0.0, r0.yaw_rate));
-    }
-    return s.x;
-  }
-
-  static Output output(const Model& m, const State& x, double t) {
-    Output y;
-    y.p = x.segment<3>(0);
-    y.v = x.segment<3>(3);
-    y.w = x.segment<3>(10);
-    y.R = Eigen::Map<const Eigen::Quaterniond>(x.data() + 6).toRotationMatrix();
-    y.ref = evaluate_trajectory(m.trajectory, t);
-    y.e_p = y.p - y.ref.p;
-    y.e_v = y.v - y.ref.v;
-    y.error = y.e_p.norm();
-    y.act = x.tail<4>();
-    return y;
-  }
-
-  /// What the controller sees at sample k (docs/design.md, "Sensors"): the true output
-  /// with white Gaussian noise on p, v and w, a constant gyro bias, the attitude rotated
-  /// by a small random rotation about the body axes, and the tracking errors of the
-  /// measured p and v. Deviates 12 k .. 12 k + 11 of the case's sensor stream.
-  static Output measure(const Model& m, const Output& y, long k) {
-    Output z = y;
-    const std::uint64_t base = static_cast<std::uint64_t>(k) * 12;
-    const auto n = [&](int j) { return counter_normal(m.sensor_seed, base + j); };
-    const SensorParams& s = m.sensor;
-    Eigen::Vector3d th;
-    for (int i = 0; i < 3; ++i) {
-      z.p[i] += s.position_std_m[i] * n(i);
-      z.v[i] += s.velocity_std_m_s[i] * n(3 + i);
-      th[i] = s.attitude_std_rad[i] * n(6 + i);
-      z.w[i] += s.gyro_bias_rad_s[i] + s.rate_std_rad_s[i] * n(9 + i);
-    }
-    const double angle = th.norm();
-    if (angle > 0.0) z.R = y.R * Eigen::AngleAxisd(angle, th / angle).toRotationMatrix();
-    z.e_p = z.p - z.ref.p;
-    z.e_v = z.v - z.ref.v;
-    z.error = z.e_p.norm();
-    return z;
-  }
-
-  static bool check(const Model& m, const Output& y, double t, SimulationResult& res) {
-    return check_values(m.fail, y.error, y.w, y.R(2, 2), t, res);
-  }
-  /// The failure checks on a sample's |e_p| [m], body rate [rad/s] and R33 (shared with
-  /// the batched engine, which calls it for a lane that fails).
+  /// The rigid body's initial state (0..12: p, v, q, w as QuadrotorState).
+  static QuadrotorState::Vector body_initial_state(const Scenario& sc);
+  /// The failure checks on a sample's |e_p| [m], body rate [rad/s] and R33: records the
+  /// failure in res and returns true when one fires (called for a lane that fails).
   static bool check_values(const FailureLimits& fail, double error,
                            const Eigen::Vector3d& w, double r33, double t,
-                           SimulationResult& res) {
-    const double rate = w.cwiseAbs().maxCoeff();
-    if (error > fail.position_m || rate > fail.rate_rad_s) {
-      res.fail(
-          Status::kDiverged, t,
-          error > fail.position_m
-              ? failure_message("|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
-                                error, fail.position_m, t)
-              : failure_message(
-                    "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s", rate,
-                    fail.rate_rad_s, t));
-      return true;
-    }
-    if (fail.overturn && !(r33 > 0.0)) {
-      res.fail(Status::kOverturned, t,
-               failure_message("R33 = %.6g <= 0 at t = %.6g s", r33, t));
-      return true;
-    }
-    return false;
-  }
-
-  static Applied actuate(const Model& m, const Command& c) {
-    return actuate_with(m.use_mixer, m.mixer, c);
-  }
-  static Applied actuate_with(bool use_mixer, const RotorMixer& mixer, const Command& c) {
-    if (!use_mixer)
-      return {
-          c.thrust_n, c.torque_nm, Eigen::Vector4d::Constant(NAN), false,
-          Eigen::Vector4d(c.thrust_n, c.torque_nm.x(), c.torque_nm.y(), c.torque_nm.z())};
-    const MixedWrench mw = mixer.apply(c.thrust_n, c.torque_nm);
-    return {mw.thrust_n, mw.torque_nm, mw.rotor_thrust_n, mw.clipped, mw.rotor_thrust_n};
-  }
-  static bool finite(const Applied& a) {
-    return std::isfinite(a.thrust_n) && qm::all_finite(a.torque_nm);
-  }
-
-  static std::array<Input, 3> stage_inputs(const Model& m, const Applied& a, double t) {
-    return inputs_of(m, a, m.force.at(t), m.torque.at(t), t, m.gust_h);
-  }
-  /// Stage inputs of a step of any length hh (split at an actuator switching instant).
-  static std::array<Input, 3> stage_inputs_span(const Model& m, const Applied& a,
-                                                double t, double hh) {
-    return inputs_of(m, a, m.force.at_span(t, hh), m.torque.at_span(t, hh), t, hh);
-  }
-  static std::array<Input, 3> inputs_of(const Model& m, const Applied& a,
-                                        const DisturbanceStages& f,
-                                        const DisturbanceStages& q, double t, double hh) {
-    std::array<Input, 3> in{
-        Input{{a.thrust_n, a.torque_nm, f.start, q.start}, a.target, {}},
-        Input{{a.thrust_n, a.torque_nm, f.half, q.half}, a.target, {}},
-        Input{{a.thrust_n, a.torque_nm, f.end, q.end}, a.target, {}}};
-    if (m.drag) {
-      in[0].air = m.air(t);
-      in[1].air = m.air(t + 0.5 * hh);
-      in[2].air = m.air(t + hh);
-    }
-    return in;
-  }
-  static State derivative(const Model& m, const State& x, const Input& in) {
-    const QuadrotorState::Vector xb = x.head<13>();
-    State xd;
-    if (m.motor_tau_s > 0.0 || m.drag) {
-      QuadrotorInput u = in.body;
-      if (m.motor_tau_s > 0.0) {
-        // The wrench of the actuator states (rotor thrusts through the mixer matrix, or
-        // thrust and torques themselves), each state lagging toward its target.
-        const Eigen::Vector4d a = x.tail<4>();
-        const Eigen::Vector4d wrench = m.mixer.matrix() * a;
-        u.thrust_n = wrench[0];
-        u.torque_nm = wrench.tail<3>();
-        xd.tail<4>() = (in.target - a) / m.motor_tau_s;
-      } else {
-        xd.tail<4>().setZero();
-      }
-      if (m.drag) {
-        // Rotor drag F = -R D R^T (v - w) on the airspeed (docs/design.md, "Wind and
-        // drag"), as an acceleration of the true mass.
-        const Eigen::Matrix3d R =
-            Eigen::Map<const Eigen::Quaterniond>(x.data() + 6).toRotationMatrix();
-        const Eigen::Vector3d vb = R.transpose() * (x.segment<3>(3) - in.air);
-        u.force_dist += -(R * m.drag_kg_s.cwiseProduct(vb)) / m.body.mass_kg;
-      }
-      xd.head<13>() = quadrotor_derivative(m.body, xb, u);
-    } else {
-      xd.head<13>() = quadrotor_derivative(m.body, xb, in.body);
-      xd.tail<4>().setZero();
-    }
-    return xd;
-  }
-  /// The wrench acting at a sample: the actuator states' with the lag, else the
-  /// (delayed) command's.
-  static void acting(const Model& m, const Output& y, const Applied& a, double& thrust,
-                     Eigen::Vector3d& torque, Eigen::Vector4d& rotor) {
-    if (m.motor_tau_s > 0.0) {
-      const Eigen::Vector4d w = m.mixer.matrix() * y.act;
-      thrust = w[0];
-      torque = w.tail<3>();
-      rotor = m.use_mixer ? y.act : Eigen::Vector4d::Constant(NAN);
-    } else {
-      thrust = a.thrust_n;
-      torque = a.torque_nm;
-      rotor = a.rotor_n;
-    }
-  }
-  static void project(State& x) {
-    Eigen::Map<Eigen::Quaterniond>(x.data() + 6).normalize();
-  }
-
-  static void observe(const Model& m, const Output& y, const Applied& a,
-                      StepObservation& ob) {
-    ob.error = y.error;
-    Eigen::Vector4d rotor;
-    acting(m, y, a, ob.thrust, ob.torque, rotor);
-    ob.rotor_clipped = a.clipped;
-    ob.r33 = y.R(2, 2);
-  }
-
-  static void declare(Trace& tr, const Model& m, Columns& c) {
-    c.p = tr.add_column("position", 3, "m");
-    c.pr = tr.add_column("position_ref", 3, "m");
-    c.v = tr.add_column("velocity", 3, "m/s");
-    c.eu = tr.add_column("euler", 3, "rad");
-    c.w = tr.add_column("omega", 3, "rad/s");
-    c.T = tr.add_column("thrust", 1, "N");
-    c.tau = tr.add_column("torque", 3, "N m");
-    if (m.use_mixer) c.rot = tr.add_column("rotor_thrust", 4, "N");
-  }
-  static void record(Trace& tr, const Columns& c, const Model& m, const Output& y,
-                     const Applied& a, double) {
-    tr.put(c.p, y.p);
-    tr.put(c.pr, y.ref.p);
-    tr.put(c.v, y.v);
-    tr.put(c.eu, rotation_to_euler(y.R));
-    tr.put(c.w, y.w);
-    double thrust;
-    Eigen::Vector3d torque;
-    Eigen::Vector4d rotor;
-    acting(m, y, a, thrust, torque, rotor);
-    tr.put(c.T, thrust);
-    tr.put(c.tau, torque);
-    if (m.use_mixer) tr.put(c.rot, rotor);
-  }
+                           SimulationResult& res);
+  /// True when a and b (validated quadrotor scenarios) can share a batch: the settings
+  /// that select the plant's code (the mixer, the lag, drag, turbulence, sensors and the
+  /// overturn check as flags, the transport delay) and the reference trajectory.
+  static bool same_batch(const Scenario& a, const Scenario& b);
 
   static bool metric_applies(Metric) { return true; }
   static const char* metric_unit(Metric m) { return metric_info(m).unit; }
@@ -358,6 +81,429 @@ struct QuadrotorPlant {
     translational_discrete_check(sc, 3, out);
     attitude_discrete_check(sc, out);
   }
+
+  /// The plant on scalar type S.
+  template <class S>
+  struct On;
 };
+
+template <class S>
+struct QuadrotorPlant::On {
+  using Mask = qm::Mask<S>;
+  static constexpr int kWidth = qm::width<S>;
+  /// Rigid body (0..12: p, v, q, w as QuadrotorState) and actuator states (13..16).
+  using State = Eigen::Matrix<S, 17, 1>;
+  using BodyState = Eigen::Matrix<S, 13, 1>;
+
+  /// Commanded wrench.
+  struct Command {
+    S thrust_n{0.0};
+    Vec3<S> torque_nm{Vec3<S>::Zero()};
+  };
+  /// Wrench after the rotor limits (the actuator command).
+  struct Applied {
+    S thrust_n;
+    Vec3<S> torque_nm;
+    Vec4<S> rotor_n;  ///< rotor thrusts (NaN without the mixer)
+    Mask clipped;
+    /// What the actuator states follow: rotor thrusts with the mixer, else (T, tau).
+    Vec4<S> target;
+  };
+
+  static Applied actuate_with(bool use_mixer, const RotorMixerT<S>& mixer,
+                              const Command& c) {
+    if (!use_mixer)
+      return {c.thrust_n, c.torque_nm, Vec4<S>::Constant(S(NAN)), Mask(false),
+              Vec4<S>(c.thrust_n, c.torque_nm.x(), c.torque_nm.y(), c.torque_nm.z())};
+    const MixedWrenchT<S> mw = mixer.apply(c.thrust_n, c.torque_nm);
+    return {mw.thrust_n, mw.torque_nm, mw.rotor_thrust_n, mw.clipped, mw.rotor_thrust_n};
+  }
+
+  /// Constants of one run: the true rigid body, mixer, disturbances, reference, failure
+  /// limits, actuator stage, wind and sensors of each lane.
+  struct Model {
+    std::array<const Scenario*, kWidth> sc;
+    QuadrotorModelT<S> body;
+    bool use_mixer;
+    RotorMixerT<S> mixer;  ///< identity matrix without the mixer
+    DisturbanceStepperT<S> force, torque;
+    const TrajectoryParams& trajectory;  ///< shared by the lanes
+    S position_limit, rate_limit;        ///< fail.position_m, fail.rate_rad_s
+    bool overturn;                       ///< fail.overturn
+    bool lag;                            ///< motor lag on
+    S motor_tau_s;                       ///< the lag [s]
+    Applied trim;  ///< hover command of the nominal mass (before t = delay_s)
+    bool drag;     ///< rotor drag on (then the wind acts)
+    Vec3<S> drag_kg_s, wind_mean;
+    double gust_h;  ///< spacing of `gust` [s] (the plant step)
+    /// Dryden gust velocity (NED) at t = j gust_h, j = 0 .. steps substeps + 1, per lane:
+    /// one realisation per case, from the case's noise_seed (empty without turbulence).
+    std::array<std::vector<Eigen::Vector3d>, kWidth> gust;
+    bool turbulence;
+    bool sensed;  ///< the controller sees measure(), not the true state
+    Vec3<S> position_std, velocity_std, attitude_std, rate_std, gyro_bias;
+    std::array<std::uint64_t, kWidth> sensor_seed;  ///< counter streams of the noise
+
+    Model(const Lanes<S>& in, double h)
+        : sc(in.sc),
+          body(lanes::gather(in, [](const Scenario& s) { return QuadrotorModel(s.vehicle); })),
+          use_mixer(lanes::uniform(in, [](const Scenario& s) { return s.vehicle.mixer; },
+                                   "vehicle.mixer")),
+          mixer(lanes::gather(in,
+                              [&](const Scenario& s) {
+                                return use_mixer ? RotorMixer(s.vehicle) : RotorMixer();
+                              })),
+          force(lanes::gather(in,
+                              [h](const Scenario& s) {
+                                return DisturbanceStepper(s.disturbance.force, h);
+                              })),
+          torque(lanes::gather(in,
+                               [h](const Scenario& s) {
+                                 return DisturbanceStepper(s.disturbance.torque, h);
+                               })),
+          trajectory(in[0].trajectory),
+          position_limit(lanes::gather(in, [](const Scenario& s) { return s.fail.position_m; })),
+          rate_limit(lanes::gather(in, [](const Scenario& s) { return s.fail.rate_rad_s; })),
+          overturn(lanes::uniform(in, [](const Scenario& s) { return s.fail.overturn; },
+                                  "fail.overturn")),
+          lag(lanes::uniform(in, [](const Scenario& s) { return s.actuator.motor_tau_s > 0.0; },
+                             "actuator.motor_tau_s (on or off)")),
+          motor_tau_s(lanes::gather(in, [](const Scenario& s) { return s.actuator.motor_tau_s; })),
+          trim(actuate_with(use_mixer, mixer,
+                            Command{lanes::gather(in,
+                                                  [](const Scenario& s) {
+                                                    return QuadrotorPlant::hover_thrust(s);
+                                                  }),
+                                    Vec3<S>::Zero()})),
+          drag(lanes::uniform(in, [](const Scenario& s) { return s.wind.drag(); },
+                              "wind.drag_kg_s (on or off)")),
+          drag_kg_s(lanes::gather(in, [](const Scenario& s) { return s.wind.drag_kg_s; })),
+          wind_mean(lanes::gather(in, [](const Scenario& s) { return s.wind.mean_m_s; })),
+          gust_h(h),
+          sensed(lanes::uniform(in, [](const Scenario& s) { return s.sensor.active(); },
+                                "sensor (on or off)")),
+          position_std(lanes::gather(in, [](const Scenario& s) { return s.sensor.position_std_m; })),
+          velocity_std(lanes::gather(in, [](const Scenario& s) { return s.sensor.velocity_std_m_s; })),
+          attitude_std(lanes::gather(in, [](const Scenario& s) { return s.sensor.attitude_std_rad; })),
+          rate_std(lanes::gather(in, [](const Scenario& s) { return s.sensor.rate_std_rad_s; })),
+          gyro_bias(lanes::gather(in, [](const Scenario& s) { return s.sensor.gyro_bias_rad_s; })) {
+      lanes::uniform(in, [](const Scenario& s) { return s.trajectory; },
+                     "the reference trajectory");
+      bool any_gust = false;
+      for (int i = 0; i < kWidth; ++i) {
+        const Scenario& s = in[i];
+        const std::size_t n = static_cast<std::size_t>(s.steps()) *
+                                  static_cast<std::size_t>(s.sim.substeps) +
+                              2;
+        auto& g = gust[static_cast<std::size_t>(i)];
+        if (i > 0 && in.sc[static_cast<std::size_t>(i)] == in.sc[0])
+          g = gust[0];  // a padding lane: lane 0's realisation
+        else
+          g = wind_gusts(s.wind, h, n, s.noise_seed ^ 0x647279'64656eULL);
+        if (i > 0 && g.empty() != gust[0].empty())
+          throw NotUniform("lanes of one batch differ in wind turbulence (on or off)");
+        any_gust = any_gust || !g.empty();
+        sensor_seed[static_cast<std::size_t>(i)] =
+            splitmix_mix(s.noise_seed ^ 0x73656e736f72ULL);
+      }
+      turbulence = any_gust;
+    }
+    /// Air velocity (NED) at time t [s]: the mean wind plus the gust, linearly
+    /// interpolated between its samples.
+    Vec3<S> air(double t) const {
+      if (!turbulence) return wind_mean;
+      const std::size_t len = gust[0].size();
+      const double pos = std::max(0.0, t / gust_h);
+      const std::size_t i = std::min(static_cast<std::size_t>(pos + 1e-9), len - 2);
+      const double f = std::clamp(pos - static_cast<double>(i), 0.0, 1.0);
+      Vec3<S> g0, g1;
+      for (int l = 0; l < kWidth; ++l) {
+        const auto& g = gust[static_cast<std::size_t>(l)];
+        for (int k = 0; k < 3; ++k) {
+          qm::set_lane(g0[k], l, g[i][k]);
+          qm::set_lane(g1[k], l, g[i + 1][k]);
+        }
+      }
+      return wind_mean + (1.0 - f) * g0 + f * g1;
+    }
+  };
+
+  /// What the loop, the metrics and the controller see at a control sample.
+  struct Output {
+    Vec3<S> p, v, w;       ///< position, velocity (inertial), body rate
+    Mat3<S> R;             ///< R_IB
+    ReferencePoint ref;    ///< reference trajectory at t (shared by the lanes)
+    Vec3<S> e_p, e_v;      ///< tracking errors p - p_d, v - p_d'
+    S error;               ///< |e_p| [m]
+    Vec4<S> act;           ///< actuator states (used with the motor lag)
+    /// Heading error: ZYX yaw of R minus psi_d, wrapped to (-pi, pi] [rad].
+    S yaw_error() const { return wrap_angle(S(qm::atan2(R(1, 0), R(0, 0)) - ref.yaw)); }
+  };
+  /// Input at an RK4 stage: the rigid body's (wrench and disturbances), the actuator
+  /// target and the air velocity (with drag).
+  struct Input {
+    QuadrotorInputT<S> body;
+    Vec4<S> target;
+    Vec3<S> air;
+  };
+  struct Columns {
+    int p, pr, v, eu, w, T, tau, rot;
+  };
+
+  static State initial_state(const Model& m, const Lanes<S>& in) {
+    State x;
+    x.template head<13>() = lanes::gather(in, [](const Scenario& s) {
+      return QuadrotorPlant::body_initial_state(s);
+    });
+    x.template tail<4>() = m.trim.target;  // motors at the hover command
+    return x;
+  }
+
+  static Output output(const Model& m, const State& x, double t) {
+    Output y;
+    y.p = x.template segment<3>(0);
+    y.v = x.template segment<3>(3);
+    y.w = x.template segment<3>(10);
+    y.R = Eigen::Map<const Eigen::Quaternion<S>>(x.data() + 6).toRotationMatrix();
+    y.ref = evaluate_trajectory(m.trajectory, t);
+    y.e_p = y.p - y.ref.p.template cast<S>();
+    y.e_v = y.v - y.ref.v.template cast<S>();
+    y.error = y.e_p.norm();
+    y.act = x.template tail<4>();
+    return y;
+  }
+
+  /// What the controller sees at sample k (docs/design.md, "Sensors"): the true output
+  /// with white Gaussian noise on p, v and w, a constant gyro bias, the attitude rotated
+  /// by a small random rotation about the body axes, and the tracking errors of the
+  /// measured p and v. Deviates 12 k .. 12 k + 11 of each lane's sensor stream.
+  static Output measure(const Model& m, const Output& y, long k) {
+    Output z = y;
+    const std::uint64_t base = static_cast<std::uint64_t>(k) * 12;
+    Vec3<S> np, nv, nth, nw;
+    for (int l = 0; l < kWidth; ++l) {
+      const std::uint64_t seed = m.sensor_seed[static_cast<std::size_t>(l)];
+      for (int i = 0; i < 3; ++i) {
+        qm::set_lane(np[i], l, counter_normal(seed, base + i));
+        qm::set_lane(nv[i], l, counter_normal(seed, base + 3 + i));
+        qm::set_lane(nth[i], l, counter_normal(seed, base + 6 + i));
+        qm::set_lane(nw[i], l, counter_normal(seed, base + 9 + i));
+      }
+    }
+    Vec3<S> th;
+    for (int i = 0; i < 3; ++i) {
+      z.p[i] += m.position_std[i] * np[i];
+      z.v[i] += m.velocity_std[i] * nv[i];
+      th[i] = m.attitude_std[i] * nth[i];
+      z.w[i] += m.gyro_bias[i] + m.rate_std[i] * nw[i];
+    }
+    const S angle = th.norm();
+    const Mask turned = angle > 0.0;
+    if (qm::any(turned)) {
+      // exp([theta]x) lane by lane in double (Eigen's AngleAxis, as the scalar engine).
+      Mat3<S> Rn;
+      for (int l = 0; l < kWidth; ++l) {
+        const double a = qm::lane(angle, l);
+        const Eigen::Matrix3d r =
+            a > 0.0 ? Eigen::AngleAxisd(a, qm::lane_of(th, l) / a).toRotationMatrix()
+                    : Eigen::Matrix3d::Identity();
+        for (int c = 0; c < 9; ++c) qm::set_lane(Rn.coeffRef(c), l, r.coeff(c));
+      }
+      z.R = qm::select(turned, Mat3<S>(y.R * Rn), y.R);
+    }
+    z.e_p = z.p - z.ref.p.template cast<S>();
+    z.e_v = z.v - z.ref.v.template cast<S>();
+    z.error = z.e_p.norm();
+    return z;
+  }
+
+  /// The lanes where a failure check fires (QuadrotorPlant::check_values).
+  static Mask failing(const Model& m, const Output& y) {
+    const S rate = qm::max(qm::max(qm::abs(y.w[0]), qm::abs(y.w[1])), qm::abs(y.w[2]));
+    Mask f = (y.error > m.position_limit) || (rate > m.rate_limit);
+    if (m.overturn) f = f || !(y.R(2, 2) > 0.0);
+    return f;
+  }
+  /// The failure of lane i (one where failing() holds), recorded in res.
+  static bool check_lane(const Model& m, const Output& y, int i, double t,
+                         SimulationResult& res) {
+    return check_values(m.sc[static_cast<std::size_t>(i)]->fail, qm::lane(y.error, i),
+                        qm::lane_of(y.w, i), qm::lane(y.R(2, 2), i), t, res);
+  }
+
+  static Applied actuate(const Model& m, const Command& c) {
+    return actuate_with(m.use_mixer, m.mixer, c);
+  }
+  static Mask finite(const Applied& a) {
+    return qm::isfinite(a.thrust_n) && qm::all_finite(a.torque_nm);
+  }
+
+  static std::array<Input, 3> stage_inputs(const Model& m, const Applied& a, double t) {
+    return inputs_of(m, a, m.force.at(t), m.torque.at(t), t, m.gust_h);
+  }
+  /// Stage inputs of a step of any length hh (split at an actuator switching instant).
+  static std::array<Input, 3> stage_inputs_span(const Model& m, const Applied& a,
+                                                double t, double hh) {
+    return inputs_of(m, a, m.force.at_span(t, hh), m.torque.at_span(t, hh), t, hh);
+  }
+  static std::array<Input, 3> inputs_of(const Model& m, const Applied& a,
+                                        const DisturbanceStagesT<S>& f,
+                                        const DisturbanceStagesT<S>& q, double t,
+                                        double hh) {
+    std::array<Input, 3> in{
+        Input{{a.thrust_n, a.torque_nm, f.start, q.start}, a.target, {}},
+        Input{{a.thrust_n, a.torque_nm, f.half, q.half}, a.target, {}},
+        Input{{a.thrust_n, a.torque_nm, f.end, q.end}, a.target, {}}};
+    if (m.drag) {
+      in[0].air = m.air(t);
+      in[1].air = m.air(t + 0.5 * hh);
+      in[2].air = m.air(t + hh);
+    }
+    return in;
+  }
+  /// The rigid body's derivative under input `in` and the wrench `u` (rotor drag added
+  /// when on: F = -R D R^T (v - w) on the airspeed, docs/design.md, "Wind and drag", as
+  /// an acceleration of the true mass).
+  static BodyState body_derivative(const Model& m, const BodyState& xb, const Input& in,
+                                   QuadrotorInputT<S> u) {
+    if (m.drag) {
+      const Mat3<S> R =
+          Eigen::Map<const Eigen::Quaternion<S>>(xb.data() + 6).toRotationMatrix();
+      const Vec3<S> vb = R.transpose() * (xb.template segment<3>(3) - in.air);
+      u.force_dist += -(R * m.drag_kg_s.cwiseProduct(vb)) / m.body.mass_kg;
+    }
+    return quadrotor_derivative(m.body, xb, u);
+  }
+  /// One RK4 step of length hh under the stage inputs, then the quaternion normalised:
+  /// with the lag, of all 17 states (the body feels the wrench M a of the actuator states
+  /// a, M the mixer matrix, the identity without the mixer; each state lags toward its
+  /// target); without it, of the 13 body states under the held wrench (the actuator
+  /// states, whose derivative would be 0, are left as they are).
+  static void advance(const Model& m, State& x, const std::array<Input, 3>& in,
+                      double hh) {
+    if (m.lag) {
+      const auto f = [&](int stage, const State& s) {
+        const Input& i = in[static_cast<std::size_t>(stage)];
+        const Vec4<S> a = s.template tail<4>();
+        const Vec4<S> wrench = m.mixer.matrix() * a;
+        QuadrotorInputT<S> u = i.body;
+        u.thrust_n = wrench[0];
+        u.torque_nm = wrench.template tail<3>();
+        State xd;
+        xd.template head<13>() = body_derivative(m, s.template head<13>(), i, u);
+        xd.template tail<4>() = (i.target - a) / m.motor_tau_s;
+        return xd;
+      };
+      x = rk4_step_staged(f, x, hh);
+    } else {
+      const auto f = [&](int stage, const BodyState& s) {
+        const Input& i = in[static_cast<std::size_t>(stage)];
+        return body_derivative(m, s, i, i.body);
+      };
+      x.template head<13>() = rk4_step_staged(f, BodyState(x.template head<13>()), hh);
+    }
+    project(x);
+  }
+  /// The quaternion normalised as Eigen's normalize() (left alone at norm 0).
+  static void project(State& x) { normalize_quaternion(x.data() + 6); }
+  /// The wrench acting at a sample: the actuator states' with the lag, else the
+  /// (delayed) command's.
+  static void acting(const Model& m, const Output& y, const Applied& a, S& thrust,
+                     Vec3<S>& torque, Vec4<S>& rotor) {
+    if (m.lag) {
+      const Vec4<S> w = m.mixer.matrix() * y.act;
+      thrust = w[0];
+      torque = w.template tail<3>();
+      rotor = m.use_mixer ? y.act : Vec4<S>::Constant(S(NAN));
+    } else {
+      thrust = a.thrust_n;
+      torque = a.torque_nm;
+      rotor = a.rotor_n;
+    }
+  }
+
+  static void observe(const Model& m, const Output& y, const Applied& a,
+                      StepObservationT<S>& ob) {
+    ob.error = y.error;
+    Vec4<S> rotor;
+    acting(m, y, a, ob.thrust, ob.torque, rotor);
+    ob.rotor_clipped = a.clipped;
+    ob.r33 = y.R(2, 2);
+  }
+
+  static void declare(TraceSink<S>& tr, const Model& m, Columns& c) {
+    c.p = tr.add_column("position", 3, "m");
+    c.pr = tr.add_column("position_ref", 3, "m");
+    c.v = tr.add_column("velocity", 3, "m/s");
+    c.eu = tr.add_column("euler", 3, "rad");
+    c.w = tr.add_column("omega", 3, "rad/s");
+    c.T = tr.add_column("thrust", 1, "N");
+    c.tau = tr.add_column("torque", 3, "N m");
+    if (m.use_mixer) c.rot = tr.add_column("rotor_thrust", 4, "N");
+  }
+  static void record(TraceSink<S>& tr, const Columns& c, const Model& m, const Output& y,
+                     const Applied& a, double) {
+    tr.put(c.p, y.p);
+    tr.put(c.pr, y.ref.p);
+    tr.put(c.v, y.v);
+    tr.put_each(c.eu, [&](int i) { return rotation_to_euler(qm::lane_of(y.R, i)); });
+    tr.put(c.w, y.w);
+    S thrust;
+    Vec3<S> torque;
+    Vec4<S> rotor;
+    acting(m, y, a, thrust, torque, rotor);
+    tr.put(c.T, thrust);
+    tr.put(c.tau, torque);
+    if (m.use_mixer) tr.put(c.rot, rotor);
+  }
+};
+
+inline QuadrotorState::Vector QuadrotorPlant::body_initial_state(const Scenario& sc) {
+  QuadrotorState s;
+  s.p() = sc.initial.position_m;
+  s.v() = sc.initial.velocity_m_s;
+  s.q() = euler_to_quaternion(sc.initial.euler_rad);
+  s.w() = sc.initial.omega_mode == OmegaInit::kValue ? sc.initial.omega_rad_s
+                                                     : Eigen::Vector3d::Zero();
+  if (sc.initial.omega_mode == OmegaInit::kReference) {
+    // Start on the reference rate: eta' = (0, 0, psi_d') with the filter at rest.
+    const ReferencePoint r0 = evaluate_trajectory(sc.trajectory, 0.0);
+    const AttitudeKinematics k0 = attitude_kinematics(s.R(), Eigen::Vector3d::Zero());
+    s.w() = solve_G(k0.G, Eigen::Vector3d(0.0, 0.0, r0.yaw_rate));
+  }
+  return s.x;
+}
+
+inline bool QuadrotorPlant::check_values(const FailureLimits& fail, double error,
+                                         const Eigen::Vector3d& w, double r33, double t,
+                                         SimulationResult& res) {
+  const double rate = w.cwiseAbs().maxCoeff();
+  if (error > fail.position_m || rate > fail.rate_rad_s) {
+    res.fail(Status::kDiverged, t,
+             error > fail.position_m
+                 ? failure_message("|e_p| = %.6g m > fail.position_m = %.6g at t = %.6g s",
+                                   error, fail.position_m, t)
+                 : failure_message(
+                       "|w|_inf = %.6g rad/s > fail.rate_rad_s = %.6g at t = %.6g s", rate,
+                       fail.rate_rad_s, t));
+    return true;
+  }
+  if (fail.overturn && !(r33 > 0.0)) {
+    res.fail(Status::kOverturned, t,
+             failure_message("R33 = %.6g <= 0 at t = %.6g s", r33, t));
+    return true;
+  }
+  return false;
+}
+
+inline bool QuadrotorPlant::same_batch(const Scenario& a, const Scenario& b) {
+  using lanes::same;
+  return same(a.trajectory, b.trajectory) && a.fail.overturn == b.fail.overturn &&
+         a.vehicle.mixer == b.vehicle.mixer &&
+         (a.actuator.motor_tau_s > 0.0) == (b.actuator.motor_tau_s > 0.0) &&
+         same(a.actuator.delay_s, b.actuator.delay_s) && a.wind.drag() == b.wind.drag() &&
+         a.wind.turbulence() == b.wind.turbulence() &&
+         a.sensor.active() == b.sensor.active();
+}
 
 }  // namespace quadmc

@@ -43,29 +43,36 @@ struct PidGainsT {
   /// Throws std::invalid_argument naming `gains.pid.<key>`.
   void validate() const;
 
-  /// Calls f(this field, o's field) for every field, in declaration order (the batched
-  /// engine sets a lane's gains with it).
+  /// Calls f(this field, o's field) for every field, in declaration order.
   template <class O, class F>
   void for_each_field(const PidGainsT<O>& o, F&& f) {
-    f(pos_p, o.pos_p);
-    f(vel_p, o.vel_p);
-    f(vel_i, o.vel_i);
-    f(vel_d, o.vel_d);
-    f(vel_max_xy, o.vel_max_xy);
-    f(vel_max_up, o.vel_max_up);
-    f(vel_max_down, o.vel_max_down);
-    f(tilt_max_rad, o.tilt_max_rad);
-    f(thrust_min, o.thrust_min);
-    f(thrust_max, o.thrust_max);
-    f(thrust_xy_margin, o.thrust_xy_margin);
-    f(att_p, o.att_p);
-    f(yaw_weight, o.yaw_weight);
-    f(rate_max, o.rate_max);
-    f(rate_p, o.rate_p);
-    f(rate_i, o.rate_i);
-    f(rate_d, o.rate_d);
-    f(rate_int_lim, o.rate_int_lim);
-    f(dterm_cutoff_hz, o.dterm_cutoff_hz);
+    for_each_projection<O>([&](auto& field, const auto& proj) { f(field, proj(o)); });
+  }
+  /// Calls f(this field, proj) for every field, in declaration order, proj(o) being the
+  /// same field of a PidGainsT<O> o (the batched engine gathers the lanes' gains with it).
+  template <class O, class F>
+  void for_each_projection(F&& f) {
+#define QUADMC_PID_FIELD(name) f(name, [](const PidGainsT<O>& o) -> const auto& { return o.name; })
+    QUADMC_PID_FIELD(pos_p);
+    QUADMC_PID_FIELD(vel_p);
+    QUADMC_PID_FIELD(vel_i);
+    QUADMC_PID_FIELD(vel_d);
+    QUADMC_PID_FIELD(vel_max_xy);
+    QUADMC_PID_FIELD(vel_max_up);
+    QUADMC_PID_FIELD(vel_max_down);
+    QUADMC_PID_FIELD(tilt_max_rad);
+    QUADMC_PID_FIELD(thrust_min);
+    QUADMC_PID_FIELD(thrust_max);
+    QUADMC_PID_FIELD(thrust_xy_margin);
+    QUADMC_PID_FIELD(att_p);
+    QUADMC_PID_FIELD(yaw_weight);
+    QUADMC_PID_FIELD(rate_max);
+    QUADMC_PID_FIELD(rate_p);
+    QUADMC_PID_FIELD(rate_i);
+    QUADMC_PID_FIELD(rate_d);
+    QUADMC_PID_FIELD(rate_int_lim);
+    QUADMC_PID_FIELD(dterm_cutoff_hz);
+#undef QUADMC_PID_FIELD
   }
 };
 template <>
