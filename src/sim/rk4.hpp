@@ -21,11 +21,11 @@ inline State rk4_step(const F& f, double t, const State& x, double h) {
 /// inlined once (a quarter of the code of four calls, bit for bit the same values).
 template <class State, class F>
 inline State rk4_step_staged(const F& f, const State& x, double h) {
-  constexpr int kStage[4] = {0, 1, 1, 2};
-  const double c[4] = {0.0, 0.5 * h, 0.5 * h, h};
-  State k[4];
-  for (int s = 0; s < 4; ++s) k[s] = f(kStage[s], s == 0 ? x : State(x + c[s] * k[s - 1]));
-  return x + (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+  const State k1 = f(0, x);
+  const State k2 = f(1, State(x + (0.5 * h) * k1));
+  const State k3 = f(1, State(x + (0.5 * h) * k2));
+  const State k4 = f(2, State(x + h * k3));
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
 }  // namespace quadmc
