@@ -25,6 +25,17 @@ foreach(layer ${QUADMC_TEST_LAYERS})
   endif()
   gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
+# The engine tests once per instruction-set path (QUADMC_SIMD), whatever the CPU's best:
+# a path this machine or build lacks is reported by ctest as Skipped (the test's own
+# message names it), never passed silently.
+foreach(path baseline avx2 avx512)
+  add_test(NAME engine_identity_${path}
+           COMMAND sim_tests
+                   --gtest_filter=BatchedEngine.*:TestLawVariant.*:BatchedFeatures.*)
+  set_tests_properties(engine_identity_${path} PROPERTIES
+    ENVIRONMENT QUADMC_SIMD=${path} LABELS sim TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] [1-9]")
+endforeach()
 # Highway's own CPU check, against which tests/math/simd_test.cpp compares quadmc's.
 target_link_libraries(math_tests PRIVATE ${HWY_LIBRARY})
 

@@ -4,7 +4,10 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "quadmc/math/simd.hpp"
+#include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/sim/variant.hpp"
 #include "quadmc/study/config.hpp"
 #include "quadmc/study/distribution.hpp"
 #include "quadmc/study/parameters.hpp"
@@ -19,10 +22,13 @@ int cmd_list(int argc, char** argv) {
                  "default.\n";
     return kExitOk;
   }
-  std::cout << "plants and their variants:\n";
+  std::cout << "plants and their variants (* : runs on the batched engine, " << batch_width()
+            << " lanes on this machine's " << simd::path_name(simd::path())
+            << " path; the others run on the scalar engine):\n";
   for (const auto& p : plant_names()) {
     std::cout << "  " << p << ":";
-    for (const auto& v : variant_names(parse_plant(p))) std::cout << " " << v;
+    for (const auto& v : variant_names(parse_plant(p)))
+      std::cout << " " << v << (batched_variant(parse_variant(parse_plant(p), v)) ? "*" : "");
     std::cout << "\n";
   }
   std::cout << "\ntrajectories:";

@@ -17,11 +17,12 @@
 // Plant::On<S> (src/sim/plants/*.hpp; Mask = qm::Mask<S>):
 //   using State;                                            integrated state (of S)
 //   struct Model { Model(const Lanes<S>&, double h); };     constants, disturbance steppers
-//   struct Output; Command; Applied; Input; Columns;        observed at a sample; the
+//   struct Output; Command; Applied; Stages; Columns;       observed at a sample; the
 //                                                           controller's command, the
 //                                                           applied input (after the
-//                                                           actuator stage), input at an
-//                                                           RK4 stage; trace column ids
+//                                                           actuator stage), the inputs
+//                                                           at one step's RK4 stages;
+//                                                           trace column ids
 //   static State initial_state(const Model&, const Lanes<S>&);
 //   static Output output(const Model&, const State&, double t);
 //   static Mask failing(const Model&, const Output&);        lanes a failure check fires in
@@ -29,8 +30,8 @@
 //                          SimulationResult&);              records that lane's failure
 //   static Applied actuate(const Model&, const Command&);
 //   static Mask finite(const Applied&);
-//   static std::array<Input, 3> stage_inputs(const Model&, const Applied&, double t);
-//   static void advance(const Model&, State&, const std::array<Input, 3>&, double h);
+//   static Stages stage_inputs(const Model&, const Applied&, double t);
+//   static void advance(const Model&, State&, const Stages&, double h);
 //                                                           one RK4 step (and projection)
 //   static void observe(const Model&, const Output&, const Applied&,
 //                       StepObservationT<S>&);
@@ -56,8 +57,8 @@
 //                      const Plant::Output&, const Output&);
 //
 // A plant with an actuator stage (the quadrotor) also has
-//   static std::array<Input, 3> stage_inputs_span(const Model&, const Applied&, double t,
-//                                                 double hh);   a step of any length
+//   static Stages stage_inputs_span(const Model&, const Applied&, double t, double hh);
+//                                                           a step of any length
 //   Model::trim                                             the command before t = delay
 // for the transport delay (`actuator.delay_s`), which this loop applies: the command of
 // sample k acts from t_k + d; with d = m dt + r (0 <= r < dt) the plant period
@@ -333,15 +334,17 @@ inline void run_closed_loop(const Lanes<S>& in) {
         }
       }
       for (int part = 0; part < parts; ++part) {
-        std::array<typename Pl::Input, 3> stages;
         if constexpr (kDelayable) {
-          stages = split ? Pl::stage_inputs_span(model, *held[part], t_part[part],
-                                                 h_part[part])
-                         : Pl::stage_inputs(model, *held[part], t_part[part]);
-        } else {
-          stages = Pl::stage_inputs(model, *held[part], t_part[part]);
+          if (split) {
+            Pl::advance(model, x,
+                        Pl::stage_inputs_span(model, *held[part], t_part[part],
+                                              h_part[part]),
+                        h_part[part]);
+            continue;
+          }
         }
-        Pl::advance(model, x, stages, h_part[part]);
+        Pl::advance(model, x, Pl::stage_inputs(model, *held[part], t_part[part]),
+                    h_part[part]);
       }
     }
     for (int i = 0; i < W; ++i)

@@ -30,6 +30,7 @@ using PathBatch = qm::Batch<kBatchLanes, BatchMath>;
 /// functions, not always_inline: they are called from qm's templates (built for the
 /// baseline) and inlined where those are, into this path's flattened loops.
 struct BatchMath {
+  QUADMC_BATCH_VECTOR_OPS
   template <class F1, class FV>
   static PathBatch map(PathBatch x, F1 f1, FV fv) {
     PathBatch r;

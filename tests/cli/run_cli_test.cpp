@@ -269,11 +269,11 @@ TEST(RunCli, CrashLosesOnlyUnflushedRowsAndResumes) {
 
 TEST(RunCli, SigintFlushesExits130AndResumes) {
   TempDir d;
-  // About a second of work in a Release build (a tenth of the samples under ASan); the
-  // signal comes 0.3 s after the output file appears (set-up is done by then), so it
-  // lands mid-run on any build.
+  // About two seconds of work in a Release build at 15 M steps per CPU-second on two
+  // threads (a tenth of the samples under ASan); the signal comes 0.3 s after the output
+  // file appears (set-up is done by then), so it lands mid-run on any build.
   d.write("long.ini", "[study]\nname = long\nsamples = " +
-                          std::string(test::kSanitized ? "24" : "240") +
+                          std::string(test::kSanitized ? "240" : "2400") +
                           "\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
                           "[scenario]\nduration_s = 10\n"
                           "[sample]\ndisturbance.force.amplitude = uniform(0, 2)\n");

@@ -113,14 +113,20 @@ def test_output_errors_raise_output_error():
 
 def test_variants_and_keys_mirror_quadmc_list():
     listing = cli("list").stdout.splitlines()
-    start = listing.index("plants and their variants:")
-    plants = {}
+    start = next(i for i, l in enumerate(listing)
+                 if l.startswith("plants and their variants (* : runs on the batched"))
+    plants, batched = {}, {}
     for line in listing[start + 1:]:
         if not line.startswith("  "):
             break
         name, names = line.strip().split(":")
-        plants[name] = names.split()
+        plants[name] = [n.rstrip("*") for n in names.split()]
+        batched[name] = [n.endswith("*") for n in names.split()]
     assert quadmc.variants() == plants
+    # Every quadrotor law runs batched; smc2's laws (gains as plain doubles) only on the
+    # scalar engine.
+    assert all(batched["quadrotor"])
+    assert not any(batched["smc2"])
     assert quadmc.variants("smc2") == plants["smc2"]
     with pytest.raises(quadmc.ConfigError):
         quadmc.variants("hexacopter")

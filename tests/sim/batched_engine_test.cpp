@@ -68,8 +68,9 @@ TEST(BatchedEngine, EveryRegisteredVariantGivesTheScalarResultsBitForBit) {
         if (n > 2) {
           SimulationResult r1 = simulate(s[1], v), r2 = simulate(s[2], v);
           EXPECT_EQ(r1.status, Status::kDiverged) << name;
-          if (p != PlantKind::kIntegrator3 && name != "pid")
+          if (p != PlantKind::kIntegrator3 && name != "pid") {
             EXPECT_EQ(r2.status, Status::kSingular) << name << ": " << r2.message;
+          }
         }
       }
     }
@@ -107,9 +108,10 @@ TEST(BatchedEngine, LaneInputsAreValidForAnyWidthUpToSixteen) {
   for (int n = 1; n <= 16; ++n)
     for (const std::string& plant : plant_names()) {
       EXPECT_NO_THROW(lanes(parse_plant(plant), n)) << plant << " " << n;
-      if (plant == "quadrotor")
+      if (plant == "quadrotor") {
         for (const Feature& f : quadrotor_features())
           EXPECT_NO_THROW(lanes(PlantKind::kQuadrotor, n, &f)) << f.name << " " << n;
+      }
     }
 }
 
@@ -156,8 +158,8 @@ TEST(BatchedEngine, LanesThatCannotShareABatchStillGetTheScalarResults) {
   SKIP_UNLESS_REQUESTED_PATH();
   // Lane 1 differs in a setting that selects code: same_batch says so, and a batch of
   // them anyway (a caller that did not ask) runs its lanes one by one: the same results.
-  const int w = std::max(2, batch_width());
-  if (batch_width() < 2) GTEST_SKIP() << "one lane per batch";
+  const int w = batch_width();
+  if (w < 2) GTEST_SKIP() << "one lane per batch";
   const Variant v = parse_variant(PlantKind::kQuadrotor, "rteel+asbs2");
   const std::vector<std::function<void(Scenario&)>> differ = {
       [](Scenario& s) { s.attitude.switching.kind = SwitchingKind::kSign; },
@@ -171,7 +173,7 @@ TEST(BatchedEngine, LanesThatCannotShareABatchStillGetTheScalarResults) {
     differ[d](s[1]);
     s[1].validate();
     EXPECT_FALSE(same_batch(s[0], s[1], v)) << d;
-    EXPECT_TRUE(same_batch(s[0], s[2], v)) << d;
+    if (w > 2) EXPECT_TRUE(same_batch(s[0], s[2], v)) << d;
     expect_batch_equals_scalar(s, v, true, "differing setting " + std::to_string(d));
   }
 }

@@ -48,6 +48,42 @@ struct LaneTypes {
   typedef long long M __attribute__((vector_size(8 * W), aligned(8 * W)));
 };
 
+/// The comparisons and the blend of the lane vectors, for a batch math to define in its
+/// own body: where the batch math is built for one instruction set (the per-target
+/// BatchMath of src/simd/batch_math-inl.hpp), the comparison's mask type is that
+/// instruction set's (an AVX-512 k-mask). Written once here, expanded in each math: a
+/// comparison written in a function built for the baseline gets the baseline's mask type
+/// and, inlined into an AVX-512 loop, is split into one scalar compare per lane.
+#define QUADMC_BATCH_VECTOR_OPS                                  \
+  template <class A, class B>                                    \
+  static auto lt(A a, B b) {                                     \
+    return a < b;                                                \
+  }                                                              \
+  template <class A, class B>                                    \
+  static auto le(A a, B b) {                                     \
+    return a <= b;                                               \
+  }                                                              \
+  template <class A, class B>                                    \
+  static auto gt(A a, B b) {                                     \
+    return a > b;                                                \
+  }                                                              \
+  template <class A, class B>                                    \
+  static auto ge(A a, B b) {                                     \
+    return a >= b;                                               \
+  }                                                              \
+  template <class A, class B>                                    \
+  static auto eq(A a, B b) {                                     \
+    return a == b;                                               \
+  }                                                              \
+  template <class A, class B>                                    \
+  static auto ne(A a, B b) {                                     \
+    return a != b;                                               \
+  }                                                              \
+  template <class MV, class V>                                   \
+  static V blend(MV m, V a, V b) {                               \
+    return m ? a : b;                                            \
+  }
+
 struct LaneMath;
 
 /// Result of comparing batches: lane i all ones (true) or zero (false).
@@ -59,6 +95,12 @@ struct BatchMask {
   /// The same truth value in every lane.
   BatchMask(bool b) : m(M{} + (b ? -1LL : 0LL)) {}  // NOLINT: broadcast
   explicit BatchMask(M v) : m(v) {}
+  /// The mask of a comparison's result (a vector of W 64-bit integers, long or long long).
+  template <class V>
+  static BatchMask of(V v) {
+    static_assert(sizeof(V) == sizeof(M));
+    return BatchMask((M)v);
+  }
   /// Lane i [0, W).
   bool operator[](int i) const { return m[i] != 0; }
   friend BatchMask operator||(BatchMask a, BatchMask b) { return BatchMask(a.m | b.m); }
@@ -81,7 +123,7 @@ struct Batch {
   D v;
   Batch() = default;
   /// The same value in every lane (its bits: -0 stays -0, which D{} + x would not).
-  Batch(double x) {  // NOLINT: broadcast, as a double literal in a kernel
+  Batch(double x) : v{} {  // NOLINT: broadcast, as a double literal in a kernel
     for (int i = 0; i < W; ++i) v[i] = x;
   }
   explicit Batch(D x) : v(x) {}
@@ -121,20 +163,20 @@ struct Batch {
   friend Batch operator/(double a, Batch b) { return Batch(a / b.v); }
 
   using Mask = BatchMask<W, Math>;
-  friend Mask operator<(Batch a, Batch b) { return Mask(a.v < b.v); }
-  friend Mask operator<=(Batch a, Batch b) { return Mask(a.v <= b.v); }
-  friend Mask operator>(Batch a, Batch b) { return Mask(a.v > b.v); }
-  friend Mask operator>=(Batch a, Batch b) { return Mask(a.v >= b.v); }
-  friend Mask operator==(Batch a, Batch b) { return Mask(a.v == b.v); }
-  friend Mask operator!=(Batch a, Batch b) { return Mask(a.v != b.v); }
-  friend Mask operator<(Batch a, double b) { return Mask(a.v < b); }
-  friend Mask operator<=(Batch a, double b) { return Mask(a.v <= b); }
-  friend Mask operator>(Batch a, double b) { return Mask(a.v > b); }
-  friend Mask operator>=(Batch a, double b) { return Mask(a.v >= b); }
-  friend Mask operator<(double a, Batch b) { return Mask(a < b.v); }
-  friend Mask operator<=(double a, Batch b) { return Mask(a <= b.v); }
-  friend Mask operator>(double a, Batch b) { return Mask(a > b.v); }
-  friend Mask operator>=(double a, Batch b) { return Mask(a >= b.v); }
+  friend Mask operator<(Batch a, Batch b) { return Mask::of(Math::lt(a.v, b.v)); }
+  friend Mask operator<=(Batch a, Batch b) { return Mask::of(Math::le(a.v, b.v)); }
+  friend Mask operator>(Batch a, Batch b) { return Mask::of(Math::gt(a.v, b.v)); }
+  friend Mask operator>=(Batch a, Batch b) { return Mask::of(Math::ge(a.v, b.v)); }
+  friend Mask operator==(Batch a, Batch b) { return Mask::of(Math::eq(a.v, b.v)); }
+  friend Mask operator!=(Batch a, Batch b) { return Mask::of(Math::ne(a.v, b.v)); }
+  friend Mask operator<(Batch a, double b) { return Mask::of(Math::lt(a.v, b)); }
+  friend Mask operator<=(Batch a, double b) { return Mask::of(Math::le(a.v, b)); }
+  friend Mask operator>(Batch a, double b) { return Mask::of(Math::gt(a.v, b)); }
+  friend Mask operator>=(Batch a, double b) { return Mask::of(Math::ge(a.v, b)); }
+  friend Mask operator<(double a, Batch b) { return Mask::of(Math::lt(a, b.v)); }
+  friend Mask operator<=(double a, Batch b) { return Mask::of(Math::le(a, b.v)); }
+  friend Mask operator>(double a, Batch b) { return Mask::of(Math::gt(a, b.v)); }
+  friend Mask operator>=(double a, Batch b) { return Mask::of(Math::ge(a, b.v)); }
 };
 
 /// A batch's comparison result is a BatchMask.
@@ -177,7 +219,7 @@ inline Mask<S> first_lanes(int n) {
 /// `m ? a : b` lane by lane.
 template <int W, class M>
 inline Batch<W, M> select(BatchMask<W, M> m, Batch<W, M> a, Batch<W, M> b) {
-  return Batch<W, M>(m.m ? a.v : b.v);
+  return Batch<W, M>(M::blend(m.m, a.v, b.v));
 }
 template <int W, class M>
 inline Batch<W, M> select(BatchMask<W, M> m, double a, Batch<W, M> b) {
@@ -317,6 +359,7 @@ inline Batch<W, M> atan2(Batch<W, M> y, Batch<W, M> x) {
 /// bit-identical to the scalar engine by construction; for tests and for builds of one
 /// instruction-set path (sanitizers).
 struct LaneMath {
+  QUADMC_BATCH_VECTOR_OPS
 #define QUADMC_LANE_MATH1(name, f)                      \
   template <int W>                                      \
   static Batch<W, LaneMath> name(Batch<W, LaneMath> x) { \

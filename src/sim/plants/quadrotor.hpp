@@ -217,12 +217,15 @@ struct QuadrotorPlant::On {
       const std::size_t i = std::min(static_cast<std::size_t>(pos + 1e-9), len - 2);
       const double f = std::clamp(pos - static_cast<double>(i), 0.0, 1.0);
       Vec3<S> g0, g1;
-      for (int l = 0; l < kWidth; ++l) {
-        const auto& g = gust[static_cast<std::size_t>(l)];
-        for (int k = 0; k < 3; ++k) {
-          qm::set_lane(g0[k], l, g[i][k]);
-          qm::set_lane(g1[k], l, g[i + 1][k]);
+      for (int k = 0; k < 3; ++k) {
+        S a(0.0), b(0.0);
+        for (int l = 0; l < kWidth; ++l) {
+          const auto& g = gust[static_cast<std::size_t>(l)];
+          qm::set_lane(a, l, g[i][k]);
+          qm::set_lane(b, l, g[i + 1][k]);
         }
+        g0[k] = a;
+        g1[k] = b;
       }
       return wind_mean + (1.0 - f) * g0 + f * g1;
     }
@@ -239,12 +242,14 @@ struct QuadrotorPlant::On {
     /// Heading error: ZYX yaw of R minus psi_d, wrapped to (-pi, pi] [rad].
     S yaw_error() const { return wrap_angle(S(qm::atan2(R(1, 0), R(0, 0)) - ref.yaw)); }
   };
-  /// Input at an RK4 stage: the rigid body's (wrench and disturbances), the actuator
-  /// target and the air velocity (with drag).
-  struct Input {
-    QuadrotorInputT<S> body;
-    Vec4<S> target;
-    Vec3<S> air;
+  /// The inputs of one RK4 step at its three stage times (start, half, end): the
+  /// applied command held over the step (its wrench, the actuator target), the
+  /// disturbances and (with drag) the air velocity. A view of the applied command, which
+  /// outlives the step: the loop copies nothing per stage.
+  struct Stages {
+    const Applied* applied;
+    DisturbanceStagesT<S> force, torque;
+    std::array<Vec3<S>, 3> air;  ///< with drag only
   };
   struct Columns {
     int p, pr, v, eu, w, T, tau, rot;
@@ -338,38 +343,41 @@ struct QuadrotorPlant::On {
     return qm::isfinite(a.thrust_n) && qm::all_finite(a.torque_nm);
   }
 
-  static std::array<Input, 3> stage_inputs(const Model& m, const Applied& a, double t) {
+  static Stages stage_inputs(const Model& m, const Applied& a, double t) {
     return inputs_of(m, a, m.force.at(t), m.torque.at(t), t, m.gust_h);
   }
   /// Stage inputs of a step of any length hh (split at an actuator switching instant).
-  static std::array<Input, 3> stage_inputs_span(const Model& m, const Applied& a,
-                                                double t, double hh) {
+  static Stages stage_inputs_span(const Model& m, const Applied& a, double t, double hh) {
     return inputs_of(m, a, m.force.at_span(t, hh), m.torque.at_span(t, hh), t, hh);
   }
-  static std::array<Input, 3> inputs_of(const Model& m, const Applied& a,
-                                        const DisturbanceStagesT<S>& f,
-                                        const DisturbanceStagesT<S>& q, double t,
-                                        double hh) {
-    std::array<Input, 3> in{
-        Input{{a.thrust_n, a.torque_nm, f.start, q.start}, a.target, {}},
-        Input{{a.thrust_n, a.torque_nm, f.half, q.half}, a.target, {}},
-        Input{{a.thrust_n, a.torque_nm, f.end, q.end}, a.target, {}}};
-    if (m.drag) {
-      in[0].air = m.air(t);
-      in[1].air = m.air(t + 0.5 * hh);
-      in[2].air = m.air(t + hh);
-    }
+  static Stages inputs_of(const Model& m, const Applied& a, const DisturbanceStagesT<S>& f,
+                          const DisturbanceStagesT<S>& q, double t, double hh) {
+    Stages in{&a, f, q, {}};
+    if (m.drag) in.air = {m.air(t), m.air(t + 0.5 * hh), m.air(t + hh)};
     return in;
+  }
+  /// The body's input at stage 0 (start), 1 (half) or 2 (end) under the wrench of thrust
+  /// and torque.
+  static QuadrotorInputT<S> body_input(const Stages& in, int stage, const S& thrust,
+                                       const Vec3<S>& torque) {
+    QuadrotorInputT<S> u;
+    u.thrust_n = thrust;
+    u.torque_nm = torque;
+    u.force_dist = stage == 0 ? in.force.start : stage == 1 ? in.force.half : in.force.end;
+    u.torque_dist =
+        stage == 0 ? in.torque.start : stage == 1 ? in.torque.half : in.torque.end;
+    return u;
   }
   /// The rigid body's derivative under input `in` and the wrench `u` (rotor drag added
   /// when on: F = -R D R^T (v - w) on the airspeed, docs/design.md, "Wind and drag", as
   /// an acceleration of the true mass).
-  static BodyState body_derivative(const Model& m, const BodyState& xb, const Input& in,
-                                   QuadrotorInputT<S> u) {
+  static BodyState body_derivative(const Model& m, const BodyState& xb, const Stages& in,
+                                   int stage, QuadrotorInputT<S> u) {
     if (m.drag) {
       const Mat3<S> R =
           Eigen::Map<const Eigen::Quaternion<S>>(xb.data() + 6).toRotationMatrix();
-      const Vec3<S> vb = R.transpose() * (xb.template segment<3>(3) - in.air);
+      const Vec3<S> vb = R.transpose() * (xb.template segment<3>(3) -
+                                          in.air[static_cast<std::size_t>(stage)]);
       u.force_dist += -(R * m.drag_kg_s.cwiseProduct(vb)) / m.body.mass_kg;
     }
     return quadrotor_derivative(m.body, xb, u);
@@ -379,26 +387,24 @@ struct QuadrotorPlant::On {
   /// a, M the mixer matrix, the identity without the mixer; each state lags toward its
   /// target); without it, of the 13 body states under the held wrench (the actuator
   /// states, whose derivative would be 0, are left as they are).
-  static void advance(const Model& m, State& x, const std::array<Input, 3>& in,
-                      double hh) {
+  static void advance(const Model& m, State& x, const Stages& in, double hh) {
     if (m.lag) {
       const auto f = [&](int stage, const State& s) {
-        const Input& i = in[static_cast<std::size_t>(stage)];
         const Vec4<S> a = s.template tail<4>();
         const Vec4<S> wrench = m.mixer.matrix() * a;
-        QuadrotorInputT<S> u = i.body;
-        u.thrust_n = wrench[0];
-        u.torque_nm = wrench.template tail<3>();
         State xd;
-        xd.template head<13>() = body_derivative(m, s.template head<13>(), i, u);
-        xd.template tail<4>() = (i.target - a) / m.motor_tau_s;
+        xd.template head<13>() =
+            body_derivative(m, s.template head<13>(), in, stage,
+                            body_input(in, stage, wrench[0], wrench.template tail<3>()));
+        xd.template tail<4>() = (in.applied->target - a) / m.motor_tau_s;
         return xd;
       };
       x = rk4_step_staged(f, x, hh);
     } else {
+      const Applied& a = *in.applied;
       const auto f = [&](int stage, const BodyState& s) {
-        const Input& i = in[static_cast<std::size_t>(stage)];
-        return body_derivative(m, s, i, i.body);
+        return body_derivative(m, s, in, stage,
+                               body_input(in, stage, a.thrust_n, a.torque_nm));
       };
       x.template head<13>() = rk4_step_staged(f, BodyState(x.template head<13>()), hh);
     }
