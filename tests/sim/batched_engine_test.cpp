@@ -173,7 +173,9 @@ TEST(BatchedEngine, LanesThatCannotShareABatchStillGetTheScalarResults) {
     differ[d](s[1]);
     s[1].validate();
     EXPECT_FALSE(same_batch(s[0], s[1], v)) << d;
-    if (w > 2) EXPECT_TRUE(same_batch(s[0], s[2], v)) << d;
+    if (w > 2) {
+      EXPECT_TRUE(same_batch(s[0], s[2], v)) << d;
+    }
     expect_batch_equals_scalar(s, v, true, "differing setting " + std::to_string(d));
   }
 }
