@@ -31,7 +31,7 @@ endforeach()
 foreach(path baseline avx2 avx512)
   add_test(NAME engine_identity_${path}
            COMMAND sim_tests
-                   --gtest_filter=BatchedEngine.*:TestLawVariant.*:BatchedFeatures.*)
+                   --gtest_filter=BatchedEngine.*:TestLawVariant.*)
   set_tests_properties(engine_identity_${path} PROPERTIES
     ENVIRONMENT QUADMC_SIMD=${path} LABELS sim TIMEOUT 300
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] [1-9]")
@@ -54,8 +54,9 @@ add_test(NAME report_browser
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 180)
 
-# AVX code only inside the vector paths (src/simd/path_*.cpp): no shared inline function
-# compiled for AVX2 or AVX-512 reaches baseline code (docs/design.md, "Batched engine").
+# AVX code only inside Highway's per-target namespaces (the paths of src/simd/ and of the
+# variant units): no shared inline function compiled for AVX2 or AVX-512 reaches baseline
+# code (docs/design.md, "Batched engine").
 add_test(NAME isa_isolation
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/isa_isolation_test.py
                  $<TARGET_FILE:quadmc>)

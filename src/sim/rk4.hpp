@@ -17,8 +17,9 @@ inline State rk4_step(const F& f, double t, const State& x, double h) {
 
 /// RK4 step whose right-hand side depends on time only through inputs known at the three
 /// distinct stage times: f(stage, x) with stage 0 (t), 1 (t + h/2, used twice), 2 (t +
-/// h). Same arithmetic as rk4_step otherwise; the four stages are one loop, so f is
-/// inlined once (a quarter of the code of four calls, bit for bit the same values).
+/// h). Same arithmetic as rk4_step otherwise. Four calls, not a loop over the stages: the
+/// rolled loop halved the batched engine's speed (measured), for bit for bit the same
+/// values.
 template <class State, class F>
 inline State rk4_step_staged(const F& f, const State& x, double h) {
   const State k1 = f(0, x);

@@ -48,8 +48,8 @@ constexpr ApplyFn kApply[3] = {&HWY_STATIC_DISPATCH(target_apply_lanes),
                                HWY_CHOOSE_AVX3(target_apply_lanes)};
 
 // What the CPU and the OS support, read once with CPUID and XGETBV (docs/design.md,
-// "Batched engine"): a path needs every extension its unit is compiled for
-// (CMakeLists.txt, QUADMC_SIMD_FLAGS_*) and those of Highway's target of the same name
+// "Batched engine"): a path needs every extension Highway's target of the same name is
+// compiled for (its per-target `#pragma GCC target`, hwy/ops/set_macros-inl.h)
 // (SSE3, SSSE3, SSE4.1/4.2, POPCNT, CLMUL, AES, AVX, AVX2, FMA, F16C, BMI1/2, LZCNT; for
 // AVX-512 also F, VL, DQ, BW), and the OS must save the registers (XCR0: XMM and YMM
 // state; for AVX-512 also the opmask and ZMM state). Highway's own check

@@ -108,9 +108,10 @@ TEST(EngineCli, BatchedEqualsScalarBitForBitOnEveryVariantAndPath) {
   }
 }
 
-TEST(EngineCli, UnsupportedCasesFallBackToTheScalarEngine) {
-  // Each case the batched loop does not model, alone: were it batched, the feature would
-  // be ignored and the datasets would differ from the scalar engine's.
+TEST(EngineCli, EachRealisticFeatureAloneGivesTheScalarEnginesDatasets) {
+  // Each feature alone (once run on the scalar engine only, now batched): were it ignored
+  // or modelled differently in the batch, the datasets would differ from the scalar
+  // engine's.
   TempDir d;
   const std::string head =
       "[study]\nname = m\nsamples = 6\nseed = 2\nvariants = rteel+asbs2, teel+sbs\n"

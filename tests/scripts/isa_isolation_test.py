@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """Instruction-set isolation of the vector paths (docs/design.md, "Batched engine").
 
-The AVX2 and AVX-512 code of quadmc lives only in its path units (src/simd/path_*.cpp),
-which run after the CPU check. An inline function shared with baseline code and compiled
+The AVX2 and AVX-512 code of quadmc lives only in Highway's per-target namespaces (the
+math of src/simd/ and each variant unit's batched engine, compiled once per target
+through hwy/foreach_target.h), which run after the CPU check. An inline function shared with baseline code and compiled
 into a path unit could be linked in place of the baseline copy and execute AVX
 instructions on a CPU without them. This test disassembles the binary and fails naming
 every function that uses AVX instructions (VEX or EVEX encoded: every mnemonic "v...";
 AVX-512 also zmm or mask registers) but does not belong to a path: Highway's
-per-target namespaces (N_AVX2, N_AVX3), the path's batch type (Batch<4, 2>, Batch<8, 3>)
-or the path's exported functions.
+per-target namespaces (N_AVX2, N_AVX3), which also name each path's batch type
+(qm::Batch<8, simd::N_AVX3::BatchMath>: its instantiations are the path's own).
 
 usage: isa_isolation_test.py BINARY
 """
@@ -17,9 +18,8 @@ import subprocess
 import sys
 
 ALLOWED = {
-    "avx": re.compile(r"N_AVX2|N_AVX3|Batch<4, 2>|Batch<8, 3>|_avx2\b|_avx512\b|"
-                      r"_avx2\(|_avx512\("),
-    "avx512": re.compile(r"N_AVX3|Batch<8, 3>|_avx512\b|_avx512\("),
+    "avx": re.compile(r"N_AVX2|N_AVX3"),
+    "avx512": re.compile(r"N_AVX3"),
 }
 # The AVX2 unit's other extensions (BMI1/2, LZCNT). Not tzcnt: GCC emits `rep bsf` for
 # baseline code (objdump shows it as tzcnt; older CPUs run it as bsf, the same result).

@@ -356,8 +356,8 @@ inline Batch<W, M> atan2(Batch<W, M> y, Batch<W, M> x) {
 }
 
 /// The generic math: lane by lane through the double functions (math/scalar.hpp), so
-/// bit-identical to the scalar engine by construction; for tests and for builds of one
-/// instruction-set path (sanitizers).
+/// bit-identical to the scalar engine by construction; the default math of Batch<W>, for
+/// tests (the engines use each path's BatchMath, src/simd/batch_math-inl.hpp).
 struct LaneMath {
   QUADMC_BATCH_VECTOR_OPS
 #define QUADMC_LANE_MATH1(name, f)                      \
