@@ -28,7 +28,15 @@ add_compile_options(-Wall -Wextra -fno-fast-math -ffp-contract=off)
 # (whose loops are not flattened: a batch would then cross functions built for different
 # instruction sets) build the static target only.
 if(QUADMC_SANITIZE OR QUADMC_FUZZ)
+  # One instruction-set path: these builds are not flattened, and a batch passed between
+  # functions built for different targets would meet two vector ABIs. The sanitizer
+  # build's one path is AVX2 with FMA (it runs on an AVX2 CPU), whose math gives the
+  # golden digests' bits (docs/design.md, "Identity across paths"); the fuzzing build's
+  # is the baseline (its harnesses compute no trajectories).
   add_compile_definitions(HWY_COMPILE_ONLY_STATIC)
+  if(QUADMC_SANITIZE)
+    add_compile_options(-mavx2 -mfma -mbmi -mbmi2 -mf16c -maes -mpclmul)
+  endif()
 else()
   add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4|HWY_AVX3_DL)")
 endif()

@@ -57,10 +57,13 @@ set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS script
 # AVX code only inside Highway's per-target namespaces (the paths of src/simd/ and of the
 # variant units): no shared inline function compiled for AVX2 or AVX-512 reaches baseline
 # code (docs/design.md, "Batched engine").
-add_test(NAME isa_isolation
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/isa_isolation_test.py
-                 $<TARGET_FILE:quadmc>)
-set_tests_properties(isa_isolation PROPERTIES SKIP_RETURN_CODE 77 LABELS perf TIMEOUT 120)
+# (Not in the sanitizer build, which is built for its one path, AVX2, throughout.)
+if(NOT QUADMC_SANITIZE)
+  add_test(NAME isa_isolation
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/isa_isolation_test.py
+                   $<TARGET_FILE:quadmc>)
+  set_tests_properties(isa_isolation PROPERTIES SKIP_RETURN_CODE 77 LABELS perf TIMEOUT 120)
+endif()
 
 # Every figure config's header lists each key it sets (stated / chosen with value / quadmc
 # settings) once, and its "defaults relied on" are real keys with quadmc's defaults.

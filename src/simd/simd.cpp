@@ -156,9 +156,10 @@ int lanes(Path p) { return p == Path::kAvx512 ? 8 : p == Path::kAvx2 ? 4 : 2; }
 
 bool built(Path p) { return kTables[static_cast<int>(p)] != nullptr; }
 
-bool supported(Path p) {
+bool supported(Path p) { return built(p) && cpu_supports(p); }
+
+bool cpu_supports(Path p) {
   static const CpuPaths cpu = detect_cpu();
-  if (!built(p)) return false;
   switch (p) {
     case Path::kAvx512:
       return cpu.avx512;

@@ -75,11 +75,15 @@ std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
 // quadmc's own CPU check (src/simd/simd.cpp, CPUID and XGETBV) gives Highway's answer for
 // the targets of its paths on this machine, and the baseline always runs.
 TEST(SimdPaths, CpuCheckAgreesWithHighway) {
+  // The CPU check against Highway's; a path is supported where it is also built (the
+  // sanitizer and fuzzing builds have the baseline only).
   const std::int64_t t = hwy::SupportedTargets();
-  EXPECT_EQ(supported(Path::kAvx2), (t & HWY_AVX2) != 0);
-  EXPECT_EQ(supported(Path::kAvx512), (t & HWY_AVX3) != 0);
+  EXPECT_EQ(cpu_supports(Path::kAvx2), (t & HWY_AVX2) != 0);
+  EXPECT_EQ(cpu_supports(Path::kAvx512), (t & HWY_AVX3) != 0);
   EXPECT_TRUE(supported(Path::kBaseline));
-  if (supported(Path::kAvx512)) EXPECT_TRUE(supported(Path::kAvx2));
+  for (Path p : {Path::kBaseline, Path::kAvx2, Path::kAvx512})
+    EXPECT_EQ(supported(p), built(p) && cpu_supports(p)) << path_name(p);
+  if (cpu_supports(Path::kAvx512)) EXPECT_TRUE(cpu_supports(Path::kAvx2));
 }
 
 TEST(SimdPaths, BatchedLanesEqualOneLaneBitForBit) {

@@ -41,6 +41,8 @@ int lanes(Path p);
 /// True when this build has path p (every path, but the sanitizer and fuzzing builds:
 /// the baseline only).
 bool built(Path p);
+/// True when the CPU and the OS can run path p (whether this build has it or not).
+bool cpu_supports(Path p);
 /// True when this build has path p and the CPU can run it.
 bool supported(Path p);
 /// Description of the active path for `quadmc --version`, e.g. "avx2 (4 lanes, FMA)".
