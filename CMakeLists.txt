@@ -99,7 +99,7 @@ target_include_directories(quadmc_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(quadmc_core PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(quadmc_core PUBLIC
   Eigen3::Eigen ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Boost::boost Boost::program_options
-  OpenMP::OpenMP_CXX)
+  OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 target_include_directories(quadmc_core SYSTEM PUBLIC ${HWY_INCLUDE_DIR})
 # Flags of the AVX2 path, for the benchmark that measures AVX2 vector-math libraries.
 set(QUADMC_SIMD_FLAGS_AVX2 -mavx2 -mfma -mbmi -mbmi2 -mf16c -maes -mpclmul)
@@ -128,6 +128,21 @@ else()
 endif()
 
 install(TARGETS quadmc RUNTIME DESTINATION bin)
+# The plug-in ABI and the CMake package that builds plug-ins out of tree
+# (find_package(quadmc CONFIG) + quadmc_add_controller; docs/plugins.md).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/quadmc
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/quadmcConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/generated/quadmcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadmc
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/quadmcConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/generated/quadmcConfig.cmake
+              ${CMAKE_BINARY_DIR}/generated/quadmcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadmc)
 
 # Python module (docs/design.md, "Python module"): built when pybind11 is found, against
 # Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise; importable from
@@ -158,7 +173,8 @@ if(NOT QUADMC_PYTHON STREQUAL "OFF" AND NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
     set_target_properties(quadmc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_compile_options(quadmc_core PRIVATE -fno-semantic-interposition)
     set(QUADMC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
-    pybind11_add_module(_quadmc ${CMAKE_SOURCE_DIR}/src/python/module.cpp)
+    pybind11_add_module(_quadmc ${CMAKE_SOURCE_DIR}/src/python/module.cpp
+                        ${CMAKE_SOURCE_DIR}/src/python/controllers.cpp)
     target_link_libraries(_quadmc PRIVATE quadmc_core)
     target_include_directories(_quadmc PRIVATE ${CMAKE_SOURCE_DIR}/src)
     set_target_properties(_quadmc PROPERTIES LIBRARY_OUTPUT_DIRECTORY

@@ -14,7 +14,7 @@
 set -euo pipefail
 source "$(dirname "$0")/setup_env.sh"
 quadmc_install_deps
-quadmc_build quadmc quadmc_bench
+quadmc_build quadmc quadmc_bench pd lee_abi
 Q="$QUADMC_BUILD/quadmc"
 B="$QUADMC_BUILD/tests/quadmc_bench"
 T="$(mktemp -d)"
@@ -70,7 +70,7 @@ engines() {  # variant engine -> steps per CPU-second
     sed -E 's/.* ([0-9.e+]+) closed-loop steps per CPU-second.*/\1/'
 }
 median3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
-VARIANTS=$("$Q" list | sed -n 's/^  quadrotor: //p')
+VARIANTS=$("$Q" list | sed -n 's/^  quadrotor: //p' | tr -d '*')
 : > "$T/engines.txt"
 for v in $VARIANTS; do
   s1=$(engines "$v" scalar) b1=$(engines "$v" batched)
@@ -80,6 +80,41 @@ for v in $VARIANTS; do
     "$(printf '%s\n' "$b1" "$b2" "$b3" | sort -g | sed -n '1p;3p' | tr '\n' ' ')" \
     >> "$T/engines.txt"
 done
+
+# Controller plug-ins on the scalar engine (docs/plugins.md): the built-in lee against
+# examples/plugins/lee (its law header behind the C ABI, the built-in's gains: the same
+# trajectories) and the C pd, steps per CPU-second as above (medians of 3, alternating).
+P="$QUADMC_BUILD/plugins"
+"$Q" simulate experiments/bench64.ini --variant lee --set scenario.duration_s=0.01 \
+  --out "$T/lee_cfg.h5" -q
+lee_sets=$(/usr/bin/python3 - "$T/lee_cfg.h5" <<'PY'
+import sys
+import h5py
+sec, sets = None, []
+for line in h5py.File(sys.argv[1], "r").attrs["config"].splitlines():
+    if line.startswith("["):
+        sec = line.strip("[]")
+    elif sec == "gains.lee" and " = " in line:
+        k, v = line.split(" = ", 1)
+        sets.append(f"--set gains.lee_abi.{k}={v}")
+print(" ".join(sets))
+PY
+)
+plugin_engine() {  # plugin variant extra-args -> steps per CPU-second (scalar engine)
+  # shellcheck disable=SC2086
+  "$Q" run experiments/bench64.ini --plugin "$P/$1.so" --threads 1 --set "study.variants=$2" \
+    --set "study.reference=$2" --set scenario.duration_s=10 --engine scalar $3 \
+    --out "$T/plug.h5" --force --quiet |
+    sed -E 's/.* ([0-9.e+]+) closed-loop steps per CPU-second.*/\1/'
+}
+for r in 1 2 3; do
+  engines lee scalar > "$T/plug_lee_$r"
+  plugin_engine lee_abi lee_abi "$lee_sets" > "$T/plug_abi_$r"
+  plugin_engine pd pd "" > "$T/plug_pd_$r"
+done
+plug_lee=$(sort -g "$T"/plug_lee_* | sed -n 2p)
+plug_abi=$(sort -g "$T"/plug_abi_* | sed -n 2p)
+plug_pd=$(sort -g "$T"/plug_pd_* | sed -n 2p)
 
 # Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
 # wall and CPU seconds cover the simulations (and their file writing), not the set-up.
@@ -183,3 +218,6 @@ for s in "whole process:$speedup" "simulations:$run_speedup"; do
   awk -v s="${s#*:}" 'BEGIN { exit !(s >= 1.9) }' && echo "speedup target (>= 1.9x), ${s%%:*}: met (${s#*:}x)" ||
     echo "speedup target (>= 1.9x), ${s%%:*}: NOT met (${s#*:}x)"
 done
+awk -v l="$plug_lee" -v a="$plug_abi" -v p="$plug_pd" 'BEGIN {
+  printf "plug-ins, scalar engine (bench64, 10 s, 1 thread; medians of 3): built-in lee %.2fM, lee through the C ABI (examples/plugins/lee) %.2fM = %.0f %% of it (target >= 80 %%: %s), C pd (examples/plugins/pd) %.2fM steps per CPU-second\n",
+    l / 1e6, a / 1e6, 100 * a / l, (a >= 0.8 * l ? "met" : "NOT met"), p / 1e6 }'

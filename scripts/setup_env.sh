@@ -13,7 +13,7 @@ QUADMC_PACKAGES=(
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
-  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas python3-numba
   clang libclang-rt-14-dev libomp-dev
   chromium
 )

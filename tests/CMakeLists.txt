@@ -124,3 +124,37 @@ if(NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
                    --compare ${CMAKE_SOURCE_DIR}/results/claims.json --jobs 2)
   set_tests_properties(claims_fast PROPERTIES LABELS scripts TIMEOUT 600)
 endif()
+
+# Controller plug-ins for tests/cli/plugin_cli_test.cpp (build/plugins/*.so): the C
+# example examples/plugins/pd and the test plug-in tests/plugins/test_plugin.c, fine
+# (qp_ok, qp_nan: non-finite commands from fail_at) or broken in one way each.
+set(QUADMC_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+function(quadmc_test_plugin target source)
+  add_library(${target} MODULE ${source})
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(${target} PRIVATE m)
+  target_compile_definitions(${target} PRIVATE ${ARGN})
+  set_target_properties(${target} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${QUADMC_TEST_PLUGIN_DIR})
+  add_dependencies(cli_tests ${target})
+endfunction()
+quadmc_test_plugin(pd ${CMAKE_SOURCE_DIR}/examples/plugins/pd/pd.c)
+# The C++ example: the built-in lee's header behind the ABI (EIGEN_DONT_VECTORIZE, as
+# quadmc_core: the same arithmetic).
+quadmc_test_plugin(lee_abi ${CMAKE_SOURCE_DIR}/examples/plugins/lee/lee.cpp
+                   EIGEN_DONT_VECTORIZE)
+target_link_libraries(lee_abi PRIVATE Eigen3::Eigen)
+set(qp_src ${CMAKE_CURRENT_SOURCE_DIR}/plugins/test_plugin.c)
+quadmc_test_plugin(qp_ok ${qp_src})
+quadmc_test_plugin(qp_nan ${qp_src} QP_NAN QP_NAME="qp_nan")
+quadmc_test_plugin(qp_abi ${qp_src} QP_ABI=99u)
+quadmc_test_plugin(qp_noentry ${qp_src} QP_NO_ENTRY)
+quadmc_test_plugin(qp_taken ${qp_src} QP_NAME="lee")
+quadmc_test_plugin(qp_default ${qp_src} QP_DEFAULT=11.0)
+target_compile_definitions(cli_tests PRIVATE QUADMC_PLUGIN_DIR="${QUADMC_TEST_PLUGIN_DIR}")
+# The out-of-tree path a user takes: cmake --install, then examples/plugins/pd built in
+# its own directory against the installed package and run by the installed quadmc.
+add_test(NAME plugin_out_of_tree
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugins/out_of_tree.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(plugin_out_of_tree PROPERTIES LABELS cli TIMEOUT 300)

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -13,6 +14,7 @@
 #include "mpi_run.hpp"
 #include "quadmc/build_info.hpp"
 #include "quadmc/math/simd.hpp"
+#include "quadmc/study/plugins.hpp"
 
 namespace {
 
@@ -39,6 +41,7 @@ const char* kUsage =
     "  quadmc <command> --help   shows the options of a command\n"
     "  quadmc --version          prints the version\n"
     "  --verbose (with any command) also prints HDF5's own error messages\n"
+    "  --plugin FILE.so (with any command, repeatable) loads a controller plug-in\n"
     "\n"
     "exit codes: 0 done, 2 invalid input, 3 output not writable, 4 internal simulation\n"
     "error, 130 interrupted\n";
@@ -114,6 +117,28 @@ int dispatch(int argc, char** argv) {
     --i;
   }
   if (!verbose) quadmc::h5::silence_errors();
+  // --plugin FILE (anywhere, repeatable): controller plug-ins, loaded before the command
+  // reads its config (docs/plugins.md).
+  std::vector<std::string> plugins;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    int take = 0;
+    if (a == "--plugin") {
+      if (i + 1 >= argc || std::strncmp(argv[i + 1], "--", 2) == 0) {
+        std::cerr << "quadmc: --plugin needs a FILE.so\n";
+        return kExitInvalid;
+      }
+      plugins.push_back(argv[i + 1]);
+      take = 2;
+    } else if (a.rfind("--plugin=", 0) == 0) {
+      plugins.push_back(a.substr(9));
+      take = 1;
+    }
+    if (take == 0) continue;
+    for (int j = i; j + take < argc; ++j) argv[j] = argv[j + take];
+    argc -= take;
+    --i;
+  }
   if (argc < 2) {
     std::cerr << kUsage;
     return kExitInvalid;
@@ -133,6 +158,7 @@ int dispatch(int argc, char** argv) {
   const int sub_argc = argc - 1;
   char** sub_argv = argv + 1;
   try {
+    for (const std::string& p : plugins) quadmc::load_plugin(p, "--plugin");
     if (cmd == "simulate") return cmd_simulate(sub_argc, sub_argv, argc, argv);
     if (cmd == "list") return cmd_list(sub_argc, sub_argv);
     if (cmd == "check") return cmd_check(sub_argc, sub_argv);

@@ -47,8 +47,10 @@
 //   static void start(const Params&, State&, const Plant::Output&);    once, at t = 0
 //   static void command(const Params&, const State&, const Plant::Output&, Output&);
 //   template <class F> static void singular(const Output&, F&& fail);  fail(mask,
-//                                                           message) per singular
-//                                                           condition, in report order
+//                                                           message[, status]) per
+//                                                           singular condition, in
+//                                                           report order (status
+//                                                           default: singular)
 //   static void observe(const Params&, const State&, const Plant::Output&, const Output&,
 //                       StepObservationT<S>&);
 //   static void update(const Params&, State&, const Plant::Output&, const Output&);
@@ -272,10 +274,9 @@ inline void run_closed_loop(const Lanes<S>& in) {
     }
     if (k == 0) Ct::start(params, cs, *seen);
     Ct::command(params, cs, *seen, u);
-    Ct::singular(u, [&](const Mask& m, const char* what) {
+    Ct::singular(u, [&](const Mask& m, const char* what, Status st = Status::kSingular) {
       const Mask s = alive && m;
-      if (qm::any(s))
-        fail_lanes(s, Status::kSingular, t, [what](double) { return std::string(what); });
+      if (qm::any(s)) fail_lanes(s, st, t, [what](double) { return std::string(what); });
     });
     if (!qm::any(alive)) break;
     const typename Pl::Applied computed = Pl::actuate(model, u.command);

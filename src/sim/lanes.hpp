@@ -39,6 +39,9 @@ struct Lanes {
   std::array<Trace*, kWidth> trace{};            ///< nullptr: not traced
   std::array<SimulationResult*, kWidth> out{};  ///< where lane i's result goes
   int n{1};                                      ///< live lanes
+  /// What the variant's entry passes its controller (a plug-in's PluginInfo); null for
+  /// the compiled-in variants.
+  const void* context{nullptr};
   const Scenario& operator[](int i) const { return *sc[static_cast<std::size_t>(i)]; }
 
   /// One sample (width 1: the scalar engine).

@@ -193,7 +193,11 @@ SimulationResult simulate(const Scenario& sc, const Variant& v, Trace* trace) {
     if (v.plant != sc.plant)
       throw std::logic_error("variant plant differs from scenario plant");
     SimulationResult r;
-    variant_entry(v).run(sc, trace, r);
+    const VariantEntry& e = variant_entry(v);
+    if (e.run_with != nullptr)
+      e.run_with(e.context, sc, trace, r);
+    else
+      e.run(sc, trace, r);
     return r;
   } catch (const std::exception& e) {
     return error_result(e.what());

@@ -50,6 +50,7 @@ void Scenario::validate() const {
   check(sim.trace_stride >= 1, "output.trace_stride", sim.trace_stride,
         "trace_stride >= 1");
   trajectory.validate();
+  validate_plugin_params(*this);
   for (int i = 0; i < 3; ++i) {
     check(std::isfinite(attitude_reference.amplitude_rad[i]),
           "reference.attitude_amplitude", attitude_reference.amplitude_rad[i], "finite");

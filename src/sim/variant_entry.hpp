@@ -28,6 +28,12 @@ struct VariantEntry {
   std::string name;
   const char* gain_unit{"1"};
   RunFn run{nullptr};
+  /// A variant whose code takes a context (a plug-in's controller: its PluginInfo) runs
+  /// through run_with(context, ...) instead of run.
+  using RunWithFn = void (*)(const void* context, const Scenario& sc, Trace* trace,
+                             SimulationResult& out);
+  RunWithFn run_with{nullptr};
+  const void* context{nullptr};
   std::array<BatchFn, 3> batch{};  ///< by simd::Path
   /// True when two scenarios of this variant can share a batch (the time grid and the
   /// plant's and controller's code-selecting settings).

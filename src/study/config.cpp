@@ -1,5 +1,7 @@
 #include "quadmc/study/config.hpp"
 
+#include "quadmc/study/plugins.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -175,6 +177,8 @@ ConfigEntry parse_set_argument(const std::string& arg) {
 }
 
 Config build_config(const std::vector<ConfigEntry>& entries) {
+  // Plug-ins first: they add variants and the keys gains.<plug-in>.<param>.
+  apply_plugin_entries(entries);
   Config cfg;
   // Last entry of a key wins (a --set overrides the file).
   std::map<std::string, const ConfigEntry*> last;
@@ -227,6 +231,7 @@ Config build_config(const std::vector<ConfigEntry>& entries) {
       cfg.sweep.push_back({resolve_numeric("sweep", e), trim(e.value), e.origin});
       continue;
     }
+    if (key.rfind("plugins.", 0) == 0) continue;  // apply_plugin_entries()
     if (key.rfind("criteria.", 0) == 0) {
       cfg.criteria.push_back({key.substr(9), trim(e.value), e.origin});
       continue;
@@ -300,6 +305,7 @@ std::string Config::resolved_ini(bool with_criteria) const {
   for (std::size_t i = 0; i < study.variants.size(); ++i)
     os << (i ? ", " : "") << study.variants[i];
   os << "\nreference = " << study.reference << "\ntraces = " << study.traces << "\n\n";
+  if (const std::string p = plugins_ini(); !p.empty()) os << p << "\n";
   os << scenario_to_ini(scenario);
   if (!samples.empty() || design.active()) {
     os << "\n[sample]\n";

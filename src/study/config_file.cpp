@@ -53,6 +53,17 @@ std::vector<ConfigEntry> read_ini_file(const std::string& path) {
     if (e.key == "sample.design" && !v.empty() && std::filesystem::path(v).is_relative())
       e.value =
           resolve_design_path(v, std::filesystem::path(path).parent_path().string());
+    // So are `[plugins] paths`.
+    if (e.key == "plugins.paths") {
+      std::string joined;
+      for (const std::string& item : split_list(v)) {
+        std::filesystem::path f(item);
+        if (!item.empty() && f.is_relative())
+          f = std::filesystem::path(path).parent_path() / f;
+        joined += (joined.empty() ? "" : ", ") + f.string();
+      }
+      e.value = joined;
+    }
   }
   return entries;
 }

@@ -623,9 +623,49 @@ std::vector<ParamDef> build() {
 
 }  // namespace
 
-const std::vector<ParamDef>& scenario_params() {
-  static const std::vector<ParamDef> p = build();
+namespace {
+
+/// Room for plug-in keys: ParamRefs point into the table, which must never reallocate.
+constexpr std::size_t kPluginKeyCapacity = 1024;
+
+std::vector<ParamDef>& mutable_params() {
+  static std::vector<ParamDef> p = [] {
+    std::vector<ParamDef> v = build();
+    v.reserve(v.size() + kPluginKeyCapacity);
+    return v;
+  }();
   return p;
+}
+
+}  // namespace
+
+const std::vector<ParamDef>& scenario_params() { return mutable_params(); }
+
+void add_plugin_params(const PluginInfo& plugin) {
+  std::vector<ParamDef>& P = mutable_params();
+  if (P.size() + plugin.params.size() > P.capacity())
+    throw ConfigError("plug-in " + plugin.path + ": too many plug-in parameters (at most " +
+                      std::to_string(kPluginKeyCapacity) + " in all)");
+  for (std::size_t i = 0; i < plugin.params.size(); ++i) {
+    const PluginParam& q = plugin.params[i];
+    const std::size_t at = plugin.param_offset + i;
+    ParamDef d;
+    d.section = "gains." + plugin.name;
+    d.name = q.name;
+    d.kind = ParamKind::kReal;
+    d.unit = q.unit;
+    d.doc = q.doc + " (plug-in " + plugin.name + ", range [" + format_real(q.min_value) +
+            ", " + format_real(q.max_value) + "])";
+    d.element = [at](Scenario& s, int) {
+      if (s.plugin_params.size() <= at) {
+        const std::vector<double> def = plugin_param_defaults();
+        for (std::size_t j = s.plugin_params.size(); j < def.size(); ++j)
+          s.plugin_params.push_back(def[j]);
+      }
+      return &s.plugin_params.at(at);
+    };
+    P.push_back(std::move(d));
+  }
 }
 
 std::string ParamRef::name() const {

@@ -21,6 +21,7 @@
 #include "quadmc/model/vehicle_params.hpp"
 #include "quadmc/model/wind.hpp"
 #include "quadmc/sim/metric.hpp"
+#include "quadmc/sim/plugin.hpp"
 #include "quadmc/sim/trajectory.hpp"
 
 namespace quadmc {
@@ -100,6 +101,9 @@ struct Scenario {
   SmcGains smc;
   LeeGains lee;  ///< geometric SE(3) baseline `lee`
   PidGains pid;  ///< PX4-style cascade baseline `pid`
+  /// The loaded plug-ins' parameters `gains.<plug-in>.<param>` (quadmc/sim/plugin.hpp),
+  /// each plug-in's at its PluginInfo::param_offset; empty without plug-ins.
+  std::vector<double> plugin_params = plugin_param_defaults();
   InitialState initial;
   FailureLimits fail;
   MetricSettings metrics;

@@ -59,8 +59,14 @@ struct ParamDef {
   bool numeric() const { return kind == ParamKind::kReal || kind == ParamKind::kVector; }
 };
 
-/// All scenario keys in application order (vehicle.preset first).
+/// All scenario keys in application order (vehicle.preset first), the loaded plug-ins'
+/// `gains.<plug-in>.<param>` last.
 const std::vector<ParamDef>& scenario_params();
+
+/// Adds a registered plug-in's parameters as keys `gains.<plug-in>.<param>` (real
+/// numbers; quadmc/study/plugins.hpp calls it). Call before configs are read
+/// concurrently; ParamRefs already made stay valid.
+void add_plugin_params(const PluginInfo& plugin);
 
 /// The default value of a key as `quadmc list` prints it ("1, 2, 3" for a vector).
 std::string default_text(const ParamDef& d);

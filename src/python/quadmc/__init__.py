@@ -28,11 +28,88 @@ __all__ = [
     "Simulation",
     "Study",
     "keys",
+    "load_plugin",
+    "register_cfunc",
+    "register_controller",
     "open",
     "run",
     "simulate",
     "variants",
 ]
+
+
+def load_plugin(path):
+    """Loads a controller plug-in (a shared object made against quadmc/plugin.h;
+    docs/plugins.md): its controller becomes a quadrotor variant of its name, its
+    parameters the config keys gains.<name>.<param>, for every later simulate() and run()
+    of this process. Loading the same file again is a no-op. Returns its name, absolute
+    path, SHA-256 and ABI version. Raises ConfigError naming the file and the problem."""
+    return _quadmc.load_plugin(str(path))
+
+
+# Layout of the plug-in ABI's structs as arrays of doubles (include/quadmc/plugin.h), for
+# numba cfuncs (carray(obs, OBS_SIZE)): quadmc_observation, quadmc_command's doubles,
+# quadmc_setup.
+OBS_T, OBS_P, OBS_V, OBS_R, OBS_W = 0, 1, 4, 7, 16
+REF_P, REF_V, REF_A, REF_J, REF_S, REF_YAW, REF_YAW_RATE, REF_YAW_ACC = (
+    19, 22, 25, 28, 31, 34, 35, 36)
+OBS_SIZE = 37
+CMD_THRUST, CMD_TORQUE, CMD_ATTITUDE_ERROR, CMD_GAIN, CMD_SIZE = 0, 1, 4, 5, 8
+SETUP_MASS, SETUP_INERTIA, SETUP_GRAVITY, SETUP_DT, SETUP_SIZE = 0, 1, 4, 5, 6
+
+
+def _identity(*fns):
+    """What identifies a Python controller's code (its SHA-256 goes into the config):
+    a cfunc's LLVM IR, else a function's or class's source, else its qualified name."""
+    import inspect
+    parts = []
+    for f in fns:
+        if f is None:
+            continue
+        if hasattr(f, "inspect_llvm"):
+            parts.append(f.inspect_llvm())
+            continue
+        try:
+            parts.append(inspect.getsource(f))
+        except (OSError, TypeError):
+            parts.append(getattr(f, "__qualname__", repr(f)))
+    return "\n".join(parts)
+
+
+def register_cfunc(name, compute, init=None, state_size=0, params=(), description=""):
+    """Registers a numba @cfunc (or any C function address) with the ABI's signatures as
+    the quadrotor variant `name` (docs/plugins.md, "Python controllers"):
+
+        compute: int32(CPointer(float64) state, CPointer(float64) params,
+                       CPointer(float64) obs, CPointer(float64) out)
+        init:    int32(CPointer(float64) state, CPointer(float64) params,
+                       CPointer(float64) setup, voidptr message)      (optional)
+
+    obs, out and setup are the ABI's structs read as doubles (OBS_*, CMD_*, SETUP_*
+    offsets); state is state_size zeroed bytes per run; params are (name, default, min,
+    max[, unit[, doc]]) tuples, config keys gains.<name>.<param>. quadmc calls the
+    function directly, without the GIL, on every thread: C speed. Returns the
+    registration (name, path label, SHA-256 of the cfunc's LLVM IR, ABI version)."""
+    def address(f):
+        return int(f.address) if hasattr(f, "address") else int(f)
+    return _quadmc.register_cfunc(str(name), address(compute),
+                                  0 if init is None else address(init), int(state_size),
+                                  [tuple(p) for p in params], str(description),
+                                  _identity(compute, init))
+
+
+def register_controller(name, factory, params=(), description=""):
+    """Registers a Python controller as the quadrotor variant `name`: factory(setup,
+    params) is called once per run (setup: mass_kg, inertia_kgm2, gravity_m_s2, dt_s;
+    params: the gains.<name>.* values as an array) and returns an object whose
+    compute(obs, ref) -> (thrust_n, tx, ty, tz) is called every control period with obs =
+    [t, p(3), v(3), R_IB row-major (9), w(3)] and ref = [p, v, a, jerk, snap (3 each),
+    yaw, yaw rate, yaw acceleration] (NED, SI). A Python exception is that sample's
+    status `error` with its message. Each call holds the GIL: threads serialize on it,
+    so expect Python speed (tens of thousands of steps per second), not C speed; a numba
+    cfunc (register_cfunc) is the fast path."""
+    return _quadmc.register_controller(str(name), factory, [tuple(p) for p in params],
+                                       str(description), _identity(factory))
 
 
 def variants(plant=None):
