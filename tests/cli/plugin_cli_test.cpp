@@ -307,5 +307,24 @@ TEST(PluginCli, ResumeAfterACrashInsideThePluginLosesNothing) {
   EXPECT_TRUE(test::differing(a, b).empty()) << test::differing(a, b).front();
 }
 
+TEST(PluginCli, TwoMpiRanksWriteTheSingleProcessDatasets) {
+#ifndef QUADMC_MPIEXEC
+  GTEST_SKIP() << "quadmc was built without MPI (QUADMC_MPI=OFF or no MPI found)";
+#else
+  TempDir d;
+  ASSERT_EQ(run_command(exe() + paired_study() + " --threads 1 --out single.h5", d.path).code,
+            0);
+  const auto r = run_command(std::string("'") + QUADMC_MPIEXEC +
+                                 "' --allow-run-as-root --oversubscribe -np 2 " + exe() +
+                                 paired_study() + " --out mpi.h5",
+                             d.path);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto a = test::dataset_digest(d.file("single.h5"), "/variants"),
+             b = test::dataset_digest(d.file("mpi.h5"), "/variants");
+  EXPECT_GT(a.size(), 30u);
+  EXPECT_TRUE(test::differing(a, b).empty()) << test::differing(a, b).front();
+#endif
+}
+
 }  // namespace
 }  // namespace quadmc
