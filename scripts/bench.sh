@@ -14,7 +14,7 @@
 set -euo pipefail
 source "$(dirname "$0")/setup_env.sh"
 quadmc_install_deps
-quadmc_build quadmc quadmc_bench pd lee_abi
+quadmc_build quadmc quadmc_bench pd lee_abi _quadmc
 Q="$QUADMC_BUILD/quadmc"
 B="$QUADMC_BUILD/tests/quadmc_bench"
 T="$(mktemp -d)"
@@ -115,6 +115,38 @@ done
 plug_lee=$(sort -g "$T"/plug_lee_* | sed -n 2p)
 plug_abi=$(sort -g "$T"/plug_abi_* | sed -n 2p)
 plug_pd=$(sort -g "$T"/plug_pd_* | sed -n 2p)
+
+# The same PD law as the C plug-in (examples/plugins/pd), a numba cfunc and a Python
+# object (examples/python/my_controller.py), through quadmc.run on bench64's cases, one
+# thread: closed-loop steps (the file's sim_steps) per CPU-second of the process.
+py_line=$(PYTHONPATH="$QUADMC_BUILD/python" /usr/bin/python3 - "$QUADMC_BUILD" "$T" <<'PY' 2>/dev/null || echo "python controllers: not measured (no numba or no _quadmc)"
+import os, sys, time, warnings
+import h5py
+sys.path.insert(0, "examples/python")
+warnings.simplefilter("ignore")
+import quadmc
+import my_controller as m
+build, tmp = sys.argv[1], sys.argv[2]
+quadmc.load_plugin(os.path.join(build, "plugins", "pd.so"))
+quadmc.register_cfunc("pd_numba", m.pd_compute, init=m.pd_init, state_size=40, params=m.PARAMS)
+quadmc.register_controller("pd_python", m.PythonPd, params=m.PARAMS)
+rate = {}
+for v, d in (("pd", 10), ("pd_numba", 10), ("pd_python", 0.5)):
+    best = 0.0
+    for r in range(3 if v != "pd_python" else 1):
+        out = os.path.join(tmp, f"py_{v}_{r}.h5")
+        t = time.process_time()
+        quadmc.run("experiments/bench64.ini", out=out, threads=1, progress=False,
+                   set={"study.variants": v, "study.reference": v,
+                        "scenario.duration_s": d})
+        cpu = time.process_time() - t
+        best = max(best, h5py.File(out, "r").attrs["sim_steps"] / cpu)
+    rate[v] = best
+print("python controllers (quadmc.run, bench64, 1 thread; best of 3): C pd %.2fM, numba cfunc %.2fM = %.0f %% of it (target >= 50 %%: %s), Python object %.3fM steps per CPU-second"
+      % (rate["pd"] / 1e6, rate["pd_numba"] / 1e6, 100 * rate["pd_numba"] / rate["pd"],
+         "met" if rate["pd_numba"] >= 0.5 * rate["pd"] else "NOT met", rate["pd_python"] / 1e6))
+PY
+)
 
 # Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
 # wall and CPU seconds cover the simulations (and their file writing), not the set-up.
@@ -221,3 +253,4 @@ done
 awk -v l="$plug_lee" -v a="$plug_abi" -v p="$plug_pd" 'BEGIN {
   printf "plug-ins, scalar engine (bench64, 10 s, 1 thread; medians of 3): built-in lee %.2fM, lee through the C ABI (examples/plugins/lee) %.2fM = %.0f %% of it (target >= 80 %%: %s), C pd (examples/plugins/pd) %.2fM steps per CPU-second\n",
     l / 1e6, a / 1e6, 100 * a / l, (a >= 0.8 * l ? "met" : "NOT met"), p / 1e6 }'
+echo "$py_line"

@@ -167,37 +167,16 @@ std::string plugins_ini() {
 }
 
 void apply_plugin_entries(const std::vector<ConfigEntry>& entries) {
-  std::vector<const PluginInfo*> loaded;
-  const ConfigEntry* sha = nullptr;
-  const ConfigEntry* abi = nullptr;
   for (const ConfigEntry& e : entries) {
     if (e.key == "plugins.paths") {
       for (const std::string& p : split_list(e.value))
-        if (!p.empty()) loaded.push_back(&load_plugin(p, e.origin));
-    } else if (e.key == "plugins.sha256") {
-      sha = &e;
-    } else if (e.key == "plugins.abi") {
-      abi = &e;
-    } else if (e.key.rfind("plugins.", 0) == 0) {
+        if (!p.empty()) load_plugin(p, e.origin);
+    } else if (e.key != "plugins.sha256" && e.key != "plugins.abi" &&
+               e.key.rfind("plugins.", 0) == 0) {
       throw ConfigError("unknown config key '" + e.key + "' (" + e.origin +
-                        "); [plugins] has paths, sha256, abi");
+                        "); [plugins] has paths (sha256 and abi are written by quadmc)");
     }
   }
-  const auto check = [&](const ConfigEntry* e, const char* what, auto value) {
-    if (e == nullptr) return;
-    const std::vector<std::string> want = split_list(e->value);
-    if (want.size() != loaded.size())
-      throw ConfigError("config key '" + e->key + "' (" + e->origin + ") lists " +
-                        std::to_string(want.size()) + " values for " +
-                        std::to_string(loaded.size()) + " plug-in paths");
-    for (std::size_t i = 0; i < want.size(); ++i)
-      if (want[i] != value(*loaded[i]))
-        throw ConfigError("plug-in " + loaded[i]->path + " changed: its " + what + " is " +
-                          value(*loaded[i]) + ", the config (" + e->origin +
-                          ") was made with " + want[i]);
-  };
-  check(sha, "SHA-256", [](const PluginInfo& p) { return p.sha256; });
-  check(abi, "ABI version", [](const PluginInfo& p) { return std::to_string(p.abi_version); });
 }
 
 }  // namespace quadmc

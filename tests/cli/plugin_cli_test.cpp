@@ -29,10 +29,11 @@ std::string plugin(const std::string& name) {
 }
 std::string with(const std::string& name) { return " --plugin '" + plugin(name) + "'"; }
 
-// The smoke study with the plug-in paired against two built-ins, 2 s per run.
+// The smoke study with the two example plug-ins (C pd, C++ lee_abi) paired against two
+// built-ins, 2 s per run, one sample traced.
 std::string paired_study() {
-  return " run " + smoke() + with("pd") +
-         " --set study.variants=pd,lee,rteel+asbs2 --set study.reference=pd"
+  return " run " + smoke() + with("pd") + with("lee_abi") +
+         " --set study.variants=pd,lee_abi,lee,rteel+asbs2 --set study.reference=pd"
          " --set scenario.duration_s=2 --set study.traces=1 -q";
 }
 
@@ -69,7 +70,7 @@ TEST(PluginCli, PairedStudyIsBitIdenticalAcrossThreadsShardsAndResume) {
     EXPECT_NE(cfg.find("[gains.pd]\nkp = 16\n"), std::string::npos) << cfg;
     EXPECT_NE(cfg.find("[plugins]\npaths = "), std::string::npos) << cfg;
     EXPECT_NE(cfg.find("\nsha256 = "), std::string::npos) << cfg;
-    EXPECT_NE(cfg.find("\nabi = 1\n"), std::string::npos) << cfg;
+    EXPECT_NE(cfg.find("\nabi = 1, 1\n"), std::string::npos) << cfg;  // pd, lee_abi
   }
   // Three shards + merge.
   std::string parts;
@@ -85,7 +86,7 @@ TEST(PluginCli, PairedStudyIsBitIdenticalAcrossThreadsShardsAndResume) {
   ASSERT_EQ(m.code, 0) << m.err;
   const auto mg = test::dataset_digest(d.file("m.h5"), "/variants");
   EXPECT_TRUE(test::differing(a, mg).empty()) << test::differing(a, mg).front();
-  // Killed (SIGKILL after 20 of the 36 simulations), then resumed.
+  // Killed (SIGKILL after 20 of the 48 simulations), then resumed.
   const auto c = run_command(exe() + paired_study() +
                                  " --threads 1 --flush-interval 0 --out k.h5"
                                  " --debug-crash-after 20",
@@ -324,6 +325,24 @@ TEST(PluginCli, TwoMpiRanksWriteTheSingleProcessDatasets) {
   EXPECT_GT(a.size(), 30u);
   EXPECT_TRUE(test::differing(a, b).empty()) << test::differing(a, b).front();
 #endif
+}
+
+TEST(PluginCli, CriteriaAndDiffTakeThePluginVariant) {
+  TempDir d;
+  const std::string base = " run " + smoke() + with("pd") +
+                           " --set study.variants=pd,lee --set study.reference=lee"
+                           " --set scenario.duration_s=1 --set study.traces=0 -q";
+  const auto a = run_command(exe() + base + " --out a.h5 --require 'pd: failure_rate <= 0.5'",
+                             d.path);
+  ASSERT_EQ(a.code, 0) << a.err;
+  // A criterion the plug-in fails: exit 5, the study complete.
+  const auto f = run_command(
+      exe() + base + " --out b.h5 --require 'pd: p95(pos_rms) <= 0'", d.path);
+  EXPECT_EQ(f.code, 5) << f.err;
+  EXPECT_TRUE(std::filesystem::exists(d.file("b.h5")));
+  const auto df = run_command(exe() + " diff a.h5 b.h5", d.path);
+  EXPECT_EQ(df.code, 0) << df.err;
+  EXPECT_NE(df.out.find("pd"), std::string::npos) << df.out;
 }
 
 }  // namespace

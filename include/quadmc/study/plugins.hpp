@@ -33,8 +33,10 @@ const PluginInfo& register_plugin_table(const quadmc_controller* table,
 std::string plugins_ini();
 
 /// Applies the `plugins.*` entries of a config: `paths` (a comma-separated list) loads
-/// each file; `sha256` and `abi` (lists, as plugins_ini() writes them) must match the
-/// loaded files' (a changed plug-in: ConfigError). Entries in config order.
+/// each file. `sha256` and `abi` (what plugins_ini() records of the files a result was
+/// made with) are accepted and not compared: a resolved config is always written from
+/// the files loaded now, and --resume and merge compare those texts (a changed plug-in
+/// differs there); diff may compare results of two versions of a plug-in.
 struct ConfigEntry;
 void apply_plugin_entries(const std::vector<ConfigEntry>& entries);
 
