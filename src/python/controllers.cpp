@@ -1,5 +1,6 @@
-// Controllers from Python (docs/plugins.md, "Python controllers"), registered as plug-in
-// tables (quadmc/study/plugins.hpp) so that they run wherever a plug-in runs:
+// Controller plug-ins from Python (docs/plugins.md): load_plugin (a shared object), and
+// controllers written in Python, registered as plug-in tables (quadmc/study/plugins.hpp)
+// so that they run wherever a plug-in runs:
 //   register_cfunc      a numba @cfunc (any C function) with the ABI's compute (and
 //                       init) signature: called directly, GIL released, on every thread;
 //   register_controller a factory of Python objects with compute(obs, ref): one fresh
@@ -184,6 +185,12 @@ constexpr auto kInits = init_slots(std::make_integer_sequence<int, kSlots>{});
 }  // namespace
 
 void bind_controllers(py::module_& m) {
+  m.def(
+      "load_plugin",
+      [](const std::string& path) {
+        return describe(load_plugin(path, "quadmc.load_plugin"));
+      },
+      py::arg("path"));
   m.def(
       "register_cfunc",
       [](const std::string& name, std::uintptr_t compute, std::uintptr_t init,

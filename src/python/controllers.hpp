@@ -1,6 +1,6 @@
 #pragma once
-// Controllers from Python (src/python/controllers.cpp): register_cfunc and
-// register_controller of the _quadmc module.
+// Controller plug-ins from Python (src/python/controllers.cpp): load_plugin,
+// register_cfunc and register_controller of the _quadmc module.
 
 #include <pybind11/pybind11.h>
 

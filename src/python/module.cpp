@@ -16,7 +16,6 @@
 
 #include "controllers.hpp"
 #include "io/h5.hpp"
-#include "quadmc/study/plugins.hpp"
 #include "quadmc/build_info.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/sim/status.hpp"
@@ -353,16 +352,6 @@ PYBIND11_MODULE(_quadmc, m) {
   m.def("holm_adjust", &holm_adjust, py::arg("p"));
   m.def("variants", &variants);
   m.def("keys", &keys);
-  m.def("load_plugin", [](const std::string& path) {
-    const PluginInfo& p = load_plugin(path, "quadmc.load_plugin");
-    py::dict d;
-    d["name"] = p.name;
-    d["path"] = p.path;
-    d["sha256"] = p.sha256;
-    d["abi"] = p.abi_version;
-    d["description"] = p.description;
-    return d;
-  }, py::arg("path"));
   bind_controllers(m);
   m.def("samplers", [] { return sampler_names(); });
   m.def("distributions", [] { return distribution_signatures(); });
