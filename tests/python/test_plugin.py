@@ -129,3 +129,19 @@ def test_the_readme_python_controller_runs_paired(tmp_path, monkeypatch):
     assert "my_pd_py" in set(summary.variant)
     with h5py.File(tmp_path / "py.h5", "r") as f:
         assert (f["variants/my_pd_py/status"][()] == 0).all()
+
+
+def test_controllers_passed_to_run_and_simulate():
+    m = example()
+    s = quadmc.simulate(variant="pd_passed", set=CASE,
+                        controllers={"pd_passed": (m.PythonPd, m.PARAMS)})
+    assert s.ok and s.steps == 3000
+    study = quadmc.run(experiment("ci_smoke.ini"), threads=1, progress=False,
+                       out=os.path.join(os.environ.get("TMPDIR", "/tmp"),
+                                        f"quadmc_passed_{os.getpid()}.h5"),
+                       set={"study.variants": "pd_passed, lee", "study.reference": "lee",
+                            "scenario.duration_s": 0.5, "study.traces": 0,
+                            "study.samples": 3},
+                       controllers={"pd_passed": (m.PythonPd, m.PARAMS)}, force=True)
+    assert study.complete
+    os.remove(study.path)

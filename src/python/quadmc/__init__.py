@@ -179,14 +179,25 @@ class Simulation:
         )
 
 
-def simulate(config=None, variant=None, set=None, sample=None, point=None, out=None):
+def _register(controllers):
+    """controllers: {name: factory} or {name: (factory, params)}, Python controllers for
+    register_controller (a name already registered is kept)."""
+    for name, c in (controllers or {}).items():
+        factory, params = c if isinstance(c, tuple) else (c, ())
+        register_controller(name, factory, params=params)
+
+
+def simulate(config=None, variant=None, set=None, sample=None, point=None, out=None,
+             controllers=None):
     """One simulation with its full trace, as ``quadmc simulate``.
 
     config: INI path (None: the built-in defaults); variant: e.g. "rteel+asbs2" (None: the
     study's first variant, else the plant's default); set: overrides {key: value} or
     ["key=value", ...]; sample (and point): replay sample i of the study exactly;
-    out: also write the HDF5 file the CLI writes.
+    out: also write the HDF5 file the CLI writes; controllers: Python controllers to
+    register first, {name: factory} or {name: (factory, params)} (register_controller).
     """
+    _register(controllers)
     d = _quadmc.simulate(
         config or "",
         variant or "",
@@ -221,14 +232,16 @@ def _progress_printer(stream=None):
 
 
 def run(study, samples=None, threads=None, out=None, set=None, progress=True, seed=None,
-        resume=False, force=False, require=None):
+        resume=False, force=False, require=None, controllers=None):
     """Runs a study as ``quadmc run`` and returns it opened (a :class:`Study`).
 
     study: STUDY.ini; samples, seed: override study.samples / study.seed; threads: OpenMP
     threads (None: all cores); out: the HDF5 file (None: results/<study.name>.h5);
     set: overrides; progress: True (a line on stderr), False, or a callable
     progress(done, total); resume / force: as --resume / --force; require: criteria
-    'VARIANT: EXPR' (a string or a list), evaluated when the study is complete.
+    'VARIANT: EXPR' (a string or a list), evaluated when the study is complete;
+    controllers: Python controllers to register first, {name: factory} or {name: (factory,
+    params)} (register_controller), then named in study.variants like any variant.
 
     The GIL is released while simulating. Ctrl-C (KeyboardInterrupt) stops after the
     simulations in flight; their rows are written, the file FILE.partial stays resumable
@@ -246,6 +259,7 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
         progress = None
     if isinstance(require, str):
         require = [require]
+    _register(controllers)
 
     def warn(text):
         warnings.warn(f"quadmc run: warning: {text}", UserWarning, stacklevel=3)
