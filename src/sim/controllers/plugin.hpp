@@ -42,8 +42,8 @@ struct PluginController::On<double> {
     std::vector<double> values;  ///< the plug-in's parameters, in its declared order
     quadmc_setup setup;
     explicit Params(const Lanes<double>& in)
-        : table(static_cast<const PluginInfo*>(in.context)->table), setup{} {
-      const PluginInfo& info = *static_cast<const PluginInfo*>(in.context);
+        : Params(in, *static_cast<const PluginInfo*>(in.context)) {}
+    Params(const Lanes<double>& in, const PluginInfo& info) : table(info.table), setup{} {
       const Scenario& sc = in[0];
       for (std::size_t i = 0; i < info.params.size(); ++i)
         values.push_back(plugin_param(sc, info.param_offset + i));
@@ -53,8 +53,8 @@ struct PluginController::On<double> {
       setup.dt_s = sc.dt();
     }
   };
-  /// The plug-in's state block (16-byte aligned, zeroed, state_size bytes).
-  /// The plug-in's state block; its finish (if any) runs when the run's state ends.
+  /// The plug-in's state block (16-byte aligned, zeroed, state_size bytes); its finish
+  /// (if any) runs when the run's state ends.
   struct Finish {
     void (*finish)(void*);
     void operator()(std::max_align_t* p) const {
