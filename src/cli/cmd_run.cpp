@@ -112,7 +112,8 @@ bool parse_run(int argc, char** argv, StudyRequest& rq, bool& quiet, bool& out_g
       "debug-crash-after", po::value(&rq.crash_after),
       "testing aid: exit at once (137, no flush) after this many simulations")(
       "debug-signal-at", po::value(&signal_at),
-      "testing aid: raise SIGINT at 'setup' (after the file is created) or 'finish'");
+      "testing aid: raise SIGINT at 'setup' (after the file is created) or 'finish', "
+      "or SIGSTOP at 'setup-stop' (the file created and locked)");
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "run", vm)) return false;
   if (rq.config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};
@@ -207,6 +208,7 @@ int run_study(StudyRequest rq, const RunOptions& o, int argc0, char** argv0,
     setup.run([&] {
       session.open();
       if (o.signal_at == "setup") std::raise(SIGINT);
+      if (o.signal_at == "setup-stop") std::raise(SIGSTOP);  // the file open and locked
     });
   setup.broadcast();
   if (!distributed && session.stop_flag().load()) {

@@ -38,20 +38,28 @@ TEST(OutputSafety, SecondWriterIsRefusedAndThePreviousFileStaysIntact) {
   d.write("long.ini", kLong);
   ASSERT_EQ(run_command(exe() + " run " + smoke() + " --out s.h5 -q", d.path).code, 0);
   const std::string prior = test::slurp(d.file("s.h5"));
-  // Writer A in the background; once it holds the lock on s.h5.partial it is stopped
-  // (SIGSTOP) while B tries, so the test does not depend on A's speed.
+  // Writer A in the background stops itself (SIGSTOP) once it holds the lock on
+  // s.h5.partial, while B tries: the test does not depend on A's speed (A used to be
+  // stopped from here after the file appeared, and a fast A could finish, or not yet
+  // hold the lock, in between).
   const std::string a =
       "(" + exe() +
-      " run long.ini --force --out s.h5 -q --threads 1 & echo $! > a.pid; "
-      "wait $!; echo $? > a.code) &";
+      " run long.ini --force --out s.h5 -q --threads 1 --debug-signal-at setup-stop &"
+      " echo $! > a.pid; wait $!; echo $? > a.code) &";
   ASSERT_EQ(std::system(("cd '" + d.path + "' && " + a).c_str()), 0);
-  for (int i = 0; i < 6000 && !exists(d.file("s.h5.partial")); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   for (int i = 0; i < 6000 && test::slurp(d.file("a.pid")).empty(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const std::string pid = test::slurp(d.file("a.pid"));
   ASSERT_FALSE(pid.empty());
-  ASSERT_EQ(std::system(("kill -STOP " + pid).c_str()), 0);
+  // Stopped: state T in /proc/PID/stat.
+  const auto stopped = [&] {
+    const std::string st = test::slurp("/proc/" + pid.substr(0, pid.find('\n')) + "/stat");
+    const auto close = st.rfind(')');
+    return close != std::string::npos && close + 2 < st.size() && st[close + 2] == 'T';
+  };
+  for (int i = 0; i < 6000 && !stopped(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(stopped());
   ASSERT_TRUE(exists(d.file("s.h5.partial")));
   const auto b = run_command(exe() + " run long.ini --force --out s.h5 -q", d.path);
   EXPECT_EQ(b.code, 3) << b.err;
