@@ -458,8 +458,13 @@ PairedRateDifference paired_rate_difference(std::size_t both_failed,
   out.diff = (f - g) / n;
   const Interval w1 = wilson_interval(both_failed + variant_only, out.n);
   const Interval w2 = wilson_interval(both_failed + reference_only, out.n);
+  // Newcombe's corrected correlation phi*: A = eh - fg reduced by N/2 when A > N/2, 0
+  // for 0 <= A <= N/2, A itself below 0 (as R contingencytables'
+  // Newcombe_square_and_add_CI_paired_2x2 and biostatUZH's confIntPairedProportion).
   const double margins = (e + f) * (g + h) * (e + g) * (f + h);
-  const double phi = margins > 0.0 ? (e * h - f * g) / std::sqrt(margins) : 0.0;
+  const double A = e * h - f * g;
+  const double a_star = A > n / 2.0 ? A - n / 2.0 : (A >= 0.0 ? 0.0 : A);
+  const double phi = margins > 0.0 ? a_star / std::sqrt(margins) : 0.0;
   const double dl1 = p1 - w1.lo, du1 = w1.hi - p1, dl2 = p2 - w2.lo, du2 = w2.hi - p2;
   out.ci_lo = std::max(
       -1.0,

@@ -206,20 +206,36 @@ TEST(PairedRateDifference, McNemarIsTheExactBinomialTestOfTheDiscordantPairs) {
 }
 
 TEST(PairedRateDifference, IntervalIsNewcombesHybridScoreOnASmallTable) {
-  // e, f, g, h = 2, 3, 1, 4 (n = 10): p1 = 0.5, p2 = 0.3, phi = (8 - 3) / sqrt(5*5*3*7).
+  // e, f, g, h = 2, 3, 1, 4 (n = 10): p1 = 0.5, p2 = 0.3; A = eh - fg = 5 <= n/2, so
+  // Newcombe's corrected phi* = 0.
   const PairedRateDifference r = paired_rate_difference(2, 3, 1, 4);
   const Interval w1 = wilson_interval(5, 10), w2 = wilson_interval(3, 10);
-  const double phi = 5.0 / std::sqrt(5.0 * 5.0 * 3.0 * 7.0);
   const double dl1 = 0.5 - w1.lo, du1 = w1.hi - 0.5, dl2 = 0.3 - w2.lo, du2 = w2.hi - 0.3;
   EXPECT_NEAR(r.diff, 0.2, 1e-15);
-  EXPECT_NEAR(r.ci_lo, 0.2 - std::sqrt(dl1 * dl1 - 2 * phi * dl1 * du2 + du2 * du2),
-              1e-15);
-  EXPECT_NEAR(r.ci_hi, 0.2 + std::sqrt(du1 * du1 - 2 * phi * du1 * dl2 + dl2 * dl2),
-              1e-15);
-  // The same formula evaluated separately: Wilson [0.2366, 0.7634] and [0.1078,
-  // 0.6032], phi = 0.2182 -> [-0.1556, 0.4902].
-  EXPECT_NEAR(r.ci_lo, -0.1556, 5e-5);
-  EXPECT_NEAR(r.ci_hi, 0.4902, 5e-5);
+  EXPECT_NEAR(r.ci_lo, 0.2 - std::sqrt(dl1 * dl1 + du2 * du2), 1e-15);
+  EXPECT_NEAR(r.ci_hi, 0.2 + std::sqrt(du1 * du1 + dl2 * dl2), 1e-15);
+}
+
+// Newcombe (1998) method 10 with phi* = (A - N/2) / sqrt(margins) for A > N/2, the
+// published implementations' values (R contingencytables
+// Newcombe_square_and_add_CI_paired_2x2, biostatUZH confIntPairedProportion); with the
+// uncorrected phi the first would be [-0.1174, -0.0059], the second [-0.0173, 0.0173].
+TEST(PairedRateDifference, NewcombesCorrectedPhiMatchesPublishedImplementations) {
+  const PairedRateDifference a = paired_rate_difference(59, 6, 16, 80);
+  EXPECT_NEAR(a.ci_lo, -0.1186, 5e-5);
+  EXPECT_NEAR(a.ci_hi, -0.0046, 5e-5);
+  // Two variants failing on the same 8 of 200 cases (the default study's teel+asbs2
+  // against teel+sbs): no discordant pair, an interval symmetric about 0.
+  const PairedRateDifference b = paired_rate_difference(8, 0, 0, 192);
+  EXPECT_EQ(b.diff, 0.0);
+  EXPECT_NEAR(b.ci_lo, -0.0199, 5e-5);
+  EXPECT_NEAR(b.ci_hi, 0.0199, 5e-5);
+  EXPECT_NEAR(b.ci_lo, -b.ci_hi, 1e-15);
+  // A negative correlation is not corrected: phi* = A / sqrt(margins).
+  const PairedRateDifference c = paired_rate_difference(0, 5, 5, 0);
+  const Interval w = wilson_interval(5, 10);
+  const double dl = 0.5 - w.lo, du = w.hi - 0.5;  // phi* = -25 / 25 = -1
+  EXPECT_NEAR(c.ci_lo, -std::sqrt(dl * dl + 2 * dl * du + du * du), 1e-15);
 }
 
 TEST(PairedRateDifference, CoversTheTrueDifferenceForCorrelatedPairs) {

@@ -194,8 +194,10 @@ struct PairedRateDifference {
 
 /// Newcombe (1998), "Improved confidence intervals for the difference between binomial
 /// proportions based on paired data", Stat. Med. 17, method 10: with p1, p2 the two
-/// rates, [l1, u1] and [l2, u2] their Wilson intervals (wilson_interval()) and phi the
-/// correlation of the 2 x 2 table (0 when a margin is empty),
+/// rates, [l1, u1] and [l2, u2] their Wilson intervals (wilson_interval()) and phi =
+/// phi* the corrected correlation of the 2 x 2 table, A* / sqrt((e+f)(g+h)(e+g)(f+h))
+/// with A = eh - fg and A* = A - N/2 for A > N/2, 0 for 0 <= A <= N/2, A for A < 0 (0
+/// when a margin is empty),
 ///   lo = diff - sqrt((p1 - l1)^2 - 2 phi (p1 - l1)(u2 - p2) + (u2 - p2)^2),
 ///   hi = diff + sqrt((u1 - p1)^2 - 2 phi (u1 - p1)(p2 - l2) + (p2 - l2)^2),
 /// clamped to [-1, 1]. McNemar: p = min(1, 2 P(X <= min(b, c))), X ~ Binomial(b + c,
