@@ -54,11 +54,19 @@ int cmd_diff(int argc, char** argv) {
   std::vector<CriterionResult> as_tests;
   for (const DiffRow& r : rep.rows) {
     const std::string where = r.point ? " @ point " + std::to_string(r.point) : "";
-    rows.push_back({r.flagged ? "WORSE" : "ok", r.variant, r.quantity + where,
-                    std::to_string(r.n), format_g4(r.old_value), format_g4(r.new_value),
-                    format_g4(r.change) + " [" + format_g4(r.ci_lo) + ", " +
-                        format_g4(r.ci_hi) + "]",
-                    format_g4(r.p)});
+    // A median of no ok sample is "-".
+    const auto value = [](double x) { return std::isnan(x) ? std::string("-") : format_g4(x); };
+    if (r.n == 0) {  // no pairs (no ok sample on one side): nothing to compare
+      rows.push_back({"n/a", r.variant, r.quantity + where, "0", value(r.old_value),
+                      value(r.new_value), "n/a", ""});
+    } else {
+      rows.push_back({r.flagged ? "WORSE" : (r.improved ? "better" : "ok"), r.variant,
+                      r.quantity + where, std::to_string(r.n), value(r.old_value),
+                      value(r.new_value),
+                      format_g4(r.change) + " [" + format_g4(r.ci_lo) + ", " +
+                          format_g4(r.ci_hi) + "]",
+                      format_g4(r.p)});
+    }
     as_tests.push_back({r.variant, r.quantity + " not worse than OLD" + where, 0,
                         r.change, r.ci_lo, r.ci_hi, r.n, !r.flagged});
   }

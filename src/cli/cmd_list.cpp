@@ -35,11 +35,13 @@ int cmd_list(int argc, char** argv) {
   for (const auto& t : trajectory_names()) std::cout << " " << t;
   std::cout << "\nvehicle presets:";
   for (const auto& p : vehicle_preset_names()) std::cout << " " << p;
-  std::cout << "\n\nmetrics:\n";
+  std::cout << "\n\nmetrics (better: the direction comparisons, win and criteria use; a "
+               "failed run ranks worst in it):\n";
+  std::printf("  %-16s %-10s %-7s %s\n", "name", "unit", "better", "definition");
   for (int i = 0; i < kMetricCount; ++i) {
     const MetricInfo& m = metric_info(static_cast<Metric>(i));
-    std::printf("  %-16s %-10s %s%s\n", m.name, m.unit, m.doc,
-                m.width == 3 ? " (3 values)" : "");
+    std::printf("  %-16s %-10s %-7s %s%s\n", m.name, m.unit, direction_name(m.direction),
+                m.doc, m.width == 3 ? " (3 values)" : "");
   }
   std::cout << "\nsamplers:";
   for (const auto& n : sampler_names()) std::cout << " " << n;

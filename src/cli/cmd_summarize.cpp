@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/sim/plant_info.hpp"
+#include "quadmc/study/study_summary.hpp"
 #include "quadmc/workflow/criteria_report.hpp"
 #include "quadmc/workflow/output_file.hpp"
 
@@ -162,9 +164,72 @@ void print_sweep_matrices(const StudyFileSummary& s,
   }
 }
 
-// The per-variant status table and, per metric, the summary and paired comparison.
-void print_tables(const StudyFileSummary& s, const std::vector<std::string>& cols,
-                  double min_effect) {
+// The p values of every table, Holm-adjusted per table or over the whole study.
+struct HolmFamilies {
+  std::map<std::string, std::vector<double>> raw, adjusted;  // by table, (k * P + p)
+  bool study_wide{false};
+  void add(const std::string& table, std::vector<double> p) { raw[table] = std::move(p); }
+  void adjust() {
+    if (!study_wide) {
+      for (const auto& [t, p] : raw) adjusted[t] = holm_adjust(p);
+      return;
+    }
+    std::vector<double> all;
+    for (const auto& [t, p] : raw) all.insert(all.end(), p.begin(), p.end());
+    const std::vector<double> adj = holm_adjust(all);
+    std::size_t at = 0;
+    for (const auto& [t, p] : raw) {
+      adjusted[t].assign(adj.begin() + static_cast<std::ptrdiff_t>(at),
+                         adj.begin() + static_cast<std::ptrdiff_t>(at + p.size()));
+      at += p.size();
+    }
+  }
+  // The number of tests in the family of `table` (NaN p values, n/a rows, not counted).
+  std::size_t family_size(const std::string& table) const {
+    std::size_t m = 0;
+    for (const auto& [t, p] : raw)
+      if (study_wide || t == table)
+        m += static_cast<std::size_t>(
+            std::count_if(p.begin(), p.end(), [](double x) { return !std::isnan(x); }));
+    return m;
+  }
+  std::string family_note(const std::string& table) const {
+    return study_wide ? "Holm over all " + std::to_string(family_size(table)) +
+                            " tests of the study (--holm study)"
+                      : "Holm over the " + std::to_string(family_size(table)) +
+                            " tests of this table";
+  }
+};
+
+HolmFamilies holm_families(const StudyFileSummary& s, const std::vector<std::string>& cols,
+                           bool study_wide) {
+  HolmFamilies h;
+  h.study_wide = study_wide;
+  const auto collect = [&](auto p_of) {
+    std::vector<double> raw;
+    for (std::size_t k = 0; k < s.variants.size(); ++k)
+      for (std::uint64_t p = 0; p < s.n_points; ++p) raw.push_back(p_of(s.v[k], p));
+    return raw;
+  };
+  h.add("failure", collect([](const auto& v, std::uint64_t p) {
+    return p < v.failure_comparison.size() ? v.failure_comparison[p].mcnemar_p : NAN;
+  }));
+  for (const auto& c : cols) {
+    h.add("headline:" + c, collect([&](const auto& v, std::uint64_t p) {
+      const WorstRankComparison* w = find_all(v, p, c);
+      return w && w->n > 0 ? w->wilcoxon_p : NAN;
+    }));
+    h.add("survivors:" + c, collect([&](const auto& v, std::uint64_t p) {
+      const PairedComparison* pc = find_cmp(v, p, c);
+      return pc && pc->n > 0 ? pc->wilcoxon_p : NAN;
+    }));
+  }
+  h.adjust();
+  return h;
+}
+
+// The per-variant status table and the invalid cases.
+void print_status_table(const StudyFileSummary& s) {
   const std::uint64_t P = s.n_points;
   const bool sweep = !s.sweep_names.empty();
   const int lw = label_width(s);
@@ -190,134 +255,164 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
       std::printf("  %s\n", rate_ci(f).c_str());
     }
   }
-  if (invalid) {
-    std::printf(
-        "\n%zu invalid sampled cases (status invalid: a physically impossible case, not "
-        "simulated; excluded from failure rates and comparisons):\n",
-        s.invalid.size());
-    for (std::size_t k = 0; k < s.invalid.size() && k < 10; ++k) {
-      const auto& c = s.invalid[k];
-      std::printf("  sample %llu%s: %s\n", static_cast<unsigned long long>(c.sample),
-                  sweep ? (" at " + s.point_label(c.point)).c_str() : "",
-                  c.message.c_str());
-    }
-    if (s.invalid.size() > 10)
-      std::printf("  ... (%zu more: /variants/<v>/failures in the file)\n",
-                  s.invalid.size() - 10);
+  if (!invalid) return;
+  std::printf(
+      "\n%zu invalid sampled cases (status invalid: a physically impossible case, not "
+      "simulated; excluded from failure rates and comparisons):\n",
+      s.invalid.size());
+  for (std::size_t k = 0; k < s.invalid.size() && k < 10; ++k) {
+    const auto& c = s.invalid[k];
+    std::printf("  sample %llu%s: %s\n", static_cast<unsigned long long>(c.sample),
+                sweep ? (" at " + s.point_label(c.point)).c_str() : "",
+                c.message.c_str());
   }
-  // The paired failure-rate difference (absent from files before it existed).
-  const auto holm_of = [&](auto p_of) {
-    std::vector<double> raw;
-    for (std::size_t k = 0; k < s.variants.size(); ++k)
-      for (std::uint64_t p = 0; p < P; ++p) raw.push_back(p_of(s.v[k], p));
-    return holm_adjust(raw);
-  };
+  if (s.invalid.size() > 10)
+    std::printf("  ... (%zu more: /variants/<v>/failures in the file)\n",
+                s.invalid.size() - 10);
+}
+
+// The paired failure-rate difference (absent from files before it existed).
+void print_failure_comparison(const StudyFileSummary& s, const HolmFamilies& h) {
+  bool any_fc = false;
+  for (const auto& v : s.v) any_fc = any_fc || !v.failure_comparison.empty();
+  if (!any_fc) return;
+  const std::uint64_t P = s.n_points;
+  const int lw = label_width(s);
+  const auto& holm = h.adjusted.at("failure");
+  std::printf(
+      "\nfailure-rate difference (variant - %s, paired on the samples valid for both; "
+      "Newcombe 95%% CI, exact McNemar p; %s)\n",
+      s.reference.c_str(), h.family_note("failure").c_str());
+  std::printf("%-14s %-*s %6s %12s %12s   %-28s %9s %8s\n", "variant", lw,
+              s.sweep_names.empty() ? "" : "point", "pairs", "only variant", "only ref.",
+              "difference [95% CI]", "McNemar p", "Holm p");
+  for (std::size_t k = 0; k < s.variants.size(); ++k) {
+    for (std::uint64_t p = 0; p < P; ++p) {
+      const auto& fcv = s.v[k].failure_comparison;
+      if (p >= fcv.size()) {
+        std::printf("%-14s %-*s %6s %12s %12s   %s\n", s.variants[k].c_str(), lw,
+                    s.point_label(p).c_str(), "", "", "",
+                    s.variants[k] == s.reference ? "(reference)" : "-");
+        continue;
+      }
+      const PairedRateDifference& d = fcv[p];
+      std::printf("%-14s %-*s %6zu %12zu %12zu   %-28s %9s %8s\n", s.variants[k].c_str(),
+                  lw, s.point_label(p).c_str(), d.n, d.variant_only, d.reference_only,
+                  with_ci(d.diff, d.ci_lo, d.ci_hi, "%.3f").c_str(),
+                  fmt(d.mcnemar_p, "%.2g").c_str(), fmt(holm[k * P + p], "%.2g").c_str());
+    }
+  }
+}
+
+// The direction note of a metric column's tables.
+std::string direction_note(const std::string& column) {
+  return column_direction(column) == MetricDirection::kHigher ? "higher is better"
+                                                              : "lower is better";
+}
+
+// Headline table of one metric: summary over the successful samples and the comparison
+// over all valid pairs with a failed run ranked worst.
+void print_headline(const StudyFileSummary& s, const std::string& c, const HolmFamilies& h,
+                    double min_effect) {
+  const std::uint64_t P = s.n_points;
+  const int lw = label_width(s);
   const auto negligible = [&](double x) {
     return min_effect > 0 && std::fabs(x) < min_effect ? " negligible" : "";
   };
-  bool any_fc = false;
-  for (const auto& v : s.v) any_fc = any_fc || !v.failure_comparison.empty();
-  if (any_fc) {
-    const auto holm = holm_of([](const auto& v, std::uint64_t p) {
-      return p < v.failure_comparison.size() ? v.failure_comparison[p].mcnemar_p : NAN;
-    });
-    std::printf(
-        "\nfailure-rate difference (variant - %s, paired on the samples valid for both; "
-        "Newcombe 95%% CI, exact McNemar p)\n",
-        s.reference.c_str());
-    std::printf("%-14s %-*s %6s %12s %12s   %-28s %9s %8s\n", "variant", lw,
-                sweep ? "point" : "", "pairs", "only variant", "only ref.",
-                "difference [95% CI]", "McNemar p", "Holm p");
-    for (std::size_t k = 0; k < s.variants.size(); ++k) {
-      for (std::uint64_t p = 0; p < P; ++p) {
-        const auto& fcv = s.v[k].failure_comparison;
-        if (p >= fcv.size()) {
-          std::printf("%-14s %-*s %6s %12s %12s   %s\n", s.variants[k].c_str(), lw,
-                      s.point_label(p).c_str(), "", "", "",
-                      s.variants[k] == s.reference ? "(reference)" : "-");
-          continue;
-        }
-        const PairedRateDifference& d = fcv[p];
-        std::printf(
-            "%-14s %-*s %6zu %12zu %12zu   %-28s %9s %8s\n", s.variants[k].c_str(), lw,
-            s.point_label(p).c_str(), d.n, d.variant_only, d.reference_only,
-            with_ci(d.diff, d.ci_lo, d.ci_hi, "%.3f").c_str(),
-            fmt(d.mcnemar_p, "%.2g").c_str(), fmt(holm[k * P + p], "%.2g").c_str());
-      }
-    }
-  }
-  for (const auto& c : cols) {
-    // Headline: all valid pairs with a failed run ranked worst.
-    std::printf(
-        "\n%s: median, p95, mean over successful samples; headline comparison over all "
-        "valid pairs, a failed run ranked worse than any success (Hodges-Lehmann shift "
-        "of variant - %s)\n",
-        c.c_str(), s.reference.c_str());
-    const auto holm_all = holm_of([&](const auto& v, std::uint64_t p) {
+  std::printf(
+      "\n%s (%s): median, p95, mean over successful samples; headline comparison over "
+      "all valid pairs, a failed run ranked worse than any success (Hodges-Lehmann "
+      "shift of variant - %s; %s)\n",
+      c.c_str(), direction_note(c).c_str(), s.reference.c_str(),
+      h.family_note("headline:" + c).c_str());
+  const auto& holm = h.adjusted.at("headline:" + c);
+  std::printf("%-14s %-*s %6s %11s %11s %11s   %6s %-32s %6s %9s %8s\n", "variant", lw,
+              s.sweep_names.empty() ? "" : "point", "n_ok", "median", "p95", "mean",
+              "pairs", "shift [95% CI]", "win", "Wilcoxon p", "Holm p");
+  for (std::size_t k = 0; k < s.variants.size(); ++k) {
+    for (std::uint64_t p = 0; p < P; ++p) {
+      const auto& v = s.v[k];
+      const Summary* r = find_summary(v, p, c);
+      std::string n = "", diff = s.variants[k] == s.reference ? "(reference)" : "-";
+      std::string win, pv, hv;
       const WorstRankComparison* w = find_all(v, p, c);
-      return w ? w->wilcoxon_p : NAN;
-    });
-    std::printf("%-14s %-*s %6s %11s %11s %11s   %6s %-32s %6s %9s %8s\n", "variant", lw,
-                sweep ? "point" : "", "n_ok", "median", "p95", "mean", "pairs",
-                "shift [95% CI]", "win", "Wilcoxon p", "Holm p");
-    for (std::size_t k = 0; k < s.variants.size(); ++k) {
-      for (std::uint64_t p = 0; p < P; ++p) {
-        const auto& v = s.v[k];
-        const Summary* r = find_summary(v, p, c);
-        std::string n = "", diff = s.variants[k] == s.reference ? "(reference)" : "-";
-        std::string win, pv, hv;
-        if (const WorstRankComparison* w = find_all(v, p, c)) {
-          n = std::to_string(w->n);
-          diff = with_ci(w->shift, w->ci_lo, w->ci_hi);
-          win = fmt(w->win_rate, "%.2f");
-          pv = fmt(w->wilcoxon_p, "%.2g");
-          hv = fmt(holm_all[k * P + p], "%.2g") + negligible(w->shift);
-        }
-        std::printf("%-14s %-*s %6zu %11s %11s %11s   %6s %-32s %6s %9s %8s\n",
-                    s.variants[k].c_str(), lw, s.point_label(p).c_str(), r ? r->n : 0,
-                    r ? fmt(r->p50).c_str() : "-", r ? fmt(r->p95).c_str() : "-",
-                    r ? fmt(r->mean).c_str() : "-", n.c_str(), diff.c_str(), win.c_str(),
-                    pv.c_str(), hv.c_str());
+      if (w && w->n == 0) {
+        diff = "n/a";  // a side without the metric (or no valid pair): no test
+      } else if (w) {
+        n = std::to_string(w->n);
+        diff = with_ci(w->shift, w->ci_lo, w->ci_hi);
+        win = fmt(w->win_rate, "%.2f");
+        pv = fmt(w->wilcoxon_p, "%.2g");
+        hv = fmt(holm[k * P + p], "%.2g") + negligible(w->shift);
       }
-    }
-    // Survivors only: the pairs where both ended ok.
-    std::printf(
-        "%s, survivors only: pairs where both ended ok (median of variant - %s)\n",
-        c.c_str(), s.reference.c_str());
-    const auto holm = holm_of([&](const auto& v, std::uint64_t p) {
-      const PairedComparison* pc = find_cmp(v, p, c);
-      return pc ? pc->wilcoxon_p : NAN;
-    });
-    std::printf("%-14s %-*s %6s %-32s %6s %9s %8s\n", "variant", lw, sweep ? "point" : "",
-                "pairs", "median difference [95% CI]", "win", "Wilcoxon p", "Holm p");
-    for (std::size_t k = 0; k < s.variants.size(); ++k) {
-      for (std::uint64_t p = 0; p < P; ++p) {
-        const PairedComparison* pc = find_cmp(s.v[k], p, c);
-        std::string n, diff = s.variants[k] == s.reference ? "(reference)" : "-";
-        std::string win, pv, hv;
-        if (pc && pc->n > 0) {
-          n = std::to_string(pc->n);
-          diff = with_ci(pc->median_diff, pc->ci_lo, pc->ci_hi);
-          win = fmt(pc->win_rate, "%.2f");
-          pv = fmt(pc->wilcoxon_p, "%.2g");
-          hv = fmt(holm[k * P + p], "%.2g") + negligible(pc->median_diff);
-        }
-        std::printf("%-14s %-*s %6s %-32s %6s %9s %8s\n", s.variants[k].c_str(), lw,
-                    s.point_label(p).c_str(), n.c_str(), diff.c_str(), win.c_str(),
-                    pv.c_str(), hv.c_str());
-      }
+      std::printf("%-14s %-*s %6zu %11s %11s %11s   %6s %-32s %6s %9s %8s\n",
+                  s.variants[k].c_str(), lw, s.point_label(p).c_str(), r ? r->n : 0,
+                  r ? fmt(r->p50).c_str() : "-", r ? fmt(r->p95).c_str() : "-",
+                  r ? fmt(r->mean).c_str() : "-", n.c_str(), diff.c_str(), win.c_str(),
+                  pv.c_str(), hv.c_str());
     }
   }
-  if (!s.variants.empty())
-    std::printf(
-        "\nRule: the headline ranks a failed run (any status but ok) worse than every "
-        "successful one, so a law is not credited for failing on the hardest cases; "
-        "survivors only drops those pairs. Holm p: Wilcoxon (McNemar) p adjusted over "
-        "the comparisons of each table (family-wise error rate)%s\n",
-        min_effect > 0 ? ("; 'negligible': |shift or median difference| < --min-effect " +
-                          fmt(min_effect))
-                             .c_str()
-                       : "");
+}
+
+// Survivors-only table of one metric: the pairs where both ended ok.
+void print_survivors(const StudyFileSummary& s, const std::string& c, const HolmFamilies& h,
+                     double min_effect) {
+  const std::uint64_t P = s.n_points;
+  const int lw = label_width(s);
+  const auto negligible = [&](double x) {
+    return min_effect > 0 && std::fabs(x) < min_effect ? " negligible" : "";
+  };
+  std::printf("%s, survivors only: pairs where both ended ok (median of variant - %s; %s)\n",
+              c.c_str(), s.reference.c_str(), h.family_note("survivors:" + c).c_str());
+  const auto& holm = h.adjusted.at("survivors:" + c);
+  std::printf("%-14s %-*s %6s %-32s %6s %9s %8s\n", "variant", lw,
+              s.sweep_names.empty() ? "" : "point", "pairs", "median difference [95% CI]",
+              "win", "Wilcoxon p", "Holm p");
+  for (std::size_t k = 0; k < s.variants.size(); ++k) {
+    for (std::uint64_t p = 0; p < P; ++p) {
+      const PairedComparison* pc = find_cmp(s.v[k], p, c);
+      std::string n, diff = s.variants[k] == s.reference ? "(reference)" : "-";
+      std::string win, pv, hv;
+      if (pc && pc->n == 0) diff = "n/a";
+      if (pc && pc->n > 0) {
+        n = std::to_string(pc->n);
+        diff = with_ci(pc->median_diff, pc->ci_lo, pc->ci_hi);
+        win = fmt(pc->win_rate, "%.2f");
+        pv = fmt(pc->wilcoxon_p, "%.2g");
+        hv = fmt(holm[k * P + p], "%.2g") + negligible(pc->median_diff);
+      }
+      std::printf("%-14s %-*s %6s %-32s %6s %9s %8s\n", s.variants[k].c_str(), lw,
+                  s.point_label(p).c_str(), n.c_str(), diff.c_str(), win.c_str(),
+                  pv.c_str(), hv.c_str());
+    }
+  }
+}
+
+// The per-variant status table and, per metric, the summary and paired comparison.
+void print_tables(const StudyFileSummary& s, const std::vector<std::string>& cols,
+                  double min_effect, bool holm_study) {
+  const HolmFamilies h = holm_families(s, cols, holm_study);
+  print_status_table(s);
+  print_failure_comparison(s, h);
+  for (const auto& c : cols) {
+    print_headline(s, c, h, min_effect);
+    print_survivors(s, c, h, min_effect);
+  }
+  if (s.variants.empty()) return;
+  std::printf(
+      "\nRule: the headline ranks a failed run (any status but ok) worse than every "
+      "successful one, in the metric's direction, so a law is not credited for failing "
+      "on the hardest cases; survivors only drops those pairs. settle_time_s: an ok run "
+      "that never settled counts as the run's duration (after every settled run, before "
+      "every failure). win: the fraction of pairs where the variant is better, ties "
+      "(both failed included) counting 1/2. n/a: the variant or the reference does not "
+      "have the metric; no test. Holm p: Wilcoxon (McNemar) p adjusted %s (family-wise "
+      "error rate)%s\n",
+      holm_study ? "over every test of the study" : "over the tests of each table",
+      min_effect > 0 ? ("; 'negligible': |shift or median difference| < --min-effect " +
+                        fmt(min_effect))
+                           .c_str()
+                     : "");
 }
 
 }  // namespace
@@ -325,7 +420,7 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
 int cmd_summarize(int argc, char** argv) {
   po::options_description desc(
       "usage: quadmc summarize FILE.h5 [--metric M]... [--csv] [--require 'V: EXPR']...\n"
-      "                        [--junit FILE]\n"
+      "                        [--junit FILE] [--holm table|study]\n"
       "\nPer-variant table of a `quadmc run` file: samples ok, failure rate with its "
       "Wilson\n95% interval, median and p95 of the chosen metrics, and the paired "
       "difference to the\nreference variant (median with bootstrap 95% CI, win rate, "
@@ -336,6 +431,7 @@ int cmd_summarize(int argc, char** argv) {
   std::string junit;
   bool csv = false;
   double min_effect = 0.0;
+  std::string holm = "table";
   desc.add_options()("help,h", "show this help")(
       "min-effect", po::value(&min_effect),
       "practical threshold: a median difference smaller in magnitude is marked "
@@ -346,13 +442,18 @@ int cmd_summarize(int argc, char** argv) {
                                            "comma-separated output for spreadsheets")(
       "require", po::value(&requirements)->composing(),
       "criterion 'VARIANT: EXPR' added to the study's [criteria]")(
-      "junit", po::value(&junit), "write the criteria as JUnit XML to FILE");
+      "junit", po::value(&junit), "write the criteria as JUnit XML to FILE")(
+      "holm", po::value(&holm),
+      "family of Holm's adjustment: 'table' (default; the tests of one table: one metric "
+      "under one rule, or the failure rates) or 'study' (every test printed)");
   po::options_description hidden;
   hidden.add_options()("file", po::value(&file));
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
     return kExitOk;
   if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
+  if (holm != "table" && holm != "study")
+    throw CliError{kExitInvalid, "--holm '" + holm + "' must be 'table' or 'study'"};
   if (!(min_effect >= 0.0) || !std::isfinite(min_effect))
     throw CliError{kExitInvalid,
                    "--min-effect " + fmt(min_effect) + " must be a number >= 0"};
@@ -388,7 +489,7 @@ int cmd_summarize(int argc, char** argv) {
     if (!s.sweep_names.empty() && !metrics.empty()) {
       print_sweep_matrices(s, cols);
     } else {
-      print_tables(s, cols, min_effect);
+      print_tables(s, cols, min_effect, holm == "study");
     }
   }
   const FileCriteria fc = evaluate_file_criteria(file, requirements);

@@ -23,6 +23,7 @@ void write_metric_datasets(const H5::Group& g, const Variant& v, const MetricVal
                          : h5::write_doubles(g, info.name, &m[metric_offset(id)], 3, 0);
     h5::set_attr(ds, "units", std::string(metric_unit(v, id)));
     h5::set_attr(ds, "definition", std::string(info.doc));
+    h5::set_attr(ds, "direction", std::string(direction_name(info.direction)));
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <iostream>
+#include <set>
 #include <stdexcept>
 
 #include "io/h5.hpp"
@@ -244,6 +245,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
                                             result_chunk(plan, info.width));
       h5::set_attr(ds, "units", std::string(metric_unit(v, id)));
       h5::set_attr(ds, "definition", std::string(info.doc));
+      h5::set_attr(ds, "direction", std::string(direction_name(info.direction)));
     }
   }
   w.impl_->open_datasets();
@@ -605,37 +607,49 @@ void StudyWriter::finish(const StudyResults& r, const Throughput& t, bool comple
                    static_cast<std::uint64_t>(kBootstrapResamples));
       std::map<std::string, std::vector<ComparisonRecord>> by_metric;
       std::map<std::string, std::vector<std::uint64_t>> seeds;
+      std::set<std::string> not_applicable;
       std::vector<FailureComparisonRecord> fails;
       for (std::uint64_t p = 0; p < P; ++p) {
         fails.push_back(to_record(
             failure_comparison(vr.status.data() + p * N, rr.status.data() + p * N, N)));
+        const double duration_s =
+            sweep ? apply_sweep_point(impl_->plan->config.scenario, impl_->plan->sweep, p)
+                        .sim.duration_s
+                  : impl_->plan->config.scenario.sim.duration_s;
         const auto cmp = comparison_rows(
             plant, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
             rr.status.data() + p * N, rr.metrics.data() + p * N * kMetricSlots, N,
-            impl_->plan->seed + 7919 * v + 104729 * p, impl_->threads);
+            impl_->plan->seed + 7919 * v + 104729 * p, impl_->threads, duration_s);
         for (const auto& c : cmp) {
           auto& vec = by_metric[c.metric];
           if (vec.empty())
             vec.assign(P, to_record(PairedComparison{}, WorstRankComparison{}));
           vec[p] = to_record(c.c, c.all);
+          if (!c.applicable) not_applicable.insert(c.metric);
           auto& sd = seeds[c.metric];
           if (sd.empty()) sd.assign(P, 0);
           sd[p] = c.bootstrap_seed;
         }
       }
       for (const auto& [metric, vec] : by_metric) {
+        H5::DataSet ds;
         if (!sweep) {
-          H5::DataSet ds = cg.createDataSet(metric, comparison_record_type(),
-                                            H5::DataSpace(H5S_SCALAR));
+          ds = cg.createDataSet(metric, comparison_record_type(),
+                                H5::DataSpace(H5S_SCALAR));
           ds.write(vec.data(), comparison_record_type());
           h5::set_attr(ds, "bootstrap_seed", seeds[metric][0]);
         } else {
           const hsize_t d[1] = {P};
-          H5::DataSet ds =
-              cg.createDataSet(metric, comparison_record_type(), H5::DataSpace(1, d));
+          ds = cg.createDataSet(metric, comparison_record_type(), H5::DataSpace(1, d));
           ds.write(vec.data(), comparison_record_type());
           h5::set_attr(ds, "bootstrap_seed", seeds[metric]);  // one per sweep point
         }
+        h5::set_attr(ds, "direction",
+                     std::string(direction_name(column_direction(metric))));
+        // 1: the variant or the reference does not have the metric (no value in any
+        // ok run): the record is NaN, "n/a", in no Holm family.
+        if (not_applicable.count(metric))
+          h5::set_attr(ds, "not_applicable", std::uint64_t{1});
       }
       // The paired failure-rate difference, per point.
       H5::Group fcg = h5::ensure_group(root, "failure_comparison");

@@ -9,6 +9,7 @@
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/study/sampler.hpp"
 #include "quadmc/study/statistics.hpp"
+#include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/study_summary.hpp"
 
 namespace quadmc {
@@ -80,17 +81,10 @@ StudyCriterion parse_one(const StudyPlan& plan, std::size_t variant,
   return c;
 }
 
-int slot_of(PlantKind p, const std::string& metric) {
+MetricColumn column_of(PlantKind p, const std::string& metric) {
   for (const auto& col : summary_columns(p))
-    if (col.name == metric) return col.slot;
-  return -1;
-}
-
-// The value of metric `slot` at row r, or `worst` when the sample failed.
-double value_or_worst(const VariantResults& vr, std::uint64_t r, int slot, double worst) {
-  const double x = vr.metrics[r * kMetricSlots + static_cast<std::size_t>(slot)];
-  return vr.status[r] == static_cast<std::uint8_t>(Status::kOk) && !std::isnan(x) ? x
-                                                                                  : worst;
+    if (col.name == metric) return col;
+  throw ConfigError("criterion: '" + metric + "' is not a metric column");
 }
 
 }  // namespace
@@ -163,37 +157,36 @@ std::vector<CriterionResult> evaluate_criteria(
         }
       } else {
         const VariantResults& other = results.variants[c.other];
-        const int slot = slot_of(plant, c.margin.metric);
-        const bool lower_better = c.margin.op == "<" || c.margin.op == "<=";
-        const double worst = c.kind == StudyCriterion::Kind::kWinRate || lower_better
-                                 ? INFINITY
-                                 : -INFINITY;
-        std::vector<double> a, b;
-        for (std::uint64_t i = 0; i < N; ++i) {
-          const std::uint64_t row = p * N + i;
-          if (excluded_status(vr.status[row]) || excluded_status(other.status[row]))
-            continue;
-          const bool a_ok = vr.status[row] == static_cast<std::uint8_t>(Status::kOk);
-          const bool b_ok = other.status[row] == static_cast<std::uint8_t>(Status::kOk);
-          if (!a_ok && !b_ok) continue;  // both failed: no information on the difference
-          a.push_back(value_or_worst(vr, row, slot, worst));
-          b.push_back(value_or_worst(other, row, slot, worst));
-        }
-        const PairedComparison pc = compare_paired(
-            a, b, sample_seed(plan.seed + 7919 * k, 2000003u + p), kBootstrapResamples);
-        r.n = pc.n;
+        const MetricColumn col = column_of(plant, c.margin.metric);
+        const MetricDirection dir = metric_info(col.metric).direction;
+        const double duration_s =
+            plan.sweep.active()
+                ? apply_sweep_point(plan.config.scenario, plan.sweep, p).sim.duration_s
+                : plan.config.scenario.sim.duration_s;
+        // The headline's coding: a failed run ranks worst in the metric's direction.
+        const RankedPairs rp = worst_rank_pairs(
+            col, vr.status.data() + p * N, vr.metrics.data() + p * N * kMetricSlots,
+            other.status.data() + p * N, other.metrics.data() + p * N * kMetricSlots, N,
+            duration_s);
         if (c.kind == StudyCriterion::Kind::kMedianDiff) {
+          // Both failed: inf - inf, no information on the difference (dropped).
+          const PairedComparison pc =
+              compare_paired(rp.a, rp.ref, sample_seed(plan.seed + 7919 * k, 2000003u + p),
+                             kBootstrapResamples, dir);
+          r.n = pc.n;
           r.value = pc.median_diff;
           r.ci_lo = pc.ci_lo;
           r.ci_hi = pc.ci_hi;
         } else {
-          r.value = pc.win_rate;
+          // The headline's win rate: variant better, ties and both-failed pairs 1/2.
+          const WorstRankComparison w = compare_worst_rank(rp.a, rp.ref, dir);
+          r.n = w.n;
+          r.value = w.win_rate;
           // Wilson interval of the win count (a tie counts 1/2, rounded down).
-          const Interval w = wilson_interval(
-              static_cast<std::size_t>(std::floor(pc.win_rate * double(pc.n) + 1e-9)),
-              pc.n);
-          r.ci_lo = w.lo;
-          r.ci_hi = w.hi;
+          const Interval wi = wilson_interval(
+              static_cast<std::size_t>(std::floor(w.win_rate * double(w.n) + 1e-9)), w.n);
+          r.ci_lo = wi.lo;
+          r.ci_hi = wi.hi;
         }
       }
       r.pass = c.margin.holds(r.value);

@@ -95,10 +95,14 @@ double criterion_statistic(const Criterion& c, PlantKind p, const std::uint8_t* 
   const FailureStats f = failure_stats(status, n);
   if (c.stat == Criterion::Stat::kFailureRate) return f.failure_rate;
   int slot = -1;
-  for (const auto& col : summary_columns(p))
-    if (col.name == c.metric) slot = col.slot;
-  const bool lower_is_better = c.op == "<=" || c.op == "<";
-  const double worst = lower_is_better ? INFINITY : -INFINITY;
+  MetricDirection dir = MetricDirection::kLower;
+  for (const auto& col : summary_columns(p)) {
+    if (col.name != c.metric) continue;
+    slot = col.slot;
+    dir = metric_info(col.metric).direction;
+  }
+  // A failed sample is the worst value in the metric's declared direction.
+  const double worst = dir == MetricDirection::kHigher ? -INFINITY : INFINITY;
   std::vector<double> v;
   for (std::uint64_t i = 0; i < n; ++i) {
     if (excluded_status(status[i])) continue;

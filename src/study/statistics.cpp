@@ -277,7 +277,8 @@ Interval wilson_interval(std::size_t k, std::size_t n, double z) {
 
 PairedComparison compare_paired(const std::vector<double>& a,
                                 const std::vector<double>& ref, std::uint64_t seed,
-                                int n_boot) {
+                                int n_boot, MetricDirection direction) {
+  const bool higher = direction == MetricDirection::kHigher;
   if (a.size() != ref.size()) {
     throw std::invalid_argument("compare_paired: lengths differ (" +
                                 std::to_string(a.size()) + " vs " +
@@ -295,7 +296,7 @@ PairedComparison compare_paired(const std::vector<double>& a,
     const double di = a[i] - ref[i];  // NaN if either side is NaN, or inf - inf
     if (std::isnan(di)) continue;
     d.push_back(di);
-    if (a[i] < ref[i]) {
+    if (higher ? a[i] > ref[i] : a[i] < ref[i]) {
       wins += 1.0;
     } else if (a[i] == ref[i]) {
       wins += 0.5;
@@ -401,7 +402,20 @@ double walsh_order_statistic(const std::vector<double>& sorted_d, std::uint64_t 
 }
 
 WorstRankComparison compare_worst_rank(const std::vector<double>& a,
-                                       const std::vector<double>& ref) {
+                                       const std::vector<double>& ref,
+                                       MetricDirection direction) {
+  if (direction == MetricDirection::kHigher) {
+    // Mirrored: -a vs -ref is a lower-is-better comparison with failures at +inf.
+    std::vector<double> na(a.size()), nr(ref.size());
+    for (std::size_t i = 0; i < a.size(); ++i) na[i] = -a[i];
+    for (std::size_t i = 0; i < ref.size(); ++i) nr[i] = -ref[i];
+    WorstRankComparison out = compare_worst_rank(na, nr, MetricDirection::kLower);
+    out.shift = -out.shift + 0.0;  // + 0.0: -0 -> +0
+    const double lo = out.ci_lo;
+    out.ci_lo = -out.ci_hi + 0.0;
+    out.ci_hi = -lo + 0.0;
+    return out;
+  }
   if (a.size() != ref.size())
     throw std::invalid_argument("compare_worst_rank: lengths differ (" +
                                 std::to_string(a.size()) + " vs " +

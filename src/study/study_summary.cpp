@@ -6,6 +6,7 @@
 #include <exception>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/parameters.hpp"
@@ -69,6 +70,17 @@ std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
   return cols;
 }
 
+MetricDirection column_direction(const std::string& column) {
+  for (int m = 0; m < kMetricCount; ++m) {
+    const MetricInfo& info = metric_info(static_cast<Metric>(m));
+    const std::string name = info.name;
+    if (column == name || (info.width == 3 && column.size() == name.size() + 2 &&
+                           column.rfind(name + "_", 0) == 0))
+      return info.direction;
+  }
+  throw std::invalid_argument("column_direction: '" + column + "' is no metric column");
+}
+
 FailureStats failure_stats(const std::uint8_t* status, std::uint64_t n) {
   FailureStats f;
   for (std::uint64_t i = 0; i < n; ++i) {
@@ -104,20 +116,77 @@ std::vector<SummaryRow> summary_rows(PlantKind p, const std::uint8_t* status,
   return rows;
 }
 
+namespace {
+
+// Whether a side has the metric at all: false when it has ok runs and every one of them
+// has no value (gain_* of a law without an adaptive gain). A side with no ok run cannot
+// tell, and keeps the metric.
+bool side_has_metric(const std::uint8_t* status, const double* metrics, std::uint64_t n,
+                     int slot) {
+  bool any_ok = false;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    if (status[i] != static_cast<std::uint8_t>(Status::kOk)) continue;
+    any_ok = true;
+    if (!std::isnan(metrics[i * kMetricSlots + slot])) return true;
+  }
+  return !any_ok;
+}
+
+// The value that stands for "never settled" (an ok run whose settle_time_s is NaN): the
+// run's duration T, or the largest settle time observed on either side when larger (a
+// sampled duration), so it ranks after every settled run and before every failure.
+double never_settled_value(const std::uint8_t* st, const double* m, const std::uint8_t* rst,
+                           const double* rm, std::uint64_t n, int slot, double duration_s) {
+  double v = duration_s;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    if (st[i] == static_cast<std::uint8_t>(Status::kOk))
+      v = std::fmax(v, m[i * kMetricSlots + slot]);
+    if (rst[i] == static_cast<std::uint8_t>(Status::kOk))
+      v = std::fmax(v, rm[i * kMetricSlots + slot]);
+  }
+  return v;
+}
+
+}  // namespace
+
+RankedPairs worst_rank_pairs(const MetricColumn& c, const std::uint8_t* status,
+                             const double* metrics, const std::uint8_t* ref_status,
+                             const double* ref_metrics, std::uint64_t n,
+                             double duration_s) {
+  // A failed run's value: the metric's worst end.
+  const double worst = metric_info(c.metric).direction == MetricDirection::kHigher
+                           ? -std::numeric_limits<double>::infinity()
+                           : std::numeric_limits<double>::infinity();
+  const bool settle = c.metric == Metric::kSettleTime;
+  const double never = settle ? never_settled_value(status, metrics, ref_status,
+                                                    ref_metrics, n, c.slot, duration_s)
+                              : NAN;
+  // NaN: the pair is not valid (an invalid or not-run side; an ok run without a value,
+  // except settle_time_s's "never settled").
+  auto ranked = [&](std::uint8_t st, double x) {
+    if (st == static_cast<std::uint8_t>(Status::kOk))
+      return settle && std::isnan(x) ? never : x;
+    return excluded_status(st) ? NAN : worst;
+  };
+  RankedPairs out;
+  out.a.resize(n);
+  out.ref.resize(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    out.a[i] = ranked(status[i], metrics[i * kMetricSlots + c.slot]);
+    out.ref[i] = ranked(ref_status[i], ref_metrics[i * kMetricSlots + c.slot]);
+  }
+  return out;
+}
+
 std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* status,
                                            const double* metrics,
                                            const std::uint8_t* ref_status,
                                            const double* ref_metrics, std::uint64_t n,
-                                           std::uint64_t seed, int threads) {
+                                           std::uint64_t seed, int threads,
+                                           double duration_s) {
   std::vector<ComparisonRow> rows;
   const int n_threads = threads > 0 ? threads : omp_get_max_threads();
   const auto cols = summary_columns(p);
-  constexpr double kWorst = std::numeric_limits<double>::infinity();
-  // A failed run's value in the worst-rank comparison; NaN: the pair is not valid.
-  auto ranked = [&](std::uint8_t st, double x) {
-    if (st == static_cast<std::uint8_t>(Status::kOk)) return x;
-    return excluded_status(st) ? NAN : kWorst;
-  };
   // The metrics are independent (each its own bootstrap seed): computed in parallel,
   // kept in column order, so the rows are the same for any thread count.
   std::vector<std::optional<ComparisonRow>> out(cols.size());
@@ -128,24 +197,30 @@ std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* stat
     const auto k = static_cast<std::size_t>(kk);
     try {
       const auto& c = cols[k];
-      std::vector<double> a, r, a_all, r_all;
+      const MetricDirection dir = metric_info(c.metric).direction;
+      const std::uint64_t boot_seed = sample_seed(seed, 1000003u + k);
+      if (!side_has_metric(status, metrics, n, c.slot) ||
+          !side_has_metric(ref_status, ref_metrics, n, c.slot)) {
+        out[k] = ComparisonRow{c.name, PairedComparison{}, WorstRankComparison{},
+                               boot_seed, false};
+        continue;
+      }
+      const RankedPairs rp = worst_rank_pairs(c, status, metrics, ref_status,
+                                              ref_metrics, n, duration_s);
+      std::vector<double> a, r;  // survivors: both ok with values
       for (std::uint64_t i = 0; i < n; ++i) {
-        const double x = metrics[i * kMetricSlots + c.slot];
-        const double y = ref_metrics[i * kMetricSlots + c.slot];
-        a_all.push_back(ranked(status[i], x));
-        r_all.push_back(ranked(ref_status[i], y));
         if (status[i] != static_cast<std::uint8_t>(Status::kOk) ||
             ref_status[i] != static_cast<std::uint8_t>(Status::kOk))
           continue;
-        a.push_back(x);
-        r.push_back(y);
+        a.push_back(rp.a[i]);
+        r.push_back(rp.ref[i]);
       }
-      const std::uint64_t boot_seed = sample_seed(seed, 1000003u + k);
-      const PairedComparison pc = compare_paired(a, r, boot_seed, kBootstrapResamples);
-      const WorstRankComparison all = compare_worst_rank(a_all, r_all);
+      const PairedComparison pc =
+          compare_paired(a, r, boot_seed, kBootstrapResamples, dir);
+      const WorstRankComparison all = compare_worst_rank(rp.a, rp.ref, dir);
       // As for summary rows: no statistics from a single pair.
       if (pc.n < 2 && all.n < 2) continue;
-      out[k] = ComparisonRow{c.name, pc, all, boot_seed};
+      out[k] = ComparisonRow{c.name, pc, all, boot_seed, true};
     } catch (...) {
       error[k] = std::current_exception();
     }

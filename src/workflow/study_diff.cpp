@@ -78,17 +78,6 @@ void check_pairable(const Side& a, const Side& b, const DiffRequest& rq) {
     refuse("another plant");
 }
 
-// Two-sided exact McNemar p: a binomial(b + c, 1/2) test of b against c.
-double mcnemar_p(std::uint64_t b, std::uint64_t c) {
-  const std::uint64_t n = b + c, k = std::min(b, c);
-  if (n == 0) return 1.0;
-  double tail = 0.0;
-  for (std::uint64_t i = 0; i <= k; ++i)
-    tail += std::exp(std::lgamma(double(n) + 1) - std::lgamma(double(i) + 1) -
-                     std::lgamma(double(n - i) + 1) - double(n) * std::log(2.0));
-  return std::min(1.0, 2.0 * tail);
-}
-
 double median_ok(const VariantResults& v, std::uint64_t p, std::uint64_t N, int slot) {
   std::vector<double> x;
   for (std::uint64_t i = 0; i < N; ++i) {
@@ -142,7 +131,7 @@ DiffReport diff_studies(const DiffRequest& rq) {
     const VariantResults &ra = a.results.variants[va], &rb = b.results.variants[vb];
     for (std::uint64_t p = 0; p < P; ++p) {
       // Failure rate: paired indicators.
-      std::uint64_t n = 0, worse = 0, better = 0, fail_a = 0, fail_b = 0;
+      std::uint64_t n = 0, worse = 0, better = 0, both = 0, fail_a = 0, fail_b = 0;
       for (std::uint64_t i = 0; i < N; ++i) {
         const std::uint64_t r = p * N + i;
         if (excluded_status(ra.status[r]) || excluded_status(rb.status[r])) continue;
@@ -152,6 +141,7 @@ DiffReport diff_studies(const DiffRequest& rq) {
         fail_b += fb;
         worse += !fa && fb;
         better += fa && !fb;
+        both += fa && fb;
       }
       DiffRow fr;
       fr.variant = name;
@@ -160,15 +150,17 @@ DiffReport diff_studies(const DiffRequest& rq) {
       fr.n = n;
       fr.old_value = n ? double(fail_a) / double(n) : NAN;
       fr.new_value = n ? double(fail_b) / double(n) : NAN;
-      const double nn = double(n), d = n ? (double(worse) - double(better)) / nn : NAN;
-      const double var =
-          n ? (double(worse + better) - nn * d * d) / (nn * nn) : NAN;  // McNemar-Wald
-      const double h = 1.959963984540054 * std::sqrt(std::max(0.0, var));
-      fr.change = d;
-      fr.ci_lo = d - h;
-      fr.ci_hi = d + h;
-      fr.p = mcnemar_p(worse, better);
-      fr.flagged = fr.ci_lo > rq.tolerance && fr.p < rq.alpha;
+      // Newcombe's paired interval and the exact McNemar p of the same 2 x 2 table (as
+      // summarize's failure-rate difference): new = variant, old = reference.
+      const PairedRateDifference rd =
+          paired_rate_difference(both, worse, better, n - both - worse - better);
+      fr.change = n ? rd.diff : NAN;
+      fr.ci_lo = rd.ci_lo;
+      fr.ci_hi = rd.ci_hi;
+      fr.p = rd.mcnemar_p;
+      // Flagged either way on one basis: the interval beyond the tolerance and p < alpha.
+      fr.flagged = n > 0 && fr.ci_lo > rq.tolerance && fr.p < rq.alpha;
+      fr.improved = n > 0 && fr.ci_hi < -rq.tolerance && fr.p < rq.alpha;
       rep.rows.push_back(fr);
       for (const MetricColumn& c : cols) {
         std::vector<double> x, y;
@@ -193,9 +185,12 @@ DiffReport diff_studies(const DiffRequest& rq) {
         mr.ci_hi = pc.ci_hi;
         mr.p = pc.wilcoxon_p;
         const double margin = rq.tolerance * std::fabs(mr.old_value);
-        const bool higher_better = c.metric == Metric::kR33Min;
-        mr.flagged = pc.n >= 2 && pc.wilcoxon_p < rq.alpha &&
-                     (higher_better ? pc.ci_hi < -margin : pc.ci_lo > margin);
+        const bool higher_better =
+            metric_info(c.metric).direction == MetricDirection::kHigher;
+        const bool up = pc.ci_lo > margin, down = pc.ci_hi < -margin;
+        const bool sig = pc.n >= 2 && pc.wilcoxon_p < rq.alpha;
+        mr.flagged = sig && (higher_better ? down : up);
+        mr.improved = sig && (higher_better ? up : down);
         rep.rows.push_back(mr);
       }
     }

@@ -258,11 +258,22 @@ TEST(FirstHour, FileAttributesUseUnitsEverywhereAndStoreTheBootstrap) {
     const auto a_all = h5::read_doubles(m, metric);
     const auto r_all =
         h5::read_doubles(root.openGroup("variants/" + ref + "/metrics"), metric);
+    // settle_time_s: an ok run that never settled (NaN) counts as the duration (5 s in
+    // ci_smoke.ini) or the largest settle time if larger (docs/design.md, "Study
+    // statistics").
+    double never = 5.0;
+    for (std::size_t i = 0; i < status.size(); ++i) {
+      if (status[i] == 0) never = std::fmax(never, a_all[i]);
+      if (ref_status[i] == 0) never = std::fmax(never, r_all[i]);
+    }
+    const auto coded = [&](double x) {
+      return metric == "settle_time_s" && std::isnan(x) ? never : x;
+    };
     std::vector<double> a, r;
     for (std::size_t i = 0; i < status.size(); ++i) {
       if (status[i] != 0 || ref_status[i] != 0) continue;
-      a.push_back(a_all[i]);
-      r.push_back(r_all[i]);
+      a.push_back(coded(a_all[i]));
+      r.push_back(coded(r_all[i]));
     }
     const H5::DataSet ds = cg.openDataSet(metric);
     const std::uint64_t seed = h5::get_attr_uint64(ds, "bootstrap_seed");

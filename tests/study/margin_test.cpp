@@ -93,9 +93,17 @@ TEST(Margin, FailedSamplesCountAsWorstValue) {
   const Criterion md = parse_criterion("median(pos_rms) <= 1", PlantKind::kQuadrotor);
   EXPECT_DOUBLE_EQ(criterion_statistic(md, PlantKind::kQuadrotor, st.data(), m.data(), 4),
                    0.25);
+  // The worst value is the metric's declared direction's, whatever the operator: +inf
+  // for pos_rms (lower is better) even under >=, -inf for r33_min (higher is better).
   const Criterion lo = parse_criterion("min(pos_rms) >= 0", PlantKind::kQuadrotor);
-  EXPECT_EQ(criterion_statistic(lo, PlantKind::kQuadrotor, st.data(), m.data(), 4),
-            -INFINITY);
+  EXPECT_EQ(criterion_statistic(lo, PlantKind::kQuadrotor, st.data(), m.data(), 4), 0.1);
+  const int r = metric_offset(Metric::kR33Min);
+  for (int i : {0, 1, 3}) m[i * kMetricSlots + r] = 0.9;
+  for (const char* c : {"min(r33_min) >= 0.5", "min(r33_min) <= 0.5"})
+    EXPECT_EQ(criterion_statistic(parse_criterion(c, PlantKind::kQuadrotor),
+                                  PlantKind::kQuadrotor, st.data(), m.data(), 4),
+              -INFINITY)
+        << c;
 }
 
 TEST(Margin, BisectionEndsAtTheEvaluationLimitOrWhereDoublesStopHalving) {

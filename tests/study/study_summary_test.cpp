@@ -105,5 +105,116 @@ TEST(ComparisonRows, ALawFailingNearlyEverywhereStillGetsAHeadlineRow) {
   EXPECT_LT(r.all.wilcoxon_p, 0.01);
 }
 
+// Issue 36.1: r33_min is better when higher. A law that overturns where the reference
+// survives must come out worse (negative shift, win < 1/2), not better as when a failure
+// was coded +inf, that metric's best value.
+TEST(ComparisonRows, AFailureRanksWorstInTheMetricsOwnDirection) {
+  const std::size_t n = 40;
+  Rows law, ref;
+  make_pair(n, law, ref);
+  const int slot = metric_offset(Metric::kR33Min);
+  for (std::size_t i = 0; i < n; ++i) {
+    law.status[i] = ref.status[i] = kOk;
+    ref.metrics[i * kMetricSlots + slot] = 0.99;
+    law.metrics[i * kMetricSlots + slot] = 0.995;  // slightly better when it survives
+  }
+  for (std::size_t i = 0; i < 8; ++i) {
+    law.status[i] = kDiverged;
+    law.metrics[i * kMetricSlots + slot] = NAN;
+  }
+  const ComparisonRow& r = row_of(
+      comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
+                      ref.status.data(), ref.metrics.data(), n, 5),
+      "r33_min");
+  EXPECT_EQ(r.all.n, n);
+  EXPECT_NEAR(r.all.win_rate, 32.0 / 40.0, 1e-15);  // the survivors are better
+  // 8 of 40 pairs at -inf: the Walsh median is the survivors' +0.005, but the interval's
+  // lower end reaches the failures; the survivors-only rule sees only the gain.
+  EXPECT_NEAR(r.all.shift, 0.005, 1e-12);
+  EXPECT_EQ(r.all.ci_lo, -INFINITY);
+  EXPECT_NEAR(r.c.median_diff, 0.005, 1e-12);
+  EXPECT_DOUBLE_EQ(r.c.win_rate, 1.0);
+  // Fail on more than half of the cases: the shift itself is -inf (worst), never +inf.
+  for (std::size_t i = 8; i < 30; ++i) law.status[i] = kDiverged;
+  const ComparisonRow& w = row_of(
+      comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
+                      ref.status.data(), ref.metrics.data(), n, 5),
+      "r33_min");
+  EXPECT_EQ(w.all.shift, -INFINITY);
+  EXPECT_LT(w.all.win_rate, 0.5);
+}
+
+// Issue 36.3: an ok run that never settles (settle_time_s NaN) ranks after every settled
+// run and before every failure, in both rules, instead of being dropped.
+TEST(ComparisonRows, ANeverSettledRunRanksBetweenTheSettledAndTheFailed) {
+  const std::size_t n = 12;
+  Rows law, ref;
+  make_pair(n, law, ref);
+  const int slot = metric_offset(Metric::kSettleTime);
+  for (std::size_t i = 0; i < n; ++i) {
+    law.status[i] = ref.status[i] = kOk;
+    law.metrics[i * kMetricSlots + slot] = 1.0 + 0.1 * static_cast<double>(i);
+    ref.metrics[i * kMetricSlots + slot] = 2.0 + 0.1 * static_cast<double>(i);
+  }
+  law.metrics[0 * kMetricSlots + slot] = NAN;  // never settled vs settled at 2.0
+  ref.metrics[1 * kMetricSlots + slot] = NAN;  // settled 1.1 vs never settled
+  law.metrics[2 * kMetricSlots + slot] = NAN;  // never settled vs failed
+  ref.status[2] = kDiverged;
+  ref.metrics[2 * kMetricSlots + slot] = NAN;
+  const MetricColumn col{"settle_time_s", Metric::kSettleTime, slot};
+  const RankedPairs rp = worst_rank_pairs(col, law.status.data(), law.metrics.data(),
+                                          ref.status.data(), ref.metrics.data(), n, 10.0);
+  EXPECT_EQ(rp.a[0], 10.0);  // the run's duration
+  EXPECT_EQ(rp.ref[1], 10.0);
+  EXPECT_EQ(rp.ref[2], INFINITY);
+  EXPECT_GT(rp.a[0], rp.ref[0]);  // worse than settled
+  EXPECT_LT(rp.a[2], rp.ref[2]);  // better than failed
+  // A duration shorter than an observed settle time (a sampled duration): the largest
+  // settle time stands for "never", still after every settled run.
+  EXPECT_EQ(worst_rank_pairs(col, law.status.data(), law.metrics.data(),
+                             ref.status.data(), ref.metrics.data(), n, 0.5)
+                .a[0],
+            2.0 + 0.1 * 11.0);
+  const ComparisonRow& r = row_of(
+      comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
+                      ref.status.data(), ref.metrics.data(), n, 5, 1, 10.0),
+      "settle_time_s");
+  EXPECT_EQ(r.all.n, n);   // no pair dropped
+  EXPECT_EQ(r.c.n, n - 1);  // the survivors: all but the failed reference
+  // law better on 10 of 11 settled-vs-settled pairs and on the failed one; worse on one.
+  EXPECT_NEAR(r.all.win_rate, 11.0 / 12.0, 1e-15);
+}
+
+// Issue 36.3: a metric one side does not have (gain_* of a law without an adaptive gain:
+// NaN in every ok run) is no comparison: the row is marked not applicable, NaN, no p.
+TEST(ComparisonRows, AMetricTheReferenceDoesNotHaveIsNotApplicable) {
+  const std::size_t n = 30;
+  Rows law, ref;
+  make_pair(n, law, ref);
+  const int slot = metric_offset(Metric::kGainFinal);
+  for (std::size_t i = 0; i < n; ++i) {
+    law.metrics[i * kMetricSlots + slot] = 1.0;
+    if (ref.status[i] == kOk) ref.metrics[i * kMetricSlots + slot] = NAN;
+  }
+  // Some reference runs fail: before, the comparison ran over exactly those pairs.
+  for (std::size_t i = 5; i < 10; ++i) ref.status[i] = kDiverged;
+  const ComparisonRow& r = row_of(
+      comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
+                      ref.status.data(), ref.metrics.data(), n, 5),
+      "gain_final_x");
+  EXPECT_FALSE(r.applicable);
+  EXPECT_EQ(r.all.n, 0u);
+  EXPECT_TRUE(std::isnan(r.all.wilcoxon_p));
+  EXPECT_TRUE(std::isnan(r.c.wilcoxon_p));
+  EXPECT_TRUE(row_of(comparison_rows(PlantKind::kQuadrotor, law.status.data(),
+                                     law.metrics.data(), ref.status.data(),
+                                     ref.metrics.data(), n, 5),
+                     "pos_rms")
+                  .applicable);
+  EXPECT_EQ(column_direction("gain_final_x"), MetricDirection::kLower);
+  EXPECT_EQ(column_direction("r33_min"), MetricDirection::kHigher);
+  EXPECT_THROW(column_direction("r33"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace quadmc

@@ -260,5 +260,39 @@ TEST(PairedRateDifference, CoversTheTrueDifferenceForCorrelatedPairs) {
   EXPECT_LT(coverage, 0.975);
 }
 
+// A higher-is-better comparison is the lower-is-better one of the negated values,
+// mirrored back exactly (IEEE negation), with failures at -inf.
+TEST(WorstRank, AHigherIsBetterComparisonIsTheMirroredOne) {
+  std::mt19937_64 g(5);
+  std::vector<double> a, r, na, nr;
+  for (int i = 0; i < 60; ++i) {
+    const double x = uniform01(g), y = uniform01(g) + 0.05;
+    a.push_back(i % 9 == 0 ? -INFINITY : x);
+    r.push_back(i % 13 == 0 ? -INFINITY : y);
+    na.push_back(-a.back());
+    nr.push_back(-r.back());
+  }
+  const WorstRankComparison hi = compare_worst_rank(a, r, MetricDirection::kHigher);
+  const WorstRankComparison lo = compare_worst_rank(na, nr, MetricDirection::kLower);
+  EXPECT_EQ(hi.n, lo.n);
+  EXPECT_EQ(hi.shift, -lo.shift);
+  EXPECT_EQ(hi.ci_lo, -lo.ci_hi);
+  EXPECT_EQ(hi.ci_hi, -lo.ci_lo);
+  EXPECT_EQ(hi.win_rate, lo.win_rate);
+  EXPECT_EQ(hi.wilcoxon_p, lo.wilcoxon_p);
+  EXPECT_LT(hi.shift, 0.0);  // the variant is lower: worse when higher is better
+  EXPECT_LT(hi.win_rate, 0.5);
+  // The best infinity is refused in either direction.
+  EXPECT_THROW(compare_worst_rank({INFINITY}, {1.0}, MetricDirection::kHigher),
+               std::invalid_argument);
+  EXPECT_THROW(compare_worst_rank({-INFINITY}, {1.0}, MetricDirection::kLower),
+               std::invalid_argument);
+  // compare_paired's win rate follows the direction too.
+  EXPECT_EQ(compare_paired({2.0, 3.0}, {1.0, 3.0}, 1, 10, MetricDirection::kHigher).win_rate,
+            0.75);
+  EXPECT_EQ(compare_paired({2.0, 3.0}, {1.0, 3.0}, 1, 10, MetricDirection::kLower).win_rate,
+            0.25);
+}
+
 }  // namespace
 }  // namespace quadmc

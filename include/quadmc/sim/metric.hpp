@@ -33,12 +33,24 @@ enum class Metric : int {
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);
 
+/// Which way a metric is better (docs/design.md, "Metrics"). Every comparison, the
+/// headline's failure coding (a failed run ranks worst in this direction), `win` ("the
+/// variant is better"), `diff` and the paired criteria follow it.
+enum class MetricDirection : int {
+  kLower,   ///< smaller is better (errors, effort, times, gain growth)
+  kHigher,  ///< larger is better (r33_min, the overturn margin)
+};
+
+/// "lower" or "higher" (the stored attribute and `quadmc list`'s column).
+const char* direction_name(MetricDirection d);
+
 /// Static description of one metric.
 struct MetricInfo {
-  const char* name;  ///< contract name, e.g. "pos_rms"
-  int width;         ///< 1, or 3 for per-axis metrics (gain_*)
-  const char* unit;  ///< unit string (on the quadrotor; see metric_unit() per plant)
-  const char* doc;   ///< one-line definition
+  const char* name;           ///< contract name, e.g. "pos_rms"
+  int width;                  ///< 1, or 3 for per-axis metrics (gain_*)
+  const char* unit;           ///< unit string (on the quadrotor; see metric_unit() per plant)
+  const char* doc;            ///< one-line definition
+  MetricDirection direction;  ///< which way is better
 };
 
 /// Description of metric m.

@@ -3,12 +3,14 @@
 /// Robustness criteria on a study (docs/design.md, "Criteria"): `[criteria]` in the INI
 /// (`VARIANT = EXPR, EXPR...`, `*` for every variant) and `--require 'VARIANT: EXPR'`.
 /// EXPR is a margin criterion (`failure_rate <= 0.05`, `p95(pos_rms) <= 0.3`, with a
-/// failed sample counted as the worst value) or a paired one against another variant on
-/// the same samples: `median_diff(METRIC, OTHER) OP x` (median of d = variant - other,
-/// percentile-bootstrap 95 % CI) and `win_rate(METRIC, OTHER) OP x` (fraction of samples
-/// with variant < other, ties 1/2, Wilson 95 % CI). In paired criteria a failed sample
-/// is the worst value too: +inf (or -inf for `>`/`>=` in median_diff), so a failing law
-/// cannot win by dropping out; samples where both failed are left out.
+/// failed sample counted as the worst value in the metric's declared direction,
+/// MetricInfo::direction) or a paired one against another variant on the same samples,
+/// coded as the headline comparison codes them (worst_rank_pairs(): a failed sample is
+/// the metric's worst infinity, a never-settled run its duration):
+/// `median_diff(METRIC, OTHER) OP x` (median of d = variant - other over the pairs not
+/// both failed, percentile-bootstrap 95 % CI) and `win_rate(METRIC, OTHER) OP x` (the
+/// headline's win rate: fraction of valid pairs where the variant is better, ties and
+/// both-failed pairs 1/2, Wilson 95 % CI), so a failing law cannot win by dropping out.
 
 #include <cstdint>
 #include <string>

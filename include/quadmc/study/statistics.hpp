@@ -17,6 +17,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "quadmc/sim/metric.hpp"
+
 namespace quadmc {
 
 /// Quantile with linear interpolation between order statistics (numpy's default
@@ -87,14 +89,15 @@ Interval wilson_interval(std::size_t k, std::size_t n, double z = 1.959963984540
 
 /// Paired comparison of a variant against the reference variant on the same samples
 /// (one `/comparison/<v>/<m>` entry). Differences are `d_i = a_i - ref_i`, in the
-/// metric's units; a lower metric is better. `[ci_lo, ci_hi]` is the percentile
+/// metric's units, whichever way the metric is better; `win_rate` counts the pairs where
+/// the variant is better in the metric's direction. `[ci_lo, ci_hi]` is the percentile
 /// bootstrap 95 % CI of median(d).
 struct PairedComparison {
   std::size_t n{0};         ///< number of complete pairs
   double median_diff{NAN};  ///< median of d (as quantile_sorted() at p = 0.5)
   double ci_lo{NAN};        ///< lower bound of the bootstrap CI of median(d)
   double ci_hi{NAN};        ///< upper bound of the bootstrap CI of median(d)
-  double win_rate{NAN};     ///< fraction of pairs with a_i < ref_i, ties counting 1/2
+  double win_rate{NAN};     ///< fraction of pairs where the variant is better, ties 1/2
   double wilcoxon_p{NAN};   ///< two-sided Wilcoxon signed-rank p-value
 };
 
@@ -109,7 +112,8 @@ struct PairedComparison {
 ///   `seed`, with Lemire's unbiased bounded-integer method; resampling draws from d
 ///   sorted ascending, so the result depends only on the multiset of pairs and `seed`
 ///   and is bit-identical across compilers, standard libraries and platforms.
-/// - `win_rate = (#{a_i < ref_i} + #{a_i == ref_i} / 2) / n`.
+/// - `win_rate = (#{variant better} + #{a_i == ref_i} / 2) / n`, better meaning
+///   `a_i < ref_i` for a lower-is-better metric and `a_i > ref_i` for a higher one.
 /// - `wilcoxon_p`: two-sided Wilcoxon signed-rank test of median(d) = 0. Zero
 ///   differences are dropped (Wilcoxon's method) and |d| ranked with average ranks for
 ///   ties. With m <= 50 nonzero differences and no ties among |d|, the exact null
@@ -125,29 +129,37 @@ struct PairedComparison {
 /// @param ref the reference's metric per sample; same length as `a`.
 /// @param seed bootstrap seed (any value).
 /// @param n_boot number of bootstrap resamples, >= 1. Cost is O(n_boot · n).
+/// @param direction which way the metric is better (only `win_rate` depends on it).
 /// @throws std::invalid_argument if the lengths differ or `n_boot < 1`.
 /// Thread safety: pure, reentrant.
 PairedComparison compare_paired(const std::vector<double>& a,
                                 const std::vector<double>& ref, std::uint64_t seed,
-                                int n_boot = 2000);
+                                int n_boot = 2000,
+                                MetricDirection direction = MetricDirection::kLower);
 
 /// The headline comparison of a variant against the reference over **all** valid pairs
 /// (docs/design.md, "Study statistics"): a failed run is ranked worse than any
 /// successful one, so a law cannot look better by failing on the hardest cases. The
-/// caller encodes a failed run as `+infinity`; the difference of a pair is
-/// `d = a - ref`, `+inf` when only the variant failed, `-inf` when only the reference
-/// failed, and 0 when both failed.
+/// caller encodes a failed run as the metric's worst value: `+infinity` for a
+/// lower-is-better metric, `-infinity` for a higher-is-better one (r33_min). The
+/// difference of a pair is `d = a - ref` in the metric's units (so a higher-is-better
+/// metric's shift is negative when the variant is worse); both failed: `d = 0`.
 struct WorstRankComparison {
   std::size_t n{0};      ///< valid pairs (both sides run and valid, failures included)
   double shift{NAN};     ///< Hodges-Lehmann shift: median of the Walsh averages of d
   double ci_lo{NAN};     ///< lower bound of its distribution-free 95 % CI
   double ci_hi{NAN};     ///< upper bound of that CI
-  double win_rate{NAN};  ///< fraction of pairs with d < 0, ties (d == 0) counting 1/2
+  double win_rate{NAN};  ///< fraction of pairs the variant is better, d == 0 counting 1/2
   double wilcoxon_p{
       NAN};  ///< two-sided Wilcoxon signed-rank p of d (failures ranked worst)
 };
 
 /// Compares `a` with `ref` per sample with failures ranked worst.
+///
+/// For a higher-is-better metric the comparison is that of `-a` with `-ref` (failures
+/// `-inf` become `+inf`), with `shift` and the interval negated back; IEEE negation is
+/// exact, so that is the same arithmetic mirrored. The rules below are stated for a
+/// lower-is-better metric.
 ///
 /// - Pairs with a NaN on either side are dropped (not valid); `+inf` marks a failure.
 /// - `d_i` as in WorstRankComparison. The Walsh averages are `w_ij = (d_i + d_j) / 2`
@@ -165,12 +177,16 @@ struct WorstRankComparison {
 /// - `wilcoxon_p` as compare_paired() computes it on d (zeros dropped, average ranks;
 ///   every infinite |d| ties with the others at the top ranks).
 ///
-/// @param a the variant's metric per sample, `+inf` for a failed run, NaN: not valid.
+/// @param a the variant's metric per sample, the worst infinity for a failed run, NaN:
+///        not valid.
 /// @param ref the reference's metric per sample, encoded likewise; same length.
-/// @throws std::invalid_argument if the lengths differ or a value is `-inf`.
+/// @param direction which way the metric is better.
+/// @throws std::invalid_argument if the lengths differ or a value is the best infinity
+///         (`-inf` for lower-is-better, `+inf` for higher-is-better).
 /// Thread safety: pure, reentrant.
-WorstRankComparison compare_worst_rank(const std::vector<double>& a,
-                                       const std::vector<double>& ref);
+WorstRankComparison compare_worst_rank(
+    const std::vector<double>& a, const std::vector<double>& ref,
+    MetricDirection direction = MetricDirection::kLower);
 
 /// The k-th smallest (1-based, 1 <= k <= n (n + 1) / 2) Walsh average `(d_i + d_j) / 2`,
 /// i <= j, of `d` sorted ascending (±inf allowed, `(+inf + -inf) / 2 = 0`): exact, in

@@ -35,6 +35,10 @@ std::vector<MetricColumn> summary_columns(PlantKind p);
 std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
                                                  std::vector<std::string> metrics);
 
+/// Direction of a metric column ("pos_rms", "gain_final_x"; fail_time_s included).
+/// Throws std::invalid_argument for a name that is no metric column.
+MetricDirection column_direction(const std::string& column);
+
 /// Failure statistics of one variant.
 struct FailureStats {
   /// By kAllStatuses order (ok ... error, invalid, not_run).
@@ -63,6 +67,10 @@ struct ComparisonRow {
   PairedComparison c;       ///< survivors only: pairs where both ended ok
   WorstRankComparison all;  ///< all valid pairs, a failed run ranked worst (headline)
   std::uint64_t bootstrap_seed{0};  ///< the seed compare_paired() was given
+  /// False when the variant or the reference does not have the metric (every ok run of
+  /// that side without a value, e.g. gain_* of pid): the row is "n/a", its fields NaN,
+  /// no p value, and it is in no Holm family.
+  bool applicable{true};
 };
 
 /// Bootstrap resamples of every paired comparison of a study (compare_paired's n_boot).
@@ -77,18 +85,38 @@ std::vector<SummaryRow> summary_rows(PlantKind p, const std::uint8_t* status,
                                      const double* metrics, std::uint64_t n,
                                      std::vector<std::string>* omitted);
 
-/// Paired comparisons of a variant against the reference: over the pairs where both
-/// ended ok with finite values (`c`) and over all valid pairs with a failed run ranked
-/// worst (`all`: a run that did not end ok counts as +inf; pairs with an invalid or
-/// not-run side, or an ok side with a NaN metric, are left out). A column is omitted
-/// when neither comparison has 2 pairs. The bootstrap seed derives from `seed` and the
-/// column, so results are reproducible. The columns are computed on `threads` OpenMP
-/// threads (0: OpenMP's default); the rows are the same for any count.
+/// One metric column of a variant and the reference per sample, coded for the
+/// worst-rank comparison: an ok run's value; a failed run (valid, not ok) the metric's
+/// worst infinity (+inf lower-is-better, -inf higher-is-better); settle_time_s of an ok
+/// run that never settled (NaN) `duration_s`, or the largest settle time of either side
+/// when larger, so it ranks after every settled run and before every failure; NaN for
+/// a pair that is not valid (invalid or not run, or an ok run without a value).
+struct RankedPairs {
+  std::vector<double> a, ref;  ///< per sample, in the metric's units
+};
+RankedPairs worst_rank_pairs(const MetricColumn& c, const std::uint8_t* status,
+                             const double* metrics, const std::uint8_t* ref_status,
+                             const double* ref_metrics, std::uint64_t n,
+                             double duration_s);
+
+/// Paired comparisons of a variant against the reference, in the metric's direction
+/// (MetricInfo::direction): over the pairs where both ended ok with values (`c`) and
+/// over all valid pairs with a failed run ranked worst (`all`: a run that did not end
+/// ok counts as the metric's worst infinity, +inf or -inf; pairs with an invalid or
+/// not-run side, or an ok side with a NaN metric, are left out). settle_time_s: an ok
+/// run that never settled (NaN) counts as `duration_s`, or the largest settle time of
+/// the comparison when larger, so it ranks after every settled run and before every
+/// failure, in both comparisons. A metric one side does not have (every ok run NaN)
+/// gives a row with `applicable == false`. A column is omitted when neither comparison
+/// has 2 pairs. The bootstrap seed derives from `seed` and the column, so results are
+/// reproducible. The columns are computed on `threads` OpenMP threads (0: OpenMP's
+/// default); the rows are the same for any count.
 std::vector<ComparisonRow> comparison_rows(PlantKind p, const std::uint8_t* status,
                                            const double* metrics,
                                            const std::uint8_t* ref_status,
                                            const double* ref_metrics, std::uint64_t n,
-                                           std::uint64_t seed, int threads = 0);
+                                           std::uint64_t seed, int threads = 0,
+                                           double duration_s = 0.0);
 
 /// The paired failure-rate difference of a variant against the reference over the
 /// samples valid on both sides (failed = valid and not ok).

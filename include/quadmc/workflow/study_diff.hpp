@@ -4,10 +4,13 @@
 /// run by two builds (or two gain sets), compared sample by sample. Per (variant,
 /// metric): the paired difference NEW - OLD over the samples where both runs succeeded
 /// (median with bootstrap 95 % CI, Wilcoxon signed-rank p); per variant: the failure-rate
-/// change with a paired (McNemar-Wald) 95 % interval. A change is flagged as a regression
-/// when it is worse beyond the tolerance with confidence: the CI of the median difference
-/// lies above `tolerance * |median(OLD)|` (below its negative for metrics where higher is
-/// better, r33_min) and p < alpha; the failure rate's interval lies above `tolerance`.
+/// change with Newcombe's paired 95 % interval and the exact McNemar p (as summarize's
+/// failure-rate difference). A change is flagged as a regression when it is worse beyond
+/// the tolerance with confidence: the CI of the median difference lies above
+/// `tolerance * |median(OLD)|` (below its negative for a higher-is-better metric,
+/// MetricInfo::direction) and p < alpha; the failure rate's interval lies above
+/// `tolerance` and p < alpha. The same rule the other way marks an improvement. A row
+/// with no pairs (n = 0) is "n/a".
 
 #include <cstdint>
 #include <string>
@@ -34,7 +37,8 @@ struct DiffRow {
   double change{0};                   ///< median of NEW - OLD, or the rate change
   double ci_lo{0}, ci_hi{0};
   double p{1};  ///< Wilcoxon p (metrics), McNemar exact p (rates)
-  bool flagged{false};
+  bool flagged{false};   ///< worse beyond the tolerance with confidence (exit 5)
+  bool improved{false};  ///< better beyond the tolerance with confidence (not a failure)
 };
 
 /// The comparison. `config_note` says how the configs differ ("" when equal).
