@@ -761,7 +761,7 @@ CLAIMS += [
 # The baselines table: failures, median pos_rms and effort_l2 on experiments/baselines.ini,
 # the force-disturbance margin of experiments/margin_disturbance.ini.
 BASELINE_ROWS = (("rteel+asbs2", 0, 0.056, 10.9, 3.59), ("teel+asbs2", 8, 0.348, 0.0094, 2.19),
-                 ("lee", 0, 0.175, 0.0100, 3.75), ("pid", 0, 0.371, 0.0087, 4.38))
+                 ("lee", 0, 0.175, 0.0100, 3.75), ("pid", 0, 0.371, 0.00909, 4.38))
 for _v, _f, _r, _e, _m in BASELINE_ROWS:
     _k = _v.replace("+", "_")
     CLAIMS += [

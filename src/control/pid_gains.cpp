@@ -38,6 +38,7 @@ void PidGainsT<double>::validate() const {
   pos(vel_max_up, "vel_max_up");
   pos(vel_max_down, "vel_max_down");
   pos(dterm_cutoff_hz, "dterm_cutoff_hz");
+  pos(veld_lp_hz, "veld_lp_hz");
   if (!(std::isfinite(tilt_max_rad) && tilt_max_rad > 0.0 &&
         tilt_max_rad <= 1.5707963267948966))
     fail("tilt_max", tilt_max_rad, "0 < tilt_max <= pi/2");

@@ -551,8 +551,10 @@ std::vector<ParamDef> build() {
        &PidGains::thrust_xy_margin},
       {"yaw_weight", "1", "yaw weight of the attitude error (MC_YAW_WEIGHT)",
        &PidGains::yaw_weight},
-      {"dterm_cutoff_hz", "Hz", "low-pass of the D terms (IMU_DGYRO_CUTOFF)",
-       &PidGains::dterm_cutoff_hz}};
+      {"dterm_cutoff_hz", "Hz", "low-pass of the rate D term (IMU_DGYRO_CUTOFF)",
+       &PidGains::dterm_cutoff_hz},
+      {"veld_lp_hz", "Hz", "low-pass of the velocity derivative (MPC_VELD_LP)",
+       &PidGains::veld_lp_hz}};
   for (const PidReal& f : pid_reals) {
     auto member = f.member;
     P.push_back(real("gains.pid", f.name, f.unit, f.doc,

@@ -10,6 +10,7 @@
 #include "quadmc/control/px4/px4_cascade.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/sim/variant.hpp"
+#include "sim/controllers/pid.hpp"
 
 namespace quadmc {
 namespace {
@@ -159,6 +160,39 @@ TEST(Pid, AntiWindupKeepsTheVelocityIntegratorBoundedUnderSaturatedThrust) {
   EXPECT_LT(s.final_error, 1e-3);
 }
 
+// PX4 filters the velocity derivative at MPC_VELD_LP = 5 Hz and the rate derivative (the
+// D term) at IMU_DGYRO_CUTOFF = 30 Hz. From rest, a velocity and a rate ramping at a
+// constant slope give finite differences equal to the slope, so the filtered derivatives
+// follow the first-order step response slope (1 - (1 - alpha)^k), alpha = 1 - e^{-2 pi f dt}.
+TEST(Pid, DerivativesAreLowPassedAtPx4sCutoffs) {
+  const PidGains g;
+  EXPECT_EQ(g.veld_lp_hz, 5.0);
+  EXPECT_EQ(g.dterm_cutoff_hz, 30.0);
+  Scenario sc;
+  const double dt = sc.dt();
+  // The run's constants carry each cutoff to its own filter.
+  const px4::PidConstantsT<double> c = Pid::constants(sc);
+  EXPECT_DOUBLE_EQ(c.alpha_v, 1.0 - std::exp(-2.0 * M_PI * 5.0 * dt));
+  EXPECT_DOUBLE_EQ(c.alpha_w, 1.0 - std::exp(-2.0 * M_PI * 30.0 * dt));
+  px4::PidStateT<double> s;
+  s.v_prev = s.w_prev = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d av(0.3, -0.2, 0.1), aw(1.0, 2.0, -0.5);  // slopes [m/s^2], [rad/s^2]
+  for (int k = 1; k <= 100; ++k) {
+    const Eigen::Vector3d v = av * (k * dt), w = aw * (k * dt);  // ramps from rest
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    const px4::PidStepT<double> o =
+        px4::pid_step<double>(g, c, s, dt, zero, v, w, R, zero, zero, zero, 0.0, 0.0);
+    const double fv = 1.0 - std::pow(std::exp(-2.0 * M_PI * 5.0 * dt), k);
+    const double fw = 1.0 - std::pow(std::exp(-2.0 * M_PI * 30.0 * dt), k);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(o.v_dot[i], av[i] * fv, 1e-12) << k;
+      EXPECT_NEAR(o.w_dot[i], aw[i] * fw, 1e-12) << k;
+    }
+    px4::pid_update(g, dt, v, w, o, s);
+  }
+}
+
 TEST(PidGains, ForEachFieldVisitsEveryField) {
   // The batched engine sets each lane's gains through for_each_field: a field it missed
   // would keep its default in every lane.
@@ -178,7 +212,7 @@ TEST(PidGains, ForEachFieldVisitsEveryField) {
     ++fields;
   });
   EXPECT_EQ(bytes, sizeof(PidGains));
-  EXPECT_EQ(fields, 19);
+  EXPECT_EQ(fields, 20);
 }
 
 }  // namespace

@@ -421,7 +421,8 @@ TEST(Batch, PidCascadeWithPerLaneGainsAndStates) {
     cs[i].limits = {gs[i].thrust_min * full, gs[i].thrust_max * full,
                     gs[i].thrust_xy_margin * full, m0};
     cs[i].torque_max = rnd.vec(0.2, 0.5);
-    cs[i].alpha = rnd(0.1, 0.5);
+    cs[i].alpha_v = rnd(0.1, 0.5);
+    cs[i].alpha_w = rnd(0.1, 0.5);
     ss[i].v_prev = rnd.vec(-1, 1);
     ss[i].w_prev = rnd.vec(-1, 1);
     ss[i].v_dot = rnd.vec(-1, 1);
@@ -460,7 +461,8 @@ TEST(Batch, PidCascadeWithPerLaneGainsAndStates) {
     c.limits.xy_margin_n.set(i, cs[i].limits.xy_margin_n);
     c.limits.m0.set(i, cs[i].limits.m0);
     set3(c.torque_max, i, cs[i].torque_max);
-    c.alpha.set(i, cs[i].alpha);
+    c.alpha_v.set(i, cs[i].alpha_v);
+    c.alpha_w.set(i, cs[i].alpha_w);
     set3(s.v_prev, i, ss[i].v_prev);
     set3(s.w_prev, i, ss[i].w_prev);
     set3(s.v_dot, i, ss[i].v_dot);

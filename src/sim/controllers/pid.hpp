@@ -39,7 +39,8 @@ struct Gather<px4::PidConstantsT<double>> {
     px4::PidConstantsT<S> c;
     c.limits = g([](const C& x) -> const auto& { return x.limits; });
     c.torque_max = g([](const C& x) -> const auto& { return x.torque_max; });
-    c.alpha = g([](const C& x) { return x.alpha; });
+    c.alpha_v = g([](const C& x) { return x.alpha_v; });
+    c.alpha_w = g([](const C& x) { return x.alpha_w; });
     return c;
   }
 };
@@ -53,7 +54,7 @@ struct Pid {
   /// Nothing selects code.
   static bool same_batch(const Scenario&, const Scenario&) { return true; }
 
-  /// Thrust limits, torque scale and derivative low-pass of scenario sc.
+  /// Thrust limits, torque scale and derivative low-passes of scenario sc.
   static px4::PidConstantsT<double> constants(const Scenario& sc) {
     const PidGains& g = sc.pid;
     const double m0 = sc.nominal.mass_kg;
@@ -63,7 +64,9 @@ struct Pid {
     c.limits = {g.thrust_min * full, g.thrust_max * full, g.thrust_xy_margin * full, m0};
     c.torque_max = {sc.vehicle.arm_m * rotor, sc.vehicle.arm_m * rotor,
                     2.0 * sc.vehicle.yaw_moment_ratio_m * rotor};
-    c.alpha = 1.0 - std::exp(-2.0 * 3.141592653589793 * g.dterm_cutoff_hz * sc.dt());
+    const double two_pi_dt = 2.0 * 3.141592653589793 * sc.dt();
+    c.alpha_v = 1.0 - std::exp(-two_pi_dt * g.veld_lp_hz);
+    c.alpha_w = 1.0 - std::exp(-two_pi_dt * g.dterm_cutoff_hz);
     return c;
   }
 

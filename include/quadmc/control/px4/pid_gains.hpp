@@ -37,9 +37,12 @@ struct PidGainsT {
   Vec3<S> rate_i{0.2, 0.2, 0.1};        ///< MC_*RATE_I [1/rad]
   Vec3<S> rate_d{0.003, 0.003, 0.0};    ///< MC_*RATE_D [1/(rad/s^2)]
   Vec3<S> rate_int_lim{0.3, 0.3, 0.3};  ///< MC_RR/PR/YR_INT_LIM [1]
-  /// Low-pass cutoff of the derivative terms (finite differences of the measured rate
-  /// and velocity): IMU_DGYRO_CUTOFF [Hz].
+  /// Low-pass cutoff of the rate controller's D term (finite difference of the measured
+  /// body rate): IMU_DGYRO_CUTOFF [Hz].
   S dterm_cutoff_hz{30.0};
+  /// Low-pass cutoff of the velocity derivative (finite difference of the measured
+  /// velocity, the velocity controller's D input): MPC_VELD_LP [Hz].
+  S veld_lp_hz{5.0};
   /// Throws std::invalid_argument naming `gains.pid.<key>`.
   void validate() const;
 
@@ -72,6 +75,7 @@ struct PidGainsT {
     QUADMC_PID_FIELD(rate_d);
     QUADMC_PID_FIELD(rate_int_lim);
     QUADMC_PID_FIELD(dterm_cutoff_hz);
+    QUADMC_PID_FIELD(veld_lp_hz);
 #undef QUADMC_PID_FIELD
   }
 };

@@ -249,7 +249,8 @@ template <class S = double>
 struct PidConstantsT {
   ThrustLimitsT<S> limits;
   Vec3<S> torque_max;  ///< torque of a normalised 1 [N m]: l Tr, l Tr, 2 c Tr
-  S alpha;             ///< derivative low-pass: 1 - exp(-2 pi f_c dt)
+  S alpha_v;  ///< velocity-derivative low-pass (MPC_VELD_LP): 1 - exp(-2 pi f_c dt)
+  S alpha_w;  ///< rate-derivative low-pass (IMU_DGYRO_CUTOFF): 1 - exp(-2 pi f_c dt)
 };
 
 /// Everything one control period computes (the command and what the update and the
@@ -274,8 +275,8 @@ inline PidStepT<S> pid_step(const PidGainsT<S>& g, const PidConstantsT<S>& c,
                             const Eigen::Vector3d& pd, const Eigen::Vector3d& vd,
                             const Eigen::Vector3d& ad, double yaw, double yaw_rate) {
   PidStepT<S> o;
-  o.v_dot = s.v_dot + c.alpha * ((v - s.v_prev) / dt - s.v_dot);
-  o.w_dot = s.w_dot + c.alpha * ((w - s.w_prev) / dt - s.w_dot);
+  o.v_dot = s.v_dot + c.alpha_v * ((v - s.v_prev) / dt - s.v_dot);
+  o.w_dot = s.w_dot + c.alpha_w * ((w - s.w_prev) / dt - s.w_dot);
   o.integral = s.vel_int;
   o.integral.z() = clamp(o.integral.z(), S(-kGravity), S(kGravity));
   o.v_sp = position_control<S>(g, p, pd, vd);
