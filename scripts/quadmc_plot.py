@@ -136,7 +136,7 @@ except Exception:  # pragma: no cover - reported by check_modules()
 
 
 STATUS_NAMES = {0: "ok", 1: "diverged", 2: "overturned", 3: "singular", 4: "nonfinite", 5: "error",
-                255: "not_run"}
+                7: "oscillating", 255: "not_run"}
 
 
 def _text(value):
@@ -221,7 +221,8 @@ class StudyError(ValueError):
     """The file is not a complete `quadmc run` study (message says why)."""
 
 
-FAILURE_COLUMNS = ("ok", "diverged", "overturned", "singular", "nonfinite", "error", "not_run")
+FAILURE_COLUMNS = ("ok", "diverged", "overturned", "singular", "nonfinite", "error", "oscillating",
+                   "not_run")
 
 
 def wilson(k, n, z=1.959963984540054):

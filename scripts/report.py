@@ -455,6 +455,10 @@ def point_header(study):
 def failures_table(study):
     """Runs, status counts and failure rate per variant (and point) from the file."""
     names = [n for n in qp.FAILURE_COLUMNS if n not in ("ok", "not_run")]
+    # The oscillating column only when a run oscillated (fail.oscillation on).
+    if not any(int(sum(study.failure_table[v]["counts"].get("oscillating", [0])))
+               for v in study.variants):
+        names.remove("oscillating")
     any_not_run = any(int(sum(study.failure_table[v]["counts"].get("not_run", [0])))
                       for v in study.variants)
     header = ["variant"] + point_header(study) + ["runs", "ok"] + names

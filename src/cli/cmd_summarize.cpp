@@ -170,9 +170,15 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
   const int lw = label_width(s);
   // The invalid column only when there are invalid cases (the usual table unchanged).
   const bool invalid = !s.invalid.empty();
-  std::printf("%-14s %-*s %6s %6s %8s %10s %8s %9s %6s%s  %-22s\n", "variant", lw,
+  // Likewise the oscillating column (fail.oscillation on and some run oscillating).
+  constexpr std::size_t kOsc = status_index(Status::kOscillating);
+  bool oscillating = false;
+  for (const auto& v : s.v)
+    for (const FailureStats& f : v.failures) oscillating = oscillating || f.counts[kOsc] > 0;
+  std::printf("%-14s %-*s %6s %6s %8s %10s %8s %9s %6s%s%s  %-22s\n", "variant", lw,
               sweep ? "point" : "", "runs", "ok", "diverged", "overturned", "singular",
-              "nonfinite", "error", invalid ? " invalid" : "",
+              "nonfinite", "error", oscillating ? " oscillating" : "",
+              invalid ? " invalid" : "",
               invalid ? "failure rate of valid cases" : "failure rate [95% CI]");
   for (std::size_t k = 0; k < s.variants.size(); ++k) {
     for (std::uint64_t p = 0; p < P; ++p) {
@@ -186,6 +192,8 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
                   static_cast<unsigned long long>(f.counts[3]),
                   static_cast<unsigned long long>(f.counts[4]),
                   static_cast<unsigned long long>(f.counts[5]));
+      if (oscillating)
+        std::printf(" %11llu", static_cast<unsigned long long>(f.counts[kOsc]));
       if (invalid) std::printf(" %7llu", static_cast<unsigned long long>(f.n_invalid()));
       std::printf("  %s\n", rate_ci(f).c_str());
     }

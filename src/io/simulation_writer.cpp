@@ -5,6 +5,7 @@
 
 #include "io/h5.hpp"
 #include "io/provenance_attrs.hpp"
+#include "io/status_codes.hpp"
 #include "quadmc/sim/simulate.hpp"
 
 namespace quadmc {
@@ -45,8 +46,7 @@ void write_simulation(const std::string& path, const Provenance& prov, PlantKind
     H5::DataSet st =
         h5::write_scalar_uint8(root, "status", static_cast<std::uint8_t>(r.status));
     h5::set_attr(st, "meaning",
-                 std::string("0 ok, 1 diverged, 2 overturned, 3 singular, "
-                             "4 nonfinite, 5 error, 255 not_run"));
+                 status_codes_meaning());
     write_metric_datasets(h5::ensure_group(root, "metrics"),
                           parse_variant(plant, variant), r.metrics);
     H5::Group tg = h5::ensure_group(root, "trace");

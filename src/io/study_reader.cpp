@@ -83,8 +83,11 @@ StudyFileSummary read_summary(const std::string& path) {
       const auto lo = h5::read_doubles(fg, "failure_ci_lo");
       const auto hi = h5::read_doubles(fg, "failure_ci_hi");
       const std::uint64_t P = s.n_points;
-      // Files before status invalid have 7 counts per point (no invalid column).
-      const std::size_t K = counts.size() == 7 * P ? 7 : kStatusCount;
+      // Files before status invalid have 7 counts per point, before status oscillating
+      // 8: the statuses of their time in code order (a prefix of today's), not_run last.
+      const std::size_t K = counts.size() == 7 * P   ? 7
+                            : counts.size() == 8 * P ? 8
+                                                     : kStatusCount;
       if (n_run.size() != P || counts.size() != K * P || rate.size() != P ||
           lo.size() != P || hi.size() != P)
         throw bad("the failure statistics of " + name +
@@ -92,7 +95,7 @@ StudyFileSummary read_summary(const std::string& path) {
       for (std::uint64_t p = 0; p < s.n_points; ++p) {
         FailureStats fs;
         for (std::size_t k = 0; k + 1 < K; ++k) fs.counts[k] = counts[p * K + k];
-        fs.counts[kStatusCount - 1] = counts[p * K + K - 1];  // not_run
+        fs.counts[status_index(Status::kNotRun)] = counts[p * K + K - 1];
         fs.n_run = n_run[p];
         fs.failure_rate = rate[p];
         fs.ci = {lo[p], hi[p]};

@@ -8,6 +8,7 @@
 
 #include "io/h5.hpp"
 #include "io/provenance_attrs.hpp"
+#include "io/status_codes.hpp"
 #include "io/study_records.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "quadmc/study/criteria.hpp"
@@ -229,8 +230,7 @@ StudyWriter StudyWriter::create(const std::string& path, const StudyPlan& plan,
         h5::create_filled_nd(vg, "status", H5::PredType::NATIVE_UINT8,
                              result_dims(plan, 1), &not_run, result_chunk(plan, 1));
     h5::set_attr(st, "meaning",
-                 std::string("0 ok, 1 diverged, 2 overturned, 3 singular, "
-                             "4 nonfinite, 5 error, 255 not_run"));
+                 status_codes_meaning());
     H5::DataSet ms = h5::create_strings(vg, "messages", P * N, kChunkRows);
     if (plan.sweep.active())
       h5::set_attr(ms, "index", std::string("point * n_samples + sample"));

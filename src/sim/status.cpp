@@ -18,6 +18,8 @@ const char* status_name(Status s) {
       return "error";
     case Status::kInvalid:
       return "invalid";
+    case Status::kOscillating:
+      return "oscillating";
     case Status::kNotRun:
       return "not_run";
   }

@@ -76,7 +76,7 @@ FailureStats failure_stats(const std::uint8_t* status, std::uint64_t n) {
       if (status[i] == static_cast<std::uint8_t>(kAllStatuses[k])) ++f.counts[k];
     }
   }
-  f.n_run = n - f.counts[kStatusCount - 1];
+  f.n_run = n - f.counts[status_index(Status::kNotRun)];
   if (f.n_valid() > 0) {
     f.failure_rate = static_cast<double>(f.n_failed()) / static_cast<double>(f.n_valid());
     f.ci = wilson_interval(f.n_failed(), f.n_valid());

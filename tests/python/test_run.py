@@ -55,7 +55,7 @@ def test_samples_is_the_documented_tidy_table(smoke_cli):
             assert np.array_equal(rows["gain_final_y"].to_numpy(), g[:, 1], equal_nan=True)
     assert df["sample"].dtype == np.int64 and df["pos_rms"].dtype == np.float64
     assert set(df.status) <= {"ok", "diverged", "overturned", "singular", "nonfinite",
-                              "error"}
+                              "error", "oscillating"}
     assert df.attrs["units"]["vehicle.mass"] == "kg"
 
 

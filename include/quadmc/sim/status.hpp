@@ -20,6 +20,10 @@ enum class Status : std::uint8_t {
   /// The sampled case violates a physical constraint (a negative mass, ...; the message
   /// names the key): not simulated, and excluded from failure rates and comparisons.
   kInvalid = 6,
+  /// A sustained oscillation (fail.oscillation on): the RMS of |w| over the last
+  /// fail.oscillation_window_s of the run exceeds fail.oscillation_rate_rad_s. A failure,
+  /// judged at the end of the run.
+  kOscillating = 7,
   kNotRun = 255,  ///< not simulated (yet)
 };
 
@@ -27,8 +31,15 @@ enum class Status : std::uint8_t {
 const char* status_name(Status s);
 /// All statuses in code order, for tables and attributes.
 inline constexpr Status kAllStatuses[] = {
-    Status::kOk,        Status::kDiverged, Status::kOverturned, Status::kSingular,
-    Status::kNonfinite, Status::kError,    Status::kInvalid,    Status::kNotRun};
+    Status::kOk,        Status::kDiverged, Status::kOverturned,  Status::kSingular,
+    Status::kNonfinite, Status::kError,    Status::kInvalid,     Status::kOscillating,
+    Status::kNotRun};
+/// Index of status s in kAllStatuses (kStatusCount when it is not one).
+constexpr std::size_t status_index(Status s) {
+  std::size_t i = 0;
+  while (i < sizeof(kAllStatuses) / sizeof(Status) && kAllStatuses[i] != s) ++i;
+  return i;
+}
 /// Number of statuses (entries of kAllStatuses).
 inline constexpr std::size_t kStatusCount = sizeof(kAllStatuses) / sizeof(Status);
 

@@ -37,13 +37,13 @@ std::vector<MetricColumn> resolve_metric_columns(PlantKind p,
 
 /// Failure statistics of one variant.
 struct FailureStats {
-  /// By kAllStatuses order (ok ... error, invalid, not_run).
+  /// By kAllStatuses order (ok ... error, invalid, oscillating, not_run).
   std::array<std::uint64_t, kStatusCount> counts{};
   std::uint64_t n_run{0};    ///< samples run (status != not_run), invalid ones included
   double failure_rate{NAN};  ///< failed / n_valid() (invalid cases excluded)
   Interval ci;               ///< Wilson 95 % interval of failure_rate
   /// Samples with status invalid.
-  std::uint64_t n_invalid() const { return counts[kStatusCount - 2]; }
+  std::uint64_t n_invalid() const { return counts[status_index(Status::kInvalid)]; }
   /// Samples the failure rate counts: run and valid.
   std::uint64_t n_valid() const { return n_run - n_invalid(); }
   /// Valid samples that did not end ok.
