@@ -39,6 +39,9 @@
 //   static void record(TraceSink<S>&, const Columns&, const Model&, const Output&,
 //                      const Applied&, double t);
 //   the plant type itself: static double hover_thrust(const Scenario&)  m0 g (0: none)
+//   optional: static S oscillation_sq(const Output&)        |w|^2, for the sustained-
+//                                                           oscillation check
+//                                                           (oscillation_check.hpp)
 //
 // Controller::On<S> (src/sim/controllers/*.hpp), for the plant type Controller::Plant:
 //   struct Params { explicit Params(const Lanes<S>&); };    gains, nominal model, dt
@@ -85,6 +88,7 @@
 
 #include "failure_message.hpp"
 #include "lanes.hpp"
+#include "oscillation_check.hpp"
 #include "quadmc/sim/metric_accumulator.hpp"
 #include "quadmc/sim/scenario.hpp"
 #include "quadmc/sim/simulation_result.hpp"
@@ -152,6 +156,8 @@ inline void run_closed_loop(const Lanes<S>& in) {
   const long n = sc0.steps();
   const int sub = sc0.sim.substeps;
   const double h = dt / sub;
+  // Sustained oscillation (fail.oscillation): |w|^2 summed over the tail window.
+  OscillationCheck<Pl, S> osc(in, n);
   // Set-up (once per run): the lanes' constants, initial states, accumulators, traces.
   std::optional<typename Pl::Model> model_storage;
   std::optional<typename Ct::Params> params_storage;
@@ -265,6 +271,7 @@ inline void run_closed_loop(const Lanes<S>& in) {
       });
       if (!qm::any(alive)) break;
     }
+    osc.observe(k, y);
     const typename Pl::Output* seen = &y;
     if constexpr (kSensed) {
       if (sensed) {
@@ -307,7 +314,19 @@ inline void run_closed_loop(const Lanes<S>& in) {
         Ct::record(traces, ccols, params, cs, *seen, u);
       });
     }
-    if (k == n) break;
+    if (k == n) {
+      // The oscillation check, once the run is through (after every other check).
+      const Mask o = osc.on ? alive && osc.failing() : Mask(false);
+      if (qm::any(o)) {
+        Out::call([&] {
+          for (int i = 0; i < W; ++i)
+            if (qm::lane(o, i))
+              res[static_cast<std::size_t>(i)].fail(Status::kOscillating, t,
+                                                    osc.message(in[i], i, t));
+        });
+      }
+      break;
+    }
 
     // Controller states advance once per control period; the plant integrates with the
     // command held (zero-order hold), inputs at the RK4 stage times.

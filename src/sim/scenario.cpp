@@ -29,6 +29,29 @@ void check(bool ok, const char* key, double v, const char* what) {
   throw std::invalid_argument(os.str());
 }
 
+// fail.oscillation_*: a positive window and rate always; with the check on, a quadrotor
+// (the plant with a body rate and no reference of its own in it) and a window of at least
+// one control sample within the run.
+void validate_oscillation(const Scenario& sc) {
+  const FailureLimits& f = sc.fail;
+  check(std::isfinite(f.oscillation_window_s) && f.oscillation_window_s > 0.0,
+        "fail.oscillation_window_s", f.oscillation_window_s, "oscillation_window_s > 0");
+  check(std::isfinite(f.oscillation_rate_rad_s) && f.oscillation_rate_rad_s > 0.0,
+        "fail.oscillation_rate_rad_s", f.oscillation_rate_rad_s,
+        "oscillation_rate_rad_s > 0");
+  if (!f.oscillation) return;
+  if (sc.plant != PlantKind::kQuadrotor)
+    throw std::invalid_argument(
+        "fail.oscillation (the sustained-oscillation check on |w|) applies to "
+        "scenario.plant = quadrotor only");
+  std::ostringstream os;
+  os << "oscillation_window_s <= scenario.duration_s = " << sc.sim.duration_s;
+  check(f.oscillation_window_s <= sc.sim.duration_s * (1.0 + 1e-12),
+        "fail.oscillation_window_s", f.oscillation_window_s, os.str().c_str());
+  check(f.oscillation_samples(sc.sim.controller_rate_hz) >= 1, "fail.oscillation_window_s",
+        f.oscillation_window_s, "oscillation_window_s >= one control period");
+}
+
 }  // namespace
 
 void Scenario::validate() const {
@@ -94,6 +117,7 @@ void Scenario::validate() const {
   pid.validate();
   check(fail.position_m > 0.0, "fail.position_m", fail.position_m, "position_m > 0");
   check(fail.rate_rad_s > 0.0, "fail.rate_rad_s", fail.rate_rad_s, "rate_rad_s > 0");
+  validate_oscillation(*this);
   metrics.validate();
 }
 

@@ -614,6 +614,17 @@ std::vector<ParamDef> build() {
   P.push_back(boolean("fail", "overturn",
                       "R33 <= 0 is a failure (false: e.g. a recovery from inverted)",
                       [](Scenario& s) -> bool& { return s.fail.overturn; }));
+  P.push_back(boolean("fail", "oscillation",
+                      "sustained-oscillation check (quadrotor): RMS |w| over the last "
+                      "oscillation_window_s above oscillation_rate_rad_s ends the run "
+                      "oscillating (default false; quadmc margin: true unless set)",
+                      [](Scenario& s) -> bool& { return s.fail.oscillation; }));
+  P.push_back(real("fail", "oscillation_window_s", "s",
+                   "tail window of the oscillation check (<= scenario.duration_s)",
+                   [](Scenario& s) -> double& { return s.fail.oscillation_window_s; }));
+  P.push_back(real("fail", "oscillation_rate_rad_s", "rad/s",
+                   "oscillating when RMS |w| over the window exceeds this",
+                   [](Scenario& s) -> double& { return s.fail.oscillation_rate_rad_s; }));
   P.push_back(real("metrics", "tail_fraction", "1", "tail window of pos_tail_max",
                    [](Scenario& s) -> double& { return s.metrics.tail_fraction; }));
   P.push_back(real("metrics", "settle_tol_m", "m", "tolerance of settle_time_s",

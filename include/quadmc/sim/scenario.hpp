@@ -5,6 +5,7 @@
 /// config layer, validated once, then shared read-only by every simulation of a sample.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -76,6 +77,17 @@ struct FailureLimits {
   double position_m{10.0};   ///< |e| above this: diverged
   double rate_rad_s{100.0};  ///< |w|_inf above this: diverged
   bool overturn{true};       ///< R33 <= 0 is a failure (off: a recovery from inverted)
+  /// Sustained-oscillation check (quadrotor): the run ends `oscillating` when the RMS of
+  /// |w| over its last oscillation_window_s exceeds oscillation_rate_rad_s. Off by
+  /// default; `quadmc margin` turns it on unless the config sets it (docs/design.md,
+  /// "Closed loop").
+  bool oscillation{false};
+  double oscillation_window_s{5.0};    ///< tail window of the check [s]
+  double oscillation_rate_rad_s{1.0};  ///< RMS |w| over the window above this [rad/s]
+  /// Samples of the tail window at the control rate rate_hz (>= 1 when valid).
+  long oscillation_samples(double rate_hz) const {
+    return std::lround(oscillation_window_s * rate_hz);
+  }
 };
 
 /// One fully specified simulation case.

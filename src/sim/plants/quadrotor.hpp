@@ -5,7 +5,9 @@
 // batch): quaternion attitude renormalised after every RK4 step, sinusoidal force and
 // torque disturbances at the stage times, the rotor mixer as its actuator stage.
 // Failures: |e_p| > fail.position_m or |w|_inf > fail.rate_rad_s (diverged), R33 <= 0
-// (overturned, unless fail.overturn = false). The actuator stage (docs/design.md,
+// (overturned, unless fail.overturn = false); with fail.oscillation, RMS |w| over the
+// tail window above fail.oscillation_rate_rad_s (oscillating, src/sim/oscillation_check.hpp).
+// The actuator stage (docs/design.md,
 // "Actuators"): four actuator states after the rigid body's 13 (rotor thrusts with the
 // mixer, else thrust and torques) follow their commands with the motor lag under RK4;
 // with the lag off they are not integrated and the held command acts directly, so the
@@ -68,7 +70,8 @@ struct QuadrotorPlant {
                            SimulationResult& res);
   /// True when a and b (validated quadrotor scenarios) can share a batch: the settings
   /// that select the plant's code (the mixer, the lag, drag, turbulence, sensors and the
-  /// overturn check as flags, the transport delay) and the reference trajectory.
+  /// overturn and oscillation checks as flags, the transport delay, the oscillation
+  /// window) and the reference trajectory.
   static bool same_batch(const Scenario& a, const Scenario& b);
 
   static bool metric_applies(Metric) { return true; }
@@ -329,6 +332,10 @@ struct QuadrotorPlant::On {
     if (m.overturn) f = f || !(y.R(2, 2) > 0.0);
     return f;
   }
+  /// |w|^2 of the true body rate (the sustained-oscillation check).
+  static S oscillation_sq(const Output& y) {
+    return y.w[0] * y.w[0] + y.w[1] * y.w[1] + y.w[2] * y.w[2];
+  }
   /// The failure of lane i (one where failing() holds), recorded in res.
   static bool check_lane(const Model& m, const Output& y, int i, double t,
                          SimulationResult& res) {
@@ -505,6 +512,10 @@ inline bool QuadrotorPlant::check_values(const FailureLimits& fail, double error
 inline bool QuadrotorPlant::same_batch(const Scenario& a, const Scenario& b) {
   using lanes::same;
   return same(a.trajectory, b.trajectory) && a.fail.overturn == b.fail.overturn &&
+         a.fail.oscillation == b.fail.oscillation &&
+         (!a.fail.oscillation ||
+          a.fail.oscillation_samples(a.sim.controller_rate_hz) ==
+              b.fail.oscillation_samples(b.sim.controller_rate_hz)) &&
          a.vehicle.mixer == b.vehicle.mixer &&
          (a.actuator.motor_tau_s > 0.0) == (b.actuator.motor_tau_s > 0.0) &&
          same(a.actuator.delay_s, b.actuator.delay_s) && a.wind.drag() == b.wind.drag() &&
