@@ -72,6 +72,11 @@ void print_margins(const MarginSession& m, const std::vector<MarginResult>& resu
       m.parameter().name().c_str(), format_g4(m.lo()).c_str(), format_g4(m.hi()).c_str(),
       m.criterion().text.c_str(), static_cast<unsigned long long>(m.plan().n_samples),
       format_g4(m.tol()).c_str());
+  std::printf("failure = %s%s\n", m.failure_definition().c_str(),
+              m.oscillation_defaulted()
+                  ? "\n  (the oscillation check is on by default in quadmc margin; "
+                    "--set fail.oscillation=false for a divergence margin)"
+                  : "");
   // Columns as wide as their widest cell (a margin of "3.125" is not padded to fit
   // ">= 10 (holds in the whole range)" unless a row holds one).
   // Columns as wide as their widest cell (a margin of "3.125" is not padded to fit

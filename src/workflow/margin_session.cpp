@@ -26,7 +26,52 @@ void set_all(Scenario& sc, const ParamRef& ref, double x) {
   }
 }
 
+// Whether the config (file or --set) gives `key` itself.
+bool sets_key(const Config& cfg, const std::string& key) {
+  for (const auto& [ref, origin] : cfg.explicit_params)
+    if (ref.def->key() == key) return true;
+  return false;
+}
+
+// The config of a margin search: a margin is a stability margin, so a quadrotor config
+// that does not set fail.oscillation gets the sustained-oscillation check on.
+Config margin_config(const MarginRequest& rq, std::vector<std::string> sets,
+                     bool& defaulted) {
+  Config cfg = load_config(rq.config, sets);
+  defaulted = cfg.scenario.plant == PlantKind::kQuadrotor &&
+              !sets_key(cfg, "fail.oscillation");
+  if (!defaulted) return cfg;
+  sets.push_back("fail.oscillation=true");  // neither the file nor --set gives it
+  try {
+    return load_config(rq.config, sets);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) +
+                      " (quadmc margin turns fail.oscillation on unless the config sets "
+                      "it: set fail.oscillation = false, or a window within the run)");
+  }
+}
+
 }  // namespace
+
+std::string failure_definition(const Scenario& sc) {
+  const FailureLimits& f = sc.fail;
+  std::string d;
+  if (sc.plant == PlantKind::kAttitude) {
+    d = "diverged (|w|_inf > " + format_g4(f.rate_rad_s) + " rad/s)";
+  } else if (sc.plant == PlantKind::kQuadrotor) {
+    d = "diverged (|e_p| > " + format_g4(f.position_m) + " m or |w|_inf > " +
+        format_g4(f.rate_rad_s) + " rad/s)";
+  } else {
+    d = "diverged (|x| > " + format_g4(f.position_m) + ")";
+  }
+  if (f.overturn && (sc.plant == PlantKind::kQuadrotor || sc.plant == PlantKind::kAttitude))
+    d += " | overturned (R33 <= 0)";
+  d += " | singular | nonfinite | error";
+  if (f.oscillation)
+    d += " | oscillating (RMS |w| > " + format_g4(f.oscillation_rate_rad_s) +
+         " rad/s over the last " + format_g4(f.oscillation_window_s) + " s)";
+  return d;
+}
 
 MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
   const std::string& key = rq.parameter;
@@ -44,7 +89,8 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
                       " must be in [1, 1024]");
   threads_ = rq.threads > 0 ? rq.threads : omp_get_num_procs();
   try {
-    plan_ = make_plan(load_config(rq.config, sets));
+    plan_ = make_plan(margin_config(rq, sets, oscillation_defaulted_));
+    failure_definition_ = quadmc::failure_definition(plan_.config.scenario);
     if (plan_.sweep.active()) {
       throw ConfigError(
           "margin varies --parameter itself: remove the [sweep] section from '" +
@@ -183,6 +229,9 @@ void MarginSession::write(const std::vector<MarginResult>& results) {
       h5::set_attr(root, "max_evaluations",
                    static_cast<std::uint64_t>(kMarginMaxEvaluations));
       h5::set_attr(root, "criterion", criterion_.text);
+      h5::set_attr(root, "failure_definition", failure_definition_);
+      h5::set_attr(root, "oscillation_check_defaulted",
+                   static_cast<std::uint64_t>(oscillation_defaulted_ ? 1 : 0));
       h5::set_attr(root, "n_samples", static_cast<std::uint64_t>(plan_.n_samples));
       h5::set_attr(root, "simulations", simulations_);
       std::string vn;

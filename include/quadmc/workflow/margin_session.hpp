@@ -39,7 +39,13 @@ struct MarginRequest {
   std::string command_line;       ///< provenance
 };
 
-/// One margin search per variant (see the file comment).
+/// The failure statuses of scenario sc's checks with their limits (the nominal values;
+/// see MarginSession::failure_definition).
+std::string failure_definition(const Scenario& sc);
+
+/// One margin search per variant (see the file comment). A margin is a stability margin:
+/// for a quadrotor config that does not set fail.oscillation, the search turns the
+/// sustained-oscillation check on (docs/design.md, "Study session").
 class MarginSession {
  public:
   /// Validates every part of the request (key, range ends, criterion, tolerance, the
@@ -53,6 +59,12 @@ class MarginSession {
   double lo() const { return lo_; }
   double hi() const { return hi_; }
   double tol() const { return tol_; }
+  /// The statuses that count as failures, with the limits of their checks, e.g.
+  /// "diverged (|e_p| > 10 m or |w|_inf > 100 rad/s) | overturned (R33 <= 0) | singular |
+  /// nonfinite | error | oscillating (RMS |w| > 1 rad/s over the last 5 s)".
+  const std::string& failure_definition() const { return failure_definition_; }
+  /// True when the margin turned fail.oscillation on (the config does not set it).
+  bool oscillation_defaulted() const { return oscillation_defaulted_; }
   const std::string& output() const { return out_; }
   /// Simulations run so far.
   std::uint64_t simulations() const { return simulations_; }
@@ -85,6 +97,8 @@ class MarginSession {
   double lo_{0.0}, hi_{0.0}, tol_{0.0};
   int threads_{1};
   std::string out_;
+  std::string failure_definition_;
+  bool oscillation_defaulted_{false};
   std::unique_ptr<OutputLock> lock_;
   std::uint64_t simulations_{0};
   std::atomic<bool> stop_{false};
