@@ -34,12 +34,23 @@ bool sets_key(const Config& cfg, const std::string& key) {
 }
 
 // The config of a margin search: a margin is a stability margin, so a quadrotor config
-// that does not set fail.oscillation gets the sustained-oscillation check on.
+// that does not set fail.oscillation gets the sustained-oscillation check on, unless its
+// runs are shorter than the check's window (then `note` says why it stays off).
 Config margin_config(const MarginRequest& rq, std::vector<std::string> sets,
-                     bool& defaulted) {
+                     bool& defaulted, std::string& note) {
   Config cfg = load_config(rq.config, sets);
   defaulted = cfg.scenario.plant == PlantKind::kQuadrotor &&
               !sets_key(cfg, "fail.oscillation");
+  if (defaulted && !sets_key(cfg, "fail.oscillation_window_s") &&
+      cfg.scenario.fail.oscillation_window_s > cfg.scenario.sim.duration_s) {
+    defaulted = false;
+    note = "the oscillation check stays off: the runs (scenario.duration_s = " +
+           format_g4(cfg.scenario.sim.duration_s) +
+           ") are shorter than its window fail.oscillation_window_s = " +
+           format_g4(cfg.scenario.fail.oscillation_window_s) +
+           "; this is a divergence margin (set fail.oscillation = true with a shorter "
+           "window for a stability margin)";
+  }
   if (!defaulted) return cfg;
   sets.push_back("fail.oscillation=true");  // neither the file nor --set gives it
   try {
@@ -89,7 +100,9 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
                       " must be in [1, 1024]");
   threads_ = rq.threads > 0 ? rq.threads : omp_get_num_procs();
   try {
-    plan_ = make_plan(margin_config(rq, sets, oscillation_defaulted_));
+    std::string note;
+    plan_ = make_plan(margin_config(rq, sets, oscillation_defaulted_, note));
+    if (!note.empty()) plan_.warnings.push_back(note);
     failure_definition_ = quadmc::failure_definition(plan_.config.scenario);
     if (plan_.sweep.active()) {
       throw ConfigError(
