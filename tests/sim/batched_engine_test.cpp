@@ -102,6 +102,39 @@ TEST(BatchedEngine, EveryQuadrotorFeatureAndTracesAreBatchedBitForBit) {
   }
 }
 
+TEST(BatchedEngine, OscillationCheckSplitsTheLanesAndIsBatchedBitForBit) {
+  SKIP_UNLESS_REQUESTED_PATH();
+  // The "oscillation" feature's limits span the lanes' tail RMS |w|: over 16 lanes (on
+  // the scalar engine, whatever the width) some lanes end oscillating and some ok, with
+  // a message naming the key; the batch gives every lane's result bit for bit (the
+  // feature test above runs it too, with traces).
+  const Feature* osc = nullptr;
+  for (const Feature& f : quadrotor_features())
+    if (std::string(f.name) == "oscillation") osc = &f;
+  ASSERT_NE(osc, nullptr);
+  int oscillating = 0, ok = 0;
+  for (const std::string& name : variant_names(PlantKind::kQuadrotor)) {
+    const Variant v = parse_variant(PlantKind::kQuadrotor, name);
+    for (const Scenario& sc : lanes(PlantKind::kQuadrotor, 16, osc)) {
+      const SimulationResult r = simulate(sc, v);
+      if (r.status == Status::kOscillating) {
+        ++oscillating;
+        EXPECT_NE(r.message.find("fail.oscillation_rate_rad_s"), std::string::npos)
+            << r.message;
+        EXPECT_EQ(r.fail_time_s, sc.sim.duration_s) << name;
+        EXPECT_EQ(r.steps, static_cast<std::uint64_t>(sc.steps())) << name;
+      }
+      ok += r.status == Status::kOk;
+    }
+    for (int n : {batch_width(), batch_width() - 1, 1})
+      if (n >= 1)
+        expect_batch_equals_scalar(lanes(PlantKind::kQuadrotor, n, osc), v, false,
+                                   "oscillation " + name);
+  }
+  EXPECT_GT(oscillating, 0);
+  EXPECT_GT(ok, 0);
+}
+
 TEST(BatchedEngine, LaneInputsAreValidForAnyWidthUpToSixteen) {
   // lanes() validates every scenario it makes (a throw fails the test): the test holds
   // for any SIMD width, AVX-512's 8 lanes and beyond.
@@ -167,6 +200,10 @@ TEST(BatchedEngine, LanesThatCannotShareABatchStillGetTheScalarResults) {
       [](Scenario& s) { s.vehicle.mixer = true; },
       [](Scenario& s) { s.actuator.delay_s = 0.002; },
       [](Scenario& s) { s.trajectory.climb_m = 2.0; },
+      [](Scenario& s) {
+        s.fail.oscillation = true;
+        s.fail.oscillation_window_s = 1.0;
+      },
   };
   for (std::size_t d = 0; d < differ.size(); ++d) {
     std::vector<Scenario> s = lanes(PlantKind::kQuadrotor, w);

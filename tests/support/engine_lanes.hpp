@@ -89,8 +89,14 @@ inline const std::vector<Feature>& quadrotor_features() {
          s.wind.drag_kg_s = {0.25, 0.25, 0.1};
          s.wind.w20_m_s = 8.0 + 4.0 * u;
        }},
+      {"oscillation",
+       [](Scenario& s, double u) {  // the limit spans the lanes' tail RMS |w|
+         s.fail.oscillation = true;
+         s.fail.oscillation_window_s = 1.0;
+         s.fail.oscillation_rate_rad_s = 1e-3 * std::pow(10.0, 3.0 * u);
+       }},
       {"everything", [](Scenario& s, double u) {
-         for (const char* n : {"mixer", "lag", "delay", "sensor", "turbulence"})
+         for (const char* n : {"mixer", "lag", "delay", "sensor", "turbulence", "oscillation"})
            for (const Feature& f : quadrotor_features())
              if (std::string(f.name) == n) f.set(s, u);
        }}};
