@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "io/h5.hpp"
 #include "quadmc/io/study_reader.hpp"
@@ -258,6 +259,46 @@ TEST(StudyFile, ResumeOfAnotherConfigOrShardIsRefusedUntouched) {
 // A file written before the headline fields existed: /comparison records of six
 // members and no /failure_comparison. The reader keeps the survivors-only fields and
 // leaves the headline empty (summarize prints '-').
+TEST(StudyFile, FailureCountsOfFilesBeforeOscillatingRead) {
+  // Files written before status oscillating have 8 counts per point (ok ... invalid,
+  // not_run); the reader maps them onto today's 9 (oscillating 0, not_run last).
+  test::TempDir d;
+  const StudyPlan plan = plan_of();
+  const SampleGenerator gen(plan);
+  StudyResults r = synthetic(plan);
+  r.variants[0].status[9] = static_cast<std::uint8_t>(Status::kOscillating);
+  {
+    StudyWriter w = StudyWriter::create(d.file("s.h5"), plan, gen, prov(plan));
+    w.write_block(r, 0, kN);
+    w.finish(r, Throughput{2.0, 3.0, r.sim_steps, r.simulations, r.simulated_s}, true);
+  }
+  const FailureStats now = read_study_summary(d.file("s.h5")).v[0].failures[0];
+  constexpr std::size_t kOsc = status_index(Status::kOscillating);
+  constexpr std::size_t kNot = status_index(Status::kNotRun);
+  ASSERT_EQ(kNot, kStatusCount - 1);
+  EXPECT_EQ(now.counts[kOsc], 1u);
+  EXPECT_EQ(now.counts[kNot], 0u);
+  EXPECT_EQ(now.counts[1], 2u);  // diverged: 10, 11
+  EXPECT_EQ(now.n_invalid(), 0u);
+  EXPECT_EQ(now.n_failed(), 3u);  // oscillating counts as failed
+  {
+    h5::File file = h5::File::open(d.file("s.h5"), true);
+    H5::Group fg = file.root().openGroup("variants/rteel+sbs/failures");
+    std::vector<std::uint64_t> old;
+    for (std::size_t k = 0; k < kStatusCount; ++k)
+      if (k != kOsc) old.push_back(k == 1 ? 5 : k == kNot ? 3 : now.counts[k]);
+    fg.unlink("counts");
+    const hsize_t dims[2] = {1, old.size()};
+    fg.createDataSet("counts", H5::PredType::NATIVE_UINT64, H5::DataSpace(2, dims))
+        .write(old.data(), H5::PredType::NATIVE_UINT64);
+  }
+  const FailureStats was = read_study_summary(d.file("s.h5")).v[0].failures[0];
+  EXPECT_EQ(was.counts[1], 5u);
+  EXPECT_EQ(was.counts[kOsc], 0u);
+  EXPECT_EQ(was.counts[kNot], 3u);
+  EXPECT_EQ(was.counts[0], now.counts[0]);
+}
+
 TEST(StudyFile, ComparisonsOfOlderFilesReadWithoutTheHeadline) {
   test::TempDir d;
   const StudyPlan plan = plan_of();
