@@ -127,6 +127,13 @@ RUNS = {
     "margin_delay": margin("experiments/delay_margin.ini", "actuator.delay_s", "0,0.1", "0.001"),
     "margin_lag": margin("experiments/delay_margin.ini", "actuator.motor_tau_s", "0,0.2", "0.002",
                          "--set", "actuator.delay_s=0"),
+    # The same with divergence only (fail.oscillation off): how far a law goes before it
+    # leaves the envelope, past the onset of a sustained oscillation.
+    "margin_delay_div": margin("experiments/delay_margin.ini", "actuator.delay_s", "0,0.1",
+                               "0.001", "--set", "fail.oscillation=false"),
+    "margin_lag_div": margin("experiments/delay_margin.ini", "actuator.motor_tau_s", "0,0.2",
+                             "0.002", "--set", "actuator.delay_s=0", "--set",
+                             "fail.oscillation=false"),
     "inertia": study("experiments/inertia_sweep.ini", "--samples", "10"),
     "dist_sweep": study("experiments/disturbance_sweep.ini", "--samples", "100"),
     "margin_all": margin("experiments/margin_disturbance.ini", "disturbance.force.amplitude",
@@ -855,24 +862,37 @@ for _w, _e in TURB_EXPECTED.items():
 # The delay and lag margins (experiments/delay_margin.ini, 40 cases, failure rate <= 5 %).
 MARGIN_LAWS = ("rteel+asbs2", "rteel+asbs1", "rteel+sbs", "rteel+bs", "rteel+abs", "teel+asbs2",
                "teel+asbs1", "teel+sbs", "teel+bs", "teel+abs", "lee", "pid")
+# Stability margins (a sustained oscillation is a failure: quadmc margin's default) and
+# divergence margins (fail.oscillation = false; the margins before issue 36.4).
+_NONE = float("nan")  # no margin in the range (fails at its start)
 MARGIN_EXPECTED = {  # law: (delay margin [s], lag margin [s]); nan: none found in the range
+    "rteel+asbs2": (_NONE, _NONE), "rteel+asbs1": (_NONE, _NONE), "rteel+sbs": (_NONE, _NONE),
+    "rteel+bs": (_NONE, _NONE), "rteel+abs": (_NONE, _NONE),
+    "teel+asbs2": (0.0102, 0.078), "teel+asbs1": (0.0102, 0.078), "teel+sbs": (0.0305, 0.141),
+    "teel+bs": (0.0422, 0.147), "teel+abs": (0.0297, 0.094), "lee": (0.0195, 0.111),
+    "pid": (0.0555, 0.119)}
+MARGIN_DIV_EXPECTED = {  # the same, divergence only
     "rteel+asbs2": (0.0125, 0.061), "rteel+asbs1": (0.0133, 0.061), "rteel+sbs": (0.0352, 0.100),
     "rteel+bs": (0.0344, 0.095), "rteel+abs": (float("nan"), 0.011),
     "teel+asbs2": (0.0164, 0.078), "teel+asbs1": (0.0164, 0.078), "teel+sbs": (0.0391, 0.141),
     "teel+bs": (0.0422, 0.147), "teel+abs": (0.0297, 0.094), "lee": (0.0258, 0.177),
     "pid": (0.0781, float("nan"))}
-for _v, (_d, _l) in MARGIN_EXPECTED.items():
-    _k = _v.replace("+", "_")
-    CLAIMS += [
-        Claim("act.%s.delay" % _k, "-", "(the dissertation does not model delay)",
-              "delay margin of %s with a 20 ms motor lag [ms]" % _v, ["margin_delay"],
-              (lambda v: lambda c: margin_display(c, "margin_delay", v, 1000, 1, "ms"))(_v), _d,
-              0.0011),
-        Claim("act.%s.lag" % _k, "-", "(the dissertation does not model motors)",
-              "motor-lag margin of %s without delay [ms]" % _v, ["margin_lag"],
-              (lambda v: lambda c: margin_display(c, "margin_lag", v, 1000, 0, "ms"))(_v), _l,
-              0.0021),
-    ]
+for _suffix, _what, _expected in (("", "stability", MARGIN_EXPECTED),
+                                  ("_div", "divergence", MARGIN_DIV_EXPECTED)):
+    for _v, (_d, _l) in _expected.items():
+        _k = _v.replace("+", "_")
+        CLAIMS += [
+            Claim("act.%s.delay%s" % (_k, _suffix), "-", "(the dissertation does not model delay)",
+                  "%s delay margin of %s with a 20 ms motor lag [ms]" % (_what, _v),
+                  ["margin_delay" + _suffix],
+                  (lambda v, r: lambda c: margin_display(c, r, v, 1000, 1, "ms"))(
+                      _v, "margin_delay" + _suffix), _d, 0.0011),
+            Claim("act.%s.lag%s" % (_k, _suffix), "-", "(the dissertation does not model motors)",
+                  "%s motor-lag margin of %s without delay [ms]" % (_what, _v),
+                  ["margin_lag" + _suffix],
+                  (lambda v, r: lambda c: margin_display(c, r, v, 1000, 0, "ms"))(
+                      _v, "margin_lag" + _suffix), _l, 0.0021),
+        ]
 
 # The chapter 8 limit cycle against the motor lag (last 10 s of 30 s). At 50 ms the cycle is
 # irregular and round-off sensitive: when the vector math changed in its last bits (glibc to
@@ -918,9 +938,10 @@ TABLES = {
         "| {turb.w%d.rms_rteel_asbs2} m | {turb.w%d.rms_teel_sbs} m | {turb.w%d.rms_lee} m "
         "| {turb.w%d.rms_pid} m |" % ((TURB_LABEL.get(w, str(w)),) + (w,) * 7) for w in TURB_W20],
     "margins": [
-        "| law | delay margin (τ_m = 20 ms) | lag margin τ_m (no delay) |", "|---|---|---|"] + [
-        "| %s | {act.%s.delay} | {act.%s.lag} |" % (v, v.replace("+", "_"), v.replace("+", "_"))
-        for v in MARGIN_LAWS],
+        "| law | delay margin (τ_m = 20 ms) | divergence only | lag margin τ_m (no delay) "
+        "| divergence only |", "|---|---|---|---|---|"] + [
+        "| %s | {act.%s.delay} | {act.%s.delay_div} | {act.%s.lag} | {act.%s.lag_div} |"
+        % ((v,) + (v.replace("+", "_"),) * 4) for v in MARGIN_LAWS],
     "limit_cycle": [
         "| motor lag τ_m | roll amplitude | pitch amplitude | roll frequency | torque_tv | pos_rms |",
         "|---|---|---|---|---|---|"] + [

@@ -26,7 +26,63 @@ void set_all(Scenario& sc, const ParamRef& ref, double x) {
   }
 }
 
+// Whether the config (file or --set) gives `key` itself.
+bool sets_key(const Config& cfg, const std::string& key) {
+  for (const auto& [ref, origin] : cfg.explicit_params)
+    if (ref.def->key() == key) return true;
+  return false;
+}
+
+// The config of a margin search: a margin is a stability margin, so a quadrotor config
+// that does not set fail.oscillation gets the sustained-oscillation check on, unless its
+// runs are shorter than the check's window (then `note` says why it stays off).
+Config margin_config(const MarginRequest& rq, std::vector<std::string> sets,
+                     bool& defaulted, std::string& note) {
+  Config cfg = load_config(rq.config, sets);
+  defaulted = cfg.scenario.plant == PlantKind::kQuadrotor &&
+              !sets_key(cfg, "fail.oscillation");
+  if (defaulted && !sets_key(cfg, "fail.oscillation_window_s") &&
+      cfg.scenario.fail.oscillation_window_s > cfg.scenario.sim.duration_s) {
+    defaulted = false;
+    note = "the oscillation check stays off: the runs (scenario.duration_s = " +
+           format_g4(cfg.scenario.sim.duration_s) +
+           ") are shorter than its window fail.oscillation_window_s = " +
+           format_g4(cfg.scenario.fail.oscillation_window_s) +
+           "; this is a divergence margin (set fail.oscillation = true with a shorter "
+           "window for a stability margin)";
+  }
+  if (!defaulted) return cfg;
+  sets.push_back("fail.oscillation=true");  // neither the file nor --set gives it
+  try {
+    return load_config(rq.config, sets);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) +
+                      " (quadmc margin turns fail.oscillation on unless the config sets "
+                      "it: set fail.oscillation = false, or a window within the run)");
+  }
+}
+
 }  // namespace
+
+std::string failure_definition(const Scenario& sc) {
+  const FailureLimits& f = sc.fail;
+  std::string d;
+  if (sc.plant == PlantKind::kAttitude) {
+    d = "diverged (|w|_inf > " + format_g4(f.rate_rad_s) + " rad/s)";
+  } else if (sc.plant == PlantKind::kQuadrotor) {
+    d = "diverged (|e_p| > " + format_g4(f.position_m) + " m or |w|_inf > " +
+        format_g4(f.rate_rad_s) + " rad/s)";
+  } else {
+    d = "diverged (|x| > " + format_g4(f.position_m) + ")";
+  }
+  if (f.overturn && (sc.plant == PlantKind::kQuadrotor || sc.plant == PlantKind::kAttitude))
+    d += " | overturned (R33 <= 0)";
+  d += " | singular | nonfinite | error";
+  if (f.oscillation)
+    d += " | oscillating (RMS |w| > " + format_g4(f.oscillation_rate_rad_s) +
+         " rad/s over the last " + format_g4(f.oscillation_window_s) + " s)";
+  return d;
+}
 
 MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
   const std::string& key = rq.parameter;
@@ -44,7 +100,10 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
                       " must be in [1, 1024]");
   threads_ = rq.threads > 0 ? rq.threads : omp_get_num_procs();
   try {
-    plan_ = make_plan(load_config(rq.config, sets));
+    std::string note;
+    plan_ = make_plan(margin_config(rq, sets, oscillation_defaulted_, note));
+    if (!note.empty()) plan_.warnings.push_back(note);
+    failure_definition_ = quadmc::failure_definition(plan_.config.scenario);
     if (plan_.sweep.active()) {
       throw ConfigError(
           "margin varies --parameter itself: remove the [sweep] section from '" +
@@ -183,6 +242,9 @@ void MarginSession::write(const std::vector<MarginResult>& results) {
       h5::set_attr(root, "max_evaluations",
                    static_cast<std::uint64_t>(kMarginMaxEvaluations));
       h5::set_attr(root, "criterion", criterion_.text);
+      h5::set_attr(root, "failure_definition", failure_definition_);
+      h5::set_attr(root, "oscillation_check_defaulted",
+                   static_cast<std::uint64_t>(oscillation_defaulted_ ? 1 : 0));
       h5::set_attr(root, "n_samples", static_cast<std::uint64_t>(plan_.n_samples));
       h5::set_attr(root, "simulations", simulations_);
       std::string vn;
