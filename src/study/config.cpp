@@ -23,6 +23,9 @@ const std::vector<SettingKey>& setting_keys() {
         {"study.samples", std::to_string(d.samples), "number of sampled cases N"},
         {"study.seed", std::to_string(d.seed), "master seed (non-negative integer)"},
         {"study.sampler", d.sampler, "sampler of the [sample] keys [" + samplers + "]"},
+        {"study.replicates", std::to_string(d.replicates),
+         "saltelli only: independently shifted Sobol replicates R of the design "
+         "(study.samples = R N (k + 2); quadmc sensitivity sets it)"},
         {"study.variants", "(required)", "comma-separated variants run on every sample"},
         {"study.reference", "(first variant)", "baseline of the paired comparisons"},
         {"study.traces", std::to_string(d.traces),
@@ -116,6 +119,8 @@ void apply_study(StudySettings& st, bool& has_variants, const ConfigEntry& e) {
     st.reference = trim(e.value);
   } else if (k == "traces") {
     st.traces = parse_count(e, 0, 1000);
+  } else if (k == "replicates") {
+    st.replicates = parse_count(e, 1, 1000);
   }
 }
 
@@ -301,7 +306,11 @@ std::string without_section(const std::string& ini, const std::string& section) 
 std::string Config::resolved_ini(bool with_criteria) const {
   std::ostringstream os;
   os << "[study]\nname = " << study.name << "\nsamples = " << study.samples
-     << "\nseed = " << study.seed << "\nsampler = " << study.sampler << "\nvariants = ";
+     << "\nseed = " << study.seed << "\nsampler = " << study.sampler;
+  // Written only when it is not the default, so the resolved config (and every digest
+  // of it) of a study without replicates is what it was before the key existed.
+  if (study.replicates != 1) os << "\nreplicates = " << study.replicates;
+  os << "\nvariants = ";
   for (std::size_t i = 0; i < study.variants.size(); ++i)
     os << (i ? ", " : "") << study.variants[i];
   os << "\nreference = " << study.reference << "\ntraces = " << study.traces << "\n\n";

@@ -100,6 +100,12 @@ StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
   plan.sampler_kind = parse_sampler(st.sampler);
   plan.n_samples = static_cast<std::uint64_t>(samples);
   plan.seed = st.seed;
+  plan.replicates = static_cast<std::uint64_t>(st.replicates);
+  if (plan.replicates != 1 && plan.sampler_kind != SamplerKind::kSaltelli)
+    throw ConfigError("config key 'study.replicates' = " +
+                      std::to_string(plan.replicates) +
+                      ": replicates are of the saltelli design (quadmc sensitivity); "
+                      "the " + st.sampler + " sampler takes 1");
   for (const SampleEntry& e : cfg.samples) {
     const std::string key = "sample." + e.param.name();
     const Distribution d = parse_distribution(key, e.distribution);
@@ -233,12 +239,14 @@ StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
     if (g == 0)
       throw ConfigError(
           "config key 'study.sampler' = saltelli needs at least one [sample] parameter");
-    if (plan.n_samples % (g + 2) != 0 || plan.n_samples / (g + 2) < 2)
-      throw ConfigError("config key 'study.samples' = " + std::to_string(plan.n_samples) +
-                        ": study.sampler = saltelli needs N (k + 2) samples with N >= 2 "
-                        "base points for the k = " +
-                        std::to_string(g) + " [sample] parameters (a multiple of " +
-                        std::to_string(g + 2) + "; quadmc sensitivity sets it)");
+    const std::uint64_t per = plan.replicates * (g + 2);  // samples per base point
+    if (plan.n_samples % per != 0 || plan.n_samples / per < 2)
+      throw ConfigError(
+          "config key 'study.samples' = " + std::to_string(plan.n_samples) +
+          ": study.sampler = saltelli needs R N (k + 2) samples with N >= 2 base points "
+          "for the k = " + std::to_string(g) + " [sample] parameters and R = " +
+          std::to_string(plan.replicates) + " study.replicates (a multiple of " +
+          std::to_string(per) + "; quadmc sensitivity sets it)");
     if (2 * static_cast<int>(plan.drawn_dims()) > sobol_max_dims())
       throw ConfigError("config key 'study.sampler' = saltelli draws 2 x " +
                         std::to_string(plan.drawn_dims()) +
@@ -270,11 +278,17 @@ std::size_t checked_drawn_dims(const StudyPlan& plan) {
 
 // The sampler of the plan's drawn dimensions: for saltelli the sobol sampler of the 2d
 // dimensions of (A, B) over the N base points.
-Sampler plan_sampler(const StudyPlan& plan, std::size_t drawn) {
+Sampler plan_sampler(const StudyPlan& plan, std::size_t drawn, std::uint64_t r = 0) {
   if (plan.sampler_kind == SamplerKind::kSaltelli)
-    return Sampler(SamplerKind::kSobol, plan.seed, plan.saltelli_base(),
-                   2 * static_cast<int>(drawn));
+    return Sampler(SamplerKind::kSobol, saltelli_replicate_seed(plan.seed, r),
+                   plan.saltelli_base(), 2 * static_cast<int>(drawn));
   return Sampler(plan.sampler_kind, plan.seed, plan.n_samples, static_cast<int>(drawn));
+}
+
+std::uint64_t saltelli_replicate_seed(std::uint64_t seed, std::uint64_t r) {
+  // Sample indices stay below 2^63 (study.samples <= 10^8): no sample's seed is this.
+  constexpr std::uint64_t kReplicateIndex = std::uint64_t{1} << 63;
+  return r == 0 ? seed : sample_seed(seed, kReplicateIndex + r);
 }
 
 std::vector<ParamGroup> StudyPlan::groups() const {
@@ -288,7 +302,7 @@ std::vector<ParamGroup> StudyPlan::groups() const {
 
 std::uint64_t StudyPlan::saltelli_base() const {
   if (sampler_kind != SamplerKind::kSaltelli) return 0;
-  return n_samples / (groups().size() + 2);
+  return n_samples / (replicates * (groups().size() + 2));
 }
 
 void SampleGenerator::unit_point(std::uint64_t i, double* out) const {
@@ -301,8 +315,9 @@ void SampleGenerator::unit_point(std::uint64_t i, double* out) const {
                             std::to_string(plan_->n_samples) + " samples of the study");
   thread_local std::vector<double> ab;  // grows once per thread
   if (ab.size() < 2 * drawn_) ab.resize(2 * drawn_);
-  const std::uint64_t block = i / base_n_;
-  sampler_.point(i % base_n_, ab.data());
+  const std::uint64_t per = base_n_ * (group_count_ + 2);  // samples per replicate
+  const std::uint64_t r = i / per, block = (i % per) / base_n_;
+  (r == 0 ? sampler_ : replicas_[r - 1]).point(i % base_n_, ab.data());
   for (std::size_t d = 0; d < drawn_; ++d) {
     const bool from_b =
         block == 1 ||
@@ -319,6 +334,9 @@ SampleGenerator::SampleGenerator(const StudyPlan& plan)
     base_n_ = plan.saltelli_base();
     group_of_.resize(drawn_);
     const auto groups = plan.groups();
+    group_count_ = groups.size();
+    for (std::uint64_t r = 1; r < plan.replicates; ++r)
+      replicas_.push_back(plan_sampler(plan, drawn_, r));
     for (std::size_t g = 0; g < groups.size(); ++g)
       for (std::size_t d : groups[g].dims) group_of_[d] = static_cast<int>(g);
   }

@@ -14,10 +14,11 @@
 namespace quadmc {
 namespace {
 
-Config saltelli_config(const std::string& samples) {
+Config saltelli_config(const std::string& samples, const std::string& replicates = "1") {
   return build_config({
       {"study.name", "sal", "t"},
       {"study.samples", samples, "t"},
+      {"study.replicates", replicates, "t"},
       {"study.seed", "17", "t"},
       {"study.sampler", "saltelli", "t"},
       {"study.variants", "rteel+sbs", "t"},
@@ -80,6 +81,72 @@ TEST(Saltelli, RefusesASampleCountThatIsNotNTimesKPlusTwo) {
     }
   }
   EXPECT_NO_THROW(make_plan(saltelli_config("10")));  // N = 2
+}
+
+// R replicates: replicate r is the whole A, B, AB_g design of its own digitally shifted
+// Sobol sampler (saltelli_replicate_seed; r = 0 is the one-replicate design), and the
+// noise seed is shared by the rows of one base point, new for every replicate.
+TEST(Saltelli, ReplicatesAreIndependentlyShiftedDesigns) {
+  const StudyPlan plan = make_plan(saltelli_config("120", "3"));  // 3 x N 5, N = 8
+  EXPECT_EQ(plan.replicates, 3u);
+  EXPECT_EQ(plan.saltelli_base(), 8u);
+  const SampleGenerator gen(plan);
+  const std::size_t d = plan.drawn_dims();
+  const std::uint64_t n = 8, per = 40;
+  const auto groups = plan.groups();
+  std::vector<double> u(d);
+  for (std::uint64_t r = 0; r < 3; ++r) {
+    const Sampler sobol(SamplerKind::kSobol, saltelli_replicate_seed(plan.seed, r), n,
+                        2 * static_cast<int>(d));
+    for (std::uint64_t j = 0; j < n; ++j) {
+      const std::vector<double> ab = sobol.point(j);
+      for (std::uint64_t block = 0; block < groups.size() + 2; ++block) {
+        const std::uint64_t i = r * per + block * n + j;
+        gen.unit_point(i, u.data());
+        for (std::size_t k = 0; k < d; ++k) {
+          bool from_b = block == 1;
+          if (block >= 2)
+            for (std::size_t g : groups[block - 2].dims) from_b = from_b || g == k;
+          EXPECT_EQ(u[k], ab[from_b ? d + k : k]) << "r " << r << " block " << block;
+        }
+        EXPECT_EQ(gen.seed_of(i), sample_seed(plan.seed, r * n + j)) << i;
+      }
+    }
+  }
+  EXPECT_EQ(saltelli_replicate_seed(17, 0), 17u);
+  EXPECT_NE(saltelli_replicate_seed(17, 1), saltelli_replicate_seed(17, 2));
+  EXPECT_NE(saltelli_replicate_seed(17, 1), saltelli_replicate_seed(18, 1));
+  // Replicate 0 is the design of a one-replicate study of the same seed.
+  const StudyPlan one = make_plan(saltelli_config("40"));
+  const SampleGenerator g1(one);
+  std::vector<double> v(d);
+  for (std::uint64_t i = 0; i < 40; ++i) {
+    gen.unit_point(i, u.data());
+    g1.unit_point(i, v.data());
+    EXPECT_EQ(u, v) << i;
+  }
+  // The count must be R N (k + 2); replicates belong to saltelli only.
+  try {
+    make_plan(saltelli_config("40", "3"));
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("multiple of 15"), std::string::npos) << e.what();
+  }
+  Config c = saltelli_config("40", "3");
+  c.study.sampler = "sobol";
+  try {
+    make_plan(c);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("study.replicates"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(saltelli_config("40", "0"), ConfigError);
+  // The resolved config keeps R (so resume and merge rebuild the same design), and
+  // says nothing of it for one replicate.
+  EXPECT_NE(saltelli_config("120", "3").resolved_ini().find("replicates = 3"),
+            std::string::npos);
+  EXPECT_EQ(saltelli_config("40").resolved_ini().find("replicates"), std::string::npos);
 }
 
 TEST(Saltelli, SamplerRefusesTheKindItself) {

@@ -25,7 +25,10 @@ struct StudySettings {
   std::string name{"study"};          ///< study name (default output results/<name>.h5)
   long samples{100};                  ///< number of sampled cases N
   std::uint64_t seed{1};              ///< master seed
-  std::string sampler{"random"};      ///< random | lhs | sobol
+  std::string sampler{"random"};      ///< random | lhs | sobol | saltelli
+  /// `saltelli` only: independently shifted replicates R of the whole Saltelli design
+  /// (docs/design.md, "Sensitivity indices"); study.samples = R N (k + 2). 1 otherwise.
+  long replicates{1};
   std::vector<std::string> variants;  ///< variants run on every sample
   std::string reference;              ///< baseline of paired comparisons (default: first)
   long traces{0};                     ///< samples whose full time series are stored

@@ -55,6 +55,9 @@ struct StudyPlan {
   SamplerKind sampler_kind{SamplerKind::kRandom};
   std::uint64_t n_samples{0};
   std::uint64_t seed{1};
+  /// `saltelli`: independently shifted replicates R of the design (study.replicates);
+  /// n_samples = R N (groups + 2). 1 for every other sampler.
+  std::uint64_t replicates{1};
   SweepPlan sweep;  ///< empty when the study has no [sweep] section
   /// Non-fatal problems worth telling the user (e.g. a value that [sample] replaces).
   std::vector<std::string> warnings;
@@ -64,8 +67,8 @@ struct StudyPlan {
   std::size_t drawn_dims() const;
   /// The drawn dimensions grouped by `[sample]` entry, in config order.
   std::vector<ParamGroup> groups() const;
-  /// `saltelli`: the base points N of the design (n_samples = N (groups + 2)); 0 for
-  /// other samplers.
+  /// `saltelli`: the base points N of one replicate of the design
+  /// (n_samples = replicates N (groups + 2)); 0 for other samplers.
   std::uint64_t saltelli_base() const;
 };
 
@@ -100,6 +103,13 @@ Scenario apply_sweep_point(const Scenario& base, const SweepPlan& sweep, std::ui
 /// scale_* distribution on it multiplies the swept value).
 bool sweep_touches(const SweepAxis& ax, const SampledParam& sp);
 
+/// The master seed of the Sobol sampler (its digital shift) of replicate r of a
+/// `saltelli` study of master seed `seed`: `seed` itself for r = 0 (a one-replicate
+/// design is the one of before replicates), otherwise a counter-based word of (seed, r)
+/// (sample_seed at an index no sample reaches), so the shifts are independent and the
+/// design a pure function of (seed, r).
+std::uint64_t saltelli_replicate_seed(std::uint64_t seed, std::uint64_t r);
+
 /// Generates sample values of a plan. Holds the sampler (O(N dims) for lhs/sobol).
 class SampleGenerator {
  public:
@@ -128,24 +138,31 @@ class SampleGenerator {
   /// thread have been used (the study runner's per-sample path). Thread safe.
   void fill_scenario(std::uint64_t i, std::uint64_t p, Scenario& out) const;
   /// The unit-cube point (drawn dimensions) of sample i: the sampler's point, or for
-  /// `saltelli` row j = i mod N of block b = i / N (0: A, 1: B, 2 + g: A with the
-  /// dimensions of group g from B) of the 2d-dimensional sobol point j. Thread safe.
+  /// `saltelli` (replicate r = i / (N (k + 2)), l = i mod N (k + 2)) row j = l mod N of
+  /// block b = l / N (0: A, 1: B, 2 + g: A with the dimensions of group g from B) of
+  /// the 2d-dimensional sobol point j, digitally shifted by saltelli_replicate_seed(
+  /// seed, r). Thread safe.
   void unit_point(std::uint64_t i, double* out) const;
   /// Per-sample generator seed (replayable), stored in /samples/seed.
-  /// For `saltelli` the seed of the base row (i mod N): the rows A_j, B_j and AB_g,j
-  /// of one base point meet the same turbulence and sensor noise (common random
-  /// numbers), so the noise is not attributed to the parameters (docs/design.md,
-  /// "Sensitivity indices").
+  /// For `saltelli` the seed of the base row r N + j (replicate r, row j as in
+  /// unit_point()): the rows A_j, B_j and AB_g,j of one base point meet the same
+  /// turbulence and sensor noise (common random numbers), so the noise is not
+  /// attributed to the parameters (docs/design.md, "Sensitivity indices"); replicates
+  /// meet independent realisations.
   std::uint64_t seed_of(std::uint64_t i) const {
-    return sample_seed(plan_->seed, base_n_ > 0 ? i % base_n_ : i);
+    if (base_n_ == 0) return sample_seed(plan_->seed, i);
+    const std::uint64_t per = base_n_ * (group_count_ + 2);
+    return sample_seed(plan_->seed, (i / per) * base_n_ + i % base_n_);
   }
 
  private:
   const StudyPlan* plan_;
   std::size_t drawn_;  ///< plan_->drawn_dims()
   Sampler sampler_;
+  std::vector<Sampler> replicas_;  ///< saltelli: the samplers of replicates 1 .. R-1
   std::vector<int> group_of_;     ///< saltelli: group of each drawn dimension
-  std::uint64_t base_n_{0};       ///< saltelli: base points N
+  std::uint64_t base_n_{0};       ///< saltelli: base points N of one replicate
+  std::uint64_t group_count_{0};  ///< saltelli: parameters k
   std::vector<Scenario> points_;  ///< point_scenario(p) of the first kCachedPoints points
   std::vector<double> nominal_;   ///< their nominal value of each sampled dimension
   static constexpr std::uint64_t kCachedPoints = 4096;
