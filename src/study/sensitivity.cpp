@@ -1,6 +1,7 @@
 #include "quadmc/study/sensitivity.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -51,7 +52,12 @@ void estimate(const std::vector<double>& fa, const std::vector<double>& fb,
   double var = 0.0;
   for (std::size_t r : rows)
     var += (fa[r] - mean) * (fa[r] - mean) + (fb[r] - mean) * (fb[r] - mean);
-  var /= 2.0 * n - 1.0;
+  // Divisor 2N, not 2N - 1: every point of a randomised Sobol design is uniform and the
+  // design's mean is all but exact, so Bessel's correction (right for i.i.d. rows) made
+  // V too large by 1/(2N - 1) -- a bias of (1 - S1)/(2N) in S1 and -ST/(2N) in ST, as
+  // large as the replicate intervals' half-width at N = 64, R = 10 (the linear model
+  // was covered 88 % of the time; SensitivityReplicates.CoverAndMatchTheSpread...).
+  var /= 2.0 * n;
   // A constant output has no variance to apportion: the rounding of the mean must not
   // make it "fully explained" (S1 = 1) by every parameter.
   bool constant = true;
@@ -122,12 +128,71 @@ std::vector<SobolIndex> jansen_indices(const std::vector<double>& fa,
   return out;
 }
 
+Interval replicate_interval(double centre, const std::vector<double>& estimates) {
+  const std::size_t r = estimates.size();
+  bool finite = std::isfinite(centre) && r >= 2;
+  for (double e : estimates) finite = finite && std::isfinite(e);
+  if (!finite) return {};
+  double mean = 0.0;
+  for (double e : estimates) mean += e;
+  mean /= static_cast<double>(r);
+  double ss = 0.0;
+  for (double e : estimates) ss += (e - mean) * (e - mean);
+  // Identical estimates (a parameter that cannot act: ST = 0 in every replicate) must
+  // give the point exactly, not the rounding residue of the mean.
+  bool same = true;
+  for (double e : estimates) same = same && e == estimates.front();
+  if (same) return {centre, centre};
+  const double sd = std::sqrt(ss / static_cast<double>(r - 1));
+  const boost::math::students_t_distribution<double> t(static_cast<double>(r - 1));
+  const double half = boost::math::quantile(t, 0.975) * sd / std::sqrt(double(r));
+  return {centre - half, centre + half};
+}
+
+std::vector<SobolIndex> replicate_indices(
+    const std::vector<double>& fa, const std::vector<double>& fb,
+    const std::vector<std::vector<double>>& fab, std::size_t replicates,
+    std::vector<std::vector<SobolIndex>>* per_replicate) {
+  const std::size_t len = fa.size(), k = fab.size();
+  if (replicates < 1 || len % replicates != 0)
+    throw std::invalid_argument("replicate_indices: " + std::to_string(replicates) +
+                                " replicates do not divide " + std::to_string(len) +
+                                " rows");
+  std::vector<SobolIndex> out = jansen_indices(fa, fb, fab, 0);  // checks the lengths
+  const std::size_t n = len / replicates;
+  std::vector<std::vector<SobolIndex>> reps;
+  auto part = [n](const std::vector<double>& v, std::size_t r) {
+    const auto at = v.begin() + static_cast<std::ptrdiff_t>(r * n);
+    return std::vector<double>(at, at + static_cast<std::ptrdiff_t>(n));
+  };
+  for (std::size_t r = 0; r < replicates; ++r) {
+    std::vector<std::vector<double>> ab(k);
+    for (std::size_t i = 0; i < k; ++i) ab[i] = part(fab[i], r);
+    reps.push_back(jansen_indices(part(fa, r), part(fb, r), ab, 0));
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    std::vector<double> s1, st;
+    for (const auto& x : reps) {
+      s1.push_back(x[i].s1);
+      st.push_back(x[i].st);
+    }
+    out[i].s1_ci = replicate_interval(out[i].s1, s1);
+    out[i].st_ci = replicate_interval(out[i].st, st);
+  }
+  if (per_replicate) *per_replicate = std::move(reps);
+  return out;
+}
+
+std::string sensitivity_interval_method(std::uint64_t replicates) {
+  return replicates >= 2 ? "replicates" : "bootstrap";
+}
+
 std::vector<SensitivityTable> study_sensitivity(const StudyPlan& plan,
                                                 const StudyResults& results) {
   if (plan.sampler_kind != SamplerKind::kSaltelli || plan.n_points() != 1)
     throw std::invalid_argument(
         "study_sensitivity: needs a saltelli study without a sweep");
-  const std::uint64_t n = plan.saltelli_base();
+  const std::uint64_t n = plan.saltelli_base(), reps = plan.replicates;
   const std::size_t k = plan.groups().size();
   constexpr auto kOk = static_cast<std::uint8_t>(Status::kOk);
   std::vector<MetricColumn> cols = summary_columns(plan.config.scenario.plant);
@@ -150,24 +215,31 @@ std::vector<SensitivityTable> study_sensitivity(const StudyPlan& plan,
       return std::isfinite(x) ? x : NAN;
     };
     for (int c = -1; c < static_cast<int>(cols.size()); ++c) {
-      std::vector<double> fa(n), fb(n);
-      std::vector<std::vector<double>> fab(k, std::vector<double>(n));
-      for (std::uint64_t j = 0; j < n; ++j) {
-        fa[j] = value(j, c);
-        fb[j] = value(n + j, c);
-        for (std::size_t g = 0; g < k; ++g) fab[g][j] = value((2 + g) * n + j, c);
+      // Row q = r N + j of the value vectors: replicate r, base row j.
+      const std::uint64_t rows = reps * n;
+      std::vector<double> fa(rows), fb(rows);
+      std::vector<std::vector<double>> fab(k, std::vector<double>(rows));
+      for (std::uint64_t q = 0; q < rows; ++q) {
+        const std::uint64_t i0 = (q / n) * n * (k + 2) + q % n;  // sample of A_j
+        fa[q] = value(i0, c);
+        fb[q] = value(i0 + n, c);
+        for (std::size_t g = 0; g < k; ++g) fab[g][q] = value(i0 + (2 + g) * n, c);
       }
       SensitivityTable t;
       t.variant = plan.variants[v].name;
       t.metric = c < 0 ? "failure" : cols[c].name;
-      for (std::uint64_t j = 0; j < n; ++j) {
-        bool all = !std::isnan(fa[j]) && !std::isnan(fb[j]);
-        for (std::size_t g = 0; g < k; ++g) all = all && !std::isnan(fab[g][j]);
+      for (std::uint64_t q = 0; q < rows; ++q) {
+        bool all = !std::isnan(fa[q]) && !std::isnan(fb[q]);
+        for (std::size_t g = 0; g < k; ++g) all = all && !std::isnan(fab[g][q]);
         t.n_rows += all ? 1 : 0;
       }
-      t.bootstrap_seed = sample_seed(
-          plan.seed, 3000017u + 1000u * v + static_cast<std::uint64_t>(c + 1));
-      t.index = jansen_indices(fa, fb, fab, kSensitivityBootstrap, t.bootstrap_seed);
+      if (reps >= 2) {
+        t.index = replicate_indices(fa, fb, fab, reps);
+      } else {
+        t.bootstrap_seed = sample_seed(
+            plan.seed, 3000017u + 1000u * v + static_cast<std::uint64_t>(c + 1));
+        t.index = jansen_indices(fa, fb, fab, kSensitivityBootstrap, t.bootstrap_seed);
+      }
       out.push_back(std::move(t));
     }
   }
