@@ -187,6 +187,11 @@ StudySensitivity read_sensitivity(const std::string& path) {
     if (!root.nameExists("sensitivity")) return out;
     const H5::Group sg = root.openGroup("sensitivity");
     out.base_samples = h5::get_attr_uint64(sg, "base_samples");
+    // Files from before replicates: one replicate, bootstrap intervals.
+    out.replicates =
+        h5::has_attr(sg, "replicates") ? h5::get_attr_uint64(sg, "replicates") : 1;
+    out.interval = h5::has_attr(sg, "interval") ? h5::get_attr_string(sg, "interval")
+                                                : sensitivity_interval_method(1);
     const std::vector<std::string> variants =
         h5::has_attr(root, "variants") ? split_list(h5::get_attr_string(root, "variants"))
                                        : h5::members(sg);

@@ -673,18 +673,27 @@ void write_sensitivity(const H5::Group& root, const StudyPlan& plan,
   const std::vector<ParamGroup> groups = plan.groups();
   std::vector<std::string> names;
   for (const auto& g : groups) names.push_back(g.name);
-  const std::uint64_t n = plan.saltelli_base();
+  const std::uint64_t n = plan.saltelli_base(), reps = plan.replicates;
+  const std::string method = sensitivity_interval_method(reps);
   h5::set_attr(sg, "base_samples", n);
   h5::set_attr(sg, "parameters", names);
-  h5::set_attr(sg, "bootstrap", static_cast<std::int64_t>(kSensitivityBootstrap));
-  h5::set_attr(sg, "cost", static_cast<std::uint64_t>(n * (groups.size() + 2)));
+  h5::set_attr(sg, "interval", method);
+  h5::set_attr(sg, "replicates", reps);
+  h5::set_attr(sg, "bootstrap",
+               static_cast<std::int64_t>(reps >= 2 ? 0 : kSensitivityBootstrap));
+  h5::set_attr(sg, "cost", static_cast<std::uint64_t>(reps * n * (groups.size() + 2)));
+  const std::string ci =
+      reps >= 2 ? "95% CIs from the R = " + std::to_string(reps) +
+                      " independently digitally shifted Sobol replicates of the whole "
+                      "design: pooled estimate +- t(R-1, 0.975) sd / sqrt(R) of the "
+                      "replicates' estimates"
+                : std::string("percentile-bootstrap 95% CIs over the base rows");
   h5::set_attr(
       sg, "definition",
-      std::string("Jansen estimators of first-order (S1) and total (ST) Sobol indices "
-                  "from Saltelli's design (A, B, AB_i of N base rows; a parameter is one "
-                  "[sample] entry); rows with a failed or invalid run dropped for a "
-                  "metric; 'failure' is the indicator of a valid run not ok; "
-                  "percentile-bootstrap 95% CIs over the base rows"));
+      "Jansen estimators of first-order (S1) and total (ST) Sobol indices from "
+      "Saltelli's design (A, B, AB_i of N base rows per replicate; a parameter is one "
+      "[sample] entry); rows with a failed or invalid run dropped for a metric; "
+      "'failure' is the indicator of a valid run not ok; " + ci);
   for (const SensitivityTable& t : tables) {
     H5::Group vg = h5::ensure_group(sg, t.variant);
     std::vector<SensitivityRecord> rec;

@@ -52,7 +52,9 @@ struct StudyFileSummary {
 
 /// The /sensitivity group of a `quadmc sensitivity` file.
 struct StudySensitivity {
-  std::uint64_t base_samples{0};         ///< N
+  std::uint64_t base_samples{0};         ///< N, base points per replicate
+  std::uint64_t replicates{1};           ///< R, replicates of the design
+  std::string interval;                  ///< "replicates" or "bootstrap"
   std::vector<std::string> parameters;   ///< the k parameters, in row order
   std::vector<SensitivityTable> tables;  ///< per (variant, metric), in file order
 };
