@@ -36,6 +36,14 @@ foreach(path baseline avx2 avx512)
     ENVIRONMENT QUADMC_SIMD=${path} LABELS sim TIMEOUT 300
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] [1-9]")
 endforeach()
+# The ground-truth check of the Sobol intervals (issue 36): 20 sensitivity studies of a
+# hover case with analytic indices, about 60 s of CPU; its discovered copy skips itself.
+add_test(NAME sensitivity_ground_truth
+         COMMAND cli_tests
+                 --gtest_filter=SensitivityCli.ReplicateIntervalsCoverTheGroundTruthAtTheSeedToSeedSpread)
+set_tests_properties(sensitivity_ground_truth PROPERTIES
+  ENVIRONMENT QUADMC_GROUND_TRUTH=1 LABELS "cli;slow" TIMEOUT 600
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] [1-9]")
 # Highway's own CPU check, against which tests/math/simd_test.cpp compares quadmc's.
 target_link_libraries(math_tests PRIVATE ${HWY_LIBRARY})
 

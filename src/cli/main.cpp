@@ -28,7 +28,7 @@ const char* kUsage =
     "  summarize FILE.h5 [--metric M]... [--csv]   per-variant table of a study file\n"
     "  margin STUDY.ini --parameter K --range LO,HI --criterion E\n"
     "                                           largest K at which the criterion holds\n"
-    "  sensitivity STUDY.ini [--samples N] [--metric M]...\n"
+    "  sensitivity STUDY.ini [--samples N] [--replicates R] [--metric M]...\n"
     "                                           Sobol indices of the [sample] parameters\n"
     "  export FILE.h5 [--out table.csv]         per-sample results as one tidy CSV table\n"
     "  merge PART.h5... --out FILE              combine the shard files of a study\n"

@@ -5,10 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
+#include "io/h5.hpp"
 #include "quadmc/io/study_reader.hpp"
+#include "quadmc/model/vehicle_params.hpp"
+#include "quadmc/study/statistics.hpp"
 #include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 
@@ -39,18 +44,21 @@ TEST(SensitivityCli, AnIgnoredParameterHasZeroTotalIndexAndTheOtherFirstOrderOne
   const auto r = run_command(
       exe() + " sensitivity s.ini --samples 8 --threads 2 --out s.h5", d.path);
   ASSERT_EQ(r.code, 0) << r.err;
-  // N (k + 2) = 8 x 4 = 32 simulations per variant.
-  EXPECT_NE(r.err.find("N (k + 2) = 32 simulations per variant, 64 in all"),
+  // R N (k + 2) = 10 x 8 x 4 = 320 simulations per variant (R = 10 by default).
+  EXPECT_NE(r.err.find("N = 8 base points x R = 10 replicates: R N (k + 2) = 320 "
+                       "simulations per variant, 640 in all"),
             std::string::npos)
       << r.err;
   const StudySensitivity s = read_sensitivity(d.file("s.h5"));
   EXPECT_EQ(s.base_samples, 8u);
+  EXPECT_EQ(s.replicates, 10u);
+  EXPECT_EQ(s.interval, "replicates");
   ASSERT_EQ(s.parameters,
             (std::vector<std::string>{"vehicle.mass", "disturbance.torque.phase"}));
   for (const char* v : {"rteel+sbs", "teel+sbs"}) {
     for (const char* m : {"pos_rms", "pos_tail_max", "effort_l2"}) {
       const SensitivityTable& t = table(s, v, m);
-      EXPECT_EQ(t.n_rows, 8u);
+      EXPECT_EQ(t.n_rows, 80u);  // R N base rows
       // f(AB_mass) = f(B) and f(AB_phase) = f(A) bit for bit.
       EXPECT_EQ(t.index[0].s1, 1.0) << v << " " << m;
       EXPECT_EQ(t.index[0].s1_ci.lo, 1.0);
@@ -67,6 +75,20 @@ TEST(SensitivityCli, AnIgnoredParameterHasZeroTotalIndexAndTheOtherFirstOrderOne
   EXPECT_NE(r.out.find("1.000 [1.000, 1.000]"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("no run failed"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("effort_l2"), std::string::npos);  // not asked for
+  // The table says which interval it shows.
+  EXPECT_NE(r.out.find("95% CI from R = 10 independently shifted Sobol replicates"),
+            std::string::npos)
+      << r.out;
+  // The file records the method and R, the cost R N (k + 2) and the resolved R.
+  {
+    h5::File f = h5::File::open(d.file("s.h5"), false);
+    const H5::Group sg = f.root().openGroup("sensitivity");
+    EXPECT_EQ(h5::get_attr_string(sg, "interval"), "replicates");
+    EXPECT_EQ(h5::get_attr_uint64(sg, "replicates"), 10u);
+    EXPECT_EQ(h5::get_attr_uint64(sg, "cost"), 320u);
+    EXPECT_NE(h5::get_attr_string(f.root(), "config").find("replicates = 10"),
+              std::string::npos);
+  }
   // The file is a complete study of the saltelli sampler: summarize reads it.
   const auto sum = run_command(exe() + " summarize s.h5", d.path);
   EXPECT_EQ(sum.code, 0) << sum.err;
@@ -140,6 +162,12 @@ TEST(SensitivityCli, BadInputIsRefusedBeforeAnythingRuns) {
       {"none.ini", "no [sample] parameter"},
       {"s.ini --set study.variants=bogus", "bogus"},
       {"s.ini --resume --force", "exclude each other"},
+      {"s.ini --replicates 1", "--replicates 1 must be in [2, 1000]"},
+      {"s.ini -r 1001", "--replicates 1001 must be in [2, 1000]"},
+      {"s.ini --interval nope", "--interval 'nope' is not an interval method"},
+      {"s.ini --interval bootstrap --replicates 3", "--replicates 3 with --interval "
+                                                    "bootstrap"},
+      {"s.ini -n 1048576 -r 1000", "more than the 100000000 of a study"},
   };
   for (const auto& c : cases) {
     const auto r = run_command(exe() + " sensitivity " + c.args + " --out x.h5", d.path);
@@ -148,6 +176,93 @@ TEST(SensitivityCli, BadInputIsRefusedBeforeAnythingRuns) {
     EXPECT_FALSE(std::filesystem::exists(d.file("x.h5"))) << c.args;
     EXPECT_FALSE(std::filesystem::exists(d.file("x.h5.partial"))) << c.args;
   }
+}
+
+// The ground truth of issue 36: in hover the mean thrust is m (g + b_z) (the momentum
+// balance along z, the vehicle at rest at both ends), so with m ~ U(0.52, 0.78) and
+// b_z ~ U(-1.5, 1.5) independent, V_m = var(m) (g + E b)^2, V_b = E(m)^2 var(b) and
+// V_mb = var(m) var(b); an inertia and a torque phase (no torque) cannot act. The
+// initial transient adds m dv/T: over 4 s it moved the indices by 8e-4 (N = 2048,
+// R = 10: S1 0.6288 / 0.3663, ST 0.6337 / 0.3712), over 16 s by 1e-4; 10 s keeps it at
+// about a tenth of the intervals' half-width at N = 64.
+const char* kGroundTruth =
+    "[study]\nname = truth\nvariants = rteel+sbs\n[scenario]\nduration_s = 10\n"
+    "[disturbance]\nforce.amplitude = 0\ntorque.amplitude = 0\n[sample]\n"
+    "vehicle.mass = uniform(0.52, 0.78)\ndisturbance.force.bias_z = uniform(-1.5, 1.5)\n"
+    "vehicle.inertia_xx = scale_uniform(0.8, 1.2)\n"
+    "disturbance.torque.phase_x = uniform(0, 6)\n";
+
+struct Truth {
+  double s1[2], st[2];  // mass, b_z
+};
+
+Truth ground_truth() {
+  const double vm = 0.26 * 0.26 / 12.0, em = 0.65, vb = 3.0 * 3.0 / 12.0;
+  const double g = kGravity;  // E(g + b_z) = g
+  const double v1 = vm * g * g, v2 = em * em * vb, v12 = vm * vb;
+  const double v = v1 + v2 + v12;
+  return {{v1 / v, v2 / v}, {(v1 + v12) / v, (v2 + v12) / v}};
+}
+
+// Over 20 seeds at N = 64 (R = 10 replicates each), the 95 % intervals of the acting
+// parameters cover the analytic indices (>= 90 % of the 80 intervals) and their median
+// width is at most 3 x the seed-to-seed central 95 % range of the point estimate (the
+// bootstrap of one design was ~50 x too wide); the inert parameters keep ST = 0 and
+// the interval [0, 0] exactly.
+// About 60 s of CPU: run once by ctest as `sensitivity_ground_truth` (label slow,
+// tests/CMakeLists.txt), which sets QUADMC_GROUND_TRUTH; skipped in the discovered set.
+TEST(SensitivityCli, ReplicateIntervalsCoverTheGroundTruthAtTheSeedToSeedSpread) {
+  if (!std::getenv("QUADMC_GROUND_TRUTH"))
+    GTEST_SKIP() << "slow (20 sensitivity studies): ctest -R sensitivity_ground_truth, "
+                    "or set QUADMC_GROUND_TRUTH=1";
+  TempDir d;
+  d.write("t.ini", kGroundTruth);
+  const Truth truth = ground_truth();
+  std::vector<double> est[4], width[4];
+  int covered = 0, intervals = 0;
+  for (int seed = 1; seed <= 20; ++seed) {
+    const std::string out = "t" + std::to_string(seed) + ".h5";
+    const auto r = run_command(exe() + " sensitivity t.ini -n 64 -r 10 -q -m thrust_mean "
+                                   "--seed " + std::to_string(seed) + " --out " + out,
+                               d.path);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const StudySensitivity s = read_sensitivity(d.file(out));
+    ASSERT_EQ(s.replicates, 10u);
+    ASSERT_EQ(s.interval, "replicates");
+    const SensitivityTable& t = table(s, "rteel+sbs", "thrust_mean");
+    ASSERT_EQ(t.n_rows, 640u);
+    for (int p = 0; p < 2; ++p) {
+      for (int w = 0; w < 2; ++w) {
+        const double x = w == 0 ? t.index[p].s1 : t.index[p].st;
+        const Interval ci = w == 0 ? t.index[p].s1_ci : t.index[p].st_ci;
+        const double want = w == 0 ? truth.s1[p] : truth.st[p];
+        covered += ci.lo <= want && want <= ci.hi ? 1 : 0;
+        ++intervals;
+        est[2 * p + w].push_back(x);
+        width[2 * p + w].push_back(ci.hi - ci.lo);
+      }
+    }
+    for (int p = 2; p < 4; ++p) {  // inertia_xx, torque phase_x: cannot act
+      EXPECT_EQ(t.index[p].st, 0.0) << seed << " " << s.parameters[p];
+      EXPECT_EQ(t.index[p].st_ci.lo, 0.0) << seed;
+      EXPECT_EQ(t.index[p].st_ci.hi, 0.0) << seed;
+    }
+    std::filesystem::remove(d.file(out));
+  }
+  EXPECT_GE(covered, 0.9 * intervals) << covered << " of " << intervals << " covered";
+  const char* names[4] = {"S1 mass", "ST mass", "S1 b_z", "ST b_z"};
+  for (int q = 0; q < 4; ++q) {
+    std::sort(est[q].begin(), est[q].end());
+    std::sort(width[q].begin(), width[q].end());
+    const double range = quantile_sorted(est[q], 0.975) - quantile_sorted(est[q], 0.025);
+    const double median = quantile_sorted(width[q], 0.5);
+    std::printf("%-8s truth %.4f  estimates [%.4f, %.4f]  95%% range %.5f  median "
+                "width %.5f  ratio %.2f\n",
+                names[q], q % 2 == 0 ? truth.s1[q / 2] : truth.st[q / 2], est[q].front(),
+                est[q].back(), range, median, median / range);
+    EXPECT_LE(median, 3.0 * range) << names[q];
+  }
+  std::printf("coverage: %d of %d intervals\n", covered, intervals);
 }
 
 }  // namespace
