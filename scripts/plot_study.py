@@ -1028,14 +1028,19 @@ class SensitivityPlots:
         nrows = int(np.ceil(n / float(ncols)))
         longest = max(len(p) for p in params)
         label_h = 0.036 * longest + 0.5            # the slanted parameter names [inches]
-        has_ci = se.bootstrap > 0 and any(
+        has_ci = (se.bootstrap > 0 or se.interval == "replicates") and any(
             np.isfinite(se.results[v][metric][c]).any() for v in vs
             for c in ("s1_ci_lo", "st_ci_lo"))
+        if se.interval == "replicates":
+            ci_what = ", 95 %% CIs from %d independently shifted replicates" % se.replicates
+        else:
+            ci_what = ", percentile-bootstrap 95 %% CIs (%d resamples)" % se.bootstrap
         what = ("Sobol sensitivity indices of %s per variant: first order S1 and total ST%s"
-                % (metric, ", percentile-bootstrap 95 %% CIs (%d resamples)" % se.bootstrap
-                   if has_ci else " (no CIs in the file)"))
-        title = "%s - study '%s', N = %d base points, %d simulations per variant " \
-            "(k = %d parameters), plant %s" % (what, s.name, se.n_base, se.cost, k, s.plant)
+                % (metric, ci_what if has_ci else " (no CIs in the file)"))
+        per = " per replicate x %d" % se.replicates if se.replicates > 1 else ""
+        title = "%s - study '%s', N = %d base points%s, %d simulations per variant " \
+            "(k = %d parameters), plant %s" % (what, s.name, se.n_base, per, se.cost, k,
+                                               s.plant)
         fig, axes = qp.new_figure(nrows, ncols, title,
                                   panel_size=(panel_w, 2.6 + label_h / nrows))
         for ax in axes[n:]:
@@ -1062,7 +1067,7 @@ class SensitivityPlots:
             defined = se.defined(v, metric)
             if not defined.any():
                 ax.set_title("%s%s\n%s/%d base rows" % (qp.display_name(v), ref, rows_text,
-                                                          se.n_base))
+                                                          se.n_base * se.replicates))
                 qp.mark_empty(ax, self._empty_reason(r, metric))
             else:
                 ax.axhline(0.0, color="black", linewidth=0.9, zorder=1)
@@ -1101,8 +1106,8 @@ class SensitivityPlots:
                 s1_sum = float(np.sum(qp.finite(r["s1"])))
                 partial = "" if np.isfinite(r["s1"]).all() else " (defined ones)"
                 ax.set_title("%s%s\n%s/%d base rows, ΣS1 = %.2f%s"
-                             % (qp.display_name(v), ref, rows_text, se.n_base, s1_sum,
-                                partial))
+                             % (qp.display_name(v), ref, rows_text,
+                                se.n_base * se.replicates, s1_sum, partial))
             qp.finish_axes(ax, "", self._ylabel(metric) if i % ncols == 0 else "",
                            legend=False)
         P = qp.matplotlib.patches.Patch
@@ -1112,15 +1117,15 @@ class SensitivityPlots:
                   "ST (total)")]
         if has_ci:
             extra.append((qp.plt.Line2D([], [], color="black", marker="_", markersize=6,
-                                        linewidth=1.0), "bootstrap 95 % CI"))
+                                        linewidth=1.0), se.ci_label()))
         if clipped:
             extra.append((qp.plt.Line2D([], [], linestyle="none", marker="^", color="0.5",
                                         markeredgecolor="black"),
                           "beyond the axis range [%g, %g]" % SENSITIVITY_YLIM))
         qp.shared_legend(fig, axes[0], ncol=len(extra), extra=extra)
         caption = ("In theory 0 ≤ S1 ≤ ST ≤ 1; estimates outside (e.g. S1 < 0) are "
-                   "sampling error of the N = %d base points and are drawn as estimated. "
-                   % se.n_base)
+                   "sampling error of the %d base points and are drawn as estimated. "
+                   % (se.n_base * se.replicates))
         if has_ci:
             caption += "An index whose CI crosses 0 is not distinguishable from 0. "
         caption += "ΣS1 < 1: the rest of the variance comes from interactions."

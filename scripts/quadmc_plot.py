@@ -775,10 +775,13 @@ class Margin:
 
 class Sensitivity:
     """The /sensitivity group of a `quadmc sensitivity` study file: Sobol indices (Jansen
-    estimators on a Saltelli design, percentile-bootstrap 95 % CIs) per variant and metric.
+    estimators on a Saltelli design, 95 % CIs from R independently shifted replicates of
+    the design, or percentile-bootstrap ones with one replicate) per variant and metric.
 
-    n_base (N base points), parameters (the k names, in file order), bootstrap (resamples,
-    0: no CIs), cost (N (k + 2) simulations per variant), variants (those with a group:
+    n_base (N base points per replicate), parameters (the k names, in file order),
+    interval ("replicates" or "bootstrap"; files without the attribute: "bootstrap"),
+    replicates (R), bootstrap (resamples, 0: none), cost (R N (k + 2) simulations per
+    variant), variants (those with a group:
     `order` first, then the others), metrics (union over the variants; pos_rms,
     pos_tail_max, failure first); results[v][m]: dict of float arrays of length k,
     aligned to `parameters`: s1, s1_ci_lo, s1_ci_hi, st, st_ci_lo, st_ci_hi (NaN where
@@ -789,11 +792,13 @@ class Sensitivity:
     FIRST_METRICS = ("pos_rms", "pos_tail_max", "failure")
 
     def __init__(self, path, n_base, parameters, bootstrap, cost, variants, metrics, results,
-                 problems=()):
+                 problems=(), interval="bootstrap", replicates=1):
         self.path = path
         self.n_base = int(n_base)
         self.parameters = list(parameters)
         self.bootstrap = int(bootstrap)
+        self.interval = str(interval)
+        self.replicates = int(replicates)
         self.cost = int(cost)
         self.variants = list(variants)
         self.metrics = list(metrics)
@@ -825,7 +830,10 @@ class Sensitivity:
             k = len(params)
             n_base = int(np.asarray(g.attrs.get("base_samples", 0)))
             bootstrap = int(np.asarray(g.attrs.get("bootstrap", 0)))
-            cost = int(np.asarray(g.attrs.get("cost", n_base * (k + 2))))
+            interval = _text(np.asarray(g.attrs["interval"])) if "interval" in g.attrs \
+                else "bootstrap"
+            replicates = int(np.asarray(g.attrs.get("replicates", 1)))
+            cost = int(np.asarray(g.attrs.get("cost", replicates * n_base * (k + 2))))
             present = [v for v in g.keys() if isinstance(g[v], h5py.Group)]
             variants = [v for v in order if v in present] + \
                 [v for v in present if v not in order]
@@ -864,7 +872,13 @@ class Sensitivity:
             metrics = [m for m in cls.FIRST_METRICS if m in seen] + \
                 sorted(m for m in seen if m not in cls.FIRST_METRICS)
         return cls(path, n_base, params, bootstrap, cost, variants, metrics, results,
-                   problems)
+                   problems, interval, replicates)
+
+    def ci_label(self):
+        """How the file's 95 % CIs were computed, for titles and legends."""
+        if self.interval == "replicates":
+            return "95 %% CI of %d replicates" % self.replicates
+        return "bootstrap 95 % CI"
 
     def defined(self, variant, metric):
         """Boolean (k): parameters of `variant` with a finite S1 or ST for `metric`."""

@@ -114,7 +114,7 @@ FIGURE_PREFIX_NOTES = (
     ("sweep_", "median over the successful samples with the p05-p95 band against the "
                "swept parameter, one line per variant: "),
     ("sensitivity_", "Sobol first-order (S1) and total (ST) indices per parameter with "
-                     "bootstrap 95 % intervals: "),
+                     "95 % intervals (replicates or bootstrap, as the title says): "),
 )
 
 CSS = """
@@ -634,9 +634,12 @@ def sensitivity_tables(study):
     if sens is None:
         return ""
     out = ["<h3>Sobol indices (quadmc sensitivity)</h3>",
-           note("N = %d base points, %d simulations per variant, %d bootstrap resamples; S1 "
+           note("N = %d base points%s, %d simulations per variant, %s; S1 "
                 "first-order, ST total index with 95 %% intervals; n/a where undefined."
-                % (sens.n_base, sens.cost, sens.bootstrap))]
+                % (sens.n_base, " per replicate" if sens.replicates > 1 else "", sens.cost,
+                   "intervals from %d independently shifted replicates" % sens.replicates
+                   if sens.interval == "replicates"
+                   else "%d bootstrap resamples" % sens.bootstrap))]
     for m in sens.metrics:
         vs = [v for v in sens.variants if m in sens.results.get(v, {})]
         head = ["parameter"]

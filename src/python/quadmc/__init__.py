@@ -441,9 +441,11 @@ class Study:
 
     def sensitivity(self):
         """Per (variant, metric, parameter): the Sobol indices of a ``quadmc sensitivity``
-        file (/sensitivity/<v>/<metric>): s1 and st with their bootstrap 95 % intervals
-        (s1_ci_lo/hi, st_ci_lo/hi) and n_rows, the base rows used; ``metric`` "failure"
-        is the failure indicator. Empty when the file has no indices."""
+        file (/sensitivity/<v>/<metric>): s1 and st with their 95 % intervals
+        (s1_ci_lo/hi, st_ci_lo/hi; from the R replicates of the design, or a bootstrap:
+        the group's ``interval`` and ``replicates`` attributes say which) and n_rows, the
+        base rows used over all replicates; ``metric`` "failure" is the failure
+        indicator. Empty when the file has no indices."""
         import pandas as pd
 
         self._require_complete("sensitivity")
