@@ -248,7 +248,10 @@ def test_sensitivity_table_is_the_files_indices(tmp_path):
         g = f["sensitivity"]
         params = [_p.decode() if isinstance(_p, bytes) else _p for _p in g.attrs["parameters"]]
         assert int(g.attrs["base_samples"]) == 4
-        assert int(g.attrs["cost"]) == 4 * (len(params) + 2)
+        # The default interval: R = 10 independently shifted replicates, R N (k + 2) runs.
+        assert g.attrs["interval"] in ("replicates", b"replicates")
+        assert int(g.attrs["replicates"]) == 10
+        assert int(g.attrs["cost"]) == 10 * 4 * (len(params) + 2)
         n_metrics = len(g[study.variants[0]])
         assert len(df) == len(study.variants) * n_metrics * len(params)
         rec = g["rteel+asbs2/pos_rms"][()]
