@@ -723,6 +723,13 @@ def _sens(ctx, v, metric, parameter):
         return {k: float(r[k]) for k in rec.dtype.names if k != "parameter"}
 
 
+def _sens_base_rows(ctx):
+    """R N: the base rows of all replicates of the sens64 design."""
+    with h5py.File(ctx.path("sens64"), "r") as f:
+        g = f["sensitivity"]
+        return float(int(g.attrs.get("replicates", 1)) * int(g.attrs["base_samples"]))
+
+
 CLAIMS += [
     Claim("sweep.teel_first_fail", "5 (disturbance rejection)", "(a sweep is not in the "
           "dissertation)", "smallest swept force amplitude at which teel+sbs fails [m/s²]",
@@ -740,8 +747,8 @@ CLAIMS += [
           0.01, fmt="{:.1f}"),
     Claim("sens.rteel_phase_st_lo", "-", "(sensitivity)",
           "lower end of that ST's 95 % interval", ["sens64"],
-          lambda c: _sens(c, "rteel+asbs2", "pos_rms", "disturbance.force.phase")["st_ci_lo"], 0.010,
-          0.005, fmt="{:.2f}"),
+          lambda c: _sens(c, "rteel+asbs2", "pos_rms", "disturbance.force.phase")["st_ci_lo"],
+          -0.221, 0.005, fmt="{:.2f}"),
     Claim("sens.attitude_st_max", "-", "(sensitivity)",
           "largest upper ST interval end of the inertia and torque parameters, pos_rms and "
           "pos_tail_max, every variant (rounded up)", ["sens64"],
@@ -749,12 +756,13 @@ CLAIMS += [
                         for m in ("pos_rms", "pos_tail_max")
                         for p in ("vehicle.inertia_xx", "vehicle.inertia_yy", "vehicle.inertia_zz",
                                   "disturbance.torque.amplitude", "disturbance.torque.frequency",
-                                  "disturbance.torque.phase")), 0.026, 0.003,
+                                  "disturbance.torque.phase")), 0.008, 0.003,
           fmt=lambda v: "%.2f" % (math.ceil(v * 100) / 100)),
     Claim("sens.teel_fail_rows", "-", "(sensitivity)",
-          "base rows of teel+sbs with a failed run among their k + 2 rows (of 64)", ["sens64"],
-          lambda c: 64.0 - _sens(c, "teel+sbs", "pos_rms", "vehicle.mass")["n_rows"], 10, 0,
-          fmt="{:.0f}"),
+          "base rows of teel+sbs with a failed run among their k + 2 rows (of R N = 640)",
+          ["sens64"],
+          lambda c: _sens_base_rows(c) - _sens(c, "teel+sbs", "pos_rms", "vehicle.mass")["n_rows"],
+          117, 0, fmt="{:.0f}"),
 ]
 
 
