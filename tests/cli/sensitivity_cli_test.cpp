@@ -95,6 +95,36 @@ TEST(SensitivityCli, AnIgnoredParameterHasZeroTotalIndexAndTheOtherFirstOrderOne
   EXPECT_NE(sum.out.find("saltelli sampler"), std::string::npos) << sum.out;
 }
 
+// --interval bootstrap keeps the former method: one design (R = 1, N (k + 2) runs), the
+// percentile bootstrap over its base rows, and says so in the table and the file.
+TEST(SensitivityCli, BootstrapIntervalIsOneDesignAndSaysSo) {
+  TempDir d;
+  d.write("s.ini", kStudy);
+  const auto r = run_command(exe() + " sensitivity s.ini -n 8 --interval bootstrap -j 2 "
+                                     "--out b.h5",
+                             d.path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("N (k + 2) = 32 simulations per variant, 64 in all; 95% intervals "
+                       "by bootstrap"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("95% bootstrap CI over the base rows"), std::string::npos) << r.out;
+  const StudySensitivity s = read_sensitivity(d.file("b.h5"));
+  EXPECT_EQ(s.replicates, 1u);
+  EXPECT_EQ(s.interval, "bootstrap");
+  const SensitivityTable& t = table(s, "teel+sbs", "pos_rms");
+  EXPECT_EQ(t.n_rows, 8u);
+  EXPECT_EQ(t.index[0].s1, 1.0);  // as with replicates: the ignored phase
+  EXPECT_EQ(t.index[1].st, 0.0);
+  h5::File f = h5::File::open(d.file("b.h5"), false);
+  const H5::Group sg = f.root().openGroup("sensitivity");
+  EXPECT_EQ(h5::get_attr_uint64(sg, "cost"), 32u);
+  EXPECT_NE(h5::get_attr_uint64(sg.openGroup("teel+sbs").openDataSet("pos_rms"),
+                                "bootstrap_seed"),
+            0u);
+  EXPECT_EQ(h5::get_attr_string(f.root(), "config").find("replicates"), std::string::npos);
+}
+
 // With turbulence and sensor noise the rows of one base point share their realisation
 // (common random numbers), so parameters that cannot act still get ST = 0 exactly and
 // the noise is not attributed to anything.
