@@ -194,8 +194,8 @@ int cmd_sensitivity(int argc, char** argv, int argc0, char** argv0) {
       "indicator: from the spread of the R replicates' own estimates (pooled +-\n"
       "t(R-1, 0.975) sd/sqrt(R)), or with --interval bootstrap from a percentile\n"
       "bootstrap over the base rows of one design (R = 1, N (k + 2) simulations; it\n"
-      "ignores the Sobol structure and is far too wide). Prints one row per (variant,\n"
-      "metric, parameter).\n\noptions");
+      "treats the Sobol rows as independent draws: far too wide on smooth metrics).\n"
+      "Prints one row per (variant, metric, parameter).\n\noptions");
   StudyRequest rq;
   RunOptions o;
   o.cmd = "sensitivity";
