@@ -25,5 +25,7 @@ export OMPI_MCA_mca_base_component_disable_dlclose=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # The `scripts` label (Python plotting, report, claims and figure-config checks) runs in the
 # Release tree only: those scripts drive quadmc through the same commands the C++ CLI tests
-# run here, and under ASan they would add minutes to CI without reaching new C++ code.
-ctest --test-dir "$B" --output-on-failure -j"$(nproc)" -LE '^scripts$'
+# run here, and under ASan they would add minutes to CI without reaching new C++ code. The
+# `slow` label likewise (the Sobol ground-truth check: 20 sensitivity studies of the code
+# the other sensitivity tests run here).
+ctest --test-dir "$B" --output-on-failure -j"$(nproc)" -LE '^(scripts|slow)$'
