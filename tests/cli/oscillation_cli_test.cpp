@@ -118,6 +118,9 @@ Margins delay_margins(const TempDir& d, const std::string& ini, const std::strin
 // rate <= 5 % over inertia 0.8-1.2 J0 makes its margin the onset of the softest cases,
 // 0.8 J0. About 10 s on 2 cores.
 TEST(OscillationCli, DelayMarginIsTheOnsetOfInstability) {
+  // A physics check of whole margins (12 min under ASan); the sanitizer build runs the
+  // margin code with the check on in the other margin tests.
+  if (test::kSanitized) GTEST_SKIP() << "whole delay margins: Release tree only";
   TempDir d;
   d.write("nominal.ini", delay_margin_ini(true));
   d.write("sampled.ini", delay_margin_ini(false));

@@ -55,12 +55,16 @@ class StatisticsRules : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir = new TempDir;
+    // Under the sanitizers (each test its own process, each study ~10x slower) the rules
+    // are checked on 20 of the 200 cases; the reproducer's numbers need all 200.
+    const std::string samples = test::kSanitized ? " --set study.samples=20" : "";
     const auto r = run_command(
         exe() + " run " + kDefault +
             " -q --set study.variants=teel+sbs,pid,rteel+asbs2 --set study.reference=pid"
-            " --set fail.position_m=1.4 --set study.traces=0 --out flat.h5",
+            " --set fail.position_m=1.4 --set study.traces=0 --out flat.h5" + samples,
         dir->path);
     ASSERT_EQ(r.code, 0) << r.err;
+    if (test::kSanitized) return;
     // The same with pid's velocity-derivative filter at 30 Hz, as before issue 36.6: the
     // runs the issue's independent computation used.
     const auto r30 = run_command(
@@ -80,6 +84,7 @@ class StatisticsRules : public ::testing::Test {
 TempDir* StatisticsRules::dir = nullptr;
 
 TEST_F(StatisticsRules, AFailureRanksWorstOnAHigherIsBetterMetric) {
+  if (test::kSanitized) GTEST_SKIP() << "the reproducer's numbers need the 200-case study";
   const auto r =
       run_command(exe() + " summarize flat30.h5 --metric r33_min --csv", dir->path);
   ASSERT_EQ(r.code, 0) << r.err;
