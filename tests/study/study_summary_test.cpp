@@ -25,8 +25,8 @@ struct Rows {
   std::vector<double> metrics;  // n x kMetricSlots
 };
 
-const ComparisonRow& row_of(const std::vector<ComparisonRow>& rows,
-                            const std::string& m) {
+// By value: callers pass the temporary comparison_rows() returns.
+ComparisonRow row_of(const std::vector<ComparisonRow>& rows, const std::string& m) {
   for (const auto& r : rows)
     if (r.metric == m) return r;
   throw std::runtime_error("no comparison row " + m);
@@ -67,7 +67,7 @@ TEST(ComparisonRows, TheHeadlineCountsTheFailuresTheSurvivorsOnlyRowCannotSee) {
   const auto rows =
       comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
                       ref.status.data(), ref.metrics.data(), n, 5);
-  const ComparisonRow& r = row_of(rows, "pos_rms");
+  const ComparisonRow r = row_of(rows, "pos_rms");
   EXPECT_EQ(r.c.n, n - failed - invalid);  // survivors only
   EXPECT_EQ(r.all.n, n - invalid);         // every valid pair, failures included
   EXPECT_GT(r.c.wilcoxon_p, 0.05);         // the survivors show no difference
@@ -98,7 +98,7 @@ TEST(ComparisonRows, ALawFailingNearlyEverywhereStillGetsAHeadlineRow) {
   const auto rows =
       comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
                       ref.status.data(), ref.metrics.data(), n, 5);
-  const ComparisonRow& r = row_of(rows, "pos_rms");
+  const ComparisonRow r = row_of(rows, "pos_rms");
   EXPECT_EQ(r.c.n, 1u);
   EXPECT_EQ(r.all.n, 15u);
   EXPECT_EQ(r.all.shift, INFINITY);  // most Walsh averages involve its failures
@@ -122,7 +122,7 @@ TEST(ComparisonRows, AFailureRanksWorstInTheMetricsOwnDirection) {
     law.status[i] = kDiverged;
     law.metrics[i * kMetricSlots + slot] = NAN;
   }
-  const ComparisonRow& r = row_of(
+  const ComparisonRow r = row_of(
       comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
                       ref.status.data(), ref.metrics.data(), n, 5),
       "r33_min");
@@ -136,7 +136,7 @@ TEST(ComparisonRows, AFailureRanksWorstInTheMetricsOwnDirection) {
   EXPECT_DOUBLE_EQ(r.c.win_rate, 1.0);
   // Fail on more than half of the cases: the shift itself is -inf (worst), never +inf.
   for (std::size_t i = 8; i < 30; ++i) law.status[i] = kDiverged;
-  const ComparisonRow& w = row_of(
+  const ComparisonRow w = row_of(
       comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
                       ref.status.data(), ref.metrics.data(), n, 5),
       "r33_min");
@@ -175,7 +175,7 @@ TEST(ComparisonRows, ANeverSettledRunRanksBetweenTheSettledAndTheFailed) {
                              ref.status.data(), ref.metrics.data(), n, 0.5)
                 .a[0],
             2.0 + 0.1 * 11.0);
-  const ComparisonRow& r = row_of(
+  const ComparisonRow r = row_of(
       comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
                       ref.status.data(), ref.metrics.data(), n, 5, 1, 10.0),
       "settle_time_s");
@@ -198,7 +198,7 @@ TEST(ComparisonRows, AMetricTheReferenceDoesNotHaveIsNotApplicable) {
   }
   // Some reference runs fail: before, the comparison ran over exactly those pairs.
   for (std::size_t i = 5; i < 10; ++i) ref.status[i] = kDiverged;
-  const ComparisonRow& r = row_of(
+  const ComparisonRow r = row_of(
       comparison_rows(PlantKind::kQuadrotor, law.status.data(), law.metrics.data(),
                       ref.status.data(), ref.metrics.data(), n, 5),
       "gain_final_x");
