@@ -36,8 +36,14 @@
 //   static void observe(const Model&, const Output&, const Applied&,
 //                       StepObservationT<S>&);
 //   static void declare(TraceSink<S>&, const Model&, Columns&);
-//   static void record(TraceSink<S>&, const Columns&, const Model&, const Output&,
-//                      const Applied&, double t);
+//   static void record(TraceSink<S>&, const Columns&, const Model&, const Output& y,
+//                      const Output& seen, const Command& command,
+//                      const Applied& acting, double t);
+//                                                           y the true output, seen what
+//                                                           the controller received
+//                                                           (measured), command its output,
+//                                                           acting the input applied now
+//                                                           (after delay and lag)
 //   the plant type itself: static double hover_thrust(const Scenario&)  m0 g (0: none)
 //   optional: static S oscillation_sq(const Output&)        |w|^2, for the sustained-
 //                                                           oscillation check
@@ -310,7 +316,7 @@ inline void run_closed_loop(const Lanes<S>& in) {
       Out::call([&] {
         traces.live(alive);
         traces.put(c_t, t);
-        Pl::record(traces, pcols, model, y, a, t);
+        Pl::record(traces, pcols, model, y, *seen, u.command, a, t);
         Ct::record(traces, ccols, params, cs, *seen, u);
       });
     }

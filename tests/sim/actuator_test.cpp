@@ -168,6 +168,14 @@ TEST(TransportDelay, AppliedSequenceIsTheCommandsShiftedByExactlyD) {
       const auto& acting = run.tr.find("thrust")->data;
       const auto& cmd = run.tr.find("thrust_cmd")->data;
       ASSERT_EQ(acting.size(), cmd.size());
+      // The trace's command column is what the controller sent (issue 36.7), present
+      // whenever a delay can make it differ from the acting thrust.
+      const TraceColumn* traced = run.tr.find("thrust_command");
+      ASSERT_EQ(traced != nullptr, d > 0.0) << "d = " << d;
+      if (traced) {
+        EXPECT_EQ(traced->data, cmd) << "d = " << d;
+        EXPECT_EQ(traced->unit, "N");
+      }
       // The wrench acting at t_k is the command of sample k - m - (1 if r > 0).
       const long m = static_cast<long>(std::floor(d / dt + 1e-9));
       const bool rest = std::fabs(d - m * dt) > 1e-12;
@@ -208,6 +216,63 @@ TEST(RotorDrag, HorizontalVelocityRelaxesToTheWindAsTheClosedForm) {
   EXPECT_NEAR(vt.x(), expect.x(), 1e-9);
   EXPECT_NEAR(vt.y(), expect.y(), 1e-9);
   EXPECT_GT((vt.head<2>() - sc.wind.mean_m_s.head<2>()).norm(), 0.1);  // not settled yet
+  // The trace's wind column is the air velocity the drag acted with: the mean wind.
+  const TraceColumn* wind = tr.find("wind");
+  ASSERT_NE(wind, nullptr);
+  EXPECT_EQ(wind->unit, "m/s");
+  ASSERT_EQ(wind->data.size(), v.size());
+  for (std::size_t i = 0; i < wind->data.size(); ++i)
+    ASSERT_EQ(wind->data[i], sc.wind.mean_m_s[static_cast<int>(i % 3)]) << i;
+}
+
+// The measured state in the trace (issue 36.7) is the truth plus the sensor model: white
+// noise of the configured standard deviation on p and v, and on w a constant bias plus
+// white noise (sample moments over 2000 samples, 4 standard errors).
+TEST(SensorTrace, MeasuredColumnsAreTheTruthPlusTheConfiguredNoise) {
+  Scenario sc;
+  sc.sim.duration_s = 2.0;
+  sc.sensor.position_std_m = {0.1, 0.2, 0.05};
+  sc.sensor.velocity_std_m_s = {0.03, 0.03, 0.03};
+  sc.sensor.rate_std_rad_s = {0.01, 0.01, 0.02};
+  sc.sensor.gyro_bias_rad_s = {0.005, -0.01, 0.0};
+  sc.validate();
+  Trace tr;
+  const SimulationResult r = run_one<QuadrotorPlant, ThrustSchedule>(sc, &tr);
+  ASSERT_EQ(r.status, Status::kOk) << r.message;
+  const auto check = [&](const char* truth, const char* measured, const Eigen::Vector3d& sd,
+                         const Eigen::Vector3d& bias) {
+    const auto& x = tr.find(truth)->data;
+    const TraceColumn* z = tr.find(measured);
+    ASSERT_NE(z, nullptr) << measured;
+    EXPECT_EQ(z->unit, tr.find(truth)->unit);
+    ASSERT_EQ(z->data.size(), x.size());
+    const double n = static_cast<double>(x.size() / 3);
+    ASSERT_GT(n, 1000.0);
+    for (int a = 0; a < 3; ++a) {
+      double sum = 0.0, sq = 0.0;
+      for (std::size_t i = static_cast<std::size_t>(a); i < x.size(); i += 3) {
+        const double e = z->data[i] - x[i];
+        sum += e;
+        sq += e * e;
+      }
+      const double mean = sum / n, var = sq / n - mean * mean;
+      EXPECT_NEAR(mean, bias[a], 4.0 * sd[a] / std::sqrt(n)) << measured << " axis " << a;
+      EXPECT_NEAR(std::sqrt(var), sd[a], 4.0 * sd[a] / std::sqrt(2.0 * n))
+          << measured << " axis " << a;
+    }
+  };
+  check("position", "position_measured", sc.sensor.position_std_m, Eigen::Vector3d::Zero());
+  check("velocity", "velocity_measured", sc.sensor.velocity_std_m_s, Eigen::Vector3d::Zero());
+  check("omega", "omega_measured", sc.sensor.rate_std_rad_s, sc.sensor.gyro_bias_rad_s);
+  // Without sensors no measured column.
+  Scenario clean;
+  clean.sim.duration_s = 0.1;
+  clean.validate();
+  Trace t2;
+  run_one<QuadrotorPlant, ThrustSchedule>(clean, &t2);
+  EXPECT_EQ(t2.find("position_measured"), nullptr);
+  EXPECT_EQ(t2.find("wind"), nullptr);
+  EXPECT_EQ(t2.find("thrust_command"), nullptr);
 }
 
 TEST(TransportDelay, RefusedOnPlantsWithoutActuatorsAndOutOfRange) {

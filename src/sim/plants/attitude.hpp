@@ -207,7 +207,7 @@ struct AttitudePlant::On {
     c.tau = tr.add_column("torque", 3, "N m");
   }
   static void record(TraceSink<S>& tr, const Columns& c, const Model&, const Output& y,
-                     const Applied& a, double) {
+                     const Output&, const Command&, const Applied& a, double) {
     tr.put(c.eu, y.euler);
     tr.put(c.eur, y.ref.euler);
     tr.put(c.w, y.w);

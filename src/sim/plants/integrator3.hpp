@@ -32,6 +32,7 @@ struct Integrator3Plant : ScalarInputPlant {
   struct On : Base<3, S> {
     using B = Base<3, S>;
     using typename B::Applied;
+    using typename B::Command;
     using typename B::Input;
     using typename B::Output;
     using typename B::State;
@@ -57,7 +58,7 @@ struct Integrator3Plant : ScalarInputPlant {
       c.d = tr.add_column("disturbance", 1, "1");
     }
     static void record(TraceSink<S>& tr, const Columns& c, const Model& m, const Output& y,
-                       const Applied& a, double t) {
+                       const Output&, const Command&, const Applied& a, double t) {
       tr.put(c.x, y.x);
       tr.put(c.u, a);
       tr.put_each(c.d, [&](int i) {

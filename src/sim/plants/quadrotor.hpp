@@ -256,6 +256,9 @@ struct QuadrotorPlant::On {
   };
   struct Columns {
     int p, pr, v, eu, w, T, tau, rot;
+    int wind{-1};                          ///< air velocity (drag on)
+    int pm{-1}, vm{-1}, eum{-1}, wm{-1};   ///< what the controller received (sensors on)
+    int Tc{-1}, tauc{-1}, rotc{-1};        ///< the command (an actuator stage on)
   };
 
   static State initial_state(const Model& m, const Lanes<S>& in) {
@@ -444,6 +447,14 @@ struct QuadrotorPlant::On {
     ob.r33 = y.R(2, 2);
   }
 
+  /// Whether the input acting on the body can differ from the controller's command: a
+  /// mixer (clipping), a motor lag or a transport delay.
+  static bool staged(const Model& m) {
+    return m.use_mixer || m.lag || m.sc[0]->actuator.delay_s > 0.0;
+  }
+  /// The columns: the true state and reference; thrust, torque (and rotor thrusts) acting
+  /// on the body (after the mixer, the delay and the lag); with drag the air velocity;
+  /// with sensors what the controller received; with an actuator stage the command.
   static void declare(TraceSink<S>& tr, const Model& m, Columns& c) {
     c.p = tr.add_column("position", 3, "m");
     c.pr = tr.add_column("position_ref", 3, "m");
@@ -453,9 +464,22 @@ struct QuadrotorPlant::On {
     c.T = tr.add_column("thrust", 1, "N");
     c.tau = tr.add_column("torque", 3, "N m");
     if (m.use_mixer) c.rot = tr.add_column("rotor_thrust", 4, "N");
+    if (m.drag) c.wind = tr.add_column("wind", 3, "m/s");
+    if (m.sensed) {
+      c.pm = tr.add_column("position_measured", 3, "m");
+      c.vm = tr.add_column("velocity_measured", 3, "m/s");
+      c.eum = tr.add_column("euler_measured", 3, "rad");
+      c.wm = tr.add_column("omega_measured", 3, "rad/s");
+    }
+    if (staged(m)) {
+      c.Tc = tr.add_column("thrust_command", 1, "N");
+      c.tauc = tr.add_column("torque_command", 3, "N m");
+      if (m.use_mixer) c.rotc = tr.add_column("rotor_thrust_command", 4, "N");
+    }
   }
   static void record(TraceSink<S>& tr, const Columns& c, const Model& m, const Output& y,
-                     const Applied& a, double) {
+                     const Output& seen, const Command& command, const Applied& a,
+                     double t) {
     tr.put(c.p, y.p);
     tr.put(c.pr, y.ref.p);
     tr.put(c.v, y.v);
@@ -468,6 +492,18 @@ struct QuadrotorPlant::On {
     tr.put(c.T, thrust);
     tr.put(c.tau, torque);
     if (m.use_mixer) tr.put(c.rot, rotor);
+    if (m.drag) tr.put(c.wind, m.air(t));
+    if (m.sensed) {
+      tr.put(c.pm, seen.p);
+      tr.put(c.vm, seen.v);
+      tr.put_each(c.eum, [&](int i) { return rotation_to_euler(qm::lane_of(seen.R, i)); });
+      tr.put(c.wm, seen.w);
+    }
+    if (staged(m)) {
+      tr.put(c.Tc, command.thrust_n);
+      tr.put(c.tauc, command.torque_nm);
+      if (m.use_mixer) tr.put(c.rotc, actuate(m, command).rotor_n);  // the rotor setpoints
+    }
   }
 };
 

@@ -33,6 +33,7 @@ struct Smc2Plant : ScalarInputPlant {
   struct On : Base<2, S> {
     using B = Base<2, S>;
     using typename B::Applied;
+    using typename B::Command;
     using typename B::Input;
     using typename B::Output;
     using typename B::State;
@@ -65,7 +66,7 @@ struct Smc2Plant : ScalarInputPlant {
       c.u = tr.add_column("u", 1, "1");
     }
     static void record(TraceSink<S>& tr, const Columns& c, const Model&, const Output& y,
-                       const Applied& a, double) {
+                       const Output&, const Command&, const Applied& a, double) {
       tr.put(c.x, y.x);
       tr.put(c.u, a);
     }
