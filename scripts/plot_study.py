@@ -84,7 +84,7 @@ SENSITIVITY_MAX_WIDTH = 18.0        # inches: panels per row of the sensitivity 
 S1_COLOR = "tab:blue"
 ST_COLOR = "tab:orange"
 STATUS_COLORS = {"diverged": "tab:red", "overturned": "tab:orange", "singular": "tab:purple",
-                 "nonfinite": "tab:brown", "error": "tab:gray"}
+                 "nonfinite": "tab:brown", "error": "tab:gray", "oscillating": "tab:pink"}
 
 
 def note(msg):

@@ -136,7 +136,7 @@ except Exception:  # pragma: no cover - reported by check_modules()
 
 
 STATUS_NAMES = {0: "ok", 1: "diverged", 2: "overturned", 3: "singular", 4: "nonfinite", 5: "error",
-                7: "oscillating", 255: "not_run"}
+                6: "invalid", 7: "oscillating", 255: "not_run"}   # quadmc's kAllStatuses
 
 
 def _text(value):
@@ -221,8 +221,8 @@ class StudyError(ValueError):
     """The file is not a complete `quadmc run` study (message says why)."""
 
 
-FAILURE_COLUMNS = ("ok", "diverged", "overturned", "singular", "nonfinite", "error", "oscillating",
-                   "not_run")
+FAILURE_COLUMNS = ("ok", "diverged", "overturned", "singular", "nonfinite", "error", "invalid",
+                   "oscillating", "not_run")   # the order of /variants/<v>/failures/counts
 
 
 def wilson(k, n, z=1.959963984540054):
@@ -448,7 +448,10 @@ class Study:
         out["counts"] = counts or {name: counted[name].astype(int) for name in FAILURE_COLUMNS}
         out["counted"] = {name: counted[name].astype(int) for name in FAILURE_COLUMNS}
         n_run_counted = (status_pn != 255).sum(axis=1)
-        fail_counted = n_run_counted - counted["ok"]
+        # the rate is over the valid cases: an invalid sampled case is neither ok nor failed
+        # (quadmc's FailureStats::n_valid)
+        n_valid_counted = n_run_counted - counted["invalid"]
+        fail_counted = n_valid_counted - counted["ok"]
 
         def dataset(name, fallback):
             if group is not None and name in group and isinstance(group[name], h5py.Dataset):
@@ -461,8 +464,8 @@ class Study:
 
         out["n_run"] = dataset("n_run", n_run_counted).astype(int)
         with np.errstate(invalid="ignore", divide="ignore"):
-            rate = np.where(n_run_counted > 0, fail_counted / n_run_counted, np.nan)
-        lo, hi = wilson(fail_counted, n_run_counted)
+            rate = np.where(n_valid_counted > 0, fail_counted / n_valid_counted, np.nan)
+        lo, hi = wilson(fail_counted, n_valid_counted)
         out["rate"] = dataset("failure_rate", rate)
         out["ci_lo"] = dataset("failure_ci_lo", lo)
         out["ci_hi"] = dataset("failure_ci_hi", hi)

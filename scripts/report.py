@@ -454,7 +454,7 @@ def point_header(study):
 
 def failures_table(study):
     """Runs, status counts and failure rate per variant (and point) from the file."""
-    names = [n for n in qp.FAILURE_COLUMNS if n not in ("ok", "not_run")]
+    names = [n for n in qp.FAILURE_COLUMNS if n not in ("ok", "invalid", "not_run")]
     # The oscillating column only when a run oscillated (fail.oscillation on).
     if not any(int(sum(study.failure_table[v]["counts"].get("oscillating", [0])))
                for v in study.variants):

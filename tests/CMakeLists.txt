@@ -54,6 +54,13 @@ add_test(NAME plot_scripts_smoke
 set_tests_properties(plot_scripts_smoke PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 300)
 
+# quadmc_plot's failure table counted from statuses follows quadmc's rule (invalid cases
+# are not in the rate's denominator).
+add_test(NAME plot_failure_table
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_failure_table_test.py)
+set_tests_properties(plot_failure_table PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 60)
+
 # report.py and figures_index.py pages in headless Chromium: no console errors, non-blank
 # screenshots (skipped when chromium or the Python modules are absent).
 add_test(NAME report_browser
