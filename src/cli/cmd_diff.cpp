@@ -9,6 +9,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/workflow/criteria_report.hpp"
+#include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/study_diff.hpp"
 #include "quadmc/workflow/text_table.hpp"
 
@@ -46,6 +47,7 @@ int cmd_diff(int argc, char** argv) {
   if (files.size() != 2) throw CliError{kExitInvalid, "OLD.h5 and NEW.h5 are required"};
   rq.old_path = files[0];
   rq.new_path = files[1];
+  check_output_apart("--junit", junit, {{"OLD", rq.old_path}, {"NEW", rq.new_path}});
   const DiffReport rep = diff_studies(rq);
   if (!rep.config_note.empty())
     std::printf("configs differ (old vs new): %s\n", rep.config_note.c_str());

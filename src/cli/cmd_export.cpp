@@ -1,6 +1,8 @@
 // quadmc export: the tidy long table of a study file (workflow/study_table.hpp) as CSV.
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 
@@ -40,8 +42,9 @@ int cmd_export(int argc, char** argv) {
                                      "--resume --out " +
                                      file + ")"};
   }
-  if (!out.empty() && file_exists(out) && same_file(out, file))
-    throw CliError{kExitInvalid, "--out '" + out + "' is the study file itself"};
+  // --out, or its temporary, onto the input (`export x.h5.partial --out x.h5`) would
+  // destroy the study (issue 38.5); checked, with the path itself, before reading.
+  if (!out.empty()) check_output_apart("--out", out, {{"the study file", file}});
   const StudyTable table = read_study_table(file);
   if (!table.complete)
     std::fprintf(stderr,
@@ -52,8 +55,10 @@ int cmd_export(int argc, char** argv) {
     write_csv(table, std::cout, "stdout");
     return kExitOk;
   }
-  check_writable(out);
   const std::string tmp = partial_path(out);
+  // Created exclusively (or a regular file of one name), locked: a second export to the
+  // same --out is refused instead of interleaving (issue 38.7).
+  const OutputLock lock(tmp);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     try {
@@ -67,8 +72,9 @@ int cmd_export(int argc, char** argv) {
     }
   }
   if (std::rename(tmp.c_str(), out.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw OutputError("cannot move '" + tmp + "' to '" + out + "'");
+    throw OutputError("cannot move '" + tmp + "' to '" + out + "': " + why);
   }
   std::fprintf(stderr, "quadmc export: %zu rows x %zu columns -> %s\n", table.rows,
                table.columns.size(), out.c_str());

@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "quadmc/workflow/merge.hpp"
+#include "quadmc/workflow/output_file.hpp"
 
 namespace quadmc::cli {
 
@@ -34,6 +35,12 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"parts", -1}}, "merge", vm)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
+  {
+    std::vector<NamedPath> others{{"--out", rq.out},
+                                  {"the output's temporary", partial_path(rq.out)}};
+    for (const auto& p : rq.parts) others.push_back({"the part", p});
+    check_output_apart("--junit", junit, others);
+  }
   std::atomic<bool> stop{false};
   const StopOnSignal signals(stop);
   rq.stop = &stop;

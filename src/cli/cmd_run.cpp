@@ -15,6 +15,7 @@
 #include "mpi_run.hpp"
 #include "quadmc/sim/batched.hpp"
 #include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/study_session.hpp"
 
 namespace quadmc::cli {
@@ -49,6 +50,18 @@ std::function<void(std::uint64_t, std::uint64_t)> progress_printer() {
   };
 }
 
+// `a` as one POSIX shell word: as is when it holds only characters no shell treats
+// specially, else in single quotes (a ' inside as '\'').
+std::string shell_quoted(const std::string& a) {
+  const bool plain = !a.empty() && a.find_first_not_of(
+                                       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                       "0123456789_-+=.,/:@%") == std::string::npos;
+  if (plain) return a;
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 // The same command with --resume (and without --force or testing aids) finishes it.
 std::string resume_command(int argc0, char** argv0, bool out_given,
                            const std::string& out) {
@@ -62,9 +75,9 @@ std::string resume_command(int argc0, char** argv0, bool out_given,
     }
     if (a.rfind("--debug-stop-after=", 0) == 0) continue;
     if (!again.empty()) again += ' ';
-    again += a.find_first_of(" '\"()") == std::string::npos ? a : "'" + a + "'";
+    again += shell_quoted(a);
   }
-  if (!out_given) again += " --out " + out;
+  if (!out_given) again += " --out " + shell_quoted(out);
   return again + " --resume";
 }
 
@@ -198,6 +211,13 @@ int run_study(StudyRequest rq, const RunOptions& o, int argc0, char** argv0,
   StopOnSignal signals(early_stop);
   StudySession session(rq);
   signals.retarget(session.stop_flag());
+  // The JUnit file replaces no input and no output of the study (issue 38.3).
+  check_output_apart("--junit", o.junit,
+                     {{"the config file", rq.config},
+                      {"the output", session.output()},
+                      {"the output's temporary", partial_path(session.output())},
+                      {"the design file",
+                       session.plan().design ? session.plan().design->path : ""}});
   const bool master = mpi::rank() == 0, distributed = mpi::distributed();
   if (master)
     for (const auto& w : session.warnings())

@@ -172,30 +172,55 @@ void announce(const std::vector<ParamGroup>& groups, std::uint64_t n, std::uint6
                  static_cast<unsigned long long>(per_variant), all);
 }
 
+const char* const kUsage =
+    "usage: quadmc sensitivity STUDY.ini [--metric M]... [--samples N] [--threads T]\n"
+    "                          [--interval replicates|bootstrap] [--replicates R]\n"
+    "                          [--seed S] [--out FILE] [--set section.key=value]...\n"
+    "                          [--resume | --force] [--quiet]\n"
+    "\nSobol sensitivity indices of the study's [sample] parameters (one per entry; a\n"
+    "per-axis list key is one parameter): Saltelli's design of N base points (A, B "
+    "and\n"
+    "AB_i from a 2d-dimensional Sobol sequence), repeated R times with independent\n"
+    "digital shifts, so R N (k + 2) simulations per variant for k parameters (N is\n"
+    "per replicate: the default R = 10, N = 128 costs 1280 (k + 2)), written as a\n"
+    "complete study with study.sampler = saltelli, study.replicates = R plus\n"
+    "/sensitivity/<variant>/<metric>; Jansen's first-order (S1) and total (ST) "
+    "indices\n"
+    "of all R N rows pooled, with 95% CIs per variant for every metric and the "
+    "failure\n"
+    "indicator: from the spread of the R replicates' own estimates (pooled +-\n"
+    "t(R-1, 0.975) sd/sqrt(R)), or with --interval bootstrap from a percentile\n"
+    "bootstrap over the base rows of one design (R = 1, N (k + 2) simulations; it\n"
+    "treats the Sobol rows as independent draws: far too wide on smooth metrics).\n"
+    "Prints one row per (variant, metric, parameter).\n\noptions";
+
+// The tables of a complete sensitivity study file and the reading notes.
+void print_results(const std::string& out, std::uint64_t per_variant,
+                   const std::vector<std::string>& shown) {
+  StudySensitivity s;
+  try {
+    s = read_sensitivity(out);
+  } catch (const std::exception& e) {
+    throw CliError{kExitOutput, e.what()};
+  }
+  if (s.tables.empty())
+    throw CliError{kExitOutput, "'" + out + "' has no /sensitivity group"};
+  print_title(s, per_variant);
+  print_table(s, shown);
+  std::printf(
+      "\nS1: share of the metric's variance due to the parameter alone; ST: including "
+      "its interactions (0 <= S1 <= ST in theory; estimates outside are sampling error). "
+      "rows: base rows (of all replicates) whose k + 2 runs all ended ok (a metric) or "
+      "were valid (failure); "
+      "'-': undefined (no variance, e.g. no failure at all). An interval containing 0 is "
+      "not distinguishable from 0; a larger --samples%s narrows them.\nFile: %s\n",
+      s.replicates >= 2 ? " (or --replicates)" : "", out.c_str());
+}
+
 }  // namespace
 
 int cmd_sensitivity(int argc, char** argv, int argc0, char** argv0) {
-  po::options_description desc(
-      "usage: quadmc sensitivity STUDY.ini [--metric M]... [--samples N] [--threads T]\n"
-      "                          [--interval replicates|bootstrap] [--replicates R]\n"
-      "                          [--seed S] [--out FILE] [--set section.key=value]...\n"
-      "                          [--resume | --force] [--quiet]\n"
-      "\nSobol sensitivity indices of the study's [sample] parameters (one per entry; a\n"
-      "per-axis list key is one parameter): Saltelli's design of N base points (A, B "
-      "and\n"
-      "AB_i from a 2d-dimensional Sobol sequence), repeated R times with independent\n"
-      "digital shifts, so R N (k + 2) simulations per variant for k parameters (N is\n"
-      "per replicate: the default R = 10, N = 128 costs 1280 (k + 2)), written as a\n"
-      "complete study with study.sampler = saltelli, study.replicates = R plus\n"
-      "/sensitivity/<variant>/<metric>; Jansen's first-order (S1) and total (ST) "
-      "indices\n"
-      "of all R N rows pooled, with 95% CIs per variant for every metric and the "
-      "failure\n"
-      "indicator: from the spread of the R replicates' own estimates (pooled +-\n"
-      "t(R-1, 0.975) sd/sqrt(R)), or with --interval bootstrap from a percentile\n"
-      "bootstrap over the base rows of one design (R = 1, N (k + 2) simulations; it\n"
-      "treats the Sobol rows as independent draws: far too wide on smooth metrics).\n"
-      "Prints one row per (variant, metric, parameter).\n\noptions");
+  po::options_description desc(kUsage);
   StudyRequest rq;
   RunOptions o;
   o.cmd = "sensitivity";
@@ -270,24 +295,7 @@ int cmd_sensitivity(int argc, char** argv, int argc0, char** argv0) {
   StudyReport report;
   const int code = run_study(rq, o, argc0, argv0, out_given, &report);
   if (!report.complete) return code;
-  StudySensitivity s;
-  try {
-    s = read_sensitivity(report.out);
-  } catch (const std::exception& e) {
-    throw CliError{kExitOutput, e.what()};
-  }
-  if (s.tables.empty())
-    throw CliError{kExitOutput, "'" + report.out + "' has no /sensitivity group"};
-  print_title(s, per_variant);
-  print_table(s, st.shown);
-  std::printf(
-      "\nS1: share of the metric's variance due to the parameter alone; ST: including "
-      "its interactions (0 <= S1 <= ST in theory; estimates outside are sampling error). "
-      "rows: base rows (of all replicates) whose k + 2 runs all ended ok (a metric) or "
-      "were valid (failure); "
-      "'-': undefined (no variance, e.g. no failure at all). An interval containing 0 is "
-      "not distinguishable from 0; a larger --samples%s narrows them.\nFile: %s\n",
-      s.replicates >= 2 ? " (or --replicates)" : "", report.out.c_str());
+  print_results(report.out, per_variant, st.shown);
   return code;
 }
 

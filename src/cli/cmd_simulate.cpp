@@ -15,13 +15,14 @@ namespace quadmc::cli {
 int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
   po::options_description desc(
       "usage: quadmc simulate [CONFIG.ini] --variant V [--set section.key=value]... "
-      "--out FILE\n\nRuns one closed-loop simulation with the nominal values of CONFIG "
-      "(defaults without\nCONFIG) and writes /trace/*, /metrics/*, /status to FILE "
-      "(overwritten if present).\n\noptions");
+      "--out FILE\n                       [--force]\n\nRuns one closed-loop simulation with the "
+      "nominal values of CONFIG (defaults without\nCONFIG) and writes /trace/*, "
+      "/metrics/*, /status to FILE (an earlier simulate output\nthere is replaced; "
+      "anything else, e.g. a study, only with --force).\n\noptions");
   SimulationRequest rq;
   std::string out;
   long sample = -1, point = 0;
-  bool quiet = false;
+  bool quiet = false, force = false;
   desc.add_options()                                                             //
       ("help,h", "show this help")                                               //
       ("variant,v", po::value(&rq.variant), "controller variant, e.g. teel+bs")  //
@@ -31,6 +32,8 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
       ("sample,s", po::value(&sample),
        "replay sample i of the study CONFIG exactly (same sampled values as in run)")  //
       ("point,p", po::value(&point), "with --sample: the sweep point (default 0)")     //
+      ("force", po::bool_switch(&force),
+       "replace FILE even when it is not an earlier simulate output (e.g. a study)")  //
       ("quiet,q", po::bool_switch(&quiet), "no result line on stdout");
   po::options_description hidden;
   hidden.add_options()("config", po::value(&rq.config));
@@ -42,7 +45,7 @@ int cmd_simulate(int argc, char** argv, int argc0, char** argv0) {
   if (vm.count("point")) rq.point = point;
   rq.command_line = joined_command_line(argc0, argv0);
   SimulationCase c(rq);
-  check_writable(out);
+  c.claim_output(out, force);  // before the run: a bad --out loses no work
   c.run();
   c.write(out);
   const SimulationResult& r = c.result();

@@ -312,10 +312,14 @@ void print_failure_comparison(const StudyFileSummary& s, const HolmFamilies& h) 
   }
 }
 
-// The direction note of a metric column's tables.
-std::string direction_note(const std::string& column) {
-  return column_direction(column) == MetricDirection::kHigher ? "higher is better"
-                                                              : "lower is better";
+// The title of a metric column's tables: name, unit and direction, "pos_rms [m] (lower is
+// better)"; a unit that depends on the law (gain_*) reads "[per law]".
+std::string metric_title(const StudyFileSummary& s, const std::string& column) {
+  const PlantKind plant = parse_plant(s.plant);
+  const MetricColumn col = resolve_metric_columns(plant, {column}).front();
+  return column + " [" + metric_unit(plant, col.metric) + "] (" +
+         (column_direction(column) == MetricDirection::kHigher ? "higher" : "lower") +
+         " is better)";
 }
 
 // Headline table of one metric: summary over the successful samples and the comparison
@@ -328,10 +332,10 @@ void print_headline(const StudyFileSummary& s, const std::string& c, const HolmF
     return min_effect > 0 && std::fabs(x) < min_effect ? " negligible" : "";
   };
   std::printf(
-      "\n%s (%s): median, p95, mean over successful samples; headline comparison over "
+      "\n%s: median, p95, mean over successful samples; headline comparison over "
       "all valid pairs, a failed run ranked worse than any success (Hodges-Lehmann "
       "shift of variant - %s; %s)\n",
-      c.c_str(), direction_note(c).c_str(), s.reference.c_str(),
+      metric_title(s, c).c_str(), s.reference.c_str(),
       h.family_note("headline:" + c).c_str());
   const auto& holm = h.adjusted.at("headline:" + c);
   std::printf("%-14s %-*s %6s %11s %11s %11s   %6s %-32s %6s %9s %8s\n", "variant", lw,
@@ -460,6 +464,8 @@ int cmd_summarize(int argc, char** argv) {
   if (!parse_args(argc, argv, desc, hidden, {{"file", 1}}, "summarize", vm))
     return kExitOk;
   if (file.empty()) throw CliError{kExitInvalid, "FILE.h5 is required"};
+  check_output_apart("--junit", junit,
+                     {{"the study file", file}, {"the study's temporary", partial_path(file)}});
   if (holm != "table" && holm != "study")
     throw CliError{kExitInvalid, "--holm '" + holm + "' must be 'table' or 'study'"};
   if (!(min_effect >= 0.0) || !std::isfinite(min_effect))
@@ -483,11 +489,16 @@ int cmd_summarize(int argc, char** argv) {
     throw CliError{kExitInvalid, e.what()};
   }
   if (!s.complete) {
+    // FILE.partial is the temporary of FILE: the resume writes FILE (issue 38.16).
+    const std::string suffix = ".partial";
+    const bool temporary = file.size() > suffix.size() &&
+                           file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0;
+    const std::string target = temporary ? file.substr(0, file.size() - suffix.size()) : file;
     throw CliError{kExitInvalid, "'" + file +
                                      "' is an incomplete study (interrupted or still "
                                      "running); finish it with quadmc run STUDY.ini "
                                      "--resume --out " +
-                                     file};
+                                     target};
   }
   const std::vector<std::string> cols = resolve_columns(s, metrics);
   if (csv) {

@@ -44,7 +44,8 @@ const char* kUsage =
     "  --plugin FILE.so (with any command, repeatable) loads a controller plug-in\n"
     "\n"
     "exit codes: 0 done, 2 invalid input, 3 output not writable, 4 internal simulation\n"
-    "error, 130 interrupted\n";
+    "error, 5 a robustness criterion failed (--require, [criteria]; diff: a metric got\n"
+    "worse), 130 interrupted\n";
 // clang-format on
 
 int dispatch(int argc, char** argv);

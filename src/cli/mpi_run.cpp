@@ -174,6 +174,200 @@ int message_size(const std::vector<char>& bytes) {
   }
   return static_cast<int>(bytes.size());
 }
+
+// Samples [i0, i1) and, per variant, their items (point-major) not yet run.
+struct Block {
+  std::uint64_t i0{0}, i1{0};
+  std::vector<std::vector<std::uint8_t>> todo;
+};
+
+// The items of samples [i0, i1) that `results` has not run; false when there are none.
+bool unfinished_block(const StudyPlan& plan, const StudyResults& results, std::uint64_t i0,
+                      std::uint64_t i1, Block& out) {
+  const std::uint64_t N = plan.n_samples, P = plan.n_points(), nb = i1 - i0;
+  const std::size_t V = plan.variants.size();
+  const auto not_run = static_cast<std::uint8_t>(Status::kNotRun);
+  out = Block{i0, i1, std::vector<std::vector<std::uint8_t>>(
+                          V, std::vector<std::uint8_t>(P * nb, 0))};
+  bool any = false;
+  for (std::size_t v = 0; v < V; ++v)
+    for (std::uint64_t p = 0; p < P; ++p)
+      for (std::uint64_t i = i0; i < i1; ++i)
+        if (results.variants[v].status[p * N + i] == not_run) {
+          out.todo[v][p * nb + (i - i0)] = 1;
+          any = true;
+        }
+  return any;
+}
+
+// Rank 0 of a distributed study: hands blocks out to the workers on request, computes
+// blocks itself on a second thread (the traced ones always: time series never travel
+// over MPI), and stores every result through the session's sink from this (main) thread,
+// the only one that calls MPI and HDF5.
+class Coordinator {
+ public:
+  Coordinator(const StudyPlan& plan, const SampleGenerator& gen, int threads,
+              const StudyResults& results, const BlockSink& sink,
+              const std::atomic<bool>* cancel)
+      : plan_(plan), gen_(gen), threads_(threads), results_(results), sink_(sink),
+        cancel_(cancel), workers_(size() - 1) {}
+
+  /// Runs samples [first, last) in blocks of B; throws the first storing error.
+  void run(std::uint64_t first, std::uint64_t last, std::uint64_t B) {
+    // Every block with a not-yet-run item, prepared up front so that handing a block out
+    // never reads `results` while it is being updated.
+    for (std::uint64_t i0 = first; i0 < last; i0 += B) {
+      Block blk;
+      if (unfinished_block(plan_, results_, i0, std::min(last, i0 + B), blk))
+        queue_.push_back(std::move(blk));
+    }
+    std::thread local([this] { compute_locally(); });
+    while (workers_ > 0 || local_running_.load() || local_pending()) {
+      const bool stored = drain_local();
+      const bool received = workers_ > 0 && poll_worker();
+      if (!stored && !received) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    local.join();
+    if (!failure_.empty()) throw std::runtime_error(failure_);
+  }
+
+ private:
+  bool stopped() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
+
+  // The next block (for a worker: one that is not traced); false when none is left.
+  bool take(Block& out, bool local) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopped()) return false;
+    const auto n_traces = static_cast<std::uint64_t>(plan_.config.study.traces);
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+      if (!local && it->i0 < n_traces) continue;
+      out = std::move(*it);
+      queue_.erase(it);
+      return true;
+    }
+    return false;
+  }
+
+  // Rank 0's own thread: its CPU time is measured for the whole process by the caller.
+  void compute_locally() {
+    Block blk;
+    while (take(blk, true)) {
+      BlockResults out;
+      run_block(plan_, gen_, blk.i0, blk.i1, blk.todo, threads_,
+                [this] { return stopped(); }, {}, out);
+      std::lock_guard<std::mutex> lock(mu_);
+      local_done_.emplace_back(std::move(out), 0.0);
+    }
+    local_running_.store(false);
+  }
+
+  // The session stores the block in `results` and writes it (CPU time of a remote rank;
+  // 0 for rank 0's own blocks). After a failure nothing more is stored.
+  void store(BlockResults& b, double cpu) {
+    if (!failure_.empty()) return;
+    try {
+      sink_(b, cpu);
+    } catch (const std::exception& e) {
+      failure_ = e.what();
+    }
+  }
+
+  bool local_pending() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return !local_done_.empty();
+  }
+
+  // Stores the blocks rank 0 has computed; whether there were any.
+  bool drain_local() {
+    bool any = false;
+    std::unique_lock<std::mutex> lock(mu_);
+    while (!local_done_.empty()) {
+      auto item = std::move(local_done_.front());
+      local_done_.pop_front();
+      lock.unlock();
+      store(item.first, item.second);
+      lock.lock();
+      any = true;
+    }
+    return any;
+  }
+
+  void send_next(int dest) {
+    Block blk;
+    if (!take(blk, false)) {
+      MPI_Send(nullptr, 0, MPI_BYTE, dest, kStop, MPI_COMM_WORLD);
+      --workers_;
+      return;
+    }
+    Writer w;
+    w.pod(blk.i0);
+    w.pod(blk.i1);
+    for (const auto& t : blk.todo) w.vec(t);
+    MPI_Send(w.bytes().data(), message_size(w.bytes()), MPI_BYTE, dest, kWork,
+             MPI_COMM_WORLD);
+  }
+
+  // Items of a block a stopping worker left unfinished go back into the queue.
+  void requeue_unfinished(const BlockResults& b) {
+    Block again;
+    if (!unfinished_block(plan_, results_, b.i0, b.i1, again)) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.push_front(std::move(again));
+  }
+
+  // One message from a worker (a request or a result), answered with the next block or
+  // a stop; whether there was one.
+  bool poll_worker() {
+    int flag = 0;
+    MPI_Status st;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    if (!flag) return false;
+    int count = 0;
+    MPI_Get_count(&st, MPI_BYTE, &count);
+    buf_.resize(static_cast<std::size_t>(count));
+    MPI_Recv(buf_.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    // The first byte of a result says whether that worker is leaving (read even if the
+    // rest cannot be stored, so the loop never waits for a worker that has left).
+    const bool worker_stops = st.MPI_TAG == kResult && !buf_.empty() && buf_[0] != 0;
+    if (st.MPI_TAG == kResult && failure_.empty()) {
+      try {
+        Reader r(buf_);
+        r.pod<std::uint8_t>();
+        double cpu = 0.0;
+        BlockResults b = get_block(r, cpu);
+        store(b, cpu);
+        if (worker_stops) requeue_unfinished(b);
+      } catch (const std::exception& e) {
+        failure_ = e.what();
+      }
+    }
+    if (!failure_.empty()) {
+      std::lock_guard<std::mutex> lock(mu_);
+      queue_.clear();  // results can no longer be stored: hand out no more work
+    }
+    if (worker_stops) {
+      --workers_;  // it has left the loop; send it nothing more
+    } else {
+      send_next(st.MPI_SOURCE);
+    }
+    return true;
+  }
+
+  const StudyPlan& plan_;
+  const SampleGenerator& gen_;
+  const int threads_;
+  const StudyResults& results_;
+  const BlockSink& sink_;
+  const std::atomic<bool>* cancel_;
+  int workers_;
+  std::mutex mu_;  // guards queue_ and local_done_
+  std::deque<Block> queue_;
+  std::deque<std::pair<BlockResults, double>> local_done_;
+  std::atomic<bool> local_running_{true};
+  std::vector<char> buf_;
+  std::string failure_;
+};
 #endif
 
 }  // namespace
@@ -258,167 +452,15 @@ bool Distributor::run(const StudyPlan& plan, const SampleGenerator& gen, int thr
                       const StudyResults& results, const BlockSink& sink,
                       const std::atomic<bool>* cancel) {
 #ifdef QUADMC_HAVE_MPI
-  const std::uint64_t N = plan.n_samples, P = plan.n_points();
-  const std::size_t V = plan.variants.size();
-  const std::uint8_t not_run = static_cast<std::uint8_t>(Status::kNotRun);
+  const std::uint64_t N = plan.n_samples;
   const std::uint64_t first = shard.active() ? shard.begin : 0;
   const std::uint64_t last = shard.active() ? shard.end : N;
   // Several blocks per rank so the dynamic hand-out balances the load.
   const std::uint64_t B = std::clamp<std::uint64_t>(
       (last - first) / (8 * static_cast<std::uint64_t>(size())), 1, block_samples);
-  // The work: every block with a not-yet-run item and its item flags, prepared up front
-  // so that handing a block out never reads `results` while it is being updated.
-  struct Block {
-    std::uint64_t i0, i1;
-    std::vector<std::vector<std::uint8_t>> todo;
-  };
-  std::deque<Block> queue;
-  for (std::uint64_t i0 = first; i0 < last; i0 += B) {
-    Block blk{i0, std::min(last, i0 + B), {}};
-    const std::uint64_t nb = blk.i1 - blk.i0;
-    std::uint64_t n = 0;
-    blk.todo.assign(V, std::vector<std::uint8_t>(P * nb, 0));
-    for (std::size_t v = 0; v < V; ++v)
-      for (std::uint64_t p = 0; p < P; ++p)
-        for (std::uint64_t i = blk.i0; i < blk.i1; ++i)
-          if (results.variants[v].status[p * N + i] == not_run) {
-            blk.todo[v][p * nb + (i - blk.i0)] = 1;
-            ++n;
-          }
-    if (n > 0) queue.push_back(std::move(blk));
-  }
-  auto stopped = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
-  std::mutex mu;  // guards queue and local_done
-  std::deque<std::pair<BlockResults, double>> local_done;
-  const std::uint64_t n_traces = static_cast<std::uint64_t>(plan.config.study.traces);
-  // Rank 0 computes the traced blocks itself, so time series never travel over MPI.
-  auto take = [&](Block& out, bool local) {
-    std::lock_guard<std::mutex> lock(mu);
-    if (stopped()) return false;
-    for (auto it = queue.begin(); it != queue.end(); ++it) {
-      if (!local && it->i0 < n_traces) continue;
-      out = std::move(*it);
-      queue.erase(it);
-      return true;
-    }
-    return false;
-  };
-  // Rank 0 computes too, on its own thread; this (main) thread alone calls MPI and HDF5.
-  std::atomic<bool> local_running{true};
-  std::thread local([&] {
-    Block blk;
-    while (take(blk, true)) {
-      BlockResults out;
-      run_block(plan, gen, blk.i0, blk.i1, blk.todo, threads, stopped, {}, out);
-      std::lock_guard<std::mutex> lock(mu);
-      // Rank 0's CPU time is measured for the whole process by the caller.
-      local_done.emplace_back(std::move(out), 0.0);
-    }
-    local_running.store(false);
-  });
-  // The session stores the block in `results` and writes it (CPU time of a remote rank;
-  // 0 for rank 0's own blocks, which the session measures with the whole process).
-  auto store = [&](BlockResults& b, double cpu) { sink(b, cpu); };
-  int workers = size() - 1;
-  std::vector<char> buf;
-  auto send_next = [&](int dest) {
-    Block blk;
-    if (!take(blk, false)) {
-      MPI_Send(nullptr, 0, MPI_BYTE, dest, kStop, MPI_COMM_WORLD);
-      --workers;
-      return;
-    }
-    Writer w;
-    w.pod(blk.i0);
-    w.pod(blk.i1);
-    for (const auto& t : blk.todo) w.vec(t);
-    MPI_Send(w.bytes().data(), message_size(w.bytes()), MPI_BYTE, dest, kWork,
-             MPI_COMM_WORLD);
-  };
-  // Items of a block a stopping worker left unfinished go back into the queue.
-  auto requeue_unfinished = [&](const BlockResults& b) {
-    const std::uint64_t nb = b.i1 - b.i0;
-    Block again{
-        b.i0, b.i1,
-        std::vector<std::vector<std::uint8_t>>(V, std::vector<std::uint8_t>(P * nb, 0))};
-    bool any = false;
-    for (std::size_t v = 0; v < V; ++v)
-      for (std::uint64_t p = 0; p < P; ++p)
-        for (std::uint64_t i = b.i0; i < b.i1; ++i)
-          if (results.variants[v].status[p * N + i] == not_run) {
-            again.todo[v][p * nb + (i - b.i0)] = 1;
-            any = true;
-          }
-    if (!any) return;
-    std::lock_guard<std::mutex> lock(mu);
-    queue.push_front(std::move(again));
-  };
-  std::string failure;
-  while (workers > 0 || local_running.load() || !local_done.empty()) {
-    bool idle = true;
-    {
-      std::unique_lock<std::mutex> lock(mu);
-      while (!local_done.empty()) {
-        auto item = std::move(local_done.front());
-        local_done.pop_front();
-        lock.unlock();
-        if (failure.empty()) {
-          try {
-            store(item.first, item.second);
-          } catch (const std::exception& e) {
-            failure = e.what();
-          }
-        }
-        lock.lock();
-        idle = false;
-      }
-    }
-    if (workers > 0) {
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (flag) {
-        idle = false;
-        int count = 0;
-        MPI_Get_count(&st, MPI_BYTE, &count);
-        buf.resize(static_cast<std::size_t>(count));
-        MPI_Recv(buf.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
-                 MPI_STATUS_IGNORE);
-        // The first byte of a result says whether that worker is leaving (read even if
-        // the rest cannot be stored, so the loop never waits for a worker that has left).
-        const bool worker_stops = st.MPI_TAG == kResult && !buf.empty() && buf[0] != 0;
-        if (st.MPI_TAG == kResult && failure.empty()) {
-          try {
-            Reader r(buf);
-            r.pod<std::uint8_t>();
-            double cpu = 0.0;
-            BlockResults b = get_block(r, cpu);
-            store(b, cpu);
-            if (worker_stops) requeue_unfinished(b);
-          } catch (const std::exception& e) {
-            failure = e.what();
-          }
-        }
-        if (!failure.empty()) {
-          std::lock_guard<std::mutex> lock(mu);
-          queue.clear();  // results can no longer be stored: hand out no more work
-        }
-        if (worker_stops) {
-          --workers;  // it has left the loop; send it nothing more
-        } else {
-          send_next(st.MPI_SOURCE);
-        }
-      }
-    }
-    if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  local.join();
-  if (!failure.empty()) throw std::runtime_error(failure);
-  for (std::size_t v = 0; v < V; ++v)
-    for (std::uint64_t p = 0; p < P; ++p)
-      for (std::uint64_t i = first; i < last; ++i)
-        if (results.variants[v].status[p * N + i] == not_run) return false;
-  return true;
+  Coordinator(plan, gen, threads, results, sink, cancel).run(first, last, B);
+  Block rest;
+  return !unfinished_block(plan, results, first, last, rest);
 #else
   (void)plan, (void)gen, (void)threads, (void)shard, (void)block_samples, (void)results,
       (void)sink, (void)cancel;

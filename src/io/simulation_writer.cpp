@@ -1,6 +1,8 @@
 #include "quadmc/io/simulation_writer.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "io/h5.hpp"
@@ -61,8 +63,9 @@ void write_simulation(const std::string& path, const Provenance& prov, PlantKind
     f.flush();
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw std::runtime_error("cannot move '" + tmp + "' to '" + path + "'");
+    throw std::runtime_error("cannot move '" + tmp + "' to '" + path + "': " + why);
   }
 }
 

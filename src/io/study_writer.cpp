@@ -273,10 +273,8 @@ void StudyWriter::Impl::open_datasets() {
   });
 }
 
-StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
-                                StudyResults& results, const Shard& shard, int threads) {
-  // Every check on a read-only handle first: a refused --resume leaves the file
-  // untouched.
+void StudyWriter::check_resumable(const std::string& path, const StudyPlan& plan,
+                                  const Shard& shard) {
   {
     h5::File ro = h5::File::open(path, false);
     const H5::Group root = ro.root();
@@ -314,6 +312,13 @@ StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
       }
     }
   }
+}
+
+StudyWriter StudyWriter::resume(const std::string& path, const StudyPlan& plan,
+                                StudyResults& results, const Shard& shard, int threads) {
+  // Every check on a read-only handle first: a refused --resume leaves the file
+  // untouched.
+  check_resumable(path, plan, shard);
   StudyWriter w(std::make_unique<Impl>(Impl{h5::File::open(path, true), &plan, {}}));
   w.impl_->threads = omp_threads(threads);
   H5::Group root = w.impl_->file.root();

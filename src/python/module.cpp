@@ -62,7 +62,7 @@ py::dict simulate(const std::string& config, const std::string& variant,
   {
     py::gil_scoped_release release;
     c.emplace(rq);
-    if (!out.empty()) check_writable(out);
+    if (!out.empty()) c->claim_output(out, false);
     c->run();
     if (!out.empty()) c->write(out);
   }

@@ -61,8 +61,14 @@ void Scenario::validate() const {
         "scenario.controller_rate_hz", sim.controller_rate_hz, "controller_rate_hz > 0");
   check(sim.substeps >= 1 && sim.substeps <= 1000, "scenario.substeps", sim.substeps,
         "1 <= substeps <= 1000");
-  check(sim.duration_s * sim.controller_rate_hz <= 1e9, "scenario.duration_s",
-        sim.duration_s, "duration_s * controller_rate_hz <= 1e9 steps");
+  if (!(sim.duration_s * sim.controller_rate_hz <= 1e9)) {
+    // Both keys make the step count: name both (either may be the one mistyped).
+    std::ostringstream os;
+    os << "scenario.duration_s = " << sim.duration_s << " with scenario.controller_rate_hz = "
+       << sim.controller_rate_hz << " is " << sim.duration_s * sim.controller_rate_hz
+       << " control steps, more than 1e9 (duration_s * controller_rate_hz <= 1e9)";
+    throw std::invalid_argument(os.str());
+  }
   // At least one control period, and not one longer than the run (it would simulate
   // past duration_s).
   check(sim.duration_s * sim.controller_rate_hz >= 1.0, "scenario.duration_s",

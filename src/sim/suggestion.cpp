@@ -58,6 +58,15 @@ std::vector<std::string> nearest_all(const std::string& name,
 std::vector<std::string> suggest_keys(const std::string& key,
                                       const std::vector<std::string>& candidates) {
   std::vector<std::string> out;
+  // The key without its unit suffix (`wind.w20` -> `wind.w20_m_s`).
+  for (const auto& c : candidates) {
+    if (c.size() > key.size() + 1 && c.compare(0, key.size(), key) == 0 &&
+        c[key.size()] == '_' && std::find(out.begin(), out.end(), c) == out.end()) {
+      out.push_back(c);
+      if (out.size() == kMaxSuggestions) break;
+    }
+  }
+  if (!out.empty()) return out;
   const std::string last = last_component(key);
   for (const auto& c : candidates) {
     if (c != key && last_component(c) == last &&

@@ -66,7 +66,19 @@ void translational_theory_checks(const Scenario& sc, int n_axes,
           where);
     }
     const double k1 = g.k[0], k2 = g.k[1], k3 = g.k[2];
-    const std::string dtext = " (disturbance bound D = " + num(D) + ")";
+    // D bounds the [disturbance] force only. Rotor drag in the wind, F = -R D R^T (v - w),
+    // has no a-priori bound (v is the closed loop's, the Dryden gusts are Gaussian): say
+    // so rather than print D = 0 for a turbulence study.
+    std::string dtext = " (disturbance bound D = " + num(D);
+    if (sc.wind.drag()) {
+      dtext += " from [disturbance] only; not covered: the rotor drag in the wind";
+      if (sc.wind.turbulence())
+        dtext += " (Dryden turbulence, unbounded Gaussian gusts)";
+      else if (sc.wind.mean_m_s.norm() > 0.0)
+        dtext += " (mean wind " + num(sc.wind.mean_m_s.norm()) + " m/s)";
+      dtext += ", a force with no a-priori bound";
+    }
+    dtext += ")";
     {
       const bool ok = k3 > D;
       add(out, "robust", ok,

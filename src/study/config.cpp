@@ -124,10 +124,15 @@ void apply_study(StudySettings& st, bool& has_variants, const ConfigEntry& e) {
   }
 }
 
-std::string unknown_key_message(const std::string& key, const std::string& origin) {
+std::vector<std::string> config_key_candidates() {
   std::vector<std::string> cands = all_param_spellings();
   cands.insert(cands.end(), study_keys().begin(), study_keys().end());
   cands.emplace_back("sweep.mode");
+  return cands;
+}
+
+std::string unknown_key_message(const std::string& key, const std::string& origin) {
+  const std::vector<std::string> cands = config_key_candidates();
   std::string msg = "unknown config key '" + key + "'";
   if (!origin.empty()) msg += " (" + origin + ")";
   return msg + did_you_mean(suggest_keys(key, cands));
@@ -176,7 +181,9 @@ ConfigEntry parse_set_argument(const std::string& arg) {
   }
   ConfigEntry e{trim(arg.substr(0, eq)), trim(arg.substr(eq + 1)), "--set"};
   if (e.key.find('.') == std::string::npos) {
-    throw ConfigError("--set '" + arg + "': key '" + e.key + "' must be section.key");
+    // A bare key (`w20_m_s=8`): name the section.key(s) it is the last part of.
+    throw ConfigError("--set '" + arg + "': key '" + e.key + "' must be section.key" +
+                      did_you_mean(suggest_keys(e.key, config_key_candidates())));
   }
   return e;
 }

@@ -80,8 +80,11 @@ std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string
   }
   std::istringstream in(raw);
   std::ostringstream cleaned;
-  std::string line;
+  std::string line, sec;
   int line_no = 0;
+  // The line of each "section.key", for messages; a key given twice is refused at its
+  // second line, before the rest of the file is read.
+  std::map<std::string, int> line_of;
   while (std::getline(in, line)) {
     ++line_no;
     const std::string kept = strip_comments(line);
@@ -100,6 +103,17 @@ std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string
       throw ConfigError("config file '" + path + ":" + std::to_string(line_no) +
                         "': line '" + t + "' has no key before '='");
     }
+    if (section) {
+      sec = trim(t.substr(1, t.size() - 2));
+    } else if (!t.empty()) {
+      const std::string k = (sec.empty() ? "" : sec + ".") + trim(t.substr(0, t.find('=')));
+      const auto [it, fresh] = line_of.emplace(k, line_no);
+      if (!fresh && k.find('.') != std::string::npos) {
+        throw ConfigError("config file '" + path + "': key '" + k + "' is given twice (lines " +
+                          std::to_string(it->second) + " and " + std::to_string(line_no) +
+                          ")");
+      }
+    }
     cleaned << kept << "\n";
   }
   std::istringstream stream(cleaned.str());
@@ -113,25 +127,6 @@ std::vector<ConfigEntry> read_ini_text(const std::string& raw, const std::string
                       "' could not be read as 'key = value' or a [section]");
   } catch (const po::error&) {
     throw ConfigError("config file '" + path + "' could not be parsed as INI");
-  }
-  // Line numbers for messages: find "key" lines again (first occurrence per key).
-  std::map<std::string, int> line_of;
-  {
-    std::istringstream again(cleaned.str());
-    std::string sec;
-    int n = 0;
-    while (std::getline(again, line)) {
-      ++n;
-      const std::string t = trim(line);
-      if (t.size() > 2 && t.front() == '[' && t.back() == ']') {
-        sec = trim(t.substr(1, t.size() - 2));
-        continue;
-      }
-      const auto eq = t.find('=');
-      if (eq == std::string::npos) continue;
-      const std::string k = (sec.empty() ? "" : sec + ".") + trim(t.substr(0, eq));
-      if (!line_of.count(k)) line_of[k] = n;
-    }
   }
   std::vector<ConfigEntry> out;
   std::map<std::string, int> seen;

@@ -3,8 +3,6 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <boost/uuid/detail/sha1.hpp>
-#include <boost/version.hpp>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -13,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "sha1.hpp"
 
 namespace quadmc {
 
@@ -211,21 +211,7 @@ Design read_design(const std::string& path) {
   return d;
 }
 
-std::string sha1_hex(const std::string& bytes) {
-  boost::uuids::detail::sha1 h;
-  h.process_bytes(bytes.data(), bytes.size());
-  char out[41];
-#if BOOST_VERSION >= 108600
-  unsigned char digest[20];
-  h.get_digest(digest);
-  for (int i = 0; i < 20; ++i) std::snprintf(out + 2 * i, 3, "%02x", digest[i]);
-#else
-  unsigned int digest[5];
-  h.get_digest(digest);
-  for (int i = 0; i < 5; ++i) std::snprintf(out + 8 * i, 9, "%08x", digest[i]);
-#endif
-  return std::string(out, 40);
-}
+std::string sha1_hex(const std::string& bytes) { return sha1_hex(bytes.data(), bytes.size()); }
 
 std::string resolve_design_path(const std::string& value, const std::string& base_dir) {
   std::filesystem::path p(value);

@@ -7,6 +7,7 @@
 #include "quadmc/sim/metric.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/sim/status.hpp"
+#include "quadmc/sim/suggestion.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/study/study_summary.hpp"
 
@@ -76,13 +77,15 @@ Criterion parse_criterion(const std::string& text, PlantKind p,
     }
     bool known = false;
     std::string names;
+    std::vector<std::string> columns;
     for (const auto& col : summary_columns(p)) {
       known = known || col.name == c.metric;
       names += (names.empty() ? "" : ", ") + col.name;
+      columns.push_back(col.name);
     }
     if (!known)
-      fail("'" + c.metric + "' is not a metric of plant " + plant_name(p) + " (" + names +
-           ")");
+      fail("'" + c.metric + "' is not a metric of plant " + plant_name(p) +
+           did_you_mean(nearest_all(c.metric, columns)) + " (" + names + ")");
   }
   std::ostringstream os;
   os << lhs << " " << c.op << " " << format_real(c.threshold);

@@ -53,8 +53,13 @@ double parse_real(const std::string& key, const std::string& text) {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || errno == ERANGE) {
+  if (end != t.c_str() + t.size()) {
     throw ConfigError("config key '" + key + "': '" + t + "' is not a number");
+  }
+  if (errno == ERANGE) {  // a number, but none a double holds
+    throw ConfigError("config key '" + key + "': '" + t + "' is " +
+                      (std::fabs(v) > 1.0 ? "beyond the largest double (1.8e308)"
+                                          : "below the smallest normal double (2.2e-308)"));
   }
   if (!std::isfinite(v)) {
     throw ConfigError("config key '" + key + "': '" + t + "' is not a finite number");

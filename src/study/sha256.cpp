@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "md_hash.hpp"
+
 namespace quadmc {
 
 namespace {
@@ -25,46 +27,16 @@ constexpr std::array<std::uint32_t, 64> kK = {
 
 std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 
-class Sha256 {
- public:
-  void update(const unsigned char* p, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-      block_[used_++] = p[i];
-      if (used_ == 64) {
-        compress();
-        used_ = 0;
-      }
-    }
-    bytes_ += n;
-  }
-  std::string hex() {
-    const std::uint64_t bits = bytes_ * 8;
-    const unsigned char one = 0x80, zero = 0;
-    update(&one, 1);
-    while (used_ != 56) update(&zero, 1);
-    unsigned char len[8];
-    for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>(bits >> (56 - 8 * i));
-    update(len, 8);
-    static const char* digits = "0123456789abcdef";
-    std::string out;
-    for (std::uint32_t w : h_)
-      for (int s = 28; s >= 0; s -= 4) out += digits[(w >> s) & 0xf];
-    return out;
-  }
-
- private:
-  void compress() {
+struct Sha256Compress {
+  static void compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
     std::uint32_t w[64];
-    for (int i = 0; i < 16; ++i)
-      w[i] = static_cast<std::uint32_t>(block_[4 * i]) << 24 |
-             static_cast<std::uint32_t>(block_[4 * i + 1]) << 16 |
-             static_cast<std::uint32_t>(block_[4 * i + 2]) << 8 | block_[4 * i + 3];
+    for (int i = 0; i < 16; ++i) w[i] = detail::be_word(block, i);
     for (int i = 16; i < 64; ++i) {
       const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
       const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
       w[i] = w[i - 16] + s0 + w[i - 7] + s1;
     }
-    std::array<std::uint32_t, 8> v = h_;
+    std::array<std::uint32_t, 8> v = h;
     for (int i = 0; i < 64; ++i) {
       const std::uint32_t S1 = rotr(v[4], 6) ^ rotr(v[4], 11) ^ rotr(v[4], 25);
       const std::uint32_t ch = (v[4] & v[5]) ^ (~v[4] & v[6]);
@@ -74,14 +46,15 @@ class Sha256 {
       const std::uint32_t t2 = S0 + maj;
       v = {t1 + t2, v[0], v[1], v[2], v[3] + t1, v[4], v[5], v[6]};
     }
-    for (std::size_t i = 0; i < 8; ++i) h_[i] += v[i];
+    for (std::size_t i = 0; i < 8; ++i) h[i] += v[i];
   }
+};
 
-  std::array<std::uint32_t, 8> h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                  0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  unsigned char block_[64]{};
-  std::size_t used_{0};
-  std::uint64_t bytes_{0};
+class Sha256 : public detail::MdHash<Sha256Compress, 8> {
+ public:
+  Sha256()
+      : MdHash({0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c,
+                0x1f83d9ab, 0x5be0cd19}) {}
 };
 
 }  // namespace

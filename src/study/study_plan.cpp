@@ -191,30 +191,36 @@ StudyPlan make_plan(const Config& cfg, DesignUse design_use) {
       }
     }
   }
-  // A value given for a key that a non-scale distribution then replaces has no effect.
-  for (const SampledParam& sp : plan.params) {
-    if (sp.dist.is_scale()) continue;
-    for (const auto& [ref, origin] : cfg.explicit_params) {
-      if (params_overlap(*ref.def, ref.element, *sp.ref.def,
-                         sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element)) {
-        std::string w = "'";
-        w += ref.name();
-        w += "' (";
-        w += origin;
-        if (sp.from_design()) {
-          w += ") has no effect: column '" + plan.design->columns[sp.design_column].key +
-               "' of design file '" + plan.design->path + "' replaces it";
-        } else {
-          w += ") has no effect: [sample] ";
-          w += sp.name + " = " + sp.dist.text();
-          w += " replaces it (use a scale_* distribution, or set sample.";
-          w += sp.name;
-          w += " instead)";
-        }
-        plan.warnings.push_back(w);
-        break;
+  // A value given for a key that a non-scale distribution then replaces has no effect:
+  // one warning per key, naming every sampled parameter (axis) or design column that
+  // replaces it.
+  for (const auto& [ref, origin] : cfg.explicit_params) {
+    std::string by, first;
+    bool design = false;
+    for (const SampledParam& sp : plan.params) {
+      if (sp.dist.is_scale() ||
+          !params_overlap(*ref.def, ref.element, *sp.ref.def,
+                          sp.ref.def->kind == ParamKind::kReal ? -1 : sp.element))
+        continue;
+      if (!by.empty()) by += ", ";
+      if (first.empty()) first = sp.name;
+      if (sp.from_design()) {
+        design = true;
+        by += "'" + plan.design->columns[sp.design_column].key + "'";
+      } else {
+        by += sp.name + " = " + sp.dist.text();
       }
     }
+    if (by.empty()) continue;
+    std::string w = "'" + ref.name() + "' (" + origin + ") has no effect: ";
+    if (design) {
+      w += "column " + by + " of design file '" + plan.design->path + "' replaces it";
+    } else {
+      w += "[sample] " + by +
+           " replaces it (use a scale_* distribution, or set sample." + first +
+           " instead)";
+    }
+    plan.warnings.push_back(w);
   }
   // Every sweep point must be a valid scenario: a bad swept value is a config error.
   for (std::uint64_t p = 0; p < plan.sweep.points.size(); ++p) {

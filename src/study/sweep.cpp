@@ -1,6 +1,7 @@
 #include "quadmc/study/sweep.hpp"
 
 #include <cctype>
+#include <cstdio>
 #include <cmath>
 #include <set>
 
@@ -117,8 +118,9 @@ SweepPlan make_sweep(const Config& cfg) {
     double total = 1;
     for (const auto& ax : sp.axes) total *= static_cast<double>(ax.values.size());
     if (total > 100000) {
-      throw ConfigError("the [sweep] grid has " +
-                        std::to_string(static_cast<long long>(total)) +
+      char n[32];  // a double: the product of the axes' lengths can exceed any integer
+      std::snprintf(n, sizeof n, total < 1e15 ? "%.0f" : "%.3g", total);
+      throw ConfigError(std::string("the [sweep] grid has ") + n +
                         " points (more than 100000)");
     }
     std::vector<std::size_t> idx(sp.axes.size(), 0);

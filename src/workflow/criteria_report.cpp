@@ -12,6 +12,7 @@
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/study/config_file.hpp"
 #include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc {
@@ -101,7 +102,8 @@ void write_junit(const std::string& path, const std::string& study,
     x << "      <system-out>" << xml_escape(value) << "</system-out>\n    </testcase>\n";
   }
   x << "  </testsuite>\n</testsuites>\n";
-  const std::string tmp = path + ".partial";
+  const std::string tmp = partial_path(path);
+  const OutputLock lock(tmp);  // no planted link followed, no second writer
   {
     std::ofstream out(tmp, std::ios::trunc);
     out << x.str();

@@ -167,12 +167,9 @@ MarginSession::MarginSession(const MarginRequest& rq) : request_(rq) {
 
 void MarginSession::check_output() {
   if (out_.empty()) out_ = default_output_path(plan_.config.study.name + "_margin");
-  if (same_file(out_, request_.config))
-    throw ConfigError("--out '" + out_ + "' is the config file '" + request_.config +
-                      "'");
+  check_output_apart("--out", out_, {{"the config file", request_.config}});
   if (file_exists(out_) && !request_.force)
     throw OutputError("'" + out_ + "' exists; use --force to overwrite");
-  check_writable(out_);
   lock_ = std::make_unique<OutputLock>(partial_path(out_));
 }
 

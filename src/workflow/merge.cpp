@@ -1,6 +1,8 @@
 #include "quadmc/workflow/merge.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <map>
 
 #include "io/h5.hpp"
@@ -151,6 +153,7 @@ MergeReport merge_shards(const MergeRequest& rq) {
   results.reset(plan.variants.size(), P * N);
   Throughput tp;
   const std::string partial = partial_path(rq.out);
+  bool owned = false;  // the temporary is ours to remove (not a refused planted link)
   try {
     for (const Part& part : parts) {
       if (rq.stop && rq.stop->load()) throw Interrupted("interrupted; no file written");
@@ -164,6 +167,7 @@ MergeReport merge_shards(const MergeRequest& rq) {
     check_writable(rq.out);
     // Written as FILE.partial under a lock and renamed when complete.
     const OutputLock lock(partial);
+    owned = true;
     const SampleGenerator gen(plan);
     {  // closed before the rename
       // The merged file records the merge command but the parts' (identical) config text.
@@ -181,18 +185,18 @@ MergeReport merge_shards(const MergeRequest& rq) {
     }
     if (rq.stop && rq.stop->load()) throw Interrupted("interrupted; no file written");
     if (std::rename(partial.c_str(), rq.out.c_str()) != 0)
-      throw OutputError("cannot rename '" + partial + "' to '" + rq.out + "'");
+      throw OutputError("cannot rename '" + partial + "' to '" + rq.out +
+                        "': " + std::strerror(errno));
   } catch (const ConfigError&) {
     throw;
   } catch (const Interrupted&) {
-    std::remove(partial.c_str());
+    if (owned) std::remove(partial.c_str());
     throw;
-  } catch (const OutputError& e) {
-    if (std::string(e.what()).find("in use") == std::string::npos)
-      std::remove(partial.c_str());  // a failed merge leaves no half-written file
+  } catch (const OutputError&) {
+    if (owned) std::remove(partial.c_str());  // a failed merge leaves no half-written file
     throw;
   } catch (...) {
-    std::remove(partial.c_str());
+    if (owned) std::remove(partial.c_str());
     throw OutputError(h5::current_exception_message());
   }
   report.parts = parts.size();

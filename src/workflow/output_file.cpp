@@ -36,9 +36,45 @@ void check_writable(const std::string& path) {
     throw OutputError("cannot write '" + path + "': directory '" + dir +
                       "' is not writable");
   }
+  // What is there is replaced only if it is a regular file: a directory would be found
+  // only at the final rename, after all the work; a link or a device node would be
+  // replaced by a regular file (issue 38.6, 38.13).
+  struct stat lt {};
+  if (::lstat(path.c_str(), &lt) == 0) {
+    if (S_ISDIR(lt.st_mode))
+      throw OutputError("cannot write '" + path + "': it is a directory");
+    if (S_ISLNK(lt.st_mode))
+      throw OutputError("cannot write '" + path +
+                        "': it is a symbolic link (give the file it points to)");
+    if (!S_ISREG(lt.st_mode))
+      throw OutputError("cannot write '" + path +
+                        "': it is not a regular file (a device, FIFO or socket)");
+  }
   if (file_exists(path) && ::access(path.c_str(), W_OK) != 0) {
     throw OutputError("cannot write '" + path + "': file is not writable");
   }
+}
+
+void check_output_apart(const std::string& option, const std::string& path,
+                        const std::vector<NamedPath>& others) {
+  if (path.empty()) return;
+  std::error_code ec;
+  const auto norm = [&](const std::string& p) {
+    const auto c = std::filesystem::weakly_canonical(p, ec);
+    return ec ? std::filesystem::path(p).lexically_normal() : c;
+  };
+  const std::string tmp = partial_path(path);
+  for (const NamedPath& o : others) {
+    if (o.path.empty()) continue;
+    if (same_file(path, o.path) || norm(path) == norm(o.path))
+      throw ConfigError(option + " '" + path + "' is " + o.what + " '" + o.path +
+                        "': give another file name");
+    if (same_file(tmp, o.path) || norm(tmp) == norm(o.path))
+      throw ConfigError(option + " '" + path + "' is written through its temporary '" +
+                        tmp + "', which is " + o.what + " '" + o.path +
+                        "': give another file name");
+  }
+  check_writable(path);
 }
 
 std::string default_output_path(const std::string& stem) {
@@ -76,9 +112,35 @@ long lock_holder(const std::string& path) {
 }
 
 OutputLock::OutputLock(const std::string& path) {
-  created_ = !file_exists(path);
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Created exclusively when new; an existing one is opened without following a link
+  // and must be a regular file of one name: a symbolic or hard link planted under this
+  // name would make quadmc write another file (issue 38.1, 38.2).
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd_ >= 0) {
+    created_ = true;
+  } else if (errno == EEXIST) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0 && errno == ELOOP)
+      throw OutputError("'" + path +
+                        "' is a symbolic link, not a file quadmc made: quadmc does not "
+                        "write through a link; remove it");
+  }
   if (fd_ < 0) throw OutputError("cannot write '" + path + "': " + std::strerror(errno));
+  struct stat st {};
+  std::string refused;
+  if (::fstat(fd_, &st) != 0) {
+    refused = std::string("cannot check it: ") + std::strerror(errno);
+  } else if (!S_ISREG(st.st_mode)) {
+    refused = "it is not a regular file (a device, FIFO, socket or directory)";
+  } else if (st.st_nlink != 1) {
+    refused = "it has " + std::to_string(st.st_nlink) +
+              " hard links: writing it would change the other names too; remove it";
+  }
+  if (!refused.empty()) {
+    ::close(fd_);
+    fd_ = -1;
+    throw OutputError("'" + path + "' is not a file quadmc can write: " + refused);
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     ::close(fd_);

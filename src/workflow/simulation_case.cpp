@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "io/h5.hpp"
 #include "quadmc/io/simulation_writer.hpp"
@@ -11,6 +12,7 @@
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/study_plan.hpp"
 #include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
 
 namespace quadmc {
 
@@ -50,7 +52,10 @@ SimulationCase::SimulationCase(const SimulationRequest& rq) : request_(rq) {
       throw ConfigError("--point " + std::to_string(p) + " is outside [0, " +
                         std::to_string(plan.n_points()) + ") (sweep points)");
     const SampleGenerator gen(plan);
-    if (plan.design) design_sha1_ = plan.design->sha1;
+    if (plan.design) {
+      design_sha1_ = plan.design->sha1;
+      design_path_ = plan.design->path;
+    }
     scenario_ =
         gen.scenario(static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p));
   }
@@ -84,12 +89,37 @@ double SimulationCase::final_error() const {
   return NAN;
 }
 
+void SimulationCase::claim_output(const std::string& path, bool force) {
+  check_output_apart("--out", path,
+                     {{"the config file", request_.config}, {"the design file", design_path_}});
+  if (file_exists(path) && !force) {
+    // An earlier simulate output (root attributes variant and plant, a /trace group and
+    // no /variants) is replaced as before; anything else only with --force.
+    bool simulation = false;
+    try {
+      h5::File f = h5::File::open(path, false);
+      const H5::Group root = f.root();
+      simulation = h5::has_attr(root, "variant") && h5::has_attr(root, "plant") &&
+                   !h5::exists(root, "variants");
+    } catch (...) {
+      simulation = false;
+    }
+    if (!simulation)
+      throw OutputError("'" + path +
+                        "' exists and is not a quadmc simulate output (a study, a config "
+                        "or another file); use --force to replace it");
+  }
+  lock_ = std::make_unique<OutputLock>(partial_path(path));
+}
+
 void SimulationCase::write(const std::string& path) const {
   try {
     write_simulation(
         path, Provenance{request_.command_line, config_.resolved_ini(), design_sha1_},
         config_.scenario.plant, variant_.name, result_, trace_);
   } catch (...) {
+    // e.g. a full disk: no empty or half-written temporary is left behind
+    std::remove(partial_path(path).c_str());
     throw OutputError(h5::current_exception_message());
   }
 }

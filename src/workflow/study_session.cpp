@@ -147,6 +147,8 @@ void StudySession::open() {
   try {
     if (resume) {
       if (!interrupted) {  // a complete (or older, unrenamed) FILE: continue a copy
+        // checked under the name the user gave, before the copy (issue 37.5)
+        StudyWriter::check_resumable(out_, *plan_, shard_);
         std::filesystem::copy_file(out_, partial_,
                                    std::filesystem::copy_options::overwrite_existing);
         copied = true;

@@ -306,10 +306,8 @@ TEST(RunCliRegression, PrintedResumeCommandFinishesTheStudy) {
                       "--debug-stop-after 3",
                   d.path);
   ASSERT_EQ(r.code, 130) << r.err;
-  const auto pos = r.err.find("finish with:\n  ");
-  ASSERT_NE(pos, std::string::npos) << r.err;
-  std::string cmd = r.err.substr(pos + 15);
-  cmd = cmd.substr(0, cmd.find('\n'));
+  const std::string cmd = test::printed_resume_command(r.err);
+  ASSERT_FALSE(cmd.empty()) << r.err;
   EXPECT_NE(cmd.find("--samples 5"), std::string::npos) << cmd;
   EXPECT_EQ(cmd.find("--debug-stop-after"), std::string::npos) << cmd;
   const auto again = run_command(cmd, d.path);

@@ -102,7 +102,7 @@ TEST_F(StatisticsRules, AFailureRanksWorstOnAHigherIsBetterMetric) {
       run_command(exe() + " summarize flat.h5 --metric r33_min --csv", dir->path).out);
   EXPECT_LT(num(now.at("teel+sbs/r33_min").at("hl_ci_hi")), 0.0);
   const auto text = run_command(exe() + " summarize flat.h5 --metric r33_min", dir->path);
-  EXPECT_NE(text.out.find("r33_min (higher is better)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("r33_min [1] (higher is better)"), std::string::npos) << text.out;
   // The stored declaration.
   const auto list = run_command(exe() + " list", dir->path);
   EXPECT_NE(list.out.find("r33_min          1          higher"), std::string::npos)

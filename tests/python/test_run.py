@@ -261,3 +261,31 @@ def test_sensitivity_table_is_the_files_indices(tmp_path):
         assert np.array_equal(rows.st_ci_hi.to_numpy(), rec["st_ci_hi"], equal_nan=True)
     assert "failure" in set(df.metric)
     assert quadmc.open(out).sensitivity().equals(df)
+
+
+def test_a_config_given_as_a_dict_is_the_ini_study_bit_for_bit(tmp_path):
+    # Issue 37.5: quadmc.run({...}) used to raise pybind11's raw TypeError.
+    ini = tmp_path / "d.ini"
+    ini.write_text("[study]\nname = d\nsamples = 4\nseed = 5\nvariants = rteel+asbs2, pid\n"
+                   "[scenario]\nduration_s = 0.5\n[sample]\nvehicle.mass = uniform(0.6, 0.7)\n")
+    a = quadmc.run(str(ini), out=str(tmp_path / "a.h5"), progress=False)
+    b = quadmc.run({"study": {"name": "d", "samples": 4, "seed": 5,
+                              "variants": ["rteel+asbs2", "pid"]},
+                    "scenario": {"duration_s": 0.5},
+                    "sample": {"vehicle.mass": "uniform(0.6, 0.7)"}},
+                   out=str(tmp_path / "b.h5"), progress=False)
+    assert a.config == b.config
+    assert_same_file(tmp_path / "a.h5", tmp_path / "b.h5")
+    with pytest.raises(quadmc.ConfigError, match="INI file path or a dict"):
+        quadmc.run(12, out=str(tmp_path / "c.h5"))
+    with pytest.raises(quadmc.ConfigError, match="section 'study' must be a dict"):
+        quadmc.run({"study": 3}, out=str(tmp_path / "c.h5"))
+    assert not os.path.exists(tmp_path / "c.h5")
+
+
+def test_a_bad_progress_argument_is_refused_before_anything_runs(tmp_path):
+    # Issue 38.20: run(progress=5) used to run the whole study, then raise.
+    with pytest.raises(TypeError, match="progress must be"):
+        quadmc.run(experiment("ci_smoke.ini"), out=str(tmp_path / "p.h5"), progress=5)
+    assert not os.path.exists(tmp_path / "p.h5")
+    assert not os.path.exists(tmp_path / "p.h5.partial")

@@ -130,6 +130,9 @@ TEST(Design, ReadDesignHashesTheBytesAndKeepsTheHeaderKeys) {
   EXPECT_EQ(sha1_hex(""), "da39a3ee5e6b4b0d3255bfef95601890afd80709");
   EXPECT_EQ(sha1_hex(std::string(1000000, 'a')),
             "34aa973cd4c4daa4f61eeb2bdbad27316534016f");
+  // Two blocks (FIPS 180-4's second example: the padding spills into a second block).
+  EXPECT_EQ(sha1_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "84983e441c3bd26ebaae4aa1f95129e5e54670f1");
 }
 
 TEST(Design, DistributionsAreDrawnAsWithoutTheDesign) {

@@ -52,6 +52,20 @@ struct TempDir {
   }
 };
 
+/// Whether `text` contains `what`.
+inline bool contains(const std::string& text, const std::string& what) {
+  return text.find(what) != std::string::npos;
+}
+
+/// The resume command `quadmc run` printed after "finish with:" on stderr ("" if none).
+inline std::string printed_resume_command(const std::string& err) {
+  const std::string mark = "finish with:\n  ";
+  const auto pos = err.find(mark);
+  if (pos == std::string::npos) return "";
+  const std::string rest = err.substr(pos + mark.size());
+  return rest.substr(0, rest.find('\n'));
+}
+
 inline std::string exe() { return std::string("'") + QUADMC_EXE + "'"; }
 
 /// experiments/ci_smoke.ini: its path, and quoted for a command line.

@@ -61,6 +61,10 @@ class StudyWriter {
   static StudyWriter resume(const std::string& path, const StudyPlan& plan,
                             StudyResults& results, const Shard& shard = Shard{},
                             int threads = 0);
+  /// The read-only checks of resume() (a study file of this config, design and shard,
+  /// with every variant), naming `path` in the ConfigError; the file is not changed.
+  static void check_resumable(const std::string& path, const StudyPlan& plan,
+                              const Shard& shard = Shard{});
 
   /// Writes result rows [i0, i1) of every variant (every sweep point); flush() makes them
   /// durable.

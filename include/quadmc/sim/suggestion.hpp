@@ -21,6 +21,7 @@ std::vector<std::string> nearest_all(const std::string& name,
                                      const std::vector<std::string>& candidates);
 
 /// Suggestions for a mistyped dotted key, best first (at most 3):
+/// 0. candidates that are the key plus a unit suffix (`wind.w20` -> `wind.w20_m_s`);
 /// 1. candidates whose last component equals the key's (the right key in the wrong
 ///    section: `scenario.mass` -> `vehicle.mass`, `nominal.mass`);
 /// 2. otherwise the nearest whole key (`vehicle.mas` -> `vehicle.mass`);

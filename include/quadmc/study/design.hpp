@@ -72,7 +72,7 @@ Design parse_design(const std::string& text, const std::string& path);
 /// an unreadable file, a directory or another non-regular file, and as parse_design().
 Design read_design(const std::string& path);
 
-/// Lower-case hex SHA-1 of `bytes` (Boost's header-only boost::uuids::detail::sha1).
+/// Lower-case hex SHA-1 of `bytes` (src/study/sha1.hpp: quadmc's own FIPS 180-4 SHA-1).
 std::string sha1_hex(const std::string& bytes);
 
 /// The absolute, lexically normal path of a `[sample] design` value: `value` itself

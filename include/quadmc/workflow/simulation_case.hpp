@@ -9,9 +9,11 @@
 ///   c.write(out);                // OutputError
 
 #include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "quadmc/workflow/output_file.hpp"
 #include "quadmc/sim/simulation_result.hpp"
 #include "quadmc/sim/trace.hpp"
 #include "quadmc/sim/variant.hpp"
@@ -47,8 +49,14 @@ class SimulationCase {
   /// Tracking error at the last trace row: |p - p_d| (quadrotor), |x1| (small plants),
   /// |Theta - Theta_d| (attitude plant); NaN without a trace.
   double final_error() const;
+  /// Claims `path` as this case's output before it runs: refused when it (or its
+  /// temporary) is the config or design file (ConfigError), or when something other than
+  /// an earlier `simulate` output is there and `force` is off (a study, the config, any
+  /// other file: OutputError); then the temporary PATH.partial is created and locked
+  /// (OutputLock: a second writer of the same output is refused, a planted link too).
+  void claim_output(const std::string& path, bool force);
   /// Writes /trace/*, /metrics/*, /status with provenance (temporary name, then renamed);
-  /// throws OutputError.
+  /// throws OutputError, leaving no temporary behind.
   void write(const std::string& path) const;
 
  private:
@@ -57,6 +65,8 @@ class SimulationCase {
   Variant variant_;
   Scenario scenario_;
   std::string design_sha1_;  ///< of the design a replayed sample came from ("": none)
+  std::string design_path_;  ///< that design file ("": none)
+  std::unique_ptr<OutputLock> lock_;  ///< on the output's temporary (claim_output)
   SimulationResult result_;
   Trace trace_;
   double wall_s_{0.0};

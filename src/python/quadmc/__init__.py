@@ -14,6 +14,7 @@ Errors raise ``quadmc.ConfigError`` (a ValueError; the CLI's exit 2) or
 """
 
 import math
+import os
 import sys
 import warnings
 from numbers import Integral, Real
@@ -151,6 +152,27 @@ def _sets(set):
     return [str(s) for s in set]
 
 
+def _config_source(config, what):
+    """A config given as an INI path, None (the defaults) or a dict {section: {key: value}}
+    (a value may be a list, a dotted key a nested one: {"sample": {"vehicle.mass":
+    "uniform(0.6, 0.7)"}}) -> (path, settings): a dict becomes settings on the defaults."""
+    if config is None:
+        return "", []
+    if isinstance(config, (str, os.PathLike)):
+        return os.fspath(config), []
+    if isinstance(config, dict):
+        sets = []
+        for section, keys in config.items():
+            if not isinstance(keys, dict):
+                raise ConfigError(
+                    f"{what}: config section '{section}' must be a dict {{key: value}}, "
+                    f"not {type(keys).__name__}")
+            sets += [f"{section}.{k}={_value_text(v)}" for k, v in keys.items()]
+        return "", sets
+    raise ConfigError(f"{what}: the config must be an INI file path or a dict "
+                      f"{{section: {{key: value}}}}, not {type(config).__name__}")
+
+
 def _call(name, **kwargs):
     parts = [f"{k}={v!r}" for k, v in kwargs.items() if v is not None]
     return f"python: quadmc.{name}({', '.join(parts)})"
@@ -198,10 +220,11 @@ def simulate(config=None, variant=None, set=None, sample=None, point=None, out=N
     register first, {name: factory} or {name: (factory, params)} (register_controller).
     """
     _register(controllers)
+    path, base = _config_source(config, "simulate")
     d = _quadmc.simulate(
-        config or "",
+        path,
         variant or "",
-        _sets(set),
+        base + _sets(set),
         sample,
         point,
         out or "",
@@ -235,7 +258,8 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
         resume=False, force=False, require=None, controllers=None):
     """Runs a study as ``quadmc run`` and returns it opened (a :class:`Study`).
 
-    study: STUDY.ini; samples, seed: override study.samples / study.seed; threads: OpenMP
+    study: STUDY.ini, or the config as a dict {section: {key: value}} (settings on the
+    defaults, as --set); samples, seed: override study.samples / study.seed; threads: OpenMP
     threads (None: all cores); out: the HDF5 file (None: results/<study.name>.h5);
     set: overrides; progress: True (a line on stderr), False, or a callable
     progress(done, total); resume / force: as --resume / --force; require: criteria
@@ -249,6 +273,7 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
     Simulations with an internal error (status error) give a RuntimeWarning, as the CLI's
     exit 4 does; failed criteria are in ``Study.criteria``.
     """
+    path, base = _config_source(study, "run")   # checked before anything runs
     if resume and force:
         raise ConfigError("--resume and --force exclude each other")
     if threads is not None and not (1 <= int(threads) <= 1024):
@@ -257,6 +282,9 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
         progress = _progress_printer() if sys.stderr is not None else None
     elif progress is False:
         progress = None
+    elif progress is not None and not callable(progress):   # before anything runs
+        raise TypeError(f"progress must be True, False, None or a callable "
+                        f"progress(done, total), not {type(progress).__name__}")
     if isinstance(require, str):
         require = [require]
     _register(controllers)
@@ -265,8 +293,8 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
         warnings.warn(f"quadmc run: warning: {text}", UserWarning, stacklevel=3)
 
     report = _quadmc.run(
-        study,
-        _sets(set),
+        path,
+        base + _sets(set),
         samples,
         None if seed is None else str(seed),
         0 if threads is None else int(threads),
