@@ -13,7 +13,7 @@
 # (e.g. --benchmark_filter=Hover).
 set -euo pipefail
 source "$(dirname "$0")/setup_env.sh"
-quadmc_install_deps
+quadmc_install_deps test
 quadmc_build quadmc quadmc_bench pd lee_abi _quadmc
 Q="$QUADMC_BUILD/quadmc"
 B="$QUADMC_BUILD/tests/quadmc_bench"

@@ -3,7 +3,7 @@
 # Monte Carlo study (experiments/default.ini), then prints its summary table.
 set -euo pipefail
 source "$(dirname "$0")/setup_env.sh"
-quadmc_install_deps
+quadmc_install_deps build
 quadmc_build quadmc
 cd "$QUADMC_ROOT"
 mkdir -p results

@@ -17,7 +17,7 @@ OUTDIR="${1:-$QUADMC_ROOT/results/figures}"
 PY=/usr/bin/python3
 SCRIPTS="$QUADMC_ROOT/scripts"
 
-quadmc_install_deps
+quadmc_install_deps test
 quadmc_build quadmc
 
 # The plots need Debian's numpy, h5py and matplotlib, seen by the system interpreter only

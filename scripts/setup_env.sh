@@ -1,27 +1,46 @@
 #!/usr/bin/env bash
 # Shared by scripts/test.sh, scripts/demo.sh and friends: installs the Debian packages
 # quadmc needs (only those missing) and configures + builds a Release tree in ./build.
-# Source it, then call `quadmc_install_deps` and `quadmc_build [targets...]`.
+# Source it, then call `quadmc_install_deps [build|test|all]` and
+# `quadmc_build [targets...]`.
 
 QUADMC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 QUADMC_BUILD="${QUADMC_BUILD:-$QUADMC_ROOT/build}"
 
-QUADMC_PACKAGES=(
-  g++ cmake make git time
-  libeigen3-dev libhdf5-dev hdf5-tools libhwy-dev libsleef-dev libxsimd-dev
-  libboost-dev libboost-program-options-dev
+# The Debian packages, by what needs them (README "Set-up" lists the three groups; the
+# test ReadmeKeys.SetUpSectionListsEveryInstalledPackage checks it):
+# building quadmc and running the main job (scripts/demo.sh):
+QUADMC_PACKAGES_BUILD=(
+  g++ cmake make git
+  libeigen3-dev libhdf5-dev libhwy-dev libboost-dev libboost-program-options-dev
+)
+# what the test suite adds (scripts/test.sh; also bench.sh, reproduce_figures.sh):
+QUADMC_PACKAGES_TEST=(
+  time hdf5-tools libsleef-dev libxsimd-dev
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas python3-numba
+)
+# what the sanitizer, fuzz and report-in-a-browser checks add (CI's .ci/run):
+QUADMC_PACKAGES_CHECKS=(
   clang libclang-rt-14-dev libomp-dev
   chromium
 )
 
+# quadmc_install_deps [build|test|all]: installs the missing packages of that level and
+# the ones below it (default all).
 quadmc_install_deps() {
+  local level="${1:-all}" wanted=("${QUADMC_PACKAGES_BUILD[@]}")
+  case "$level" in
+    build) ;;
+    test) wanted+=("${QUADMC_PACKAGES_TEST[@]}") ;;
+    all) wanted+=("${QUADMC_PACKAGES_TEST[@]}" "${QUADMC_PACKAGES_CHECKS[@]}") ;;
+    *) echo "quadmc_install_deps: unknown level '$level' (build, test or all)" >&2; return 2 ;;
+  esac
   local missing=()
-  for p in "${QUADMC_PACKAGES[@]}"; do
-    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+  for p in "${wanted[@]}"; do
+    if ! quadmc_have "$p"; then
       missing+=("$p")
     fi
   done
@@ -40,8 +59,18 @@ quadmc_install_deps() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# Whether a Debian package is installed.
+quadmc_have() {
+  dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"
+}
+
+# quadmc_build [targets...]: configures and builds the Release tree; the test suite is
+# configured only when GoogleTest is there (a build-level machine has no libgtest-dev).
 quadmc_build() {
-  cmake -S "$QUADMC_ROOT" -B "$QUADMC_BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  local tests=OFF
+  if quadmc_have libgtest-dev; then tests=ON; fi
+  cmake -S "$QUADMC_ROOT" -B "$QUADMC_BUILD" -DCMAKE_BUILD_TYPE=Release \
+    -DQUADMC_BUILD_TESTS="$tests" >/dev/null
   if [ $# -gt 0 ]; then
     local t args=()
     for t in "$@"; do args+=(--target "$t"); done

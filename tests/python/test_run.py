@@ -289,3 +289,33 @@ def test_a_bad_progress_argument_is_refused_before_anything_runs(tmp_path):
         quadmc.run(experiment("ci_smoke.ini"), out=str(tmp_path / "p.h5"), progress=5)
     assert not os.path.exists(tmp_path / "p.h5")
     assert not os.path.exists(tmp_path / "p.h5.partial")
+
+
+def test_a_run_in_a_worker_thread_is_cancelled_by_its_event(tmp_path):
+    # Issue 38.20: run() in a thread can be stopped; the file stays resumable.
+    out = tmp_path / "c.h5"
+    stop = threading.Event()
+    seen, raised = [], []
+
+    def progress(done, total):
+        seen.append(done)
+        if done > 0:
+            stop.set()   # as another thread would
+
+    def work():
+        try:
+            quadmc.run(experiment("ci_smoke.ini"), samples=400, out=str(out),
+                       set={"study.traces": 0}, progress=progress, cancel=stop)
+        except quadmc.Cancelled as e:
+            raised.append(e)
+
+    with pytest.warns(UserWarning, match="interrupted"):
+        t = threading.Thread(target=work)
+        t.start()
+        t.join(120)
+    assert raised and "resumable" in str(raised[0])
+    assert not out.exists() and (tmp_path / "c.h5.partial").exists()
+    assert quadmc.run(experiment("ci_smoke.ini"), samples=400, out=str(out),
+                      set={"study.traces": 0}, progress=False, resume=True).complete
+    with pytest.raises(TypeError, match="cancel must be"):
+        quadmc.run(experiment("ci_smoke.ini"), out=str(tmp_path / "d.h5"), cancel=3)

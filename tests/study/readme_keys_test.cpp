@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -68,22 +69,34 @@ std::string read_source(const std::string& rel) {
   return ss.str();
 }
 
-// The README's set-up section lists exactly the packages scripts/setup_env.sh installs.
+// The README's set-up section lists exactly the packages scripts/setup_env.sh installs,
+// group by group (build and main job, tests, checks).
 TEST(ReadmeKeys, SetUpSectionListsEveryInstalledPackage) {
   const std::string env = read_source("scripts/setup_env.sh");
-  const auto a = env.find("QUADMC_PACKAGES=(");
-  ASSERT_NE(a, std::string::npos);
-  std::istringstream in(env.substr(a + 17, env.find(')', a) - a - 17));
-  std::set<std::string> installed, listed;
-  for (std::string w; in >> w;) installed.insert(w);
-  ASSERT_GT(installed.size(), 10u);
   const std::string readme = read_source("README.md");
-  const auto m = readme.find("<!-- packages:");
-  ASSERT_NE(m, std::string::npos);
-  const auto open = readme.find('`', m), close = readme.find('`', open + 1);
-  std::istringstream list(readme.substr(open + 1, close - open - 1));
-  for (std::string w; list >> w;) listed.insert(w);
-  EXPECT_EQ(listed, installed);
+  std::set<std::string> all;
+  for (const std::string group : {"BUILD", "TEST", "CHECKS"}) {
+    const std::string head = "QUADMC_PACKAGES_" + group + "=(";
+    const auto a = env.find(head);
+    ASSERT_NE(a, std::string::npos) << head;
+    std::istringstream in(env.substr(a + head.size(), env.find(')', a) - a - head.size()));
+    std::set<std::string> installed, listed;
+    for (std::string w; in >> w;) installed.insert(w);
+    ASSERT_FALSE(installed.empty()) << group;
+    std::string lower = group;
+    for (char& c : lower) c = static_cast<char>(std::tolower(c));
+    const auto m = readme.find("<!-- packages:" + lower + " ");
+    ASSERT_NE(m, std::string::npos) << lower;
+    const auto open = readme.find('`', m), close = readme.find('`', open + 1);
+    std::istringstream list(readme.substr(open + 1, close - open - 1));
+    for (std::string w; list >> w;) listed.insert(w);
+    EXPECT_EQ(listed, installed) << group;
+    all.insert(installed.begin(), installed.end());
+  }
+  // The main job needs none of the test tools: demo.sh installs the build group alone.
+  EXPECT_NE(read_source("scripts/demo.sh").find("quadmc_install_deps build"),
+            std::string::npos);
+  EXPECT_GT(all.size(), 25u);
 }
 
 // The demo's time is quoted in the README and in experiments/default.ini; both say the

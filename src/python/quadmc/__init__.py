@@ -24,6 +24,7 @@ from ._quadmc import ConfigError, OutputError
 
 __version__ = _quadmc.__version__
 __all__ = [
+    "Cancelled",
     "ConfigError",
     "OutputError",
     "Simulation",
@@ -152,6 +153,29 @@ def _sets(set):
     return [str(s) for s in set]
 
 
+class Cancelled(Exception):
+    """quadmc.run stopped by its ``cancel`` hook: the simulations in flight finished,
+    their rows are written and FILE.partial is resumable (``resume=True``)."""
+
+
+def _cancelling(progress, cancel):
+    """progress wrapped so that it raises Cancelled once ``cancel`` (a threading.Event or
+    a callable returning True) is set; checked whenever a simulation completes."""
+    is_set = getattr(cancel, "is_set", cancel)
+    if not callable(is_set):
+        raise TypeError(f"cancel must be a threading.Event or a callable, not "
+                        f"{type(cancel).__name__}")
+
+    def wrapped(done, total):
+        if progress is not None:
+            progress(done, total)
+        if is_set():
+            raise Cancelled(f"cancelled after {done} of {total} simulations; the file is "
+                            f"resumable (resume=True)")
+
+    return wrapped
+
+
 def _config_source(config, what):
     """A config given as an INI path, None (the defaults) or a dict {section: {key: value}}
     (a value may be a list, a dotted key a nested one: {"sample": {"vehicle.mass":
@@ -255,7 +279,7 @@ def _progress_printer(stream=None):
 
 
 def run(study, samples=None, threads=None, out=None, set=None, progress=True, seed=None,
-        resume=False, force=False, require=None, controllers=None):
+        resume=False, force=False, require=None, controllers=None, cancel=None):
     """Runs a study as ``quadmc run`` and returns it opened (a :class:`Study`).
 
     study: STUDY.ini, or the config as a dict {section: {key: value}} (settings on the
@@ -266,6 +290,9 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
     'VARIANT: EXPR' (a string or a list), evaluated when the study is complete;
     controllers: Python controllers to register first, {name: factory} or {name: (factory,
     params)} (register_controller), then named in study.variants like any variant.
+
+    cancel: a threading.Event (or a callable returning True) that stops the run from
+    another thread: quadmc.Cancelled is raised, the file is resumable.
 
     The GIL is released while simulating. Ctrl-C (KeyboardInterrupt) stops after the
     simulations in flight; their rows are written, the file FILE.partial stays resumable
@@ -285,6 +312,8 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
     elif progress is not None and not callable(progress):   # before anything runs
         raise TypeError(f"progress must be True, False, None or a callable "
                         f"progress(done, total), not {type(progress).__name__}")
+    if cancel is not None:
+        progress = _cancelling(progress, cancel)
     if isinstance(require, str):
         require = [require]
     _register(controllers)
