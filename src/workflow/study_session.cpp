@@ -77,6 +77,43 @@ std::string StudyReport::brief() const {
   return buf;
 }
 
+namespace {
+
+// A [sample] whose draws are all invalid (`fixed(-1)` on a mass, `lognormal(0, 1e308)`:
+// every case would end status invalid, nothing simulated) is refused before the run
+// (issue 38.12). Checked on the first (up to 64) cases of the run's samples at point 0;
+// a study with some valid cases runs and warns about the invalid ones as before.
+void check_some_case_valid(const StudyPlan& plan, const SampleGenerator& gen,
+                           const Shard& shard) {
+  if (plan.params.empty()) return;
+  const std::uint64_t first = shard.active() ? shard.begin : 0;
+  const std::uint64_t last = shard.active() ? shard.end : plan.n_samples;
+  const std::uint64_t n = std::min<std::uint64_t>(last - first, 64);
+  std::string why;
+  Scenario sc;
+  for (std::uint64_t i = first; i < first + n; ++i) {
+    try {
+      gen.fill_scenario(i, 0, sc);
+      sc.validate();
+      return;  // a valid case
+    } catch (const std::invalid_argument& e) {
+      if (why.empty()) why = e.what();
+    }
+  }
+  if (n == 0) return;
+  std::string sampled;
+  for (const auto& e : plan.config.samples)
+    sampled += (sampled.empty() ? "" : ", ") + e.param.name() + " = " + e.distribution;
+  throw ConfigError("every one of the first " + std::to_string(n) +
+                    " sampled cases is invalid (e.g. " + why + "), so no case would be " +
+                    "simulated: check the [sample] distributions" +
+                    (sampled.empty() ? std::string() : " (" + sampled + ")") +
+                    (plan.design ? " and the design file '" + plan.design->path + "'"
+                                 : std::string()));
+}
+
+}  // namespace
+
 StudySession::StudySession(const StudyRequest& request) : request_(request) {
   std::vector<std::string> sets = request.sets;
   if (request.samples) {
@@ -102,6 +139,7 @@ StudySession::StudySession(const StudyRequest& request) : request_(request) {
   }
   check_memory(*plan_);
   gen_ = std::make_unique<SampleGenerator>(*plan_);
+  check_some_case_valid(*plan_, *gen_, shard_);
   out_ = request.out;
 }
 

@@ -195,5 +195,24 @@ TEST(CliHygiene, SummarizeOfATemporarySuggestsTheRealTarget) {
   EXPECT_FALSE(test::contains(r.err, "--out x.h5.partial")) << r.err;
 }
 
+// Issue 38.12: a [sample] distribution whose every draw is invalid is refused before the
+// run (exit 2, nothing written); one with some valid draws runs and warns as before.
+TEST(CliHygiene, ADistributionWithNoValidDrawIsRefusedBeforeTheRun) {
+  TempDir d;
+  for (const char* dist : {"fixed(-1)", "lognormal(0, 1e308)", "truncnormal(0, 1e-300, 1, 2)"}) {
+    d.write("s.ini", std::string(kTiny) + "[sample]\nvehicle.mass = " + dist + "\n");
+    const auto r = run_command(exe() + " run s.ini --out r.h5 -q", d.path);
+    EXPECT_EQ(r.code, 2) << dist << ": " << r.err;
+    EXPECT_TRUE(test::contains(r.err, "sampled cases is invalid")) << dist << ": " << r.err;
+    EXPECT_TRUE(test::contains(r.err, std::string("vehicle.mass = ") + dist)) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(d.file("r.h5"))) << dist;
+    EXPECT_FALSE(std::filesystem::exists(d.file("r.h5.partial"))) << dist;
+  }
+  d.write("s.ini", std::string(kTiny) + "[sample]\nvehicle.mass = uniform(-1, 1)\n");
+  const auto r = run_command(exe() + " run s.ini --samples 20 --out r.h5 -q", d.path);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "sampled cases are invalid")) << r.err;
+}
+
 }  // namespace
 }  // namespace quadmc
