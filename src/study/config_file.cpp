@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "input_file.hpp"
 #include "quadmc/study/design.hpp"
 #include "quadmc/study/parameters.hpp"
 
@@ -37,16 +38,9 @@ std::string strip_comments(const std::string& line) {
 }  // namespace
 
 std::vector<ConfigEntry> read_ini_file(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    throw ConfigError("config file '" + path + "' is a directory, not an INI file");
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError("cannot read config file '" + path + "': " + std::strerror(errno));
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  std::vector<ConfigEntry> entries = read_ini_text(text.str(), path);
+  // A file or a stream (`quadmc run <(...)`), at most kMaxConfigBytes.
+  std::vector<ConfigEntry> entries = read_ini_text(
+      read_input_file(path, "config file '" + path + "'", kMaxConfigBytes), path);
   // A relative `[sample] design` is relative to the INI file that names it.
   for (ConfigEntry& e : entries) {
     const std::string v = trim(e.value);

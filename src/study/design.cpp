@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "input_file.hpp"
 #include "sha1.hpp"
 
 namespace quadmc {
@@ -199,13 +200,9 @@ Design read_design(const std::string& path) {
     throw ConfigError(file_label(path) + " is " +
                       (S_ISDIR(st.st_mode) ? "a directory" : "not a regular file") +
                       ", not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ConfigError("cannot read " + file_label(path) + ": " + std::strerror(errno));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw ConfigError("cannot read " + file_label(path) + ": read error");
-  const std::string bytes = ss.str();
+  // A regular file (resume and merge read it again to compare its hash), at most
+  // kMaxDesignBytes.
+  const std::string bytes = read_input_file(path, file_label(path), kMaxDesignBytes);
   Design d = parse_design(bytes, path);
   d.sha1 = sha1_hex(bytes);
   return d;

@@ -214,5 +214,23 @@ TEST(CliHygiene, ADistributionWithNoValidDrawIsRefusedBeforeTheRun) {
   EXPECT_TRUE(test::contains(r.err, "sampled cases are invalid")) << r.err;
 }
 
+// Issue 38.10: one rule for the text inputs: at most a limit read, from a file or a
+// stream; /dev/zero is refused at once instead of read without bound.
+TEST(CliHygiene, AnUnboundedOrHugeConfigIsRefusedAtItsLimit) {
+  TempDir d;
+  auto r = run_command(exe() + " run /dev/zero --out z.h5", d.path);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "config file '/dev/zero' is larger than 16 MiB")) << r.err;
+  d.write("big.ini", std::string(kTiny) + std::string(17u << 20, ';') + "\n");
+  r = run_command(exe() + " check big.ini", d.path);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "is larger than 16 MiB")) << r.err;
+  // A stream within the limit is read as before (process substitution, a pipe).
+  d.write("s.ini", kTiny);
+  r = run_command("cat s.ini | " + exe() + " check /dev/stdin", d.path);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d.file("z.h5")));
+}
+
 }  // namespace
 }  // namespace quadmc
