@@ -8,6 +8,7 @@
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "io/h5.hpp"
 #include "quadmc/workflow/criteria_report.hpp"
 #include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/study_diff.hpp"
@@ -48,7 +49,13 @@ int cmd_diff(int argc, char** argv) {
   rq.old_path = files[0];
   rq.new_path = files[1];
   check_output_apart("--junit", junit, {{"OLD", rq.old_path}, {"NEW", rq.new_path}});
-  const DiffReport rep = diff_studies(rq);
+  DiffReport rep;
+  try {
+    rep = diff_studies(rq);
+  } catch (const h5::Error& e) {
+    // An unreadable OLD or NEW is bad input, exit 2 as in summarize and export (38.18).
+    throw CliError{kExitInvalid, e.what()};
+  }
   if (!rep.config_note.empty())
     std::printf("configs differ (old vs new): %s\n", rep.config_note.c_str());
   std::vector<std::vector<std::string>> rows{

@@ -232,5 +232,19 @@ TEST(CliHygiene, AnUnboundedOrHugeConfigIsRefusedAtItsLimit) {
   EXPECT_FALSE(std::filesystem::exists(d.file("z.h5")));
 }
 
+// Issue 38.18: a file that is not HDF5 is bad input (exit 2) for every reader.
+TEST(CliHygiene, ANonHdf5InputIsExitTwoForEveryReader) {
+  TempDir d;
+  d.write("bad.h5", "garbage\n");
+  d.write("s.ini", kTiny);
+  ASSERT_EQ(run_command(exe() + " run s.ini --out ok.h5 -q", d.path).code, 0);
+  for (const std::string cmd : {" diff bad.h5 ok.h5", " diff ok.h5 bad.h5", " summarize bad.h5",
+                                " export bad.h5", " merge bad.h5 ok.h5 --out m.h5"}) {
+    const auto r = run_command(exe() + cmd, d.path);
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_TRUE(test::contains(r.err, "bad.h5")) << cmd << ": " << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace quadmc
