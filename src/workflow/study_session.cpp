@@ -1,6 +1,7 @@
 #include "quadmc/workflow/study_session.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -32,23 +33,57 @@ constexpr std::uint8_t kNotRun = static_cast<std::uint8_t>(Status::kNotRun);
 
 // A study keeps every result row in memory (status, metrics, message): refuse one that
 // cannot fit instead of failing after a long set-up.
+// Bytes of one trace row, an upper bound: 64 doubles (the quadrotor with every optional
+// column, mixer, sensors, drag and actuator stages, declares about 57).
+constexpr double kTraceRowBytes = 64 * 8;
+
 void check_memory(const StudyPlan& plan) {
   const double rows = static_cast<double>(plan.n_points()) *
                       static_cast<double>(plan.n_samples) *
                       static_cast<double>(plan.variants.size());
-  const double bytes = rows * static_cast<double>(kStudyRowBytes);
-  const double mem = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
-                     static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  const double row_bytes = rows * static_cast<double>(kStudyRowBytes);
+  // The traces of a block are held until written: at most study.traces samples at every
+  // point, each variant, each (steps / trace_stride + 1) rows (issue 38.11).
+  const double traced = static_cast<double>(
+      std::min<std::uint64_t>(static_cast<std::uint64_t>(plan.config.study.traces),
+                              plan.n_samples));
+  double trace_rows = 0.0;
+  if (traced > 0) {
+    for (std::uint64_t p = 0; p < plan.n_points(); ++p) {
+      const Scenario sc = apply_sweep_point(plan.config.scenario, plan.sweep, p);
+      trace_rows += static_cast<double>(sc.steps() / sc.sim.trace_stride + 1);
+    }
+  }
+  const double trace_bytes =
+      traced * static_cast<double>(plan.variants.size()) * trace_rows * kTraceRowBytes;
+  const double bytes = row_bytes + trace_bytes;
+  // The machine's memory, or the process's address-space limit (ulimit -v) if lower.
+  double mem = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+               static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  struct rlimit lim {};
+  if (::getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY)
+    mem = std::min(mem, static_cast<double>(lim.rlim_cur));
   if (mem > 0 && bytes > 0.8 * mem) {
-    char buf[400];
-    std::snprintf(
-        buf, sizeof buf,
-        "study.samples = %llu x %llu sweep point(s) x %zu variant(s) = %.4g result "
-        "rows need %.1f GB of memory (%zu bytes each), more than 80 %% of this "
-        "machine's %.1f GB: run fewer samples, points or variants",
-        static_cast<unsigned long long>(plan.n_samples),
-        static_cast<unsigned long long>(plan.n_points()), plan.variants.size(), rows,
-        bytes / 1e9, kStudyRowBytes, mem / 1e9);
+    char buf[600];
+    if (trace_bytes > row_bytes) {
+      std::snprintf(
+          buf, sizeof buf,
+          "study.traces = %.0f traced samples x %zu variant(s) x %.4g trace rows need up "
+          "to %.1f GB of memory (%.0f bytes a row), more than 80 %% of the %.1f GB this "
+          "process may use: trace fewer samples (study.traces), raise "
+          "output.trace_stride or shorten the run",
+          traced, plan.variants.size(), trace_rows, trace_bytes / 1e9, kTraceRowBytes,
+          mem / 1e9);
+    } else {
+      std::snprintf(
+          buf, sizeof buf,
+          "study.samples = %llu x %llu sweep point(s) x %zu variant(s) = %.4g result "
+          "rows need %.1f GB of memory (%zu bytes each), more than 80 %% of the %.1f GB "
+          "this process may use: run fewer samples, points or variants",
+          static_cast<unsigned long long>(plan.n_samples),
+          static_cast<unsigned long long>(plan.n_points()), plan.variants.size(), rows,
+          bytes / 1e9, kStudyRowBytes, mem / 1e9);
+    }
     throw ConfigError(buf);
   }
 }

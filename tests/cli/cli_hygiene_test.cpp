@@ -246,5 +246,29 @@ TEST(CliHygiene, ANonHdf5InputIsExitTwoForEveryReader) {
   }
 }
 
+// Issue 38.11: the traces count in the up-front memory estimate, against the machine's
+// memory or the address-space limit: refused with the number before any simulation,
+// instead of rows ending status error std::bad_alloc.
+TEST(CliHygiene, TracesThatCannotFitAreRefusedUpFront) {
+  if (test::kSanitized) GTEST_SKIP() << "AddressSanitizer needs an unlimited address space";
+  TempDir d;
+  d.write("s.ini", kTiny);
+  const auto r = run_command(
+      "(ulimit -v 6000000; " + exe() +
+          " run s.ini --samples 64 --set study.traces=64 --set scenario.duration_s=5 "
+          "--set scenario.controller_rate_hz=1e5 --out t.h5 -q)",
+      d.path);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "study.traces = 64 traced samples")) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "this process may use")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d.file("t.h5.partial")));
+  // Traces that fit run as before.
+  EXPECT_EQ(run_command("(ulimit -v 6000000; " + exe() +
+                            " run s.ini --samples 4 --set study.traces=2 --out u.h5 -q)",
+                        d.path)
+                .code,
+            0);
+}
+
 }  // namespace
 }  // namespace quadmc
