@@ -6,25 +6,31 @@ margin` file.
     report.py FILE.h5 [OUT.html]          # default OUT: FILE with the suffix .html
     report.py FILE.h5 --quadmc build/quadmc --metric pos_rms --metric effort_l2
 
-The page holds, in this order:
+The page holds, in this order (the answer first, the provenance last):
 
-  provenance    the file's root attributes (quadmc version, git commit, creation time,
-                command line, seed, sampler, N, plant, variants, timings, ...), the
-                file's size and SHA-256
+  answer        study: per metric the best variant by the headline shift (a failed run
+                ranked worst) against the reference and whether its 95 % interval
+                excludes 0; one table of failure rate, paired failure-rate difference
+                and every metric's headline shift per variant
+  settings      every setting of the stored config that differs from quadmc's defaults
+                (`quadmc list`), any section, and the [sample]/[sweep]/[criteria] entries
   tables        study: runs and failures per variant (and sweep point), the paired
                 failure-rate difference to the reference, per metric the median / p95 /
                 mean and the paired comparison to the reference (headline Hodges-Lehmann
                 shift with failures ranked worst, survivors-only median difference, win
                 rates, p values; from `quadmc summarize --csv`), the study's criteria, the
                 Sobol indices of a sensitivity study and the full `quadmc summarize` text;
-                margin: margin, bracket and failure rates at the bracket ends per variant,
-                and every evaluation
+                margin (first: its answer): margin, bracket and failure rates at the
+                bracket ends per variant, and every evaluation
   figures       every figure scripts/plot_study.py draws for the file, embedded as PNG
                 data: URIs
   config        the resolved INI stored in the file (also as a download link) and the
                 sampled parameters
   reproduce     the commands that rebuild the file from the recorded commit and config,
                 and the ones that turn it into tables, figures and this page
+  provenance    the file's root attributes (quadmc version, git commit, creation time,
+                command line, seed, sampler, N, plant, variants, timings, ...), the
+                file's size and SHA-256
 
 No external resources, no scripts: the page renders offline in any browser.
 Exit status: 0 written, 1 numpy/h5py/matplotlib missing (the apt-get hint is printed),
@@ -663,12 +669,178 @@ def sensitivity_tables(study):
     return "\n".join(out)
 
 
+def metric_direction(path, metric):
+    """'higher' or 'lower' (is better): the metric dataset's `direction` attribute (any
+    variant; a per-axis column reads its metric's); 'lower' when the file has none."""
+    base = metric[:-2] if metric[-2:] in ("_x", "_y", "_z") else metric
+    try:
+        with qp.h5py.File(path, "r") as f:
+            for v in f.get("variants", {}).values():
+                for m in (metric, base):
+                    if "metrics" in v and m in v["metrics"]:
+                        d = qp._text(v["metrics"][m].attrs.get("direction", "lower"))
+                        return "higher" if d == "higher" else "lower"
+    except (OSError, KeyError, ValueError):
+        pass
+    return "lower"
+
+
+def answer_section(study, header, rows):
+    """The answer first (issue 37.4): per metric the best variant by the headline shift
+    (a failed run ranked worst) against the reference, whether its interval excludes 0,
+    then one table: failure rate, paired failure-rate difference and every metric's
+    headline shift per variant."""
+    pcols = csv_point_columns(header)
+    metrics = []
+    for row in rows:
+        if row.get("metric") not in metrics:
+            metrics.append(row.get("metric"))
+    ref = study.reference
+    out = []
+    points = sorted({row.get("point", "0") for row in rows}, key=lambda x: int(x or 0))
+    for m in metrics:
+        higher = metric_direction(study.path, m) == "higher"
+        base = m[:-2] if m[-2:] in ("_x", "_y", "_z") else m
+        unit = study.units.get(m, study.units.get(base, ""))
+        unit_text = " " + unit if unit and unit not in ("1", "per law") else ""
+        for pt in points:
+            cand = [r for r in rows if r.get("metric") == m and r.get("point", "0") == pt
+                    and r.get("variant") != ref and qp.np.isfinite(num(r, "hl_shift"))]
+            where = (" at point %s" % pt) if study.is_sweep else ""
+            lead = "<b>%s</b> (%s is better)%s: " % (esc(m), "higher" if higher else "lower",
+                                                    esc(where))
+            if not cand:
+                out.append("<p>%sno comparison with the reference %s.</p>"
+                           % (lead, esc(ref)))
+                continue
+            best = (max if higher else min)(cand, key=lambda r: num(r, "hl_shift"))
+            sh, lo, hi = num(best, "hl_shift"), num(best, "hl_ci_lo"), num(best, "hl_ci_hi")
+            better = (lo > 0) if higher else (hi < 0)
+            favourable = (sh > 0) if higher else (sh < 0)
+            if not favourable:
+                verdict = "no variant improves on the reference <b>%s</b>" % esc(ref)
+                if not qp.np.isfinite(sh) or sh != 0:
+                    verdict += " (closest: %s, shift %s%s)" % (
+                        esc(best["variant"]), esc(fmt_ci(sh, lo, hi)), esc(unit_text))
+            else:
+                verdict = "best <b>%s</b>: shift %s%s against %s, win %s; %s" % (
+                    esc(best["variant"]), esc(fmt_ci(sh, lo, hi)), esc(unit_text), esc(ref),
+                    esc(fmt(num(best, "win_rate_all"), 2)),
+                    "its 95 % interval excludes 0" if better else
+                    "not distinguishable from the reference (its 95 % interval contains 0)")
+            out.append("<p>%s%s.</p>" % (lead, verdict))
+    head = ["variant"] + (["point"] + pcols if study.is_sweep else []) + \
+        ["failure rate [95% CI]", "failure-rate difference [95% CI]"] + \
+        ["%s shift [95%% CI]" % m for m in metrics]
+    body, seen = [], set()
+    for row in rows:
+        key = (row.get("variant"), row.get("point"))
+        if key in seen:
+            continue
+        seen.add(key)
+        r = csv_lead(study, row, pcols)
+        r.append(cell(fmt_ci(num(row, "failure_rate"), num(row, "failure_ci_lo"),
+                             num(row, "failure_ci_hi"), 3), "num"))
+        if row.get("variant") == ref:
+            r.append(cell("(reference)", "ref", colspan=1 + len(metrics)))
+        else:
+            r.append(cell(fmt_ci(num(row, "failure_diff"), num(row, "failure_diff_ci_lo"),
+                                 num(row, "failure_diff_ci_hi"), 3), "num"))
+            for m in metrics:
+                mr = next((x for x in rows if x.get("variant") == row.get("variant")
+                           and x.get("point") == row.get("point") and x.get("metric") == m),
+                          None)
+                r.append(cell(fmt_ci(num(mr, "hl_shift"), num(mr, "hl_ci_lo"),
+                                     num(mr, "hl_ci_hi")) if mr else "-", "num"))
+        body.append(r)
+    out.append(table(head, body))
+    out.append(note("shift: Hodges-Lehmann shift of variant - %s over all valid pairs, a "
+                    "failed run ranked worse than any success; failure-rate difference: "
+                    "paired, Newcombe's interval. The tables below give every statistic."
+                    % ref))
+    return "\n".join(out)
+
+
+def list_defaults(quadmc):
+    """{key: default text} from `quadmc list` ("  key  = value   doc" lines), or None."""
+    try:
+        r = subprocess.run([quadmc, "list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=60)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    if r.returncode != 0:
+        return None
+    out = {}
+    for line in r.stdout.splitlines():
+        mm = re.match(r"^  ([a-z_0-9]+\.[A-Za-z_0-9.]+)\s+= (.*?)(?:\s{2,}.*)?$", line)
+        if mm:
+            out[mm.group(1)] = mm.group(2).strip()
+    return out or None
+
+
+def same_value(a, b):
+    """Whether two config values are the same setting: numbers compared as numbers, a
+    one-value list the same as three equal values."""
+    def parts(x):
+        vals = [t.strip() for t in str(x).split(",")]
+        try:
+            return [float(t) for t in vals]
+        except ValueError:
+            return [t.lower() for t in vals]
+    pa, pb = parts(a), parts(b)
+    if len(pa) == 1 and len(pb) > 1:
+        pa = pa * len(pb)
+    if len(pb) == 1 and len(pa) > 1:
+        pb = pb * len(pa)
+    return pa == pb
+
+
+# Sections whose every entry is a setting of this study (there is no default to differ
+# from).
+ALWAYS_SHOWN = ("sample", "sweep", "criteria", "plugins")
+
+
+def settings_section(obj, quadmc):
+    """Every setting of the stored config that differs from quadmc's defaults, any
+    section (wind and turbulence included), then the [sample]/[sweep]/[criteria] entries."""
+    config = str(obj.attrs.get("config", ""))
+    if not config.strip():
+        return note("The file stores no config text.")
+    defaults = list_defaults(quadmc)
+    rows = []
+    for name, body in config_sections(config):
+        for line in body[1:]:
+            t = line.split(";", 1)[0].strip()
+            if not t or "=" not in t:
+                continue
+            k, v = (x.strip() for x in t.split("=", 1))
+            key = "%s.%s" % (name, k) if name else k
+            if name in ALWAYS_SHOWN:
+                rows.append([cell(key, "key"), cell(v), cell("")])
+            elif defaults is None or key not in defaults:
+                continue
+            elif not same_value(v, defaults[key]):
+                rows.append([cell(key, "key"), cell(v), cell(defaults[key])])
+    if defaults is None:
+        lead = note("quadmc list could not be run (%s): the settings are not compared with "
+                    "the defaults; the Config section has them all." % quadmc)
+        return lead + table(["setting", "value", "default"], rows) if rows else lead
+    if not rows:
+        return note("Every setting is quadmc's default.")
+    return ("<p>Every setting of this study that differs from quadmc's default, in any "
+            "section, and the sampled, swept and criteria entries:</p>"
+            + table(["setting", "value", "default"], rows))
+
+
 def study_tables(study, quadmc, metrics):
+    """(answer html or None, tables html)."""
     out = ["<h3>Runs and failures</h3>", failures_table(study)]
     text, reason = summarize(quadmc, study.path, metrics, as_csv=True)
+    answer = None
     if text is not None:
         header, rows = parse_csv(text)
         if rows:
+            answer = answer_section(study, header, rows)
             out += ["<h3>Failure-rate difference to the reference, paired</h3>",
                     failure_diff_table(study, header, rows),
                     note("Paired on the samples valid for both; Newcombe 95 % interval, exact "
@@ -687,7 +859,7 @@ def study_tables(study, quadmc, metrics):
     if full:
         out.append("<details><summary>The full output of <code>quadmc summarize</code> "
                    "(Holm-adjusted p values included)</summary>%s</details>" % pre(full))
-    return "\n".join(x for x in out if x)
+    return answer, "\n".join(x for x in out if x)
 
 
 def margin_tables(margin):
@@ -784,9 +956,6 @@ def figures_section(kind, obj):
     return "\n".join(out)
 
 
-STUDY_SECTIONS = ("study", "scenario", "sample", "sweep", "criteria")
-
-
 def config_sections(text):
     """[(section name, its lines including the header)] of an INI text, in order."""
     out = []
@@ -807,13 +976,10 @@ def config_section(obj, ini_name):
         return note("The file stores no config text.")
     uri = "data:text/plain;charset=utf-8," + urllib.parse.quote(config)
     lines = config.rstrip("\n").count("\n") + 1
-    key = [("\n".join(body)).rstrip() for name, body in config_sections(config)
-           if name in STUDY_SECTIONS]
     out = ['<p>The resolved config stored in the file (every key, after --set and --samples; '
-           '%d lines): <a download="%s" href="%s">download as %s</a>. The sections that '
-           'define the study:</p>' % (lines, esc(ini_name), esc(uri), esc(ini_name))]
-    if key:
-        out.append(pre("\n\n".join(key)))
+           '%d lines): <a download="%s" href="%s">download as %s</a>. What differs from '
+           'the defaults is listed under <a href="#settings">Settings</a>.</p>'
+           % (lines, esc(ini_name), esc(uri), esc(ini_name))]
     out.append("<details><summary>The complete config (%d lines)</summary>%s</details>"
                % (lines, pre(config)))
     if isinstance(obj, qp.Study) and obj.samples:
@@ -923,20 +1089,30 @@ def build(path, quadmc, metrics, figures=True):
                                              qp.fmt_value(obj.range_hi), obj.criterion,
                                              obj.n_samples, len(obj.variants))]
         tables = margin_tables(obj)
+        answer = None
     else:
         title = "quadmc %s report: %s" % ("sweep" if obj.is_sweep else "study", obj.name)
         sub = [describe_kind(obj, kind) + "."]
-        tables = study_tables(obj, quadmc, metrics)
+        answer, tables = study_tables(obj, quadmc, metrics)
     sub.append("File %s, quadmc %s, commit %s, created %s." % (
         os.path.basename(path), obj.attrs.get("quadmc_version", "?"),
         obj.attrs.get("git_commit", "unknown"), obj.attrs.get("created_utc", "?")))
-    sections = [("provenance", "Provenance", provenance_section(obj, path, kind)),
-                ("tables", "Summary and comparison" if kind == "study" else "Margins",
-                 tables)]
+    # The answer first, then what makes this study this study, the details, and the
+    # provenance last (issue 37.4).
+    sections = []
+    if answer:
+        sections.append(("answer", "The answer", answer))
+    settings = ("settings", "Settings that differ from the defaults",
+                settings_section(obj, quadmc))
+    main_tables = ("tables", "Summary and comparison" if kind == "study" else "Margins",
+                   tables)
+    # A margin file's answer is its margin table.
+    sections += [main_tables, settings] if kind == "margin" else [settings, main_tables]
     if figures:
         sections.append(("figures", "Figures", figures_section(kind, obj)))
     sections += [("config", "Config", config_section(obj, ini_name)),
-                 ("reproduce", "Reproduce", reproduce_section(kind, obj, path, ini_name))]
+                 ("reproduce", "Reproduce", reproduce_section(kind, obj, path, ini_name)),
+                 ("provenance", "Provenance", provenance_section(obj, path, kind))]
     return page(title, sub, sections, "scripts/report.py")
 
 

@@ -61,6 +61,13 @@ add_test(NAME plot_failure_table
 set_tests_properties(plot_failure_table PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 60)
 
+# report.py's settings section: what differs from `quadmc list`'s defaults, any section.
+add_test(NAME report_settings
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_settings_test.py
+                 $<TARGET_FILE:quadmc>)
+set_tests_properties(report_settings PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 60)
+
 # report.py and figures_index.py pages in headless Chromium: no console errors, non-blank
 # screenshots (skipped when chromium or the Python modules are absent).
 add_test(NAME report_browser

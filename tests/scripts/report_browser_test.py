@@ -257,6 +257,12 @@ class Browser:
         errors += ["image not decoded: %s" % src for ok, src in imgs if not ok]
         return errors, warnings, len(imgs)
 
+    def evaluate(self, expression):
+        """The JSON value of a JavaScript expression on the loaded page."""
+        r = self.send("Runtime.evaluate", {"expression": "JSON.stringify(%s)" % expression,
+                                           "returnByValue": True}, session=True)
+        return json.loads(r["result"]["value"])
+
     def close(self):
         try:
             self.send("Browser.close", timeout=5)
@@ -328,7 +334,9 @@ def check_report(path, kind, min_images):
     if kind == "sensitivity":
         check("Sobol indices" in text, "%s: no Sobol indices" % path)
     if kind == "study":
-        for what in ("failure rate", "shift [95% CI]", "Criteria", "quadmc summarize",
+        for what in ("The answer", "(lower is better): best ", "Settings that differ from "
+                     "the defaults", "study.samples",
+                     "failure rate", "shift [95% CI]", "Criteria", "quadmc summarize",
                      "build/quadmc run ci_smoke.ini --out study.h5"):
             check(what in text, "%s: no %r" % (path, what))
     if kind == "sweep":
@@ -464,6 +472,25 @@ def main(argv):
                   % (page, "\n  ".join(errors)))
             blank = blank_reason(shot)
             check(blank is None, "%s: blank screenshot %s: %s" % (page, shot, blank))
+            # The answer leads (issue 37.4): on a study page the answer's heading and the
+            # start of its table are on the first screen; the provenance comes last.
+            kind = os.path.splitext(os.path.basename(page))[0]
+            if kind in ("study", "sweep", "sensitivity"):
+                geo = browser.evaluate(
+                    "(() => { const a = document.getElementById('answer'); "
+                    "const t = a && a.querySelector('table'); "
+                    "const ids = Array.from(document.querySelectorAll('main > section'))"
+                    ".map(s => s.id); "
+                    "return {answer: a ? a.getBoundingClientRect().top : null, "
+                    "table: t ? t.getBoundingClientRect().top : null, "
+                    "height: window.innerHeight, ids: ids}; })()")
+                check(geo["answer"] is not None and geo["table"] is not None,
+                      "%s: no answer section with a table" % page)
+                check(0 <= geo["answer"] < geo["height"] and geo["table"] < geo["height"],
+                      "%s: the answer is not on the first screen (top %s, table %s, "
+                      "screen %s px)" % (page, geo["answer"], geo["table"], geo["height"]))
+                check(geo["ids"][0] == "answer" and geo["ids"][-1] == "provenance",
+                      "%s: sections %s: not answer first, provenance last" % (page, geo["ids"]))
             print("chromium %-11s no console errors, %2d images decoded, screenshot ok%s"
                   % (os.path.basename(page), n_img,
                      "" if not warnings else " (%d warnings: %s)" % (len(warnings),
