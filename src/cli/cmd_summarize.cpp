@@ -427,6 +427,14 @@ void print_tables(const StudyFileSummary& s, const std::vector<std::string>& col
                      : "");
 }
 
+// The file a resume of `file` writes: FILE for its temporary FILE.partial (issue 38.16).
+std::string resume_target(const std::string& file) {
+  const std::string suffix = ".partial";
+  const bool temporary = file.size() > suffix.size() &&
+                         file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return temporary ? file.substr(0, file.size() - suffix.size()) : file;
+}
+
 }  // namespace
 
 int cmd_summarize(int argc, char** argv) {
@@ -489,16 +497,11 @@ int cmd_summarize(int argc, char** argv) {
     throw CliError{kExitInvalid, e.what()};
   }
   if (!s.complete) {
-    // FILE.partial is the temporary of FILE: the resume writes FILE (issue 38.16).
-    const std::string suffix = ".partial";
-    const bool temporary = file.size() > suffix.size() &&
-                           file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0;
-    const std::string target = temporary ? file.substr(0, file.size() - suffix.size()) : file;
     throw CliError{kExitInvalid, "'" + file +
                                      "' is an incomplete study (interrupted or still "
                                      "running); finish it with quadmc run STUDY.ini "
                                      "--resume --out " +
-                                     target};
+                                     resume_target(file)};
   }
   const std::vector<std::string> cols = resolve_columns(s, metrics);
   if (csv) {
