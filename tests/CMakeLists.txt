@@ -28,14 +28,18 @@ endforeach()
 # The engine tests once per instruction-set path (QUADMC_SIMD), whatever the CPU's best:
 # a path this machine or build lacks is reported by ctest as Skipped (the test's own
 # message names it), never passed silently.
-foreach(path baseline avx2 avx512)
-  add_test(NAME engine_identity_${path}
-           COMMAND sim_tests
-                   --gtest_filter=BatchedEngine.*:TestLawVariant.*)
-  set_tests_properties(engine_identity_${path} PROPERTIES
-    ENVIRONMENT QUADMC_SIMD=${path} LABELS sim TIMEOUT 300
-    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] [1-9]")
-endforeach()
+# Not in the sanitizer build: it compiles one path (AVX2) for everything, so these would
+# run the discovered BatchedEngine.* tests twice more on the same code (2 min under ASan).
+if(NOT QUADMC_SANITIZE)
+  foreach(path baseline avx2 avx512)
+    add_test(NAME engine_identity_${path}
+             COMMAND sim_tests
+                     --gtest_filter=BatchedEngine.*:TestLawVariant.*)
+    set_tests_properties(engine_identity_${path} PROPERTIES
+      ENVIRONMENT QUADMC_SIMD=${path} LABELS sim TIMEOUT 300
+      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] [1-9]")
+  endforeach()
+endif()
 # The ground-truth check of the Sobol intervals (issue 36): 20 sensitivity studies of a
 # hover case with analytic indices, about 60 s of CPU; its discovered copy skips itself.
 add_test(NAME sensitivity_ground_truth
