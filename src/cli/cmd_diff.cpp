@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "io/damage_probe.hpp"
 #include "io/h5.hpp"
 #include "quadmc/workflow/criteria_report.hpp"
 #include "quadmc/workflow/output_file.hpp"
@@ -49,6 +51,8 @@ int cmd_diff(int argc, char** argv) {
   rq.old_path = files[0];
   rq.new_path = files[1];
   check_output_apart("--junit", junit, {{"OLD", rq.old_path}, {"NEW", rq.new_path}});
+  for (const auto& f : files)
+    if (std::filesystem::exists(f)) probe_readable(f);  // damaged: exit 2 (issue 38.9)
   DiffReport rep;
   try {
     rep = diff_studies(rq);

@@ -3,12 +3,14 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "io/damage_probe.hpp"
 #include "quadmc/workflow/errors.hpp"
 #include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/study_table.hpp"
@@ -45,6 +47,7 @@ int cmd_export(int argc, char** argv) {
   // --out, or its temporary, onto the input (`export x.h5.partial --out x.h5`) would
   // destroy the study (issue 38.5); checked, with the path itself, before reading.
   if (!out.empty()) check_output_apart("--out", out, {{"the study file", file}});
+  probe_readable(file);  // a damaged file: exit 2, not a crash (issue 38.9)
   const StudyTable table = read_study_table(file);
   if (!table.complete)
     std::fprintf(stderr,

@@ -2,10 +2,12 @@
 // (workflow/merge.hpp does the work).
 
 #include <cstdio>
+#include <filesystem>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "io/damage_probe.hpp"
 #include "quadmc/workflow/merge.hpp"
 #include "quadmc/workflow/output_file.hpp"
 
@@ -35,6 +37,8 @@ int cmd_merge(int argc, char** argv, int argc0, char** argv0) {
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"parts", -1}}, "merge", vm)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
+  for (const auto& p : rq.parts)  // a damaged part: exit 2, not a crash (issue 38.9)
+    if (std::filesystem::exists(p)) probe_readable(p);
   {
     std::vector<NamedPath> others{{"--out", rq.out},
                                   {"the output's temporary", partial_path(rq.out)}};

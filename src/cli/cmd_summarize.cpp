@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "io/damage_probe.hpp"
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/study_summary.hpp"
@@ -492,6 +494,7 @@ int cmd_summarize(int argc, char** argv) {
   check_not_being_written(file);
   StudyFileSummary s;
   try {
+    probe_readable(file);  // a damaged file: exit 2, not a crash (issue 38.9)
     s = read_study_summary(file);
   } catch (const std::exception& e) {
     throw CliError{kExitInvalid, e.what()};

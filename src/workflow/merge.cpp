@@ -56,8 +56,10 @@ Part read_part(const std::string& path) {
     p.tp.simulated_s = h5::get_attr_double(root, "simulated_s");
     p.tp.sim_steps = h5::get_attr_uint64(root, "sim_steps");
     p.tp.simulations = h5::get_attr_uint64(root, "simulations");
-  } catch (const h5::Error& e) {
-    throw ConfigError(e.what());
+  } catch (const ConfigError&) {
+    throw;
+  } catch (...) {  // unreadable (HDF5's C++ exceptions too): bad input, exit 2 (38.18)
+    throw ConfigError("cannot read part '" + path + "': " + h5::current_exception_message());
   }
   p.shard = std::to_string(p.index) + "/" + std::to_string(p.count);
   return p;
@@ -157,7 +159,14 @@ MergeReport merge_shards(const MergeRequest& rq) {
   try {
     for (const Part& part : parts) {
       if (rq.stop && rq.stop->load()) throw Interrupted("interrupted; no file written");
-      read_result_rows(part.path, plan, part.begin, part.end, results);
+      try {
+        read_result_rows(part.path, plan, part.begin, part.end, results);
+      } catch (const ConfigError&) {
+        throw;
+      } catch (...) {  // a part that cannot be read is bad input, exit 2 (38.18)
+        throw ConfigError("cannot read the results of part '" + part.path +
+                          "': " + h5::current_exception_message());
+      }
       tp.wall_time_s += part.tp.wall_time_s;
       tp.cpu_time_s += part.tp.cpu_time_s;
       tp.simulated_s += part.tp.simulated_s;

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <vector>
 
 #include "support/run_command.hpp"
 
@@ -268,6 +270,41 @@ TEST(CliHygiene, TracesThatCannotFitAreRefusedUpFront) {
                         d.path)
                 .code,
             0);
+}
+
+// Issue 38.9: a damaged study file gives exit 2 naming it in every reader, never a crash
+// (HDF5 itself crashes on some damage: every object is read in a forked probe first).
+// The damage: 16 bytes flipped at offsets through the file; every reader must end with 0,
+// 2 or 5 (a damage the readers do not see), never by a signal.
+TEST(CliHygiene, ADamagedStudyFileNeverCrashesAReader) {
+  TempDir d;
+  d.write("s.ini", "[study]\nname = dmg\nsamples = 6\nseed = 3\nvariants = rteel+asbs2, pid\n"
+                   "[scenario]\nduration_s = 0.2\n[sample]\nvehicle.mass = uniform(-1, 1)\n");
+  ASSERT_EQ(run_command(exe() + " run s.ini --out ok.h5 -q", d.path).code, 0);
+  const std::string good = test::slurp(d.file("ok.h5"));
+  int damaged_refused = 0;
+  // Densely where this file keeps its global heap (the message strings: HDF5's crashes
+  // cluster there), sparsely elsewhere; fewer offsets under AddressSanitizer.
+  std::vector<std::size_t> offsets;
+  for (std::size_t off = 5000; off < 7000 && off < good.size(); off += 97) offsets.push_back(off);
+  for (std::size_t off = 0; off < good.size(); off += 9973) offsets.push_back(off);
+  if (test::kSanitized) offsets.resize(std::min<std::size_t>(offsets.size(), 8));
+  for (const std::size_t off : offsets) {
+    std::string bad = good;
+    for (std::size_t k = off; k < std::min(bad.size(), off + 16); ++k) bad[k] ^= '\xa5';
+    d.write("bad.h5", bad);
+    for (const std::string cmd : {" summarize bad.h5", " export bad.h5 --out b.csv",
+                                  " merge bad.h5 --out m.h5", " diff ok.h5 bad.h5"}) {
+      const auto r = run_command(exe() + cmd, d.path);
+      EXPECT_TRUE(r.code == 0 || r.code == 2 || r.code == 5)
+          << cmd << " at offset " << off << ": exit " << r.code << "\n" << r.err;
+      if (test::contains(r.err, "'bad.h5' is damaged")) ++damaged_refused;
+      std::filesystem::remove(d.file("m.h5"));
+      std::filesystem::remove(d.file("b.csv"));
+    }
+  }
+  // At this spacing some damage crashes HDF5 (found at 5820 and 29682 of such a file).
+  if (!test::kSanitized) EXPECT_GT(damaged_refused, 0);
 }
 
 }  // namespace
