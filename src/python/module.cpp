@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "controllers.hpp"
+#include "io/damage_probe.hpp"
 #include "io/h5.hpp"
 #include "quadmc/build_info.hpp"
 #include "quadmc/sim/plant_info.hpp"
@@ -282,6 +283,9 @@ py::dict read_table(const std::string& path) {
 void check_study(const std::string& path) {
   py::gil_scoped_release release;
   check_readable_study(path);
+  // Damage that would crash HDF5 (and h5py after it) in this process: ConfigError
+  // (issue 38.9). The probe is a forked child that only reads.
+  probe_readable(path);
 }
 
 py::dict variants() {

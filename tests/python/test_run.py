@@ -319,3 +319,25 @@ def test_a_run_in_a_worker_thread_is_cancelled_by_its_event(tmp_path):
                       set={"study.traces": 0}, progress=False, resume=True).complete
     with pytest.raises(TypeError, match="cancel must be"):
         quadmc.run(experiment("ci_smoke.ini"), out=str(tmp_path / "d.h5"), cancel=3)
+
+
+def test_a_damaged_file_raises_instead_of_crashing(tmp_path, smoke_cli):
+    # Issue 38.9: quadmc.open of a damaged file used to crash the interpreter (SIGSEGV in
+    # HDF5) or raise a raw OSError. Bytes flipped through the file: every open either
+    # works or raises quadmc.ConfigError, and the process lives on.
+    good = bytearray(open(smoke_cli, "rb").read())
+    refused = 0
+    for off in list(range(5000, 7000, 97)) + list(range(0, len(good), 20011)):
+        bad = bytearray(good)
+        for k in range(off, min(len(bad), off + 16)):
+            bad[k] ^= 0xA5
+        p = tmp_path / ("d%d.h5" % off)
+        p.write_bytes(bytes(bad))
+        try:
+            s = quadmc.open(str(p))
+            s.samples()
+        except quadmc.ConfigError:
+            refused += 1
+        except (quadmc.OutputError, KeyError, ValueError):
+            refused += 1   # damage the readers see as a missing or malformed dataset
+    assert refused > 0

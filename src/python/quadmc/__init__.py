@@ -363,10 +363,13 @@ class Study:
         import h5py
 
         self.path = str(path)
-        _quadmc.check_study(self.path)  # exists, not being written, a run file
+        _quadmc.check_study(self.path)  # exists, not being written, a run file, readable
         self._table = None  # read by samples()
-        with h5py.File(self.path, "r") as f:
-            attrs = {k: _plain(v) for k, v in f.attrs.items()}
+        try:
+            with h5py.File(self.path, "r") as f:
+                attrs = {k: _plain(v) for k, v in f.attrs.items()}
+        except OSError as e:   # damaged beyond what quadmc's reader checks
+            raise ConfigError(f"'{self.path}' cannot be read as a study file: {e}") from None
         self.config = attrs.pop("config", "")
         self.provenance = attrs
         self.complete = bool(attrs.get("complete", 0) == 1)
