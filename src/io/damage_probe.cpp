@@ -2,9 +2,11 @@
 
 #include <hdf5.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <vector>
@@ -24,7 +26,7 @@ herr_t read_attribute(hid_t obj, const char* name, const H5A_info_t*, void*) {
   const hid_t sp = H5Aget_space(a);
   const hssize_t n = H5Sget_simple_extent_npoints(sp);
   const size_t sz = mt >= 0 ? H5Tget_size(mt) : 0;
-  if (n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) < 1e9) {
+  if (n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) < 64e6) {
     std::vector<unsigned char> buf(static_cast<size_t>(n) * sz);
     // variable-length parts (strings) are allocated by HDF5: released again
     if (H5Aread(a, mt, buf.data()) >= 0) H5Dvlen_reclaim(mt, sp, H5P_DEFAULT, buf.data());
@@ -36,24 +38,71 @@ herr_t read_attribute(hid_t obj, const char* name, const H5A_info_t*, void*) {
   return 0;
 }
 
-herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void*) {
+// Whether a memory type holds variable-length parts (strings, vlen sequences): the data
+// HDF5 reads from the global heap, where the crashes were found.
+bool has_variable_part(hid_t mt) {
+  return H5Tdetect_class(mt, H5T_VLEN) > 0 || H5Tis_variable_str(mt) > 0 ||
+         (H5Tget_class(mt) == H5T_COMPOUND && H5Tdetect_class(mt, H5T_STRING) > 0);
+}
+
+// Reads a dataset in slabs of at most kSlabElements along its first dimension (bounded
+// memory, whatever its extent claims). A fixed-size dataset above kFixedLimit bytes is
+// left to the real reader: its damage shows as an HDF5 error, not a crash, and a large
+// study's numeric data would double the read time.
+constexpr hsize_t kSlabElements = hsize_t{1} << 20;
+constexpr double kFixedLimit = 16.0 * (1 << 20);
+
+void read_dataset(hid_t d, double file_bytes) {
+  const hid_t ft = H5Dget_type(d), mt = H5Tget_native_type(ft, H5T_DIR_DEFAULT);
+  const hid_t sp = H5Dget_space(d);
+  const int rank = H5Sget_simple_extent_ndims(sp);
+  const size_t sz = mt >= 0 ? H5Tget_size(mt) : 0;
+  hsize_t dims[H5S_MAX_RANK] = {0};
+  if (mt >= 0 && sz > 0 && rank >= 0 && rank <= H5S_MAX_RANK &&
+      H5Sget_simple_extent_dims(sp, dims, nullptr) >= 0) {
+    hsize_t row = 1;  // elements per index of the first dimension
+    for (int i = 1; i < rank; ++i) row *= dims[i];
+    const hsize_t rows = rank == 0 ? 1 : dims[0];
+    const double bytes = static_cast<double>(rows) * static_cast<double>(row) * sz;
+    // A variable-length dataset of more memory than 16 times the file (+16 MB) cannot be
+    // real (each element takes bytes in the file): its extent is damaged, the real reader
+    // will say so.
+    const bool plausible = bytes <= 16.0 * file_bytes + kFixedLimit;
+    if (row > 0 && row <= kSlabElements && plausible &&
+        (has_variable_part(mt) || bytes <= kFixedLimit)) {
+      const hsize_t per = std::max<hsize_t>(1, kSlabElements / row);
+      std::vector<unsigned char> buf(static_cast<size_t>(std::min(per, rows) * row) * sz);
+      for (hsize_t r0 = 0; r0 < rows; r0 += per) {
+        const hsize_t n = std::min(per, rows - r0);
+        hsize_t start[H5S_MAX_RANK] = {0}, count[H5S_MAX_RANK] = {0};
+        hid_t fs = H5Scopy(sp), ms = -1;
+        if (rank == 0) {
+          ms = H5Screate(H5S_SCALAR);
+        } else {
+          start[0] = r0;
+          count[0] = n;
+          for (int i = 1; i < rank; ++i) count[i] = dims[i];
+          H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
+          const hsize_t m = n * row;
+          ms = H5Screate_simple(1, &m, nullptr);
+        }
+        if (H5Dread(d, mt, ms, fs, H5P_DEFAULT, buf.data()) >= 0)
+          H5Dvlen_reclaim(mt, ms, H5P_DEFAULT, buf.data());
+        H5Sclose(ms);
+        H5Sclose(fs);
+      }
+    }
+  }
+  H5Sclose(sp);
+  if (mt >= 0) H5Tclose(mt);
+  H5Tclose(ft);
+}
+
+herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void* file_bytes) {
   const hid_t o = H5Oopen(loc, name, H5P_DEFAULT);
   if (o < 0) return 0;
   H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, read_attribute, nullptr);
-  if (info->type == H5O_TYPE_DATASET) {
-    const hid_t ft = H5Dget_type(o), mt = H5Tget_native_type(ft, H5T_DIR_DEFAULT);
-    const hid_t sp = H5Dget_space(o);
-    const hssize_t n = H5Sget_simple_extent_npoints(sp);
-    const size_t sz = mt >= 0 ? H5Tget_size(mt) : 0;
-    if (n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) < 4e9) {
-      std::vector<unsigned char> buf(static_cast<size_t>(n) * sz);
-      if (H5Dread(o, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) >= 0)
-        H5Dvlen_reclaim(mt, sp, H5P_DEFAULT, buf.data());
-    }
-    H5Sclose(sp);
-    if (mt >= 0) H5Tclose(mt);
-    H5Tclose(ft);
-  }
+  if (info->type == H5O_TYPE_DATASET) read_dataset(o, *static_cast<double*>(file_bytes));
   H5Oclose(o);
   return 0;
 }
@@ -64,7 +113,9 @@ herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void*) {
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) ::_exit(1);  // an ordinary error: the real read says which
   H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, read_attribute, nullptr);
-  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, read_object, nullptr, H5O_INFO_BASIC);
+  struct stat st {};
+  double file_bytes = ::stat(path.c_str(), &st) == 0 ? static_cast<double>(st.st_size) : 0.0;
+  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, read_object, &file_bytes, H5O_INFO_BASIC);
   H5Fclose(f);
   ::_exit(0);
 }
@@ -72,6 +123,10 @@ herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void*) {
 }  // namespace
 
 void probe_readable(const std::string& path, unsigned timeout_s) {
+  // A large file may take long to read: one more second per MB.
+  struct stat st_file {};
+  if (::stat(path.c_str(), &st_file) == 0)
+    timeout_s += static_cast<unsigned>(std::min<off_t>(st_file.st_size >> 20, 1 << 20));
   const pid_t pid = ::fork();
   if (pid < 0) return;  // cannot probe: read as before
   if (pid == 0) {
@@ -84,11 +139,12 @@ void probe_readable(const std::string& path, unsigned timeout_s) {
   }
   if (!WIFSIGNALED(st)) return;
   const int sig = WTERMSIG(st);
+  // A probe that takes too long proves nothing (a large or oddly shaped file): the real
+  // read decides, as it would without the probe.
+  if (sig == SIGALRM) return;
   throw ConfigError(
       "'" + path + "' is damaged: " +
-      (sig == SIGALRM ? "reading it does not end (more than " + std::to_string(timeout_s) + " s)"
-                      : std::string("reading it crashes the HDF5 library (") +
-                            ::strsignal(sig) + ")") +
+      std::string("reading it crashes the HDF5 library (") + ::strsignal(sig) + ")" +
       "; it cannot be used (a copy from before the damage, or run the study again)");
 }
 

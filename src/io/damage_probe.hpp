@@ -1,20 +1,22 @@
 #pragma once
 // Damaged study files (issue 38.9). HDF5 itself crashes on some damaged files (a corrupted
 // global heap: SIGSEGV in H5HG_read while reading the variable-length message strings),
-// which no check in quadmc's readers can prevent. probe_readable() reads every object of
-// the file -- every attribute and every dataset, the variable-length strings included --
-// in a forked child first: when the child dies by a signal (or hangs), the file is
-// refused with ConfigError (exit 2) naming it, instead of the command crashing; when the
-// child ends normally the caller reads the file for real (and reports its own errors).
+// which no check in quadmc's readers can prevent. probe_readable() reads the file in a
+// forked child first -- every attribute, every dataset with variable-length parts (in
+// slabs of bounded memory) and every fixed-size dataset up to 16 MB -- and when the child
+// dies by a signal the file is refused with ConfigError (exit 2) naming it, instead of
+// the command crashing. When the child ends normally, or takes longer than its time limit
+// (a large or oddly shaped file: nothing proven), the caller reads the file for real and
+// reports its own errors.
 
 #include <string>
 
 namespace quadmc {
 
-/// Throws ConfigError "'path' is damaged: ..." when reading all of it crashes or hangs
-/// (more than `timeout_s` seconds) the HDF5 library in a child process; returns
-/// otherwise, also when the child met an ordinary error (the real read reports it).
+/// Throws ConfigError "'path' is damaged: ..." when reading it crashes the HDF5 library in
+/// a child process; returns otherwise: the child ended (an ordinary error too: the real
+/// read reports it) or ran out of its `timeout_s` seconds (plus one per MB of the file).
 /// Call before any thread or open HDF5 handle of the caller's (it forks).
-void probe_readable(const std::string& path, unsigned timeout_s = 120);
+void probe_readable(const std::string& path, unsigned timeout_s = 30);
 
 }  // namespace quadmc
