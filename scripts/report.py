@@ -504,15 +504,22 @@ def csv_lead(study, row, pcols):
     return r
 
 
+def per_variant_point(rows):
+    """The first CSV row of each (variant, point): the per-variant fields of summarize
+    --csv repeat on every metric's row."""
+    seen = set()
+    for row in rows:
+        key = (row.get("variant"), row.get("point"))
+        if key not in seen:
+            seen.add(key)
+            yield row
+
+
 def failure_diff_table(study, header, rows):
     """Paired failure-rate difference to the reference, per variant (and point)."""
     pcols = csv_point_columns(header)
-    seen, out = set(), []
-    for row in rows:
-        key = (row.get("variant"), row.get("point"))
-        if key in seen:
-            continue
-        seen.add(key)
+    out = []
+    for row in per_variant_point(rows):
         r = csv_lead(study, row, pcols)
         if row.get("variant") == study.reference:
             r.append(cell("(reference)", "ref", colspan=2))
@@ -732,12 +739,8 @@ def answer_section(study, header, rows):
     head = ["variant"] + (["point"] + pcols if study.is_sweep else []) + \
         ["failure rate [95% CI]", "failure-rate difference [95% CI]"] + \
         ["%s shift [95%% CI]" % m for m in metrics]
-    body, seen = [], set()
-    for row in rows:
-        key = (row.get("variant"), row.get("point"))
-        if key in seen:
-            continue
-        seen.add(key)
+    body = []
+    for row in per_variant_point(rows):
         r = csv_lead(study, row, pcols)
         r.append(cell(fmt_ci(num(row, "failure_rate"), num(row, "failure_ci_lo"),
                              num(row, "failure_ci_hi"), 3), "num"))
