@@ -1,6 +1,7 @@
 #include "io/damage_probe.hpp"
 
 #include <hdf5.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -12,6 +13,11 @@
 #include <vector>
 
 #include "quadmc/study/parameters.hpp"
+
+// Set by a sanitizer runtime (AddressSanitizer, libFuzzer) when linked in: the function it
+// calls on a report. The probe's child clears it, so a report there (on a damaged file)
+// is only the child's death, not a fuzzer's crash artifact.
+extern "C" void __sanitizer_set_death_callback(void (*)(void)) __attribute__((weak));
 
 namespace quadmc {
 
@@ -52,9 +58,27 @@ bool has_variable_part(hid_t mt) {
 constexpr hsize_t kSlabElements = hsize_t{1} << 20;
 constexpr double kFixedLimit = 16.0 * (1 << 20);
 
+// The child's exit codes: 0 the file read (or an ordinary error the real read reports),
+// kShortCompact a compact dataset whose stored bytes are fewer than its shape needs. HDF5
+// copies the shape's size out of the shorter buffer (an over-read of its own heap, seen
+// with AddressSanitizer by tests/fuzz/fuzz_h5_bytes.cpp): garbage or a crash, never data.
+// Any other exit (a sanitizer's report) or a signal: reading crashed.
+constexpr int kShortCompact = 3;
+
 void read_dataset(hid_t d, double file_bytes) {
   const hid_t ft = H5Dget_type(d), mt = H5Tget_native_type(ft, H5T_DIR_DEFAULT);
   const hid_t sp = H5Dget_space(d);
+  {
+    const hid_t dcpl = H5Dget_create_plist(d);
+    const bool compact = dcpl >= 0 && H5Pget_layout(dcpl) == H5D_COMPACT;
+    if (dcpl >= 0) H5Pclose(dcpl);
+    const hssize_t points = H5Sget_simple_extent_npoints(sp);
+    const size_t file_size = ft >= 0 ? H5Tget_size(ft) : 0;
+    if (compact && points >= 0 &&
+        static_cast<double>(H5Dget_storage_size(d)) <
+            static_cast<double>(points) * static_cast<double>(file_size))
+      ::_exit(kShortCompact);
+  }
   const int rank = H5Sget_simple_extent_ndims(sp);
   const size_t sz = mt >= 0 ? H5Tget_size(mt) : 0;
   hsize_t dims[H5S_MAX_RANK] = {0};
@@ -111,7 +135,7 @@ herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void* fi
 [[noreturn]] void read_all_and_exit(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) ::_exit(1);  // an ordinary error: the real read says which
+  if (f < 0) ::_exit(0);  // an ordinary error: the real read says which
   H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, read_attribute, nullptr);
   struct stat st {};
   double file_bytes = ::stat(path.c_str(), &st) == 0 ? static_cast<double>(st.st_size) : 0.0;
@@ -130,6 +154,14 @@ void probe_readable(const std::string& path, unsigned timeout_s) {
   const pid_t pid = ::fork();
   if (pid < 0) return;  // cannot probe: read as before
   if (pid == 0) {
+    // The child dies of the signal itself: no handler of the host process (a sanitizer's
+    // or fuzzer's report, Python's faulthandler) runs, prints or writes files for a crash
+    // that only says "damaged".
+    for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM})
+      ::signal(sig, SIG_DFL);
+    if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
+    const int null = ::open("/dev/null", O_WRONLY);  // nothing the child says matters
+    if (null >= 0) ::dup2(null, STDERR_FILENO);
     ::alarm(timeout_s);  // a read that never ends is damage too
     read_all_and_exit(path);
   }
@@ -137,15 +169,25 @@ void probe_readable(const std::string& path, unsigned timeout_s) {
   while (::waitpid(pid, &st, 0) < 0) {
     if (errno != EINTR) return;
   }
+  const std::string unusable =
+      "; it cannot be used (a copy from before the damage, or run the study again)";
+  if (WIFEXITED(st)) {
+    if (WEXITSTATUS(st) == 0) return;
+    throw ConfigError("'" + path + "' is damaged: " +
+                      (WEXITSTATUS(st) == kShortCompact
+                           ? std::string("a dataset stores fewer bytes than its shape needs")
+                           : "reading it fails inside the HDF5 library (exit " +
+                                 std::to_string(WEXITSTATUS(st)) + ")") +
+                      unusable);
+  }
   if (!WIFSIGNALED(st)) return;
   const int sig = WTERMSIG(st);
   // A probe that takes too long proves nothing (a large or oddly shaped file): the real
   // read decides, as it would without the probe.
   if (sig == SIGALRM) return;
-  throw ConfigError(
-      "'" + path + "' is damaged: " +
-      std::string("reading it crashes the HDF5 library (") + ::strsignal(sig) + ")" +
-      "; it cannot be used (a copy from before the damage, or run the study again)");
+  throw ConfigError("'" + path + "' is damaged: " +
+                    std::string("reading it crashes the HDF5 library (") + ::strsignal(sig) +
+                    ")" + unusable);
 }
 
 }  // namespace quadmc

@@ -5,7 +5,9 @@
 // forked child first -- every attribute, every dataset with variable-length parts (in
 // slabs of bounded memory) and every fixed-size dataset up to 16 MB -- and when the child
 // dies by a signal the file is refused with ConfigError (exit 2) naming it, instead of
-// the command crashing. When the child ends normally, or takes longer than its time limit
+// the command crashing. A compact dataset storing fewer bytes than its shape needs (HDF5
+// then over-reads its own buffer) is refused the same way, as is a child that ends with a
+// sanitizer's report. When the child ends normally, or takes longer than its time limit
 // (a large or oddly shaped file: nothing proven), the caller reads the file for real and
 // reports its own errors.
 

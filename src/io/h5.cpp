@@ -1,5 +1,7 @@
 #include "io/h5.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <vector>
@@ -320,6 +322,25 @@ H5::DataSet write_scalar_uint8(const H5::Group& g, const std::string& name,
   }
 }
 
+std::size_t elements_to_read(const H5::DataSet& ds, const std::string& name,
+                             std::size_t element_bytes, int max_rank) {
+  const H5::DataSpace sp = ds.getSpace();
+  const int rank = sp.getSimpleExtentNdims();
+  if (rank < 0 || rank > max_rank)
+    throw Error("dataset '" + name + "' has rank " + std::to_string(rank) +
+                ", at most " + std::to_string(max_rank) +
+                " expected: the file is damaged or not a quadmc file");
+  const hssize_t n = sp.getSimpleExtentNpoints();
+  const double bytes = static_cast<double>(n) * static_cast<double>(element_bytes);
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  const double memory = pages > 0 && page > 0 ? static_cast<double>(pages) * page : 64e9;
+  if (n < 0 || bytes > memory)
+    throw Error("dataset '" + name + "' claims " + std::to_string(n) + " elements (" +
+                std::to_string(bytes / 1e9) + " GB), more than this machine's memory: " +
+                "the file is damaged or not a quadmc file");
+  return static_cast<std::size_t>(n);
+}
+
 namespace {
 
 template <class T>
@@ -327,12 +348,11 @@ std::vector<T> read_all(const H5::Group& g, const std::string& name,
                         const H5::PredType& type, std::vector<hsize_t>* dims_out) {
   try {
     H5::DataSet ds = g.openDataSet(name);
+    const std::size_t n = elements_to_read(ds, name, sizeof(T), H5S_MAX_RANK);
     H5::DataSpace sp = ds.getSpace();
     const int rank = sp.getSimpleExtentNdims();
     std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
     if (rank > 0) sp.getSimpleExtentDims(dims.data());
-    std::size_t n = 1;
-    for (hsize_t d : dims) n *= static_cast<std::size_t>(d);
     std::vector<T> v(n);
     if (n > 0) ds.read(v.data(), type);
     if (dims_out) *dims_out = dims;
@@ -487,8 +507,7 @@ void write_strings(const H5::DataSet& ds, std::size_t row0,
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
   try {
     H5::DataSet ds = g.openDataSet(name);
-    hsize_t n = 0;
-    ds.getSpace().getSimpleExtentDims(&n);
+    hsize_t n = elements_to_read(ds, name, sizeof(char*) + sizeof(std::string), 1);
     std::vector<char*> ptr(static_cast<std::size_t>(n), nullptr);
     const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
     if (n > 0) ds.read(ptr.data(), type);
@@ -542,7 +561,11 @@ ExtendibleDataset ExtendibleDataset::open(const H5::Group& g, const std::string&
     d.ds_ = g.openDataSet(name);
     H5::DataSpace sp = d.ds_.getSpace();
     hsize_t dims[2] = {0, 0};
-    const int rank = sp.getSimpleExtentDims(dims);
+    const int rank = sp.getSimpleExtentNdims();
+    if (rank < 1 || rank > 2)  // the dims array holds two: a damaged rank must not overrun it
+      throw Error("dataset '" + name + "' has rank " + std::to_string(rank) +
+                  ", 1 or 2 expected: the file is damaged or not a quadmc file");
+    sp.getSimpleExtentDims(dims);
     d.cols_ = rank == 2 ? static_cast<std::size_t>(dims[1]) : 0;
     return d;
   } catch (const H5::Exception& e) {
@@ -553,7 +576,10 @@ ExtendibleDataset ExtendibleDataset::open(const H5::Group& g, const std::string&
 std::size_t ExtendibleDataset::rows() const {
   try {
     hsize_t dims[2] = {0, 0};
-    ds_.getSpace().getSimpleExtentDims(dims);
+    const H5::DataSpace sp = ds_.getSpace();
+    if (sp.getSimpleExtentNdims() < 1 || sp.getSimpleExtentNdims() > 2)
+      throw Error("a dataset's rank changed: the file is damaged");
+    sp.getSimpleExtentDims(dims);
     return static_cast<std::size_t>(dims[0]);
   } catch (const H5::Exception& e) {
     rethrow(e, "cannot query dataset");

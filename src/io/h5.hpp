@@ -88,6 +88,13 @@ H5::DataSet write_scalar(const H5::Group& g, const std::string& name, double v);
 H5::DataSet write_scalar_uint8(const H5::Group& g, const std::string& name,
                                std::uint8_t v);
 
+/// The number of elements of dataset `ds` (named `name` in messages) to be read into
+/// memory of `element_bytes` each. Throws Error when its rank exceeds `max_rank` or its
+/// elements would need more than this machine's physical memory: a damaged extent (or
+/// not a quadmc file), refused before anything is allocated.
+std::size_t elements_to_read(const H5::DataSet& ds, const std::string& name,
+                             std::size_t element_bytes, int max_rank);
+
 /// Creates a chunked, compressed dataset of rows x cols (cols = 0: 1-D) elements of
 /// `type`, every element initialised to `*fill` (so unwritten rows read as the fill).
 H5::DataSet create_filled(const H5::Group& g, const std::string& name,

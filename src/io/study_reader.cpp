@@ -102,8 +102,7 @@ StudyFileSummary read_summary(const std::string& path) {
         v.failures.push_back(fs);
       }
       H5::DataSet sd = vg.openDataSet("summary");
-      hsize_t n = 0;
-      sd.getSpace().getSimpleExtentDims(&n);
+      const hsize_t n = h5::elements_to_read(sd, "summary", sizeof(SummaryRecord), 1);
       const H5::CompType ft = sd.getCompType();
       const bool fixed =
           !ft.getMemberStrType(ft.getMemberIndex("metric")).isVariableStr();
@@ -127,7 +126,8 @@ StudyFileSummary read_summary(const std::string& path) {
         const H5::Group cg = root.openGroup("comparison/" + name);
         for (const auto& m : h5::members(cg)) {
           H5::DataSet ds = cg.openDataSet(m);
-          const hssize_t npts = ds.getSpace().getSimpleExtentNpoints();
+          const std::size_t npts =
+              h5::elements_to_read(ds, "comparison/" + m, sizeof(ComparisonRecord), 1);
           // Files before issue 17 lack the worst-rank fields: they stay NaN.
           const bool with_all = ds.getCompType().getNmembers() > 6;
           std::vector<ComparisonRecord> r(
@@ -143,8 +143,8 @@ StudyFileSummary read_summary(const std::string& path) {
       if (name != s.reference && root.nameExists("failure_comparison") &&
           root.nameExists("failure_comparison/" + name)) {
         H5::DataSet ds = root.openDataSet("failure_comparison/" + name);
-        std::vector<FailureComparisonRecord> r(
-            static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints()));
+        std::vector<FailureComparisonRecord> r(h5::elements_to_read(
+            ds, "failure_comparison/" + name, sizeof(FailureComparisonRecord), 1));
         ds.read(r.data(), failure_comparison_record_type());
         for (const auto& x : r) v.failure_comparison.push_back(from_record(x));
       }
@@ -205,7 +205,7 @@ StudySensitivity read_sensitivity(const std::string& path) {
         H5::DataSet ds = vg.openDataSet(m);
         const H5::CompType mt = sensitivity_record_type();
         std::vector<SensitivityRecord> rec(
-            static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints()));
+            h5::elements_to_read(ds, "sensitivity/" + m, sizeof(SensitivityRecord), 1));
         H5::DSetMemXferPropList xfer;  // as write_sensitivity: no 1 MiB buffer per read
         xfer.setBuffer(4096 + 2 * rec.size() * sizeof(SensitivityRecord), nullptr,
                        nullptr);
