@@ -2,6 +2,8 @@
 
 #include <omp.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -281,8 +283,77 @@ void StudySession::finished_block(std::uint64_t i0, std::uint64_t i1,
     std::_Exit(137);
 }
 
+namespace {
+
+// An upper bound of the bytes a flush of the pending rows and traces adds to the file:
+// twice their raw size (a compressed chunk may grow, and HDF5 does not reuse the space a
+// rewritten chunk leaves within a session), the frontier chunk of every result dataset
+// rewritten whole (1024 rows of the widest row), and 1 MiB of metadata.
+std::uint64_t flush_bound(const StudyResults& results, std::uint64_t n_samples,
+                          const std::vector<std::pair<std::uint64_t, std::uint64_t>>& rows,
+                          const std::map<std::uint64_t, std::vector<Trace>>& traces) {
+  std::uint64_t raw = 0;
+  const std::uint64_t N = std::max<std::uint64_t>(n_samples, 1);
+  for (const auto& v : results.variants) {
+    const std::uint64_t P = v.status.size() / N;
+    for (const auto& [i0, i1] : rows)
+      for (std::uint64_t p = 0; p < P; ++p)
+        for (std::uint64_t i = i0; i < i1; ++i)
+          raw += kMetricSlots * sizeof(double) + 1 + 16 + v.messages[p * N + i].size();
+  }
+  for (const auto& [row, per_variant] : traces)
+    for (const Trace& tr : per_variant)
+      for (const TraceColumn& c : tr.columns()) raw += c.data.size() * sizeof(double) + 4096;
+  const std::uint64_t frontier =
+      results.variants.size() * (kMetricSlots + 2) * std::min<std::uint64_t>(N, 1024) * 8;
+  return 2 * raw + frontier + (1u << 20);
+}
+
+// "" when the file `path` has room for `bound` more bytes, on its file system and under
+// the file size limit (RLIMIT_FSIZE); else the reason, as the system would say it. A
+// flush that ran out of space half-way would leave HDF5 metadata pointing past the end of
+// the file, and the .partial unreadable (issue 38.8): checked before, the file keeps every
+// row flushed so far and --resume continues it on a disk with room.
+std::string no_room(const std::string& path, std::uint64_t bound) {
+  struct stat st {};
+  const std::uint64_t size = ::stat(path.c_str(), &st) == 0 ? st.st_size : 0;
+  struct rlimit lim {};
+  if (::getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY &&
+      size + bound > lim.rlim_cur)
+    return std::string(std::strerror(EFBIG)) + " (the file size limit is " +
+           std::to_string(lim.rlim_cur / 1024) + " kB, the next flush may need " +
+           std::to_string((size + bound) / 1024) + " kB)";
+  const std::string dir = std::filesystem::path(path).parent_path().empty()
+                              ? std::string(".")
+                              : std::filesystem::path(path).parent_path().string();
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) == 0) {
+    const std::uint64_t free_bytes =
+        static_cast<std::uint64_t>(fs.f_bavail) * static_cast<std::uint64_t>(fs.f_frsize);
+    if (free_bytes < bound)
+      return std::string(std::strerror(ENOSPC)) + " (" + std::to_string(free_bytes / 1024) +
+             " kB free, the next flush may need " + std::to_string(bound / 1024) + " kB)";
+  }
+  return "";
+}
+
+}  // namespace
+
 void StudySession::flush_pending() {
   if (!write_error_.empty() || !writer_) return;
+  if (!pending_rows_.empty() || !pending_traces_.empty()) {
+    const std::string reason = no_room(
+        partial_, flush_bound(results_, plan_->n_samples, pending_rows_, pending_traces_));
+    if (!reason.empty()) {
+      write_error_ = "cannot write '" + partial_ + "': " + reason +
+                     "; it keeps every row flushed before (on a disk with room, --resume "
+                     "continues it)";
+      stop_.store(true);  // results can no longer be stored
+      pending_traces_.clear();
+      pending_rows_.clear();
+      return;
+    }
+  }
   try {
     // Traces first: a crash in between leaves rows not_run, which --resume re-traces.
     for (const auto& [row, per_variant] : pending_traces_)
@@ -370,6 +441,16 @@ StudyReport StudySession::finish() {
   tp.simulations = results_.simulations;
   tp.simulated_s = results_.simulated_s;
   if (!write_error_.empty()) throw OutputError(write_error_);
+  {  // the summaries, comparisons and criteria: room for them first, as for a flush
+    const std::uint64_t bound =
+        results_.variants.size() * std::max<std::uint64_t>(plan_->n_points(), 1) *
+            (kMetricSlots * 512 + 4096) +
+        (1u << 20);
+    const std::string reason = no_room(partial_, bound);
+    if (!reason.empty())
+      throw OutputError("cannot write the summaries to '" + partial_ + "': " + reason +
+                        "; it keeps every row (on a disk with room, --resume finishes it)");
+  }
   try {
     // The file's work counters from its rows: right even after a killed invocation.
     const WorkCount totals = count_work(*plan_, *gen_, results_);

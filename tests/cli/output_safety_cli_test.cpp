@@ -118,6 +118,55 @@ TEST(OutputSafety, FullDiskAndFileSizeLimitAreExit3AndKeepThePreviousFile) {
   EXPECT_EQ(after, prior);
 }
 
+// Issue 38.8: a disk that fills up, or a file size limit, ends the run with exit 3
+// before the flush that would not fit (a flush that ran out of space half-way left HDF5
+// metadata pointing past the end of the file: an unreadable .partial). The .partial keeps
+// every row flushed before; copied to a disk with room, --resume finishes the study with
+// the datasets of an uninterrupted run.
+TEST(OutputSafety, AFullDiskOrSizeLimitKeepsAResumableFileThatFinishesBitForBit) {
+  TempDir d;
+  const std::string args = " --samples 4000 --set scenario.duration_s=1 --set study.traces=0"
+                           " --flush-interval 0 -q";
+  ASSERT_EQ(run_command(exe() + " run " + smoke() + args + " --out ref.h5", d.path).code, 0);
+  const auto ref = test::dataset_digest(d.file("ref.h5"));
+  auto resumed_equals_ref = [&](const std::string& partial, const std::string& name) {
+    std::filesystem::copy_file(partial, d.file(name + ".partial"));
+    const auto s = run_command(exe() + " summarize " + name + ".partial", d.path);
+    EXPECT_EQ(s.code, 2) << s.err;  // readable, and incomplete
+    EXPECT_NE(s.err.find("incomplete study"), std::string::npos) << s.err;
+    const auto r =
+        run_command(exe() + " run " + smoke() + args + " --out " + name + " --resume", d.path);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(test::differing(ref, test::dataset_digest(d.file(name))).empty())
+        << name << " resumed differs from the uninterrupted run";
+  };
+  // A file size limit (no root needed): about half the file fits.
+  auto r = run_command("(ulimit -f 1400; " + exe() + " run " + smoke() + args +
+                           " --out limited.h5)",
+                       d.path);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(d.file("limited.h5.partial")));
+  resumed_equals_ref(d.file("limited.h5.partial"), "limited2.h5");
+  // A full file system: a 2 MB tmpfs, where this process may mount one (root).
+  const std::string tiny = d.file("tiny");
+  std::filesystem::create_directory(tiny);
+  if (std::system(("mount -t tmpfs -o size=2m tmpfs '" + tiny + "' 2>/dev/null").c_str()) !=
+      0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here: ENOSPC not tested";
+  }
+  r = run_command(exe() + " run " + smoke() + args + " --out tiny/s.h5", d.path);
+  const bool kept = std::filesystem::exists(tiny + "/s.h5.partial");
+  if (kept) std::filesystem::copy_file(tiny + "/s.h5.partial", d.file("full.partial"));
+  std::system(("umount '" + tiny + "'").c_str());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  ASSERT_TRUE(kept);
+  resumed_equals_ref(d.file("full.partial"), "full.h5");
+}
+
 TEST(OutputSafety, SignalsAtSetUpAndFinishEndCleanly) {
   TempDir d;
   ASSERT_EQ(run_command(exe() + " run " + smoke() + " --out ref.h5 -q", d.path).code, 0);
