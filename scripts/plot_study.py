@@ -1200,6 +1200,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     qp.configure_output(args)
     qp.require_modules()
+    qp.INPUTS.append(args.file)  # no figure may replace the study (quadmc_plot.write_output)
     start = time.time()
     outdir = args.outdir or os.path.join(
         os.path.dirname(os.path.abspath(args.file)),

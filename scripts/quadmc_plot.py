@@ -59,7 +59,9 @@ reports whether they import.
 import importlib
 import math
 import os
+import stat
 import sys
+import tempfile
 import textwrap
 
 REQUIRED_MODULES = ("numpy", "h5py", "matplotlib")
@@ -1622,6 +1624,71 @@ def _layout(fig):
         pass
 
 
+# Files the running script reads (set by its main): no output may replace one of them.
+INPUTS = []
+
+
+class OutputPathError(OSError):
+    """An output path the scripts refuse; exit_code 2 (an input of the command) or 3 (not
+    a regular file quadmc may replace)."""
+
+    def __init__(self, exit_code, message):
+        super().__init__(message)
+        self.exit_code = exit_code
+
+
+def check_output(path):
+    """Raises OutputPathError unless `path` is absent or a regular file with one link that
+    is none of INPUTS: never a symbolic link, a directory, a device or FIFO."""
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        st = None
+    if st is not None:
+        if stat.S_ISLNK(st.st_mode):
+            raise OutputPathError(3, "%s is a symbolic link (refused: write to the file it "
+                                  "names, or remove the link)" % path)
+        if not stat.S_ISREG(st.st_mode):
+            raise OutputPathError(3, "%s is not a regular file" % path)
+        if st.st_nlink > 1:
+            raise OutputPathError(3, "%s has other hard links (refused: replacing it would "
+                                  "leave them on the old data)" % path)
+        for name in INPUTS:
+            try:
+                s = os.stat(name)
+            except OSError:
+                continue
+            if (s.st_dev, s.st_ino) == (st.st_dev, st.st_ino):
+                raise OutputPathError(2, "%s is the input %s (refused: it would be "
+                                      "overwritten)" % (path, name))
+
+
+def write_output(path, write, binary=True):
+    """The scripts' one output rule, as quadmc's own (docs/design.md, "The one output
+    discipline"): check_output(path), then write(f) fills a fresh temporary of the target
+    directory (created exclusively by mkstemp: never an existing name, never through a
+    link), which is renamed over `path` only when complete, and removed on any error.
+    Raises OutputPathError or OSError; the file at `path` is untouched then."""
+    check_output(path)
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".partial",
+                               dir=d)
+    try:
+        with os.fdopen(fd, "wb" if binary else "w",
+                       **({} if binary else {"encoding": "utf-8"})) as f:
+            write(f)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path
+
+
 def save_figure(fig, path):
     """Checks fig is non-blank, writes it (tight layout) in the format of path's extension
     (png, svg or pdf; PNG for another one) at OUTPUT.dpi and closes it. Callers pass
@@ -1629,17 +1696,18 @@ def save_figure(fig, path):
     same figure gives the same file."""
     check_nonblank(fig, os.path.basename(path))
     _layout(fig)
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
     fmt = os.path.splitext(path)[1].lower().lstrip(".")
     fmt = fmt if fmt in FORMATS else "png"
     metadata = {"svg": {"Date": None}, "pdf": {"CreationDate": None}}.get(fmt)
-    tmp = path + ".tmp." + fmt
     try:
-        fig.savefig(tmp, dpi=OUTPUT.dpi, format=fmt, metadata=metadata)
+        write_output(path, lambda f: fig.savefig(f, dpi=OUTPUT.dpi, format=fmt,
+                                                 metadata=metadata))
+    except OSError as e:
+        print("%s: cannot write %s: %s" % (os.path.basename(sys.argv[0]), path,
+                                           e.strerror or e), file=sys.stderr)
+        sys.exit(getattr(e, "exit_code", 3))
     finally:
         plt.close(fig)
-    os.replace(tmp, path)
     return path
 
 

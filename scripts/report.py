@@ -278,18 +278,14 @@ def png_size(data):
 
 
 def write_atomic(path, text, prog=PROG):
-    """Writes text to path via a temporary file in the same directory (exit 3 on error)."""
-    d = os.path.dirname(os.path.abspath(path))
+    """Writes text to path by quadmc_plot.write_output (a fresh temporary renamed when
+    complete; never through a link, onto a device or over an input): exit 3 on an error,
+    2 when path is an input."""
     try:
-        os.makedirs(d, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".report-", suffix=".html", dir=d)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
+        qp.write_output(path, lambda f: f.write(text), binary=False)
     except OSError as e:
-        print("%s: cannot write %s: %s" % (prog, path, e), file=sys.stderr)
-        sys.exit(3)
+        print("%s: cannot write %s: %s" % (prog, path, e.strerror or e), file=sys.stderr)
+        sys.exit(getattr(e, "exit_code", 3))
 
 
 # --------------------------------------------------------------------------- reading
@@ -1139,9 +1135,14 @@ def main(argv=None):
     qp.require_modules()
     start = time.time()
     out = args.out or os.path.splitext(args.file)[0] + ".html"
-    if os.path.abspath(out) == os.path.abspath(args.file):
-        print("%s: OUT.html must differ from %s" % (PROG, args.file), file=sys.stderr)
-        return 2
+    qp.INPUTS.append(args.file)
+    try:  # before any work: the page never replaces the study, a link or a device
+        if os.path.abspath(out) == os.path.abspath(args.file):
+            raise qp.OutputPathError(2, "%s is the input (OUT.html must differ)" % out)
+        qp.check_output(out)
+    except qp.OutputPathError as e:
+        print("%s: cannot write %s" % (PROG, e), file=sys.stderr)
+        return e.exit_code
     try:
         text = build(args.file, find_quadmc(args.quadmc), args.metric, not args.no_figures)
     except ReportError as e:
