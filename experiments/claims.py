@@ -117,6 +117,8 @@ RUNS = {
                         + ["--set", "disturbance.torque.amplitude=0.3"]),
     "mix_bs_1": Run("simulate", ["experiments/default.ini", "--variant", "rteel+bs"] + MIX
                     + ["--set", "disturbance.torque.amplitude=1"]),
+    # the README's first study (2 x 100 simulations of 20 s, 0.2 s)
+    "first": Run("run", ["experiments/first_study.ini"]),
     # Monte Carlo studies and margins
     "default": study("experiments/default.ini"),
     "baselines": study("experiments/baselines.ini"),
@@ -986,6 +988,8 @@ def _margin_table(lines):
 
 
 OUTPUTS = {
+    "first_study": Output(["first"], ["summarize", "{work}/first.h5", "--metric", "pos_rms"],
+                          _until("pos_rms [m]")),
     "default_summary": Output(["default"], ["summarize", "{work}/default.h5"],
                               _until("pos_rms, survivors only")),
     "sensitivity": Output(["sens64"], None, _sens_excerpt),

@@ -2,28 +2,39 @@
 """Measures every claim of experiments/claims.py and writes results/claims.{md,json}.
 
     scripts/claims.py [--quadmc build/quadmc] [--work DIR] [--fast] [--out results]
-    scripts/claims.py --check-readme [README.md] [--claims results/claims.json]
-    scripts/claims.py --update-readme [README.md]
+    scripts/claims.py --check-readme [FILE] [--claims results/claims.json]
+    scripts/claims.py --update-readme [FILE]
+    scripts/claims.py --render-only [--claims results/claims.json] [--out DIR]
 
 1. Runs the quadmc commands the claims need into --work (default build/claims; a run whose
    file exists is reused only with --reuse), measures each claim, compares it with the
    value experiments/claims.py expects (exit 1 naming every claim off by more than its
-   tolerance), and writes results/claims.md (claim, dissertation, quadmc, verdict) and
-   results/claims.json. --fast measures the single-simulation claims only (ctest
-   `claims_fast`) and writes nothing unless --out is given; --fast --compare JSON checks
-   the measured values against the committed JSON too.
-2. --check-readme: the text just before every `<!--claim:ID-->` marker in the README must be
-   the measured value as claims.json displays it, and every generated table
+   tolerance), and writes results/claims.md and results/claims.json. claims.md opens with
+   the tally (claims per verdict), then the refuted claims' rows, then every claim (claim,
+   dissertation, quadmc, value, expected ± tolerance, verdict, note) and the commands.
+   --fast measures the single-simulation claims only (ctest `claims_fast`) and writes
+   nothing unless --out is given; --fast --compare JSON checks the measured values against
+   the committed JSON too.
+2. --check-readme: the pages are README.md and every docs/**/*.md (sorted), or only FILE
+   when given. The text just before every `<!--claim:ID-->` marker in a page must be the
+   measured value as claims.json displays it, and every generated table
    (`<!-- claims-table:NAME -->` ... `<!-- /claims-table -->`) must equal the table rendered
    from claims.json, and so must every printout block (`<!-- claims-output:NAME -->`: the
-   lines OUTPUTS selects from a quadmc printout) (exit 1 listing each difference).
-   --update-readme rewrites the tables and printouts (markers are fixed by hand: the
+   lines OUTPUTS selects from a quadmc printout) (exit 1 listing each difference as "FILE
+   line N: ...", FILE relative to the repository). A marker written as code (in a `code
+   span` or a fenced block) is documentation, not a marker. --update-readme rewrites the
+   tables and printouts of every page that needs it (markers are fixed by hand: the
    message gives the measured value).
+3. --render-only: rewrites claims.md from the claims.json of --claims (into --out, default
+   that file's directory) without running anything, with the function a full run writes
+   it with; refused (exit 1) when the JSON's claims no longer are those experiments/
+   claims.py declares (then rerun the claims).
 
 Run with Debian's /usr/bin/python3 (numpy, h5py).
 """
 
 import argparse
+import glob
 import importlib.util
 import json
 import math
@@ -50,6 +61,7 @@ TABLE = re.compile(r"(<!-- claims-table:([a-z_0-9]+) -->\n)(.*?)(<!-- /claims-ta
 OUTPUT = re.compile(r"(<!-- claims-output:([a-z_0-9]+) -->\n)(.*?)(<!-- /claims-output -->)",
                     re.S)
 CELL = re.compile(r"\{([A-Za-z0-9_.+-]+)\}")
+ALL_PAGES = object()   # --check-readme/--update-readme without FILE: README.md and docs/**/*.md
 
 
 def load_claims(path=os.path.join(ROOT, "experiments", "claims.py")):
@@ -181,32 +193,75 @@ def measure(mod, claims, ctx):
     return out
 
 
+VERDICTS = ("reproduced", "refuted", "not comparable")   # the tally's order
+
+
+def number(v):
+    """A declared number as the tables write it: %g with a short exponent (2e-5, 1e6)."""
+    m = re.fullmatch(r"(-?[0-9.]+)e([+-])0*([0-9]+)", "%g" % v)
+    if not m:
+        return "%g" % v
+    return "%se%s%s" % (m.group(1), "-" if m.group(2) == "-" else "", m.group(3))
+
+
+def expected_text(r):
+    """The "expected ± tolerance" cell: what experiments/claims.py declares the claim
+    measures (n/a: no value, e.g. no margin in the range) and the absolute tolerance the
+    measurement must hold to (—: the claim declares none)."""
+    if r.get("expected") is None:
+        return "n/a"
+    e = number(r["expected"]) + (" " + r["unit"] if r.get("unit") else "")
+    if r.get("tolerance") is None:
+        return e + " ± —"
+    return "%s ± %s" % (e, number(r["tolerance"]))
+
+
+def md_rows(records):
+    """The table of `records` (header included)."""
+    lines = ["| claim | dissertation (section) | quadmc measures | value | expected ± tolerance "
+             "| verdict | note |",
+             "|---|---|---|---|---|---|---|"]
+    for r in records:
+        d = r["dissertation"].replace("|", "\\|")
+        if r["dissertation_value"] is not None:
+            d += " [%g]" % r["dissertation_value"]
+        lines.append("| `%s` | %s (%s) | %s | %s | %s | %s | %s |" % (
+            r["id"], d, r["section"], r["quantity"].replace("|", "\\|"), r["display"],
+            expected_text(r), r["verdict"], r["note"].replace("|", "\\|")))
+    return lines
+
+
 def write_md(records, path, fast):
+    """results/claims.md from the records of claims.json (a full run and --render-only)."""
+    counts = {}
+    for r in records:
+        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+    order = list(VERDICTS) + sorted(v for v in counts if v not in VERDICTS)
+    refuted = [r for r in records if r["verdict"] == "refuted"]
     lines = [
         "# Claims: the dissertation against quadmc",
         "",
         "Generated by `scripts/claims.py` from `experiments/claims.py`%s; do not edit. Each row"
         % (" (single-simulation claims only)" if fast else ""),
-        "is one number the README states: what the dissertation says (and where), what quadmc",
-        "measures, and the verdict: *reproduced* (the measurement satisfies the statement),",
+        "is one number the documentation (README.md, docs/) states: what the dissertation says",
+        "(and where; its value in brackets), what quadmc measures, the value this repository",
+        "expects to measure with the absolute tolerance the measurement must hold to (expected",
+        "± tolerance), and the verdict: *reproduced* (the measurement satisfies the statement),",
         "*refuted* (it does not), *not comparable* (the dissertation states nothing to compare",
-        "with: a quadmc finding). The runs are listed at the end.",
+        "with: a quadmc finding). The tally comes first, then the refuted claims, then every",
+        "claim; the runs are listed at the end.",
         "",
-        "| claim | dissertation (section) | quadmc measures | value | verdict | note |",
-        "|---|---|---|---|---|---|",
+        "## Tally",
+        "",
+        "| verdict | claims |",
+        "|---|---|",
     ]
-    for r in records:
-        d = r["dissertation"].replace("|", "\\|")
-        if r["dissertation_value"] is not None:
-            d += " [%g]" % r["dissertation_value"]
-        lines.append("| `%s` | %s (%s) | %s | %s | %s | %s |" % (
-            r["id"], d, r["section"], r["quantity"].replace("|", "\\|"), r["display"],
-            r["verdict"], r["note"].replace("|", "\\|")))
-    counts = {}
-    for r in records:
-        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
-    lines += ["", "Verdicts: " + ", ".join("%s %d" % kv for kv in sorted(counts.items())) + ".",
-              "", "## Commands", ""]
+    lines += ["| %s | %d |" % (v, counts.get(v, 0)) for v in order]
+    lines += ["| all | %d |" % len(records),
+              "", "## Refuted", ""]
+    lines += md_rows(refuted) if refuted else ["No claim is refuted."]
+    lines += ["", "## All claims", ""] + md_rows(records)
+    lines += ["", "## Commands", ""]
     seen = set()
     for r in records:
         if r["command"] not in seen:
@@ -228,65 +283,208 @@ def render_table(rows, by_id, name):
     return "\n".join(out) + "\n"
 
 
-def check_readme(readme, records, outputs, mod, update):
-    """Differences between the README and the claims, as messages (rewrites with update)."""
+FENCE = re.compile(r" {0,3}(`{3,}|~{3,})")
+
+
+def code_mask(text):
+    """text with every fenced code block and code span blanked (same length and lines): a
+    marker a page shows as code (`VALUE<!--claim:ID-->`) documents the syntax, it is none."""
+    out = list(text)
+
+    def blank(a, b):
+        for i in range(a, b):
+            if out[i] != "\n":
+                out[i] = " "
+
+    prose, fence, pos = [], None, 0   # prose: (start, end) of the text outside fences
+    start = 0
+    for line in text.splitlines(keepends=True):
+        m = FENCE.match(line)
+        if fence is None and m:
+            prose.append((start, pos))
+            fence, fstart = m.group(1), pos
+        elif fence is not None and m and m.group(1)[0] == fence[0] and \
+                len(m.group(1)) >= len(fence) and not line[m.end():].strip():
+            blank(fstart, pos + len(line))
+            fence, start = None, pos + len(line)
+        pos += len(line)
+    if fence is not None:             # an unclosed fence runs to the end of the page
+        blank(fstart, pos)
+    else:
+        prose.append((start, pos))
+    for a, b in prose:                # code spans: a run of n backticks to the next run of
+        for para in re.finditer(r"(?:.+\n?)+", text[a:b]):   # n, within a paragraph
+            p0, seg = a + para.start(), para.group(0)
+            runs = [r for r in re.finditer(r"`+", seg)
+                    if r.start() == 0 or seg[r.start() - 1] != "\\"]
+            i = 0
+            while i < len(runs):
+                n = len(runs[i].group(0))
+                j = next((k for k in range(i + 1, len(runs)) if len(runs[k].group(0)) == n),
+                         None)
+                if j is None:
+                    i += 1
+                    continue
+                blank(p0 + runs[i].start(), p0 + runs[j].end())
+                i = j + 1
+    return "".join(out)
+
+
+def pages(explicit):
+    """[(path, label)] of the pages to check: `explicit` alone, or README.md and every
+    docs/**/*.md (sorted by path); label: the path relative to the repository."""
+    def label(path):
+        rel = os.path.relpath(os.path.abspath(path), ROOT)
+        return path if rel.startswith("..") else rel.replace(os.sep, "/")
+    if explicit is not None:
+        return [(explicit, label(explicit))]
+    found = [os.path.join(ROOT, "README.md")] if os.path.exists(
+        os.path.join(ROOT, "README.md")) else []
+    found += sorted(glob.glob(os.path.join(ROOT, "docs", "**", "*.md"), recursive=True),
+                    key=label)
+    return [(f, label(f)) for f in found]
+
+
+def check_page(path, label, records, outputs, mod, update):
+    """Differences between one page and the claims, as "LABEL line N: ..." messages, and
+    the ids of the claims it quotes (markers and generated tables); rewrites the page's
+    tables and printouts with update."""
     by_id = {r["id"]: r for r in records}
-    text = open(readme).read()
+    with open(path) as f:
+        text = f.read()
+    masked = code_mask(text)
     problems = []
 
-    for m in MARKER.finditer(text):
+    def where(pos):
+        return "%s line %d" % (label, text.count("\n", 0, pos) + 1)
+
+    quoted = set()
+    for m in MARKER.finditer(masked):
         rec = by_id.get(m.group(1))
-        line = text.count("\n", 0, m.start()) + 1
         if rec is None:
-            problems.append("README line %d: marker claim:%s names no claim in claims.json"
-                            % (line, m.group(1)))
+            problems.append("%s: marker claim:%s names no claim in claims.json"
+                            % (where(m.start()), m.group(1)))
             continue
+        quoted.add(rec["id"])
         # the quoted number is the display exactly, not the tail of a longer number or
         # expression (-0.183, 1,200, 1e3, 10^3, 2×5e-10): the display carries the sign
-        quoted = re.search(r"(?<![\w.,^×+\-−])" + re.escape(rec["display"]) + r"$",
-                           text[max(0, m.start() - len(rec["display"]) - 1):m.start()])
-        if not quoted:
+        quoted_ok = re.search(r"(?<![\w.,^×+\-−])" + re.escape(rec["display"]) + r"$",
+                              text[max(0, m.start() - len(rec["display"]) - 1):m.start()])
+        if not quoted_ok:
             got = re.search(r"(\S*)$", text[max(0, m.start() - 40):m.start()]).group(1)
-            problems.append("README line %d quotes %r for claim %s; measured: %r (%s)"
-                            % (line, got, rec["id"], rec["display"], rec["quantity"]))
-    text2 = text
+            problems.append("%s quotes %r for claim %s; measured: %r (%s)"
+                            % (where(m.start()), got, rec["id"], rec["display"],
+                               rec["quantity"]))
 
-    def fix_table(m):
+    edits = []   # (start, end, replacement) of the bodies of the generated blocks
+
+    def table(m):
         name = m.group(2)
         if name not in mod.TABLES:
-            problems.append("README claims-table:%s: no such table in experiments/claims.py" % name)
-            return m.group(0)
+            problems.append("%s: claims-table:%s: no such table in experiments/claims.py"
+                            % (where(m.start()), name))
+            return None
+        quoted.update(set(CELL.findall("\n".join(mod.TABLES[name]))) & set(by_id))
         try:
             want = render_table(mod.TABLES[name], by_id, name)
         except KeyError as e:
-            problems.append(str(e))
-            return m.group(0)
-        if m.group(3) != want:
-            problems.append("README claims-table:%s differs from the measured table" % name)
-        return m.group(1) + want + m.group(4)
+            problems.append("%s: %s" % (where(m.start()), e.args[0]))
+            return None
+        if text[m.start(3):m.end(3)] != want:
+            problems.append("%s: claims-table:%s differs from the measured table"
+                            % (where(m.start()), name))
+        return want
 
-    text2 = TABLE.sub(fix_table, text2)
-
-    def fix_output(m):
+    def output(m):
         name = m.group(2)
         if name not in outputs:
-            problems.append("README claims-output:%s: no such printout in claims.json" % name)
-            return m.group(0)
+            problems.append("%s: claims-output:%s: no such printout in claims.json"
+                            % (where(m.start()), name))
+            return None
         want = "```\n" + outputs[name] + "```\n"
-        if m.group(3) != want:
-            problems.append("README claims-output:%s differs from the printout in claims.json"
-                            % name)
-        return m.group(1) + want + m.group(4)
+        if text[m.start(3):m.end(3)] != want:
+            problems.append("%s: claims-output:%s differs from the printout in claims.json"
+                            % (where(m.start()), name))
+        return want
 
-    text2 = OUTPUT.sub(fix_output, text2)
-    quoted = set(MARKER.findall(text))
-    for m in TABLE.finditer(text):
-        quoted |= set(CELL.findall("\n".join(mod.TABLES.get(m.group(2), []))))
-    quoted &= set(by_id)
-    if update and text2 != text:
-        with open(readme, "w") as f:
+    # the blocks are found outside code (masked) and their bodies read from the page
+    # (a printout's body is itself a fenced block)
+    for regex, fix in ((TABLE, table), (OUTPUT, output)):
+        for m in regex.finditer(masked):
+            want = fix(m)
+            if want is not None:
+                edits.append((m.start(3), m.end(3), want))
+    text2, last = [], 0
+    for a, b, want in sorted(edits):
+        if a < last:
+            problems.append("%s: generated blocks overlap" % where(a))
+            continue
+        text2 += [text[last:a], want]
+        last = b
+    text2 = "".join(text2) + text[last:]
+    changed = update and text2 != text
+    if changed:
+        with open(path, "w") as f:
             f.write(text2)
-    return problems, quoted
+    return problems, quoted, changed
+
+
+def check_pages(files, records, outputs, mod, update):
+    """check_page over every (path, label) of files: (problems, quoted ids, rewritten)."""
+    problems, quoted, rewritten = [], set(), []
+    for path, label in files:
+        p, q, changed = check_page(path, label, records, outputs, mod, update)
+        problems += p
+        quoted |= q
+        if changed:
+            rewritten.append(label)
+    return problems, quoted, rewritten
+
+
+def render_only(mod, claims_path, out):
+    """claims.md rewritten from claims.json (no runs): 0, or 1 when the JSON is stale."""
+    with open(claims_path) as f:
+        data = json.load(f)
+    records = data["claims"]
+    declared = {c.id: c for c in mod.CLAIMS}
+    stale = []
+    ids = [r["id"] for r in records]
+    if data.get("fast_only"):
+        want = [c.id for c in mod.CLAIMS if all(mod.RUNS[r].group == "fast" for r in c.runs)]
+    else:
+        want = [c.id for c in mod.CLAIMS]
+    if not set(ids) <= set(want) or (not data.get("fast_only") and ids != want):
+        stale.append("its claims are not those of experiments/claims.py (missing: %s; "
+                     "unknown: %s)" % (", ".join(i for i in want if i not in ids) or "none",
+                                       ", ".join(i for i in ids if i not in want) or "none"))
+    for r in records:
+        c = declared.get(r["id"])
+        if c is None:
+            continue
+        now = {"section": c.section, "dissertation": c.dissertation,
+               "dissertation_value": c.dissertation_value, "quantity": c.quantity,
+               "command": command_text(mod, c), "runs": c.runs, "unit": c.unit,
+               "expected": None if math.isnan(float(c.expected)) else c.expected,
+               "tolerance": c.tol, "note": c.note}
+        diff = [k for k, v in now.items() if r.get(k) != v]
+        if diff:
+            stale.append("claim %s: %s changed in experiments/claims.py" % (r["id"],
+                                                                          ", ".join(diff)))
+    if stale:
+        for s in stale:
+            print("claims.py: %s is stale: %s" % (claims_path, s), file=sys.stderr)
+        print("claims.py: claims.md not rewritten (rerun scripts/claims.py to measure "
+              "the claims)", file=sys.stderr)
+        return 1
+    os.makedirs(out, exist_ok=True)
+    write_md(records, os.path.join(out, "claims.md"), bool(data.get("fast_only")))
+    counts = {}
+    for r in records:
+        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+    print("claims.py: wrote %s from %s (%d claims: %s)"
+          % (os.path.join(out, "claims.md"), claims_path, len(records),
+             ", ".join("%s %d" % (v, counts[v]) for v in sorted(counts))))
+    return 0
 
 
 def main(argv=None):
@@ -300,34 +498,50 @@ def main(argv=None):
     ap.add_argument("--reuse", action="store_true", help="reuse run files in --work")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--compare", help="claims.json whose measured values must match")
-    ap.add_argument("--check-readme", nargs="?", const=os.path.join(ROOT, "README.md"))
-    ap.add_argument("--update-readme", nargs="?", const=os.path.join(ROOT, "README.md"))
+    ap.add_argument("--check-readme", nargs="?", const=ALL_PAGES, metavar="FILE",
+                    help="check FILE, or README.md and docs/**/*.md, against --claims")
+    ap.add_argument("--update-readme", nargs="?", const=ALL_PAGES, metavar="FILE",
+                    help="rewrite the generated blocks of FILE, or of README.md and "
+                         "docs/**/*.md")
     ap.add_argument("--claims", default=os.path.join(ROOT, "results", "claims.json"))
+    ap.add_argument("--render-only", action="store_true",
+                    help="rewrite claims.md from --claims (into --out, default its "
+                         "directory) without running anything")
     a = ap.parse_args(argv)
     mod = load_claims()
 
-    readme = a.check_readme or a.update_readme
+    if a.render_only:
+        return render_only(mod, a.claims, a.out or os.path.dirname(os.path.abspath(a.claims)))
+
+    readme = a.update_readme or a.check_readme
     if readme:
         with open(a.claims) as f:
             data = json.load(f)
         if data.get("fast_only") or "outputs" not in data:
             sys.exit("claims.py: %s holds a subset of the claims (--fast or --only); the "
                      "README is checked against the complete table" % a.claims)
-        problems, quoted = check_readme(readme, data["claims"], data.get("outputs", {}), mod,
-                                        update=bool(a.update_readme))
-        records = data["claims"]
+        files = pages(None if readme is ALL_PAGES else readme)
+        if not files:
+            sys.exit("claims.py: no README.md and no docs/**/*.md under %s" % ROOT)
+        what = "README.md and docs" if readme is ALL_PAGES else files[0][1]
+        records, outputs = data["claims"], data.get("outputs", {})
+        problems, quoted, rewritten = check_pages(files, records, outputs, mod,
+                                                  update=bool(a.update_readme))
         for p in problems:
             print("claims.py: " + p, file=sys.stderr)
         if a.update_readme:
-            problems, quoted = check_readme(readme, records, data.get("outputs", {}), mod,
-                                            update=False)
+            for label in rewritten:
+                print("claims.py: rewrote %s" % label)
+            problems, quoted, _ = check_pages(files, records, outputs, mod, update=False)
             for p in problems:
                 print("claims.py: still: " + p, file=sys.stderr)
-            print("claims.py: %s updated (%d claims quoted); %d difference(s) left (markers "
-                  "are fixed by hand)" % (readme, len(quoted), len(problems)))
+            print("claims.py: %s updated (%d file(s) scanned, %d rewritten; %d claims quoted); "
+                  "%d difference(s) left (markers are fixed by hand)"
+                  % (what, len(files), len(rewritten), len(quoted), len(problems)))
             return 1 if problems else 0
-        print("claims.py: README quotes %d of %d claims; %d difference(s)"
-              % (len(quoted), len(records), len(problems)))
+        print("claims.py: %s %s %d of %d claims; %d difference(s)"
+              % (what, "quote" if readme is ALL_PAGES else "quotes", len(quoted),
+                 len(records), len(problems)))
         return 1 if problems else 0
 
     claims = mod.CLAIMS

@@ -20,7 +20,7 @@ QUADMC_PACKAGES_TEST=(
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
-  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas python3-numba
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas python3-numba mkdocs
 )
 # what the sanitizer, fuzz and report-in-a-browser checks add (CI's .ci/run):
 QUADMC_PACKAGES_CHECKS=(

@@ -72,6 +72,14 @@ add_test(NAME report_settings
 set_tests_properties(report_settings PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 60)
 
+# report.py and plot_study.py write by quadmc's output rule: no link, FIFO, hard link or
+# input replaced; a failed write keeps the old file and leaves no temporary (issue 38).
+add_test(NAME script_outputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/script_outputs_test.py
+                 $<TARGET_FILE:quadmc>)
+set_tests_properties(script_outputs PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 120)
+
 # report.py and figures_index.py pages in headless Chromium: no console errors, non-blank
 # screenshots (skipped when chromium or the Python modules are absent).
 add_test(NAME report_browser
@@ -97,6 +105,25 @@ add_test(NAME figure_ini_headers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/figure_ini_headers_test.py
                  --quadmc $<TARGET_FILE:quadmc> ${CMAKE_SOURCE_DIR}/experiments/figures)
 set_tests_properties(figure_ini_headers PROPERTIES LABELS scripts TIMEOUT 60)
+
+# The generated reference pages (docs/reference/*.md: commands, config keys, exit codes,
+# HDF5 layout) are what scripts/gen_reference.py writes from this binary today (skipped
+# when numpy/h5py are absent).
+add_test(NAME docs_reference_fresh
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/gen_reference.py --check
+                 --quadmc $<TARGET_FILE:quadmc>)
+set_tests_properties(docs_reference_fresh PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 120)
+
+# The documentation site (mkdocs.yml, docs/) builds with `mkdocs build --strict`: every
+# page in the nav exists, no link points at a missing page or image. MkDocs is in the
+# test packages of scripts/setup_env.sh; without it the test fails (not skipped), so a
+# machine that lost it is noticed.
+find_program(QUADMC_MKDOCS mkdocs)
+add_test(NAME docs_site
+         COMMAND ${QUADMC_MKDOCS} build --strict --quiet -f ${CMAKE_SOURCE_DIR}/mkdocs.yml
+                 -d ${CMAKE_CURRENT_BINARY_DIR}/site)
+set_tests_properties(docs_site PROPERTIES LABELS scripts TIMEOUT 120)
 
 # Benchmarks: built, not run by ctest (scripts/bench.sh runs them).
 if(QUADMC_BUILD_BENCHMARKS)

@@ -151,7 +151,7 @@ TEST(CriteriaCli, CriteriaSurviveResumeShardsAndMerge) {
   EXPECT_EQ(r.code, 5);
 }
 
-// The README's CI section: ci_smoke's own criteria hold on main.
+// docs/howto/ci.md: ci_smoke's own criteria hold on main.
 TEST(CriteriaCli, CiSmokeCriteriaHoldAsTheReadmeSays) {
   TempDir d;
   const auto r =

@@ -49,7 +49,7 @@ TEST_F(DiffCli, DegradedSlidingGainsAreFlagged) {
   r = run_command(exe() + " diff old.h5 new.h5 --allow-config-change --junit j.xml",
                   d.path);
   EXPECT_EQ(r.code, 5) << r.err;
-  // The lines the README quotes.
+  // The lines docs/howto/ci.md quotes.
   EXPECT_NE(r.out.find("WORSE  rteel+asbs2  pos_rms       12  0.0267   0.07788  0.04062 "
                        "[0.01886, 0.1364]  0.0004883"),
             std::string::npos)

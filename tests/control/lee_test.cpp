@@ -258,7 +258,7 @@ int full_loop_failures(const std::vector<Eigen::Matrix3d>& starts) {
 
 // Under AddressSanitizer (10-30x slower) the two large-angle property tests run the same
 // code on fewer starts (3 min of the sanitizer suite otherwise); the Release suite runs
-// them in full and asserts the counts the README quotes.
+// them in full and asserts the counts docs/explanation/controllers.md quotes.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kStarts = 25;
 #else
@@ -280,8 +280,9 @@ TEST(Lee, FullLoopConvergesFromAttitudeErrorsBelow90DegreesNotAlwaysFromLarger) 
   // error below 90 deg) and attractiveness beyond. Below 90 deg all 200 random starts
   // converge. From up to 179 deg, 2 of 500 (seed 42) diverge within 1 s: the position
   // loop's large horizontal demand swings b3d close to b1d = e1, where b2d = b3d x b1d /
-  // |b3d x b1d| is nearly singular and the exact desired rate Wd explodes (README,
-  // "Baselines"). The count is a finding, asserted so that the README stays true.
+  // |b3d x b1d| is nearly singular and the exact desired rate Wd explodes
+  // (docs/explanation/controllers.md, "Baselines"). The count is a finding, asserted so
+  // that the page stays true.
   if (kStarts < 500) {
     EXPECT_EQ(full_loop_failures(random_attitudes(kStarts, 90.0, 7)), 0);
     return;

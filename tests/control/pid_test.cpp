@@ -1,6 +1,6 @@
 // The PX4-style cascade `pid` (docs/design.md, "Baseline laws"): anti-windup of the
 // velocity and rate integrators, the yaw-weighted quaternion attitude error, and the
-// closed-loop step responses the README quotes.
+// closed-loop step responses docs/explanation/controllers.md quotes.
 
 #include <gtest/gtest.h>
 
@@ -137,7 +137,7 @@ Step step_response(int axis, double offset, double ttw = 2.5, double T = 20.0) {
 TEST(Pid, HoverStepResponsesHaveTheDocumentedOvershootAndSettling) {
   // Horizontal 1 m step: the outer loops alone (ideal attitude; characteristic
   // 1.2 s^3 + 1.8 s^2 + 2.11 s + 0.38) overshoot by 11.1 %; the attitude and rate loops
-  // add lag. README: 13 % overshoot, 2 % settling in about 7 s.
+  // add lag. docs/explanation/controllers.md: 13 % overshoot, 2 % settling in about 7 s.
   const Step x = step_response(0, 1.0);
   EXPECT_GT(x.overshoot, 0.111);
   EXPECT_LT(x.overshoot, 0.16);

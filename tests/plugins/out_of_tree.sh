@@ -30,9 +30,9 @@ cmake -S "$work/lee-src" -B "$work/lee-build" -DCMAKE_PREFIX_PATH="$work/prefix"
   -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/lee-build" >/dev/null
 "$q" list --plugin "$work/lee-build/lee_abi.so" | grep -q "gains.lee_abi.kR"
-# The README's example plug-in, compiled by hand against the installed header and run
+# The example plug-in of docs/howto/own-controller.md, compiled by hand against the installed header and run
 # paired with a built-in: it holds the smoke study's hover on every sample.
-sed -n '/<!-- readme-plugin-example -->/,/^```$/p' "$src/README.md" | sed '1,2d;$d' \
+sed -n '/<!-- readme-plugin-example -->/,/^```$/p' "$src/docs/howto/own-controller.md" | sed '1,2d;$d' \
   > "$work/my_pd.c"
 test -s "$work/my_pd.c"
 cc -O2 -std=c99 -D_DEFAULT_SOURCE -Wall -Werror -shared -fPIC -I"$work/prefix/include" \

@@ -111,11 +111,12 @@ def test_a_bad_plugin_is_a_config_error(tmp_path):
 
 
 def test_the_readme_python_controller_runs_paired(tmp_path, monkeypatch):
-    text = open(os.path.join(SRC, "README.md")).read()
+    page = os.path.join("docs", "howto", "own-controller.md")
+    text = open(os.path.join(SRC, page)).read()
     block = text.split("<!-- readme-python-controller -->\n```python\n", 1)[1].split("```", 1)[0]
-    # The README's study, smaller and shorter (the same code path).
+    # The page's study, smaller and shorter (the same code path).
     def swap(text, old, new):
-        assert old in text, f"the README's Python example no longer has {old!r}"
+        assert old in text, f"{page}'s Python example no longer has {old!r}"
         return text.replace(old, new)
     block = swap(block, '"experiments/default.ini"', repr(experiment("ci_smoke.ini")))
     block = swap(block, 'out="py.h5"', f'out={str(tmp_path / "py.h5")!r}')
@@ -124,7 +125,7 @@ def test_the_readme_python_controller_runs_paired(tmp_path, monkeypatch):
                  ' "scenario.duration_s": 2, "study.traces": 0}')
     block = swap(block, "print(study.summary())", "summary = study.summary()")
     scope = {}
-    exec(compile(block, "README.md", "exec"), scope)
+    exec(compile(block, page, "exec"), scope)
     summary = scope["summary"]
     assert "my_pd_py" in set(summary.variant)
     with h5py.File(tmp_path / "py.h5", "r") as f:

@@ -26,9 +26,10 @@ The test fails, naming the file and the key, when
   (b) a listed key is not set (defaults excepted) or a default is set after all,
   (c) a key is listed twice,
   (d) a listed value differs from the value in the file,
-  (e) a default is not a config key of quadmc (`quadmc list`; README's config reference
-      when no binary can be run), or its value is not quadmc's default (keys that the
-      vehicle preset changes are compared only under the default preset os4),
+  (e) a default is not a config key of quadmc (`quadmc list`; the key tables of
+      docs/reference/config.md when no binary can be run), or its value is not quadmc's
+      default (keys that the vehicle preset changes are compared only under the default
+      preset os4),
 or when a file has no block, two blocks, or a line in the block it cannot read.
 
 usage: figure_ini_headers_test.py [--quadmc PATH] [DIR]
@@ -45,6 +46,7 @@ import sys
 import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+REFERENCE = os.path.join("docs", "reference", "config.md")
 
 BLOCK_START = re.compile(r"^;\s*==\s*Parameters\b")
 BLOCK_END = re.compile(r"^;\s*==\s*end of parameters\s*==\s*$")
@@ -191,23 +193,37 @@ def keys_from_list(text):
     return keys
 
 
-def keys_from_readme(path):
-    """{key: None} from README.md's config reference table (no defaults compared)."""
+def table_cells(line):
+    """The cells of a Markdown table row; `\\|` is a pipe inside a cell."""
+    cells = re.split(r"(?<!\\)\|", line.strip().strip("|"))
+    return [c.strip().replace("\\|", "|") for c in cells]
+
+
+def keys_from_reference(path):
+    """{key: default} from the "## Config keys" and "## Study and sweep settings" tables
+    of docs/reference/config.md (scripts/gen_reference.py writes them from `quadmc list`):
+    | section | key | default | ..., the section in backticks on the first row of each
+    section (empty below it), the key in backticks, the default as a code span."""
     keys, section, inside = {}, None, False
     with open(path, encoding="utf-8") as f:
         for line in f:
             if line.startswith("## "):
-                inside = line.strip() == "## Config reference"
+                inside = line.strip() in ("## Config keys", "## Study and sweep settings")
                 continue
             if not inside or not line.startswith("|") or line.startswith("|---"):
                 continue
-            cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            if len(cells) < 2 or cells[0] == "section":
+            cells = table_cells(line)
+            if len(cells) < 3 or cells[0] == "section":
                 continue
             if cells[0]:
                 section = cells[0].strip("`")
-            for name in re.findall(r"`([A-Za-z][A-Za-z0-9_.]*)`", cells[1]):
-                keys[section + "." + name] = None
+            names = re.findall(r"`([A-Za-z][A-Za-z0-9_.]*)`", cells[1])
+            default = cells[2]
+            # A value is a code span; "(required)"-style notes are not values.
+            default = default[1:-1] if default.startswith("`") and default.endswith("`") \
+                else None
+            for name in names:
+                keys[section + "." + name] = default
     return keys
 
 
@@ -217,11 +233,11 @@ def valid_keys(binary):
         try:
             return keys_from_list(run_quadmc_list(binary)), "%s list" % binary
         except RuntimeError as e:
-            print("warning: %s; using README.md's config reference" % e, file=sys.stderr)
+            print("warning: %s; using %s" % (e, REFERENCE), file=sys.stderr)
     else:
-        print("warning: no quadmc binary (%s); using README.md's config reference"
-              % (binary or "none given"), file=sys.stderr)
-    return keys_from_readme(os.path.join(REPO, "README.md")), "README.md config reference"
+        print("warning: no quadmc binary (%s); using %s" % (binary or "none given", REFERENCE),
+              file=sys.stderr)
+    return keys_from_reference(os.path.join(REPO, REFERENCE)), REFERENCE
 
 
 def base_key(key, known):
