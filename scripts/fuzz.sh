@@ -15,7 +15,11 @@ S="${FUZZ_SECONDS:-30}"
 # sample, they never run the closed loop, and -O3 costs the instrumented library's two
 # largest units twice and 1.5 times the compile time (measured with clang 14: the generic
 # batched engine 343 s at -O3 against 172 s at -O1, the registry 118 s against 79 s).
-CC=clang CXX=clang++ cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release \
+# -O0 would compile in 0.6 of the time but run the harnesses 3-5 times slower in their
+# fixed FUZZ_SECONDS (measured: fuzz_config 1374 against 6309 inputs in 20 s); with
+# ccache the compile is paid once per change anyway.
+# shellcheck disable=SC2046
+CC=clang CXX=clang++ cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release $(quadmc_launcher) \
   -DCMAKE_CXX_FLAGS=-g1 "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
   -DQUADMC_FUZZ=ON -DQUADMC_MPI=OFF >/dev/null
 cmake --build "$B" -j"$(nproc)" --target fuzz_config fuzz_distribution fuzz_study_reader fuzz_h5_bytes

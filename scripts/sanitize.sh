@@ -12,7 +12,8 @@ B="${QUADMC_ASAN_BUILD:-$QUADMC_ROOT/build-asan}"
 # 87 s, and the instrumented closed loop hardly faster (experiments/bench64.ini, 5 s, one
 # thread: scalar engine 19.8 s against 19.1 s, batched 9.5 s against 11.7 s); the
 # sanitizers' checks, not the optimisation level, make the tests slow here.
-cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 \
+# shellcheck disable=SC2046
+cmake -S "$QUADMC_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 $(quadmc_launcher) \
   "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
   -DQUADMC_SANITIZE=ON -DQUADMC_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$B" -j"$(nproc)"

@@ -21,6 +21,7 @@ QUADMC_PACKAGES_TEST=(
   libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas python3-numba mkdocs
+  python3-yaml ccache
 )
 # what the sanitizer, fuzz and report-in-a-browser checks add (CI's .ci/run):
 QUADMC_PACKAGES_CHECKS=(
@@ -45,6 +46,7 @@ quadmc_install_deps() {
     fi
   done
   if [ ${#missing[@]} -eq 0 ]; then
+    quadmc_ccache_env
     return 0
   fi
   echo "quadmc: installing missing packages: ${missing[*]}" >&2
@@ -57,6 +59,7 @@ quadmc_install_deps() {
   fi
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  quadmc_ccache_env
 }
 
 # Whether a Debian package is installed.
@@ -66,11 +69,32 @@ quadmc_have() {
 
 # quadmc_build [targets...]: configures and builds the Release tree; the test suite is
 # configured only when GoogleTest is there (a build-level machine has no libgtest-dev).
+# The compiler launcher of every build the scripts configure: ccache when it is installed
+# (the test packages), keyed on the sources relative to the clone (CCACHE_BASEDIR) and not
+# on the directory it builds in (CCACHE_NOHASHDIR), so a fresh clone of the same commit --
+# as CI builds, three trees of it, and the workflow test a fourth -- compiles each unit
+# once per compiler and flags; nothing else changes (the objects are the compiler's).
+# QUADMC_CCACHE=0 turns it off. Prints the CMake arguments.
+# (Called as $(quadmc_launcher), a subshell: the ccache settings are exported by
+# quadmc_ccache_env, which every script runs through quadmc_install_deps.)
+quadmc_launcher() {
+  if [ "${QUADMC_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+    echo "-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
+  fi
+}
+
+quadmc_ccache_env() {
+  if [ "${QUADMC_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+    export CCACHE_BASEDIR="$QUADMC_ROOT" CCACHE_NOHASHDIR=1
+  fi
+}
+
 quadmc_build() {
   local tests=OFF
   if quadmc_have libgtest-dev; then tests=ON; fi
+  # shellcheck disable=SC2046
   cmake -S "$QUADMC_ROOT" -B "$QUADMC_BUILD" -DCMAKE_BUILD_TYPE=Release \
-    -DQUADMC_BUILD_TESTS="$tests" >/dev/null
+    -DQUADMC_BUILD_TESTS="$tests" $(quadmc_launcher) >/dev/null
   if [ $# -gt 0 ]; then
     local t args=()
     for t in "$@"; do args+=(--target "$t"); done

@@ -1,6 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The paths the tests need (support/test_paths.hpp), in one generated unit: the test
+# units' own compile commands carry no path of this clone or build, so ccache serves them
+# to a fresh clone of the same commit.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp CONTENT
+"#include \"support/test_paths.hpp\"
+namespace quadmc::test {
+const char* exe_path() { return \"$<TARGET_FILE:quadmc>\"; }
+const char* source_dir() { return \"${CMAKE_SOURCE_DIR}\"; }
+const char* plugin_dir() { return \"${CMAKE_BINARY_DIR}/plugins\"; }
+}  // namespace quadmc::test
+")
+add_library(quadmc_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
+target_include_directories(quadmc_test_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # One GoogleTest binary per layer: tests/<layer>/*_test.cpp.
 set(QUADMC_TEST_LAYERS math model control sim study io cli perf golden)
 foreach(layer ${QUADMC_TEST_LAYERS})
@@ -9,14 +23,12 @@ foreach(layer ${QUADMC_TEST_LAYERS})
     continue()
   endif()
   add_executable(${layer}_tests ${layer_sources})
-  target_link_libraries(${layer}_tests PRIVATE quadmc_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${layer}_tests PRIVATE quadmc_core quadmc_test_paths GTest::gtest
+                        GTest::gtest_main)
   # Internal headers (src/: the closed-loop skeleton, plants, controllers) are
   # reachable from tests as "sim/...".
   target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                              ${CMAKE_SOURCE_DIR}/src)
-  target_compile_definitions(${layer}_tests PRIVATE
-    QUADMC_EXE="$<TARGET_FILE:quadmc>"
-    QUADMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   if(layer STREQUAL "cli" OR layer STREQUAL "golden")
     add_dependencies(${layer}_tests quadmc)
     if(QUADMC_HAVE_MPI AND MPIEXEC_EXECUTABLE)
@@ -115,6 +127,15 @@ add_test(NAME docs_reference_fresh
 set_tests_properties(docs_reference_fresh PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 120)
 
+# The CI template .github/workflows/robustness.yml, its steps run in order in a clean clone
+# of HEAD (a build of the quadmc target: through ccache when installed, so it costs what
+# the suite's own build left to compile).
+add_test(NAME ci_workflow
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/workflow_test.py
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(ci_workflow PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 1800 RUN_SERIAL TRUE)
+
 # The documentation site (mkdocs.yml, docs/) builds with `mkdocs build --strict`: every
 # page in the nav exists, no link points at a missing page or image. MkDocs is in the
 # test packages of scripts/setup_env.sh; without it the test fails (not skipped), so a
@@ -204,7 +225,6 @@ quadmc_test_plugin(qp_abi ${qp_src} QP_ABI=99u)
 quadmc_test_plugin(qp_noentry ${qp_src} QP_NO_ENTRY)
 quadmc_test_plugin(qp_taken ${qp_src} QP_NAME="lee")
 quadmc_test_plugin(qp_default ${qp_src} QP_DEFAULT=11.0)
-target_compile_definitions(cli_tests PRIVATE QUADMC_PLUGIN_DIR="${QUADMC_TEST_PLUGIN_DIR}")
 # The out-of-tree path a user takes: cmake --install, then examples/plugins/pd built in
 # its own directory against the installed package and run by the installed quadmc.
 add_test(NAME plugin_out_of_tree

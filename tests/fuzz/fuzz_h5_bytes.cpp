@@ -27,57 +27,20 @@
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/study/config.hpp"
 #include "quadmc/study/parameters.hpp"
+#include "study_template.hpp"
 
 using namespace quadmc;
 
-namespace {
-
-StudyPlan template_plan() {
-  return make_plan(build_config({
-      {"study.samples", "4", "t"},
-      {"study.variants", "rteel+sbs, teel+sbs", "t"},
-      {"study.reference", "teel+sbs", "t"},
-      {"scenario.duration_s", "1", "t"},
-      {"sample.vehicle.mass", "scale_uniform(0.8, 1.2)", "t"},
-      {"sweep.disturbance.force.bias", "0, 1", "t"},
-  }));
-}
-
-// The study file's bytes, written once by the real writer. One row fails with a status
-// message, so the global heap of variable-length strings is in the file.
-std::string make_template(const std::string& path, const StudyPlan& plan) {
-  const SampleGenerator gen(plan);
-  StudyResults r;
-  r.reset(2, 8);
-  for (auto& v : r.variants)
-    for (std::size_t i = 0; i < 8; ++i) {
-      v.status[i] = i == 5 ? 1 : 0;
-      if (i == 5) v.messages[i] = "diverged: |e| = 12.5 m > fail.position_m = 10";
-      for (int m = 0; m < kMetricSlots; ++m)
-        v.metrics[i * kMetricSlots + m] = 0.1 * (i + m);
-    }
-  {
-    StudyWriter w = StudyWriter::create(path, plan, gen, Provenance{"fuzz", "x"});
-    w.write_block(r, 0, 4);
-    w.finish(r, Throughput{}, true);
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string dir = [] {
     char tmpl[] = "/tmp/quadmc_fuzz_h5_XXXXXX";
     return std::string(::mkdtemp(tmpl));
   }();
-  static const StudyPlan plan = template_plan();
+  static const StudyPlan plan = fuzz::template_plan();
   static const std::string original = [] {
     h5::silence_errors();
-    return make_template(dir + "/template.h5", plan);
+    return fuzz::write_template(dir + "/template.h5", plan);
   }();
   std::string bytes = original;
   for (std::size_t k = 0; k + 6 <= size && !bytes.empty(); k += 6) {

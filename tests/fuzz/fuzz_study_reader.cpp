@@ -18,6 +18,7 @@
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/io/study_writer.hpp"
 #include "quadmc/study/config.hpp"
+#include "study_template.hpp"
 
 using namespace quadmc;
 
@@ -41,36 +42,6 @@ const char* kSets[] = {"variants/rteel+sbs/failures/n_run",
                        "sweep",
                        "variants/rteel+sbs"};
 
-// A complete study of 2 variants x 4 samples x 2 sweep points, written once.
-std::string make_template(const std::string& path) {
-  const StudyPlan plan = make_plan(build_config({
-      {"study.samples", "4", "t"},
-      {"study.variants", "rteel+sbs, teel+sbs", "t"},
-      {"study.reference", "teel+sbs", "t"},
-      {"scenario.duration_s", "1", "t"},
-      {"sample.vehicle.mass", "scale_uniform(0.8, 1.2)", "t"},
-      {"sweep.disturbance.force.bias", "0, 1", "t"},
-  }));
-  const SampleGenerator gen(plan);
-  StudyResults r;
-  r.reset(2, 8);
-  for (auto& v : r.variants)
-    for (std::size_t i = 0; i < 8; ++i) {
-      v.status[i] = i == 5 ? 1 : 0;
-      for (int m = 0; m < kMetricSlots; ++m)
-        v.metrics[i * kMetricSlots + m] = 0.1 * (i + m);
-    }
-  {
-    StudyWriter w = StudyWriter::create(path, plan, gen, Provenance{"fuzz", "x"});
-    w.write_block(r, 0, 4);
-    w.finish(r, Throughput{}, true);
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -80,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   static const std::string bytes = [] {
     h5::silence_errors();
-    return make_template(dir + "/template.h5");
+    return fuzz::write_template(dir + "/template.h5", fuzz::template_plan());
   }();
   const std::string path = dir + "/study.h5";
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;

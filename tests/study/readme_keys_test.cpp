@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "quadmc/study/parameters.hpp"
+#include "support/test_paths.hpp"
 
 namespace quadmc {
 namespace {

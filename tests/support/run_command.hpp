@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/test_paths.hpp"
+
 namespace quadmc::test {
 
 struct CommandResult {
