@@ -21,7 +21,7 @@ QUADMC_PACKAGES_TEST=(
   libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas python3-numba mkdocs
-  python3-yaml ccache
+  python3-yaml python3-openturns ccache
 )
 # what the sanitizer, fuzz and report-in-a-browser checks add (CI's .ci/run):
 QUADMC_PACKAGES_CHECKS=(

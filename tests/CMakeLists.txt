@@ -136,6 +136,14 @@ add_test(NAME ci_workflow
 set_tests_properties(ci_workflow PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
                      TIMEOUT 1800 RUN_SERIAL TRUE)
 
+# Subset simulation against OpenTURNS' SubsetSampling on the same benchmarks and budget
+# (tests/study/subset_simulation_test.cpp): the reported CoV within 30 % (issue 39).
+add_test(NAME subset_openturns
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/subset_openturns_test.py
+                 $<TARGET_FILE:study_tests>)
+set_tests_properties(subset_openturns PROPERTIES SKIP_RETURN_CODE 77 LABELS scripts
+                     TIMEOUT 300)
+
 # The documentation site (mkdocs.yml, docs/) builds with `mkdocs build --strict`: every
 # page in the nav exists, no link points at a missing page or image. MkDocs is in the
 # test packages of scripts/setup_env.sh; without it the test fails (not skipped), so a
