@@ -72,12 +72,14 @@ TEST(MpiCli, SigtermFlushesAndResumeCompletes) {
 #else
   TempDir d;
   d.write("long.ini",
-          "[study]\nsamples = " + std::string(test::kSanitized ? "30" : "300") +
+          "[study]\nsamples = " + std::string(test::kSanitized ? "300" : "3000") +
               "\nseed = 3\nvariants = rteel+asbs2, teel+sbs\n"
               "[scenario]\nduration_s = 10\n[sample]\ndisturbance.force.amplitude = "
               "uniform(0, 2)\n");
   // A batch scheduler signals every task: SIGTERM to both ranks mid-run (0.3 s after the
-  // output file appears, so past set-up on any build).
+  // output file appears, so past set-up on any build). 6e7 closed-loop steps: about 3 s on
+  // two ranks with the 8-lane batched engine (300 samples were done in 0.29 s there, before
+  // the signal: a fresh Debian 12 build failed this test).
   const auto r =
       run_command("(" + kMpirun + " -np 2 " + exe() +
                       " run long.ini --out p.h5 -q --flush-interval 0.1 & "
