@@ -399,6 +399,15 @@ def settings_rows(settings):
 
 # ------------------------------------------------------------------ HDF5 layout
 
+# The short run every layout study shares (its traces decimated).
+RUN = """\
+[scenario]
+duration_s = 0.5
+
+[output]
+trace_stride = 10
+"""
+
 STUDY_INI = """\
 [study]
 name = layout
@@ -408,12 +417,7 @@ sampler = lhs
 variants = {variants}
 traces = 1
 
-[scenario]
-duration_s = 0.5
-
-[output]
-trace_stride = 10
-
+{run}
 [sample]
 vehicle.mass = scale_uniform(0.9, 1.1)
 disturbance.force.amplitude_x = uniform(0, 1)
@@ -431,12 +435,7 @@ seed = 3
 variants = {variants}
 traces = 1
 
-[scenario]
-duration_s = 0.5
-
-[output]
-trace_stride = 10
-
+{run}
 [sample]
 vehicle.mass = scale_uniform(0.9, 1.1)
 
@@ -453,12 +452,7 @@ name = layout_design
 variants = {variants}
 traces = 1
 
-[scenario]
-duration_s = 0.5
-
-[output]
-trace_stride = 10
-
+{run}
 [sample]
 design = design.csv
 
@@ -749,9 +743,9 @@ def output_page(quadmc, work):
         with open(os.path.join(work, name), "w", encoding="utf-8") as f:
             f.write(text)
 
-    write("study.ini", STUDY_INI.format(variants=variants, ref=pick[0]))
-    write("sweep.ini", SWEEP_INI.format(variants=variants))
-    write("design.ini", DESIGN_INI.format(variants=variants))
+    write("study.ini", STUDY_INI.format(variants=variants, ref=pick[0], run=RUN))
+    write("sweep.ini", SWEEP_INI.format(variants=variants, run=RUN))
+    write("design.ini", DESIGN_INI.format(variants=variants, run=RUN))
     write("design.csv", DESIGN_CSV)
     q = lambda *a: run([quadmc] + list(a), cwd=work)  # noqa: E731
     q("run", "study.ini", "--out", "study.h5", "--threads", "1", "--quiet")
