@@ -26,10 +26,8 @@ cmake --build "$B" -j"$(nproc)" --target fuzz_config fuzz_distribution fuzz_stud
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
 mkdir -p "$B/artifacts"
-# FUZZ_HARNESSES picks harnesses (default: the three CI runs). fuzz_h5_bytes is built but
-# run by hand (FUZZ_HARNESSES=h5_bytes): it finds a damaged global-heap object size that
-# the damage probe misses (SIGSEGV in H5HG_read under `quadmc summarize`, issue 38.9, open).
-for name in ${FUZZ_HARNESSES:-config distribution study_reader}; do
+# FUZZ_HARNESSES picks harnesses (default: all four, as CI runs them).
+for name in ${FUZZ_HARNESSES:-config distribution study_reader h5_bytes}; do
   mkdir -p "$T/$name"
   cp "$QUADMC_ROOT/tests/fuzz/corpus/$name/"* "$T/$name/"
   echo "== fuzz_$name, ${S} s"

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <set>
 #include <vector>
 
 #include "quadmc/study/parameters.hpp"
@@ -64,6 +65,11 @@ constexpr double kFixedLimit = 16.0 * (1 << 20);
 // with AddressSanitizer by tests/fuzz/fuzz_h5_bytes.cpp): garbage or a crash, never data.
 // Any other exit (a sanitizer's report) or a signal: reading crashed.
 constexpr int kShortCompact = 3;
+
+// Bounds of the walk: a damaged link count or a cycle of hard links cannot make it endless.
+constexpr hsize_t kMaxLinks = hsize_t{1} << 20;
+constexpr std::size_t kMaxObjects = std::size_t{1} << 16;
+constexpr int kMaxDepth = 64;
 
 void read_dataset(hid_t d, double file_bytes) {
   const hid_t ft = H5Dget_type(d), mt = H5Tget_native_type(ft, H5T_DIR_DEFAULT);
@@ -122,13 +128,44 @@ void read_dataset(hid_t d, double file_bytes) {
   H5Tclose(ft);
 }
 
-herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void* file_bytes) {
-  const hid_t o = H5Oopen(loc, name, H5P_DEFAULT);
-  if (o < 0) return 0;
-  H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, read_attribute, nullptr);
-  if (info->type == H5O_TYPE_DATASET) read_dataset(o, *static_cast<double*>(file_bytes));
-  H5Oclose(o);
-  return 0;
+// Every attribute of `o`, one at a time by index: a damaged attribute is skipped, not the
+// end of the walk (H5Aiterate2 stops at the first failure).
+void read_attributes(hid_t o, hsize_t n) {
+  for (hsize_t i = 0; i < std::min<hsize_t>(n, kMaxLinks); ++i) {
+    char name[1024];
+    if (H5Aget_name_by_idx(o, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name,
+                           H5P_DEFAULT) < 0)
+      continue;
+    read_attribute(o, name, nullptr, nullptr);
+  }
+}
+
+// Walks the file's hard links itself, one link at a time: a link or object that cannot be
+// opened (damaged) is skipped and its siblings are still read. H5Ovisit2 ends the whole
+// walk at the first such link, which left a damaged global heap behind it unread while
+// the real reader, opening its datasets by path, crashed on it (found by
+// tests/fuzz/fuzz_h5_bytes.cpp). Objects seen before (by address) are not read again.
+void walk_group(hid_t g, double file_bytes, std::set<haddr_t>& seen, int depth) {
+  H5G_info_t gi{};
+  if (depth > kMaxDepth || H5Gget_info(g, &gi) < 0) return;
+  for (hsize_t i = 0; i < std::min<hsize_t>(gi.nlinks, kMaxLinks); ++i) {
+    char name[1024];
+    const ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name,
+                                           sizeof name, H5P_DEFAULT);
+    if (len < 0 || static_cast<size_t>(len) >= sizeof name) continue;
+    H5L_info_t li{};
+    if (H5Lget_info(g, name, &li, H5P_DEFAULT) < 0 || li.type != H5L_TYPE_HARD) continue;
+    const hid_t o = H5Oopen(g, name, H5P_DEFAULT);
+    if (o < 0) continue;
+    H5O_info_t oi{};
+    if (H5Oget_info2(o, &oi, H5O_INFO_BASIC | H5O_INFO_NUM_ATTRS) >= 0 &&
+        seen.size() < kMaxObjects && seen.insert(oi.addr).second) {
+      read_attributes(o, oi.num_attrs);
+      if (oi.type == H5O_TYPE_DATASET) read_dataset(o, file_bytes);
+      if (oi.type == H5O_TYPE_GROUP) walk_group(o, file_bytes, seen, depth + 1);
+    }
+    H5Oclose(o);
+  }
 }
 
 // The child: every object and attribute of the file, errors silenced.
@@ -136,10 +173,19 @@ herr_t read_object(hid_t loc, const char* name, const H5O_info_t* info, void* fi
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) ::_exit(0);  // an ordinary error: the real read says which
-  H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, read_attribute, nullptr);
   struct stat st {};
   double file_bytes = ::stat(path.c_str(), &st) == 0 ? static_cast<double>(st.st_size) : 0.0;
-  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, read_object, &file_bytes, H5O_INFO_BASIC);
+  const hid_t root = H5Gopen2(f, "/", H5P_DEFAULT);
+  if (root >= 0) {
+    H5O_info_t oi{};
+    std::set<haddr_t> seen;
+    if (H5Oget_info2(root, &oi, H5O_INFO_BASIC | H5O_INFO_NUM_ATTRS) >= 0) {
+      seen.insert(oi.addr);
+      read_attributes(root, oi.num_attrs);
+    }
+    walk_group(root, file_bytes, seen, 0);
+    H5Gclose(root);
+  }
   H5Fclose(f);
   ::_exit(0);
 }

@@ -2,7 +2,8 @@
 // Damaged study files (issue 38.9). HDF5 itself crashes on some damaged files (a corrupted
 // global heap: SIGSEGV in H5HG_read while reading the variable-length message strings),
 // which no check in quadmc's readers can prevent. probe_readable() reads the file in a
-// forked child first -- every attribute, every dataset with variable-length parts (in
+// forked child first -- walking the links itself, so a link it cannot open does not hide
+// the objects behind it -- every attribute, every dataset with variable-length parts (in
 // slabs of bounded memory) and every fixed-size dataset up to 16 MB -- and when the child
 // dies by a signal the file is refused with ConfigError (exit 2) naming it, instead of
 // the command crashing. A compact dataset storing fewer bytes than its shape needs (HDF5

@@ -16,6 +16,8 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -33,10 +35,20 @@ using namespace quadmc;
 
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // The damaged file of the last input stays in `dir` after a crash; a run that ends
+  // normally removes it.
   static const std::string dir = [] {
     char tmpl[] = "/tmp/quadmc_fuzz_h5_XXXXXX";
     return std::string(::mkdtemp(tmpl));
   }();
+  // Registered after dir's destructor, so it runs before it.
+  static const bool cleanup = [] {
+    return std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }) == 0;
+  }();
+  (void)cleanup;
   static const StudyPlan plan = fuzz::template_plan();
   static const std::string original = [] {
     h5::silence_errors();

@@ -8,11 +8,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "io/damage_probe.hpp"
 #include "io/h5.hpp"
+#include "quadmc/study/parameters.hpp"
 
 namespace quadmc {
 namespace {
@@ -75,6 +80,63 @@ TEST(H5Damage, TheProbePassesAnUndamagedFileOfAnyShape) {
   const hsize_t dims[5] = {2, 2, 2, 2, 2};
   write_sparse(path, "x", 5, dims);
   EXPECT_NO_THROW(probe_readable(path));
+  std::filesystem::remove(path);
+}
+
+// Found by tests/fuzz/fuzz_h5_bytes.cpp: two damages in one file, a group link whose object
+// cannot be opened and, behind it in name order, a global-heap object whose size is
+// beyond its collection. Reading the strings crashes HDF5 (its memcpy trusts the size);
+// a probe walking with H5Ovisit2 stopped at the first link and never read them, so
+// `quadmc summarize`, which opens the strings by path, crashed (SIGSEGV in H5HG_read).
+TEST(H5Damage, TheProbeReadsPastALinkItCannotOpenAndFindsTheHeapDamageBehindIt) {
+  const std::string path = temp_file("heap.h5");
+  haddr_t header = 0;
+  {
+    h5::File f = h5::File::create(path);
+    H5::Group g = h5::ensure_group(f.root(), "g");
+    const std::vector<double> x = {1.0, 2.0};
+    H5::DataSet a = h5::write_doubles(g, "a", x);
+    H5O_info_t oi{};
+    ASSERT_GE(H5Oget_info2(a.getId(), &oi, H5O_INFO_BASIC), 0);
+    header = oi.addr;
+    H5::DataSet z = h5::create_strings(g, "z", 3, 3);
+    h5::write_strings(z, 0, {"pos_rms", "pos_max", "yaw_rms"}, 0, 3);
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_EQ(h5::read_strings(h5::File::open(path, false).root().openGroup("g"), "z").size(),
+            3u);
+  EXPECT_NO_THROW(probe_readable(path));  // the undamaged file
+  // The global heap collection ("GCOL", version, 3 reserved bytes, its 8-byte size), then
+  // its first object: index (2 bytes), reference count (2), reserved (4), size (8).
+  const std::size_t gcol = bytes.find(std::string("GCOL\x01\0\0\0", 8));
+  ASSERT_NE(gcol, std::string::npos);
+  const std::size_t size_at = gcol + 16 + 8;
+  std::uint64_t size = 0;
+  std::memcpy(&size, bytes.data() + size_at, 8);  // little-endian file, little-endian host
+  ASSERT_EQ(size, 7u);  // "pos_rms" (stored without its NUL)
+  size = std::uint64_t{1} << 40;
+  std::memcpy(bytes.data() + size_at, &size, 8);
+  // Dataset a's object header: version 1 becomes 255, which no HDF5 opens.
+  ASSERT_LT(header, bytes.size());
+  ASSERT_EQ(bytes[header], 1);
+  bytes[header] = '\xff';
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  // The premise: reading the strings kills the process.
+  EXPECT_DEATH((void)h5::read_strings(h5::File::open(path, false).root().openGroup("g"), "z"),
+               "");
+  try {
+    probe_readable(path);
+    FAIL() << "the probe passed a file whose strings crash HDF5";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is damaged"), std::string::npos) << e.what();
+  }
   std::filesystem::remove(path);
 }
 
