@@ -24,20 +24,30 @@ namespace quadmc {
 
 namespace {
 
-// Reads an attribute or a dataset whole in its own (native) memory type; the
-// variable-length parts (strings) are read and released as HDF5 allocates them.
+// Reads attribute `a` (dataspace `sp`) whole in memory type `mt`; the variable-length
+// parts (strings) are read and released as HDF5 allocates them.
+void read_attribute_as(hid_t a, hid_t mt, hid_t sp) {
+  const hssize_t n = H5Sget_simple_extent_npoints(sp);
+  const size_t sz = mt >= 0 ? H5Tget_size(mt) : 0;
+  if (n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) < 64e6) {
+    std::vector<unsigned char> buf(static_cast<size_t>(n) * sz);
+    if (H5Aread(a, mt, buf.data()) >= 0) H5Dvlen_reclaim(mt, sp, H5P_DEFAULT, buf.data());
+  }
+}
+
+// Reads an attribute in its native memory type and, for a string or variable-length
+// type, also in its file type, as h5::get_attr_string reads it (the C++ API passes the
+// attribute's own type). A flipped bit that turns a string into a variable-length
+// sequence reads in the native type but crashes HDF5 through the file type (SIGSEGV in
+// H5F_addr_decode, found by fuzz_h5_bytes); quadmc writes no such attribute.
 herr_t read_attribute(hid_t obj, const char* name, const H5A_info_t*, void*) {
   const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
   if (a < 0) return 0;
   const hid_t ft = H5Aget_type(a), mt = H5Tget_native_type(ft, H5T_DIR_DEFAULT);
   const hid_t sp = H5Aget_space(a);
-  const hssize_t n = H5Sget_simple_extent_npoints(sp);
-  const size_t sz = mt >= 0 ? H5Tget_size(mt) : 0;
-  if (n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) < 64e6) {
-    std::vector<unsigned char> buf(static_cast<size_t>(n) * sz);
-    // variable-length parts (strings) are allocated by HDF5: released again
-    if (H5Aread(a, mt, buf.data()) >= 0) H5Dvlen_reclaim(mt, sp, H5P_DEFAULT, buf.data());
-  }
+  read_attribute_as(a, mt, sp);
+  const H5T_class_t c = ft >= 0 ? H5Tget_class(ft) : H5T_NO_CLASS;
+  if (c == H5T_STRING || c == H5T_VLEN) read_attribute_as(a, ft, sp);
   H5Sclose(sp);
   if (mt >= 0) H5Tclose(mt);
   H5Tclose(ft);

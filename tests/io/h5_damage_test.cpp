@@ -140,5 +140,43 @@ TEST(H5Damage, TheProbeReadsPastALinkItCannotOpenAndFindsTheHeapDamageBehindIt) 
   std::filesystem::remove(path);
 }
 
+// Found by tests/fuzz/fuzz_h5_bytes.cpp: one bit of a string attribute's datatype
+// message turns the variable-length string into a variable-length sequence of an unknown
+// kind. It reads in its native type, but h5::get_attr_string reads through the file type
+// (as the HDF5 C++ API does), which crashes HDF5 (SIGSEGV in H5F_addr_decode).
+TEST(H5Damage, TheProbeReadsAStringAttributeThroughItsFileTypeAsTheReadersDo) {
+  const std::string path = temp_file("attr.h5");
+  {
+    h5::File f = h5::File::create(path);
+    h5::set_attr(f.root(), "reference", std::string("pid"));
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_NO_THROW(probe_readable(path));
+  // The datatype message after the name: version 1 class 9 (variable-length), its type
+  // field 1 (a string), size 16.
+  const std::size_t name = bytes.find("reference");
+  ASSERT_NE(name, std::string::npos);
+  const std::size_t type = bytes.find(std::string("\x19\x01\0\0\x10\0\0\0", 8), name);
+  ASSERT_NE(type, std::string::npos);
+  ASSERT_LT(type - name, 32u);
+  bytes[type + 1] = '\x02';  // type field 2: no kind HDF5 knows
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  EXPECT_DEATH((void)h5::get_attr_string(h5::File::open(path, false).root(), "reference"), "");
+  try {
+    probe_readable(path);
+    FAIL() << "the probe passed a file whose string attribute crashes HDF5";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is damaged"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace quadmc
