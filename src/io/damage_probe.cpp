@@ -238,9 +238,13 @@ void probe_readable(const std::string& path, unsigned timeout_s) {
   }
   if (!WIFSIGNALED(st)) return;
   const int sig = WTERMSIG(st);
-  // A probe that takes too long proves nothing (a large or oddly shaped file): the real
-  // read decides, as it would without the probe.
-  if (sig == SIGALRM) return;
+  // The time limit allows for the file's size (one second per MB beyond the base): a
+  // read that outlasts it is HDF5 looping on a damaged heap (a zeroed global-heap object
+  // header sends its reader round forever, found by fuzz_h5_bytes), which the real read
+  // would repeat.
+  if (sig == SIGALRM)
+    throw ConfigError("'" + path + "' is damaged: reading it does not end within " +
+                      std::to_string(timeout_s) + " s (HDF5 loops on it)" + unusable);
   throw ConfigError("'" + path + "' is damaged: " +
                     std::string("reading it crashes the HDF5 library (") + ::strsignal(sig) +
                     ")" + unusable);

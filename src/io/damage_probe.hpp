@@ -8,17 +8,17 @@
 // dies by a signal the file is refused with ConfigError (exit 2) naming it, instead of
 // the command crashing. A compact dataset storing fewer bytes than its shape needs (HDF5
 // then over-reads its own buffer) is refused the same way, as is a child that ends with a
-// sanitizer's report. When the child ends normally, or takes longer than its time limit
-// (a large or oddly shaped file: nothing proven), the caller reads the file for real and
-// reports its own errors.
+// sanitizer's report, and a child that outlasts its time limit (`timeout_s` plus one
+// second per MB: HDF5 looping on a damaged heap). When the child ends normally, the
+// caller reads the file for real and reports its own errors.
 
 #include <string>
 
 namespace quadmc {
 
 /// Throws ConfigError "'path' is damaged: ..." when reading it crashes the HDF5 library in
-/// a child process; returns otherwise: the child ended (an ordinary error too: the real
-/// read reports it) or ran out of its `timeout_s` seconds (plus one per MB of the file).
+/// a child process or does not end within `timeout_s` seconds plus one per MB of the
+/// file; returns when the child ended (an ordinary error too: the real read reports it).
 /// Call before any thread or open HDF5 handle of the caller's (it forks).
 void probe_readable(const std::string& path, unsigned timeout_s = 30);
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -175,6 +176,40 @@ TEST(H5Damage, TheProbeReadsAStringAttributeThroughItsFileTypeAsTheReadersDo) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("is damaged"), std::string::npos) << e.what();
   }
+  std::filesystem::remove(path);
+}
+
+// Found by tests/fuzz/fuzz_h5_bytes.cpp: a global-heap object header overwritten with
+// zeros (index 0, the free space, of size 0) makes HDF5's heap loader step by 0 bytes
+// forever; every read of the strings hangs. The probe's time limit ends it: damaged.
+TEST(H5Damage, AReadThatDoesNotEndIsDamageNotAnEndlessCommand) {
+  const std::string path = temp_file("loop.h5");
+  {
+    h5::File f = h5::File::create(path);
+    H5::DataSet z = h5::create_strings(f.root(), "z", 3, 3);
+    h5::write_strings(z, 0, {"pos_rms", "pos_max", "yaw_rms"}, 0, 3);
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t gcol = bytes.find(std::string("GCOL\x01\0\0\0", 8));
+  ASSERT_NE(gcol, std::string::npos);
+  for (std::size_t k = gcol + 16; k < gcol + 32; ++k) bytes[k] = '\0';
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    probe_readable(path, 1);
+    FAIL() << "the probe passed a file whose read does not end";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not end within 1 s"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
   std::filesystem::remove(path);
 }
 
