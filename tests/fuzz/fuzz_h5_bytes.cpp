@@ -73,7 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = dir + "/study.h5";
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   try {
-    probe_readable(path, 10);
+    probe_readable(path, 2);  // a healthy read takes milliseconds; a hang costs 2 s
   } catch (const ConfigError&) {
     return 0;  // refused as damaged: what every reader command then reports (exit 2)
   }
