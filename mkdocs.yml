@@ -23,6 +23,7 @@ nav:
   - How-to:
       - Sweeps and margins: howto/sweeps-margins.md
       - Sensitivity indices: howto/sensitivity.md
+      - Rare failures and worst cases: howto/rare-events.md
       - Python: howto/python.md
       - Criteria for CI: howto/ci.md
       - A cluster: howto/cluster.md

@@ -141,6 +141,10 @@ RUNS = {
     "margin_all": margin("experiments/margin_disturbance.ini", "disturbance.force.amplitude",
                          "0,10", "0.1"),
     "sens64": Run("sensitivity", ["experiments/default.ini", "--samples", "64"], group="full"),
+    # rare failures: 50 000 crude samples against subset simulation (N = 500 per level)
+    "rare_crude": study("experiments/rare_failure.ini"),
+    "rare_sus": Run("rare", ["experiments/rare_failure.ini", "--event", "failure",
+                             "--samples-per-level", "500"], group="full"),
 }
 for _ms in LAGS_MS:
     RUNS["c8_lag_%d" % _ms] = sim(HOVER, "rteel+asbs2", "scenario.duration_s=30",
@@ -811,6 +815,54 @@ CLAIMS += [
           fmt=lambda v: "%d" % round(v, -2)),
 ]
 
+
+
+def _rare(ctx, variant, attr):
+    """An attribute of /rare/<variant> of the rare_sus run."""
+    with h5py.File(ctx.path("rare_sus"), "r") as f:
+        return float(f["rare"][variant].attrs[attr])
+
+
+def _crude_rate(ctx, variant, what="rate"):
+    """The failure rate of the 50 000 crude samples (rate, lo or hi of its Wilson CI)."""
+    n_failed, n_valid = fail_count(ctx, "rare_crude", variant)
+    if what == "rate":
+        return n_failed / n_valid
+    lo, hi = wilson(n_failed, n_valid)
+    return float(lo if what == "lo" else hi)
+
+
+CLAIMS += [
+    Claim("rare.crude_rteel", "-", "(rare events are not in the dissertation)",
+          "failure rate of rteel+sbs over 50 000 crude samples (experiments/rare_failure.ini)",
+          ["rare_crude"], lambda c: _crude_rate(c, "rteel+sbs"), 0.0117, 0.0005,
+          fmt="{:.4f}"),
+    Claim("rare.crude_rteel_lo", "-", "(rare events are not in the dissertation)",
+          "lower end of its Wilson 95 % interval", ["rare_crude"],
+          lambda c: _crude_rate(c, "rteel+sbs", "lo"), 0.0108, 0.0005, fmt="{:.4f}"),
+    Claim("rare.crude_rteel_hi", "-", "(rare events are not in the dissertation)",
+          "upper end of its Wilson 95 % interval", ["rare_crude"],
+          lambda c: _crude_rate(c, "rteel+sbs", "hi"), 0.0127, 0.0005, fmt="{:.4f}"),
+    Claim("rare.sus_rteel", "-", "(rare events are not in the dissertation)",
+          "P(failure) of rteel+sbs by subset simulation, N = 500 per level", ["rare_sus"],
+          lambda c: _rare(c, "rteel+sbs", "probability"), 0.0136, 0.0005, fmt="{:.4f}"),
+    Claim("rare.sus_rteel_lo", "-", "(rare events are not in the dissertation)",
+          "lower end of its 95 % interval", ["rare_sus"],
+          lambda c: _rare(c, "rteel+sbs", "ci_lo"), 0.0074, 0.0005, fmt="{:.4f}"),
+    Claim("rare.sus_rteel_hi", "-", "(rare events are not in the dissertation)",
+          "upper end of its 95 % interval", ["rare_sus"],
+          lambda c: _rare(c, "rteel+sbs", "ci_hi"), 0.0249, 0.0005, fmt="{:.4f}"),
+    Claim("rare.sus_rteel_sims", "-", "(rare events are not in the dissertation)",
+          "simulations the subset estimate of rteel+sbs took", ["rare_sus"],
+          lambda c: _rare(c, "rteel+sbs", "evaluations"), 950, 0, fmt="{:.0f}"),
+    Claim("rare.crude_teel", "-", "(rare events are not in the dissertation)",
+          "failure rate of teel+sbs over the same 50 000 crude samples", ["rare_crude"],
+          lambda c: _crude_rate(c, "teel+sbs"), 0.5, 0.5, fmt="{:.3f}"),
+    Claim("rare.sus_teel", "-", "(rare events are not in the dissertation)",
+          "P(failure) of teel+sbs by subset simulation", ["rare_sus"],
+          lambda c: _rare(c, "teel+sbs", "probability"), 0.546, 0.005, fmt="{:.3f}"),
+]
+
 # The turbulence table (experiments/turbulence.ini: W20 swept over 0..16 m/s, 30 cases).
 TURB_LAWS = ("rteel+asbs2", "teel+sbs", "lee", "pid")
 
@@ -994,4 +1046,6 @@ OUTPUTS = {
                               _until("pos_rms, survivors only")),
     "sensitivity": Output(["sens64"], None, _sens_excerpt),
     "margin": Output(["margin_all"], None, _margin_table),
+    "rare": Output(["rare_sus"], None, lambda lines: [l for l in lines if l.strip() and
+                                                      not l.startswith("->")]),
 }

@@ -548,7 +548,8 @@ def generalize(kind, parts):
     if not p:
         return p, show
     top = p[0]
-    if top in ("variants", "comparison", "failure_comparison", "sensitivity", "margin"):
+    if top in ("variants", "comparison", "failure_comparison", "sensitivity", "margin",
+               "rare", "worst"):
         if len(p) > 1:
             p[1] = "<variant>"
         if top in ("comparison", "sensitivity") and len(p) > 2:
@@ -588,6 +589,10 @@ def data_dims(parts):
         return ("k",)
     if len(parts) == 3 and parts[0] == "margin":
         return ("E",)
+    if len(parts) == 4 and parts[0] == "rare" and parts[2] == "levels":
+        return ("L",)
+    if len(parts) == 3 and parts[0] == "worst":
+        return ("E", "d") if parts[2] == "points" else ("E",)
     if parts == ["sweep", "point"]:
         return ("P", "A")
     return None
@@ -629,6 +634,8 @@ def read_layout(path, kind):
                 ashape = aid.shape
                 if a == "parameters" and parts[:1] == ["sensitivity"]:
                     ashape = ("k",)
+                if a == "settings" and parts[:1] == ["worst"]:
+                    ashape = ("d",)
                 attrs[a] = (dtype_name(aid.dtype), shape_text(ashape, symbols), value)
             if isinstance(obj, h5py.Dataset):
                 shape = obj.shape
@@ -759,6 +766,10 @@ def output_page(quadmc, work):
     q("margin", "study.ini", "--parameter", "disturbance.torque.amplitude", "--range", "0,1",
       "--criterion", "failure_rate <= 0.5", "--tol", "0.5", "--samples", "3", "--threads",
       "1", "--out", "margin.h5", "--quiet")
+    q("rare", "study.ini", "--event", "failure", "--samples-per-level", "20", "--threads",
+      "1", "--out", "rare.h5", "--quiet")
+    q("worst", "study.ini", "--metric", "pos_rms", "--budget", "6", "--threads", "1",
+      "--out", "worst.h5", "--quiet")
     q("simulate", "study.ini", "--variant", pick[0], "--out", "simulate.h5", "--quiet")
 
     study = read_layout(os.path.join(work, "study.h5"), "study")
@@ -795,6 +806,14 @@ def output_page(quadmc, work):
         "## Margin file (`quadmc margin`)\n\n`E` is the number of evaluations (bracket "
         "ends and bisection steps) of a variant.\n\n"
         + read_layout(os.path.join(work, "margin.h5"), "margin").table())
+    parts.append(
+        "## Rare-event file (`quadmc rare`)\n\n`L` is the number of levels of a variant's "
+        "subset simulation (the last one's threshold is the event's).\n\n"
+        + read_layout(os.path.join(work, "rare.h5"), "rare").table())
+    parts.append(
+        "## Worst-case file (`quadmc worst`)\n\n`E` is the number of simulations of a "
+        "variant's search, `d` the number of drawn dimensions (`@dimensions`).\n\n"
+        + read_layout(os.path.join(work, "worst.h5"), "worst").table())
     parts.append(
         "## Simulation file (`quadmc simulate`)\n\nOne simulation with its full trace; "
         "`/metrics` holds the metrics of the plant (table below).\n\n"

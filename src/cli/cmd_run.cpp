@@ -17,6 +17,7 @@
 #include "quadmc/workflow/errors.hpp"
 #include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/study_session.hpp"
+#include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc::cli {
 
@@ -48,18 +49,6 @@ std::function<void(std::uint64_t, std::uint64_t)> progress_printer() {
                  format_duration(eta).c_str());
     std::fflush(stderr);
   };
-}
-
-// `a` as one POSIX shell word: as is when it holds only characters no shell treats
-// specially, else in single quotes (a ' inside as '\'').
-std::string shell_quoted(const std::string& a) {
-  const bool plain = !a.empty() && a.find_first_not_of(
-                                       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                       "0123456789_-+=.,/:@%") == std::string::npos;
-  if (plain) return a;
-  std::string q = "'";
-  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 // The same command with --resume (and without --force or testing aids) finishes it.

@@ -14,6 +14,8 @@
 #include "quadmc/io/study_reader.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/study_summary.hpp"
+#include "quadmc/workflow/rare_session.hpp"
+#include "quadmc/workflow/worst_session.hpp"
 #include "quadmc/workflow/criteria_report.hpp"
 #include "quadmc/workflow/output_file.hpp"
 
@@ -495,6 +497,24 @@ int cmd_summarize(int argc, char** argv) {
   StudyFileSummary s;
   try {
     probe_readable(file);  // a damaged file: exit 2, not a crash (issue 38.9)
+    const bool rare = is_rare_file(file), worst = !rare && is_worst_file(file);
+    if (rare || worst) {  // a file of quadmc rare or worst: its table
+      if (csv || !metrics.empty() || !requirements.empty())
+        throw CliError{kExitInvalid, "'" + file + "' is a file of quadmc " +
+                                         (rare ? "rare" : "worst") +
+                                         ": --csv, --metric and --require apply to study "
+                                         "files"};
+      if (rare) {
+        const RareSummary r = read_rare_file(file);
+        std::printf("rare-event estimate of study %s\n%s", r.study_name.c_str(),
+                    rare_report(r).c_str());
+      } else {
+        const WorstSummary w = read_worst_file(file);
+        std::printf("worst-case search of study %s\n%s", w.study_name.c_str(),
+                    worst_report(w).c_str());
+      }
+      return kExitOk;
+    }
     s = read_study_summary(file);
   } catch (const std::exception& e) {
     throw CliError{kExitInvalid, e.what()};

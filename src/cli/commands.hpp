@@ -13,6 +13,8 @@ int cmd_check(int argc, char** argv);
 int cmd_run(int argc, char** argv, int argc0, char** argv0);
 int cmd_summarize(int argc, char** argv);
 int cmd_margin(int argc, char** argv, int argc0, char** argv0);
+int cmd_rare(int argc, char** argv, int argc0, char** argv0);
+int cmd_worst(int argc, char** argv, int argc0, char** argv0);
 int cmd_merge(int argc, char** argv, int argc0, char** argv0);
 int cmd_diff(int argc, char** argv);
 int cmd_export(int argc, char** argv);

@@ -28,6 +28,9 @@ const char* kUsage =
     "  summarize FILE.h5 [--metric M]... [--csv]   per-variant table of a study file\n"
     "  margin STUDY.ini --parameter K --range LO,HI --criterion E\n"
     "                                           largest K at which the criterion holds\n"
+    "  rare STUDY.ini --event E [--samples-per-level N] [--budget B]\n"
+    "                                           P(E) far below 1/N by subset simulation\n"
+    "  worst STUDY.ini --metric M [--budget N]  worst case in the [sample] box (CMA-ES)\n"
     "  sensitivity STUDY.ini [--samples N] [--replicates R] [--metric M]...\n"
     "                                           Sobol indices of the [sample] parameters\n"
     "  export FILE.h5 [--out table.csv]         per-sample results as one tidy CSV table\n"
@@ -166,6 +169,8 @@ int dispatch(int argc, char** argv) {
     if (cmd == "run") return cmd_run(sub_argc, sub_argv, argc, argv);
     if (cmd == "summarize") return cmd_summarize(sub_argc, sub_argv);
     if (cmd == "margin") return cmd_margin(sub_argc, sub_argv, argc, argv);
+    if (cmd == "rare") return cmd_rare(sub_argc, sub_argv, argc, argv);
+    if (cmd == "worst") return cmd_worst(sub_argc, sub_argv, argc, argv);
     if (cmd == "merge") return cmd_merge(sub_argc, sub_argv, argc, argv);
     if (cmd == "diff") return cmd_diff(sub_argc, sub_argv);
     if (cmd == "export") return cmd_export(sub_argc, sub_argv);

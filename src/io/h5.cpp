@@ -243,6 +243,26 @@ std::string get_attr_string(const H5::H5Object& obj, const std::string& name) {
   }
 }
 
+std::vector<std::string> get_attr_strings(const H5::H5Object& obj, const std::string& name) {
+  try {
+    H5::Attribute a = obj.openAttribute(name);
+    const H5::DataSpace sp = a.getSpace();
+    const hssize_t n = sp.getSimpleExtentNpoints();
+    if (sp.getSimpleExtentNdims() != 1 || n < 0 || n > (1 << 20))
+      throw Error("attribute '" + name + "' is not a list of strings");
+    const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    std::vector<char*> p(static_cast<std::size_t>(n), nullptr);
+    std::vector<std::string> out;
+    if (n == 0) return out;
+    a.read(type, p.data());
+    for (char* c : p) out.emplace_back(c ? c : "");
+    H5Dvlen_reclaim(type.getId(), sp.getId(), H5P_DEFAULT, p.data());
+    return out;
+  } catch (const H5::Exception& e) {
+    rethrow(e, "cannot read attribute '" + name + "'");
+  }
+}
+
 double get_attr_double(const H5::H5Object& obj, const std::string& name) {
   try {
     double v = 0.0;

@@ -68,6 +68,8 @@ void set_attr(const H5::H5Object& obj, const std::string& name,
 void set_attr(const H5::H5Object& obj, const std::string& name,
               const std::vector<std::string>& values);
 std::string get_attr_string(const H5::H5Object& obj, const std::string& name);
+/// A one-dimensional attribute of variable-length strings (as set_attr writes it).
+std::vector<std::string> get_attr_strings(const H5::H5Object& obj, const std::string& name);
 double get_attr_double(const H5::H5Object& obj, const std::string& name);
 std::uint64_t get_attr_uint64(const H5::H5Object& obj, const std::string& name);
 bool has_attr(const H5::H5Object& obj, const std::string& name);

@@ -34,4 +34,14 @@ std::string text_table(const std::vector<std::vector<std::string>>& rows,
   return out;
 }
 
+std::string shell_quoted(const std::string& a) {
+  const bool plain = !a.empty() && a.find_first_not_of(
+                                       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                       "0123456789_-+=.,/:@%") == std::string::npos;
+  if (plain) return a;
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace quadmc

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Plain-text tables for front ends: columns as wide as their widest cell, and the
-/// 4-significant-digit number format of the printed tables.
+/// Plain-text tables for front ends: columns as wide as their widest cell, the
+/// 4-significant-digit number format of the printed tables, and commands printed for a
+/// shell (resume and replay hints).
 
 #include <string>
 #include <vector>
@@ -15,5 +16,9 @@ std::string format_g4(double v);
 /// spaces; the columns flagged in `right` are right-aligned. Trailing spaces are cut.
 std::string text_table(const std::vector<std::vector<std::string>>& rows,
                        const std::vector<bool>& right = {}, std::size_t gap = 2);
+
+/// `a` as one POSIX shell word: as is when it holds only characters no shell treats
+/// specially, else in single quotes (a ' inside as '\'').
+std::string shell_quoted(const std::string& a);
 
 }  // namespace quadmc

@@ -1,0 +1,94 @@
+// quadmc worst: per variant, the worst case in the box of the [sample] parameters by
+// CMA-ES. The search is a WorstSession (workflow/worst_session.hpp); this file parses
+// the options and prints the table.
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "quadmc/workflow/text_table.hpp"
+#include "quadmc/workflow/worst_session.hpp"
+
+namespace quadmc::cli {
+
+namespace {
+
+// Options of `quadmc worst` into a request; false after --help.
+bool parse_worst(int argc, char** argv, WorstRequest& rq, bool& quiet) {
+  po::options_description desc(
+      "usage: quadmc worst STUDY.ini --metric M [--budget N] [--population L] [--seed S]\n"
+      "                    [--threads T] [--out FILE] [--set section.key=value]...\n"
+      "                    [--force] [--quiet]\n"
+      "\nFor each study variant, searches the box of the [sample] parameters (a bounded\n"
+      "distribution's support, +-3 sigma of a normal or lognormal one) for the worst case "
+      "by\nCMA-ES: M = failure maximises the margin-to-failure score max(pos_max /\n"
+      "fail.position_m, 1 - r33_min) and stops at the first failure; M = a metric\n"
+      "maximises it in its bad direction (a failed run is the worst). Prints the worst\n"
+      "case, when it was found, and a quadmc simulate command that replays it bit for "
+      "bit\n(turbulence and noise are those of the nominal run).\n\noptions");
+  long budget = 0, population = 0, threads = 0;
+  unsigned long long seed = 0;
+  desc.add_options()("help,h", "show this help")(
+      "metric,m", po::value(&rq.metric), "failure | a metric column, e.g. pos_rms")(
+      "budget", po::value(&budget), "most simulations per variant (default 200)")(
+      "population", po::value(&population), "CMA-ES population (default 4 + 3 ln d)")(
+      "seed", po::value(&seed), "search seed (default study.seed)")(
+      "threads,j", po::value(&threads), "OpenMP threads (default: all cores)")(
+      "out,o", po::value(&rq.out), "output HDF5 file (default results/<name>_worst.h5)")(
+      "set", po::value(&rq.sets)->composing(), "override a config key: section.key=value")(
+      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists")(
+      "quiet,q", po::bool_switch(&quiet), "no progress lines");
+  po::options_description hidden;
+  hidden.add_options()("config", po::value(&rq.config));
+  po::variables_map vm;
+  if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "worst", vm)) return false;
+  if (rq.config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};
+  if (vm.count("threads") && (threads < 1 || threads > 1024))
+    throw CliError{kExitInvalid,
+                   "--threads " + std::to_string(threads) + " must be in [1, 1024]"};
+  if (vm.count("budget")) rq.budget = budget;
+  if (vm.count("population")) rq.population = population;
+  if (vm.count("seed")) rq.seed = seed;
+  rq.threads = static_cast<int>(threads);
+  return true;
+}
+
+}  // namespace
+
+int cmd_worst(int argc, char** argv, int argc0, char** argv0) {
+  WorstRequest rq;
+  bool quiet = false;
+  if (!parse_worst(argc, argv, rq, quiet)) return kExitOk;
+  rq.command_line = joined_command_line(argc0, argv0);
+  std::atomic<bool> early_stop{false};
+  StopOnSignal signals(early_stop);  // from the start: a stop leaves no file behind
+  WorstSession s(rq);
+  signals.retarget(s.stop_flag());
+  for (const auto& w : s.warnings())
+    std::fprintf(stderr, "quadmc worst: warning: %s\n", w.c_str());
+  s.check_output();
+  if (!quiet) {
+    auto last = std::chrono::steady_clock::now();
+    std::string last_variant;
+    s.set_on_progress([last, last_variant](const std::string& v, std::uint64_t done,
+                                           double best) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (v == last_variant && now - last < std::chrono::seconds(2)) return;
+      last = now;
+      last_variant = v;
+      std::fprintf(stderr, "  %s: %llu simulations, best of the last generation %s\n",
+                   v.c_str(), static_cast<unsigned long long>(done), format_g4(best).c_str());
+    });
+  }
+  const std::vector<WorstResult> results = s.run();
+  std::printf("%s", worst_report(s.summary(results)).c_str());
+  s.write(results);
+  std::printf("-> %s\n", s.output().c_str());
+  return kExitOk;
+}
+
+}  // namespace quadmc::cli

@@ -1,0 +1,298 @@
+#include "quadmc/workflow/worst_session.hpp"
+
+#include <omp.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "io/h5.hpp"
+#include "io/provenance_attrs.hpp"
+#include "quadmc/sim/plant_info.hpp"
+#include "quadmc/study/parameters.hpp"
+#include "quadmc/sim/status.hpp"
+#include "quadmc/sim/suggestion.hpp"
+#include "quadmc/study/runner.hpp"
+#include "quadmc/study/study_summary.hpp"
+#include "quadmc/workflow/case_evaluator.hpp"
+#include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
+#include "quadmc/workflow/text_table.hpp"
+
+namespace quadmc {
+
+namespace {
+
+// Phi(-3): the box of an unbounded (normal, lognormal) dimension is its central 99.73 %.
+constexpr double kUnboundedTail = 0.0013498980316300946;
+
+bool unbounded(const Distribution& d) {
+  return d.kind == DistKind::kNormal || d.kind == DistKind::kLogNormal;
+}
+
+}  // namespace
+
+WorstSession::WorstSession(const WorstRequest& rq) : request_(rq) {
+  if (rq.metric.empty())
+    throw ConfigError("--metric M is required ('failure' or a metric such as pos_rms)");
+  const long budget = rq.budget.value_or(200);
+  if (budget < 2 || budget > 100'000'000)
+    throw ConfigError("--budget " + std::to_string(budget) + " must be in [2, 100000000]");
+  if (rq.population && (*rq.population < 2 || *rq.population > budget))
+    throw ConfigError("--population " + std::to_string(*rq.population) +
+                      " must be in [2, --budget " + std::to_string(budget) + "]");
+  if (rq.threads < 0 || rq.threads > 1024)
+    throw ConfigError("--threads " + std::to_string(rq.threads) + " must be in [1, 1024]");
+  threads_ = rq.threads > 0 ? rq.threads : omp_get_num_procs();
+  plan_ = load_search_plan(rq.config, rq.sets, "quadmc worst");
+  const PlantKind plant = plan_.config.scenario.plant;
+  if (rq.metric == "failure") {
+    (void)parse_rare_event("failure", plant);  // refuses a plant without a failure score
+    failure_ = true;
+    objective_ = "the failure score max(pos_max / fail.position_m, 1 - r33_min), to the "
+                 "first failure (score >= 1)";
+  } else {
+    bool known = false;
+    std::vector<std::string> names;
+    std::string list;
+    for (const auto& c : summary_columns(plant)) {
+      if (c.name == rq.metric) {
+        column_ = c;
+        known = true;
+      }
+      names.push_back(c.name);
+      list += (list.empty() ? "" : ", ") + c.name;
+    }
+    if (!known)
+      throw ConfigError("--metric '" + rq.metric + "' is neither 'failure' nor a metric of " +
+                        "plant " + plant_name(plant) +
+                        did_you_mean(nearest_all(rq.metric, names)) + " (" + list + ")");
+    higher_better_ = metric_info(column_.metric).direction == MetricDirection::kHigher;
+    objective_ = std::string(higher_better_ ? "-" : "") + column_.name + " (" +
+                 (higher_better_ ? "higher" : "lower") +
+                 " is better; a failed run is the worst value)";
+  }
+  params_.budget = static_cast<std::uint64_t>(budget);
+  params_.population = rq.population ? static_cast<int>(*rq.population) : 0;
+  params_.seed = rq.seed.value_or(plan_.seed);
+  if (failure_) params_.target = 1.0;
+  for (std::size_t j = 0; j < plan_.drawn_dims(); ++j) {
+    const bool u = unbounded(plan_.params[j].dist);
+    lo_.push_back(u ? kUnboundedTail : 0.0);
+    hi_.push_back(u ? 1.0 - kUnboundedTail : 1.0);
+  }
+  warnings_ = plan_.warnings;
+  if (plan_.sampler_kind != SamplerKind::kRandom)
+    warnings_.push_back(std::string("study.sampler = ") + sampler_name(plan_.sampler_kind) +
+                        " is not used: the search chooses its own points");
+  out_ = rq.out;
+}
+
+WorstSession::~WorstSession() {
+  if (lock_) std::remove(partial_path(out_).c_str());
+}
+
+void WorstSession::check_output() {
+  if (out_.empty()) out_ = default_output_path(plan_.config.study.name + "_worst");
+  check_output_apart("--out", out_, {{"the config file", request_.config}});
+  if (file_exists(out_) && !request_.force)
+    throw OutputError("'" + out_ + "' exists; use --force to overwrite");
+  lock_ = std::make_unique<OutputLock>(partial_path(out_));
+}
+
+double WorstSession::objective_of(const Scenario& sc, const SimulationResult& r) const {
+  if (failure_) return failure_score(sc, r);
+  RareEvent e;
+  e.failure = false;
+  e.column = column_;
+  e.op = higher_better_ ? "<" : ">";
+  return rare_severity(e, sc, r);
+}
+
+std::vector<WorstResult> WorstSession::run() {
+  const std::size_t d = plan_.drawn_dims();
+  std::vector<WorstResult> results;
+  for (std::size_t v = 0; v < plan_.variants.size(); ++v) {
+    WorstResult res;
+    res.variant = plan_.variants[v].name;
+    std::vector<double> u;
+    std::vector<std::uint64_t> seeds;
+    auto to_unit = [&](const double* b, std::size_t n) {
+      u.resize(n * d);
+      for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t j = 0; j < d; ++j)
+          u[k * d + j] = lo_[j] + (hi_[j] - lo_[j]) * b[k * d + j];
+    };
+    res.search = cma_maximize(
+        static_cast<int>(d), params_, [&](const double* b, std::size_t n, double* f) {
+          to_unit(b, n);
+          seeds.assign(n, 0);  // the nominal run's realisation (see the header)
+          if (!evaluate_cases(plan_, v, u.data(), seeds.data(), n, threads_, stop_,
+                              [this](const Scenario& sc, const SimulationResult& r) {
+                                return objective_of(sc, r);
+                              },
+                              f))
+            throw Interrupted("interrupted");
+          simulations_ += n;
+          if (on_progress_) {
+            double best = -INFINITY;
+            for (std::size_t k = 0; k < n; ++k) best = std::fmax(best, f[k]);
+            on_progress_(res.variant, simulations_, best);
+          }
+        });
+    to_unit(res.search.best_point.data(), 1);
+    res.best_unit = u;
+    res.settings = point_settings(plan_, u.data());
+    // The worst case once more, as `quadmc simulate` runs it: its status and metric.
+    Scenario sc = scenario_at(plan_, u.data());
+    const SimulationResult r = simulate_sampled(sc, plan_.variants[v], nullptr);
+    res.status = status_name(r.status);
+    res.metric_value =
+        failure_ ? failure_score(sc, r)
+                 : (r.status == Status::kOk ? r.metrics[static_cast<std::size_t>(column_.slot)]
+                                            : NAN);
+    std::string cmd = "quadmc simulate " + shell_quoted(request_.config) + " --variant " +
+                      shell_quoted(res.variant);
+    for (const std::string& s : request_.sets) cmd += " --set " + shell_quoted(s);
+    for (const std::string& s : res.settings) cmd += " --set " + shell_quoted(s);
+    res.replay = cmd + " --out " + shell_quoted(plan_.config.study.name + "_worst_" +
+                                                res.variant + ".h5");
+    results.push_back(std::move(res));
+  }
+  return results;
+}
+
+WorstSummary WorstSession::summary(const std::vector<WorstResult>& results) const {
+  WorstSummary w;
+  w.study_name = plan_.config.study.name;
+  w.objective = objective_;
+  w.metric = failure_ ? std::string("failure") : column_.name;
+  w.budget = params_.budget;
+  w.seed = params_.seed;
+  for (const WorstResult& r : results)
+    w.rows.push_back({r.variant, r.status, r.search.stop, r.replay, r.metric_value,
+                      r.search.best_evaluation, r.search.evaluations, r.settings});
+  return w;
+}
+
+std::string worst_report(const WorstSummary& s) {
+  std::string out = "worst case of " + s.objective + " by CMA-ES over the [sample] box (" +
+                    std::to_string(s.budget) + " simulations at most per variant, seed " +
+                    std::to_string(s.seed) + ")\n";
+  const bool failure = s.metric == "failure";
+  std::vector<std::vector<std::string>> rows{
+      {"variant", failure ? "failure score" : s.metric, "status", "found at", "sims", "stop"}};
+  for (const auto& r : s.rows)
+    rows.push_back({r.variant,
+                    !failure && r.status != "ok" ? std::string("(failed)")
+                                                 : format_g4(r.metric_value),
+                    r.status, std::to_string(r.found_at), std::to_string(r.evaluations),
+                    r.stop});
+  out += text_table(rows, {false, true, false, true, true, false});
+  for (const auto& r : s.rows) {
+    out += r.variant + ":";
+    for (const std::string& x : r.settings) out += " " + x;
+    out += "\n  replay: " + r.replay + "\n";
+  }
+  return out;
+}
+
+bool is_worst_file(const std::string& path) {
+  try {
+    h5::File f = h5::File::open(path, false);
+    const H5::Group root = f.root();
+    return h5::has_attr(root, "objective") && h5::exists(root, "worst");
+  } catch (...) {
+    return false;
+  }
+}
+
+WorstSummary read_worst_file(const std::string& path) {
+  h5::File f = h5::File::open(path, false);
+  const H5::Group root = f.root();
+  if (!h5::has_attr(root, "objective") || !h5::exists(root, "worst"))
+    throw h5::Error("'" + path + "' is not a file of quadmc worst");
+  WorstSummary w;
+  w.study_name = h5::get_attr_string(root, "study_name");
+  w.objective = h5::get_attr_string(root, "objective");
+  w.metric = h5::get_attr_string(root, "metric");
+  w.budget = h5::get_attr_uint64(root, "budget");
+  w.seed = h5::get_attr_uint64(root, "seed");
+  for (const std::string& v : split_list(h5::get_attr_string(root, "variants"))) {
+    const H5::Group g = root.openGroup("worst/" + v);
+    WorstSummary::Row r;
+    r.variant = v;
+    r.status = h5::get_attr_string(g, "status");
+    r.stop = h5::get_attr_string(g, "stop");
+    r.replay = h5::get_attr_string(g, "replay");
+    r.metric_value = h5::get_attr_double(g, "metric_value");
+    r.found_at = h5::get_attr_uint64(g, "found_at");
+    r.evaluations = h5::get_attr_uint64(g, "evaluations");
+    r.settings = h5::get_attr_strings(g, "settings");
+    w.rows.push_back(std::move(r));
+  }
+  return w;
+}
+
+void WorstSession::write(const std::vector<WorstResult>& results) {
+  try {
+    const std::string tmp = partial_path(out_);
+    {
+      h5::File f = h5::File::create(tmp);
+      H5::Group root = f.root();
+      write_provenance(root, Provenance{request_.command_line, plan_.config.resolved_ini()});
+      h5::set_attr(root, "study_name", plan_.config.study.name);
+      h5::set_attr(root, "objective", objective_);
+      h5::set_attr(root, "metric", failure_ ? std::string("failure") : column_.name);
+      h5::set_attr(root, "budget", params_.budget);
+      h5::set_attr(root, "population", static_cast<std::uint64_t>(params_.population));
+      h5::set_attr(root, "sigma0", params_.sigma0);
+      h5::set_attr(root, "seed", params_.seed);
+      h5::set_attr(root, "simulations", simulations_);
+      std::string vn, dims;
+      for (const auto& v : plan_.variants) vn += (vn.empty() ? "" : ",") + v.name;
+      for (std::size_t j = 0; j < plan_.drawn_dims(); ++j)
+        dims += (dims.empty() ? "" : ",") + plan_.params[j].name;
+      h5::set_attr(root, "variants", vn);
+      h5::set_attr(root, "dimensions", dims);
+      const std::size_t d = plan_.drawn_dims();
+      for (const WorstResult& r : results) {
+        const CmaResult& s = r.search;
+        H5::Group g = h5::ensure_group(root, "worst/" + r.variant);
+        h5::set_attr(g, "objective_value", s.best_value);
+        h5::set_attr(g, "metric_value", r.metric_value);
+        h5::set_attr(g, "status", r.status);
+        h5::set_attr(g, "found_at", s.best_evaluation);
+        h5::set_attr(g, "evaluations", s.evaluations);
+        h5::set_attr(g, "stop", s.stop);
+        h5::set_attr(g, "replay", r.replay);
+        h5::set_attr(g, "settings", r.settings);
+        h5::write_doubles(g, "objective", s.values);
+        h5::write_doubles(g, "best_so_far", s.best_so_far);
+        // Every evaluated point in parameter values (E x d), then the worst case's.
+        std::vector<double> values(s.points.size());
+        std::vector<double> unit(d);
+        for (std::size_t k = 0; k < s.evaluations; ++k) {
+          for (std::size_t j = 0; j < d; ++j)
+            unit[j] = lo_[j] + (hi_[j] - lo_[j]) * s.points[k * d + j];
+          const Scenario sc = scenario_at(plan_, unit.data());
+          for (std::size_t j = 0; j < d; ++j)
+            values[k * d + j] = get_param(sc, plan_.params[j].ref, plan_.params[j].element);
+        }
+        h5::write_doubles(g, "points", values.data(), s.evaluations, d);
+      }
+      f.flush();
+    }
+    if (std::rename(tmp.c_str(), out_.c_str()) != 0)
+      throw OutputError("cannot rename '" + tmp + "' to '" + out_ + "': " +
+                        std::strerror(errno));
+    lock_.reset();
+  } catch (const OutputError&) {
+    throw;
+  } catch (...) {
+    throw OutputError(h5::current_exception_message());
+  }
+}
+
+}  // namespace quadmc
