@@ -1176,6 +1176,101 @@ def plot_sweep(study, outdir):
     return p.written
 
 
+class SearchPlots:
+    """Figures of a `quadmc rare` file (the levels of subset simulation) and of a
+    `quadmc worst` file (the best case so far against the simulations spent)."""
+
+    def __init__(self, path, outdir):
+        self.path = path
+        self.f = qp.h5py.File(path, "r")
+        self.attrs = {k: qp.Study._attr(v) for k, v in self.f.attrs.items()}
+        self.variants = [v for v in str(self.attrs.get("variants", "")).split(",") if v]
+        self.styles = qp.variant_styles(self.variants)
+        self.outdir = outdir
+        self.written = []
+
+    def save(self, fig, name):
+        self.written.append(qp.save_figure(fig, qp.output_path(os.path.join(self.outdir,
+                                                                             name))))
+
+    def levels(self):
+        """P after each level (log scale, one staircase per variant), each point labelled
+        with its threshold; the final estimate with its 95 % interval."""
+        a = self.attrs
+        fig, (ax,) = qp.new_figure(1, 1, "%s: P(%s) by subset simulation, level by level "
+                                   "(N = %d per level, p0 = %s)" % (
+                                       a.get("study_name", ""), a.get("event", ""),
+                                       int(a.get("samples_per_level", 0)),
+                                       qp.fmt_value(float(a.get("level_probability", 0)))),
+                                   panel_size=(9.0, 5.0))
+        for v in self.variants:
+            g = self.f["rare"][v]
+            cp = g["levels"]["conditional_probability"][()]
+            th = g["levels"]["threshold"][()]
+            p = np.cumprod(cp)
+            x = np.arange(1, len(p) + 1)
+            st = self.styles[v]
+            ax.plot(x, p, "-", color=st["color"], linewidth=1.6,
+                    label="%s: P = %s [%s, %s]" % (
+                        qp.display_name(v), qp.fmt_value(float(g.attrs["probability"]), 3),
+                        qp.fmt_value(float(g.attrs["ci_lo"]), 3),
+                        qp.fmt_value(float(g.attrs["ci_hi"]), 3)))
+            ax.plot(x, p, "o", color=st["color"])
+            for xi, pi, ti in zip(x, p, th):
+                if pi > 0:
+                    ax.annotate("b = %s" % qp.fmt_value(float(ti), 3), (xi, pi),
+                                textcoords="offset points", xytext=(6, 4), fontsize=7)
+            if g.attrs["probability"] > 0:
+                ax.errorbar([x[-1] + 0.15], [g.attrs["probability"]],
+                            yerr=[[g.attrs["probability"] - g.attrs["ci_lo"]],
+                                  [g.attrs["ci_hi"] - g.attrs["probability"]]],
+                            fmt="none", ecolor=st["color"], capsize=5)
+        ax.set_yscale("log")
+        ax.set_xlabel("level (its threshold b on %s)" % a.get("severity", "the severity"))
+        ax.set_ylabel("probability of reaching the level")
+        ax.xaxis.set_major_locator(qp.matplotlib.ticker.MaxNLocator(integer=True))
+        ax.legend(fontsize=8)
+        self.save(fig, "rare_levels")
+
+    def best_so_far(self):
+        """The worst case found so far against the simulations spent, per variant; the
+        simulation that found the worst is marked."""
+        a = self.attrs
+        failure = a.get("metric") == "failure"
+        fig, (ax,) = qp.new_figure(1, 1, "%s: worst case of %s so far (CMA-ES, seed %d)" % (
+            a.get("study_name", ""), a.get("objective", ""), int(a.get("seed", 0))),
+            panel_size=(9.0, 5.0))
+        for v in self.variants:
+            g = self.f["worst"][v]
+            best = g["best_so_far"][()]
+            x = np.arange(1, len(best) + 1)
+            st = self.styles[v]
+            shown = np.where(np.isfinite(best), best, np.nan)
+            ax.step(x, shown, where="post", color=st["color"], linewidth=1.6,
+                    label="%s: %s at simulation %d (%s)" % (
+                        qp.display_name(v), qp.fmt_value(float(g.attrs["objective_value"]), 4),
+                        int(g.attrs["found_at"]), g.attrs["status"]))
+            k = int(g.attrs["found_at"]) - 1
+            if np.isfinite(best[k]):
+                ax.plot([k + 1], [best[k]], "*", markersize=12, color=st["color"])
+            else:  # a failure: the worst value of a metric, off the axis
+                ax.axvline(k + 1, color=st["color"], linestyle=":", linewidth=1.2)
+        if failure:
+            ax.axhline(1.0, color="black", linestyle="--", linewidth=1.0)
+            ax.annotate("failure (score 1)", (0.01, 1.0), xycoords=("axes fraction", "data"),
+                        textcoords="offset points", xytext=(0, 4), fontsize=8)
+        ax.set_xlabel("simulations")
+        ax.set_ylabel("failure score" if failure else "worst %s so far" % a.get("metric", ""))
+        ax.legend(fontsize=8)
+        self.save(fig, "worst_best_so_far")
+
+
+def plot_search(path, kind, outdir):
+    p = SearchPlots(path, outdir)
+    p.levels() if kind == "rare" else p.best_so_far()
+    return p.written
+
+
 def plot_margin(margin, outdir):
     p = MarginPlots(margin, outdir)
     p.margin()
@@ -1206,7 +1301,15 @@ def main(argv=None):
         os.path.dirname(os.path.abspath(args.file)),
         os.path.splitext(os.path.basename(args.file))[0] + "_plots")
     try:
-        if qp.file_kind(args.file) == "margin":
+        kind = qp.file_kind(args.file)
+        if kind in ("rare", "worst"):
+            if args.point is not None:
+                print("plot_study: --point applies to sweep studies, not to %s files" % kind,
+                      file=sys.stderr)
+                return 2
+            print("plot_study: %s file '%s' -> %s" % (kind, args.file, outdir))
+            written = plot_search(args.file, kind, outdir)
+        elif kind == "margin":
             if args.point is not None:
                 print("plot_study: --point applies to sweep studies, not to margin files",
                       file=sys.stderr)

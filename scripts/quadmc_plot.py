@@ -243,13 +243,18 @@ def wilson(k, n, z=1.959963984540054):
 
 def file_kind(path):
     """'study' (`quadmc run`: has /variants), 'margin' (`quadmc margin`: /margin, no
-    /variants), 'trace' (`quadmc simulate`: /trace), or None (unknown or unreadable)."""
+    /variants), 'rare' (`quadmc rare`: /rare), 'worst' (`quadmc worst`: /worst), 'trace'
+    (`quadmc simulate`: /trace), or None (unknown or unreadable)."""
     try:
         with h5py.File(path, "r") as f:
             if "variants" in f:
                 return "study"
             if "margin" in f:
                 return "margin"
+            if "rare" in f and "event" in f.attrs:
+                return "rare"
+            if "worst" in f and "objective" in f.attrs:
+                return "worst"
             if "trace" in f:
                 return "trace"
     except Exception:

@@ -2,6 +2,7 @@
 // Shared pieces of the quadmc subcommands: exit codes and error reporting.
 
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <string>
 #include <vector>
@@ -47,6 +48,26 @@ class StopOnSignal {
   void retarget(std::atomic<bool>& flag);
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
+};
+
+/// Throttles progress lines: due(key) is true for a new key and then at most every
+/// `period` for the same key.
+class ProgressThrottle {
+ public:
+  explicit ProgressThrottle(std::chrono::milliseconds period = std::chrono::seconds(2))
+      : period_(period) {}
+  bool due(const std::string& key) {
+    const auto now = std::chrono::steady_clock::now();
+    if (key == key_ && now - last_ < period_) return false;
+    key_ = key;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::chrono::milliseconds period_;
+  std::string key_;
+  std::chrono::steady_clock::time_point last_{};
 };
 
 /// Prints the criteria table of a complete study (nothing when it has no criteria) and

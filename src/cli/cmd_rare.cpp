@@ -2,7 +2,6 @@
 // estimate is a RareSession (workflow/rare_session.hpp); this file parses the options
 // and prints the table.
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -75,19 +74,13 @@ int cmd_rare(int argc, char** argv, int argc0, char** argv0) {
   for (const auto& w : s.warnings())
     std::fprintf(stderr, "quadmc rare: warning: %s\n", w.c_str());
   s.check_output();
-  if (!quiet) {
-    // A line every 2 s at most (and at each variant's first batch).
-    auto last = std::chrono::steady_clock::now();
-    std::string last_variant;
-    s.set_on_progress([last, last_variant](const std::string& v, std::uint64_t done) mutable {
-      const auto now = std::chrono::steady_clock::now();
-      if (v == last_variant && now - last < std::chrono::seconds(2)) return;
-      last = now;
-      last_variant = v;
-      std::fprintf(stderr, "  %s: %llu simulations\n", v.c_str(),
-                   static_cast<unsigned long long>(done));
+  ProgressThrottle throttle;
+  if (!quiet)
+    s.set_on_progress([&throttle](const std::string& v, std::uint64_t done) {
+      if (throttle.due(v))
+        std::fprintf(stderr, "  %s: %llu simulations\n", v.c_str(),
+                     static_cast<unsigned long long>(done));
     });
-  }
   const std::vector<RareResult> results = s.run();
   std::printf("%s", rare_report(s.summary(results)).c_str());
   s.write(results);

@@ -2,7 +2,6 @@
 // CMA-ES. The search is a WorstSession (workflow/worst_session.hpp); this file parses
 // the options and prints the table.
 
-#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -71,19 +70,14 @@ int cmd_worst(int argc, char** argv, int argc0, char** argv0) {
   for (const auto& w : s.warnings())
     std::fprintf(stderr, "quadmc worst: warning: %s\n", w.c_str());
   s.check_output();
-  if (!quiet) {
-    auto last = std::chrono::steady_clock::now();
-    std::string last_variant;
-    s.set_on_progress([last, last_variant](const std::string& v, std::uint64_t done,
-                                           double best) mutable {
-      const auto now = std::chrono::steady_clock::now();
-      if (v == last_variant && now - last < std::chrono::seconds(2)) return;
-      last = now;
-      last_variant = v;
-      std::fprintf(stderr, "  %s: %llu simulations, best of the last generation %s\n",
-                   v.c_str(), static_cast<unsigned long long>(done), format_g4(best).c_str());
+  ProgressThrottle throttle;
+  if (!quiet)
+    s.set_on_progress([&throttle](const std::string& v, std::uint64_t done, double best) {
+      if (throttle.due(v))
+        std::fprintf(stderr, "  %s: %llu simulations, best of the last generation %s\n",
+                     v.c_str(), static_cast<unsigned long long>(done),
+                     format_g4(best).c_str());
     });
-  }
   const std::vector<WorstResult> results = s.run();
   std::printf("%s", worst_report(s.summary(results)).c_str());
   s.write(results);

@@ -28,6 +28,9 @@
 #include "quadmc/study/statistics.hpp"
 #include "quadmc/study/study_summary.hpp"
 #include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
+#include "quadmc/workflow/rare_session.hpp"
+#include "quadmc/workflow/worst_session.hpp"
 #include "quadmc/workflow/simulation_case.hpp"
 #include "quadmc/workflow/study_session.hpp"
 #include "quadmc/workflow/study_table.hpp"
@@ -280,12 +283,24 @@ py::dict read_table(const std::string& path) {
 
 // The checks of Study(path) without reading the rows: the file exists, is not being
 // written and is a run file (ConfigError otherwise).
-void check_study(const std::string& path) {
+void check_study(const std::string& path, bool probe) {
   py::gil_scoped_release release;
   check_readable_study(path);
   // Damage that would crash HDF5 (and h5py after it) in this process: ConfigError
   // (issue 38.9). The probe is a forked child that only reads.
+  if (probe) probe_readable(path);
+}
+
+// What quadmc.open() opens: "rare" (quadmc rare), "worst" (quadmc worst) or "study"
+// (anything else: Study() then checks it), after the damage probe (ConfigError).
+std::string file_kind(const std::string& path) {
+  py::gil_scoped_release release;
+  if (!file_exists(path)) return "study";  // Study() says what is missing
+  check_not_being_written(path);
   probe_readable(path);
+  if (is_rare_file(path)) return "rare";
+  if (is_worst_file(path)) return "worst";
+  return "study";
 }
 
 py::dict variants() {
@@ -352,7 +367,8 @@ PYBIND11_MODULE(_quadmc, m) {
         py::arg("requirements"), py::arg("progress"), py::arg("warn"),
         py::arg("command_line"));
   m.def("read_table", &read_table, py::arg("path"));
-  m.def("check_study", &check_study, py::arg("path"));
+  m.def("check_study", &check_study, py::arg("path"), py::arg("probe") = true);
+  m.def("file_kind", &file_kind, py::arg("path"));
   m.def("holm_adjust", &holm_adjust, py::arg("p"));
   m.def("variants", &variants);
   m.def("keys", &keys);

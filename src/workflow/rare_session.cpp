@@ -2,17 +2,13 @@
 
 #include <omp.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 
 #include "io/h5.hpp"
-#include "io/provenance_attrs.hpp"
 #include "quadmc/workflow/case_evaluator.hpp"
 #include "quadmc/workflow/errors.hpp"
 #include "quadmc/workflow/margin_session.hpp"
-#include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc {
@@ -29,7 +25,8 @@ std::uint64_t rare_point_seed(std::uint64_t seed, const double* z, std::size_t d
   return h;
 }
 
-RareSession::RareSession(const RareRequest& rq) : request_(rq) {
+RareSession::RareSession(const RareRequest& rq)
+    : request_(rq), output_(rq.out, rq.force, rq.config, rq.command_line) {
   if (rq.event.empty()) throw ConfigError("--event EXPR is required ('failure', 'pos_rms > 0.5')");
   const long n = rq.samples_per_level.value_or(1000);
   if (n < 10 || n > 10'000'000)
@@ -72,21 +69,9 @@ RareSession::RareSession(const RareRequest& rq) : request_(rq) {
     warnings_.push_back(std::string("study.sampler = ") + sampler_name(plan_.sampler_kind) +
                         " is not used: subset simulation draws its own points");
   failure_definition_ = quadmc::failure_definition(plan_.config.scenario);
-  out_ = rq.out;
 }
 
-RareSession::~RareSession() {
-  // An unfinished estimate leaves no file: it is rerun from the start.
-  if (lock_) std::remove(partial_path(out_).c_str());
-}
-
-void RareSession::check_output() {
-  if (out_.empty()) out_ = default_output_path(plan_.config.study.name + "_rare");
-  check_output_apart("--out", out_, {{"the config file", request_.config}});
-  if (file_exists(out_) && !request_.force)
-    throw OutputError("'" + out_ + "' exists; use --force to overwrite");
-  lock_ = std::make_unique<OutputLock>(partial_path(out_));
-}
+void RareSession::check_output() { output_.check(plan_, "rare"); }
 
 void RareSession::evaluate(std::size_t v, const double* z, std::size_t n, double* severity) {
   const std::size_t d = plan_.drawn_dims();
@@ -136,70 +121,46 @@ std::vector<RareResult> RareSession::run() {
 }
 
 void RareSession::write(const std::vector<RareResult>& results) {
-  try {
-    const std::string tmp = partial_path(out_);
-    {
-      h5::File f = h5::File::create(tmp);
-      H5::Group root = f.root();
-      write_provenance(root, Provenance{request_.command_line, plan_.config.resolved_ini()});
-      h5::set_attr(root, "study_name", plan_.config.study.name);
-      h5::set_attr(root, "event", event_.text);
-      h5::set_attr(root, "severity", event_.severity_name());
-      h5::set_attr(root, "threshold", event_.threshold());
-      h5::set_attr(root, "failure_definition", failure_definition_);
-      h5::set_attr(root, "samples_per_level", params_.samples_per_level);
-      h5::set_attr(root, "level_probability", params_.level_probability);
-      h5::set_attr(root, "max_levels", static_cast<std::uint64_t>(params_.max_levels));
-      h5::set_attr(root, "seed", params_.seed);
-      h5::set_attr(root, "simulations", simulations_);
-      h5::set_attr(root, "reference", plan_.variants[plan_.reference].name);
-      std::string vn, dims;
-      for (const auto& v : plan_.variants) vn += (vn.empty() ? "" : ",") + v.name;
-      for (std::size_t j = 0; j < plan_.drawn_dims(); ++j)
-        dims += (dims.empty() ? "" : ",") + plan_.params[j].name;
-      h5::set_attr(root, "variants", vn);
-      h5::set_attr(root, "dimensions", dims);
-      for (const RareResult& r : results) {
-        const SubsetResult& e = r.estimate;
-        H5::Group g = h5::ensure_group(root, "rare/" + r.variant);
-        h5::set_attr(g, "probability", e.probability);
-        h5::set_attr(g, "cov", e.cov);
-        h5::set_attr(g, "cov_max", e.cov_max);
-        h5::set_attr(g, "ci_lo", e.ci_lo);
-        h5::set_attr(g, "ci_hi", e.ci_hi);
-        h5::set_attr(g, "evaluations", e.evaluations);
-        h5::set_attr(g, "converged", static_cast<std::uint64_t>(e.converged ? 1 : 0));
-        h5::set_attr(g, "note", e.note);
-        h5::set_attr(g, "ratio_to_reference", r.ratio);
-        h5::set_attr(g, "ratio_ci_lo", r.ratio_lo);
-        h5::set_attr(g, "ratio_ci_hi", r.ratio_hi);
-        std::vector<double> th, cp, gm, acc;
-        std::vector<std::uint64_t> ev;
-        for (const SubsetLevel& l : e.levels) {
-          th.push_back(l.threshold);
-          cp.push_back(l.conditional_probability);
-          gm.push_back(l.gamma);
-          acc.push_back(l.acceptance);
-          ev.push_back(l.evaluations);
-        }
-        H5::Group lv = h5::ensure_group(g, "levels");
-        h5::write_doubles(lv, "threshold", th);
-        h5::write_doubles(lv, "conditional_probability", cp);
-        h5::write_doubles(lv, "gamma", gm);
-        h5::write_doubles(lv, "acceptance", acc);
-        h5::write_uint64(lv, "evaluations", ev);
+  output_.write(plan_, params_.seed, simulations_, [&](H5::Group& root) {
+    h5::set_attr(root, "event", event_.text);
+    h5::set_attr(root, "severity", event_.severity_name());
+    h5::set_attr(root, "threshold", event_.threshold());
+    h5::set_attr(root, "failure_definition", failure_definition_);
+    h5::set_attr(root, "samples_per_level", params_.samples_per_level);
+    h5::set_attr(root, "level_probability", params_.level_probability);
+    h5::set_attr(root, "max_levels", static_cast<std::uint64_t>(params_.max_levels));
+    h5::set_attr(root, "reference", plan_.variants[plan_.reference].name);
+    for (const RareResult& r : results) {
+      const SubsetResult& e = r.estimate;
+      H5::Group g = h5::ensure_group(root, "rare/" + r.variant);
+      h5::set_attr(g, "probability", e.probability);
+      h5::set_attr(g, "cov", e.cov);
+      h5::set_attr(g, "cov_max", e.cov_max);
+      h5::set_attr(g, "ci_lo", e.ci_lo);
+      h5::set_attr(g, "ci_hi", e.ci_hi);
+      h5::set_attr(g, "evaluations", e.evaluations);
+      h5::set_attr(g, "converged", static_cast<std::uint64_t>(e.converged ? 1 : 0));
+      h5::set_attr(g, "note", e.note);
+      h5::set_attr(g, "ratio_to_reference", r.ratio);
+      h5::set_attr(g, "ratio_ci_lo", r.ratio_lo);
+      h5::set_attr(g, "ratio_ci_hi", r.ratio_hi);
+      std::vector<double> th, cp, gm, acc;
+      std::vector<std::uint64_t> ev;
+      for (const SubsetLevel& l : e.levels) {
+        th.push_back(l.threshold);
+        cp.push_back(l.conditional_probability);
+        gm.push_back(l.gamma);
+        acc.push_back(l.acceptance);
+        ev.push_back(l.evaluations);
       }
-      f.flush();
+      H5::Group lv = h5::ensure_group(g, "levels");
+      h5::write_doubles(lv, "threshold", th);
+      h5::write_doubles(lv, "conditional_probability", cp);
+      h5::write_doubles(lv, "gamma", gm);
+      h5::write_doubles(lv, "acceptance", acc);
+      h5::write_uint64(lv, "evaluations", ev);
     }
-    if (std::rename(tmp.c_str(), out_.c_str()) != 0)
-      throw OutputError("cannot rename '" + tmp + "' to '" + out_ + "': " +
-                        std::strerror(errno));
-    lock_.reset();  // committed
-  } catch (const OutputError&) {
-    throw;
-  } catch (...) {
-    throw OutputError(h5::current_exception_message());
-  }
+  });
 }
 
 RareSummary RareSession::summary(std::vector<RareResult> results) const {
@@ -253,15 +214,7 @@ std::string rare_report(const RareSummary& s) {
   return out;
 }
 
-bool is_rare_file(const std::string& path) {
-  try {
-    h5::File f = h5::File::open(path, false);
-    const H5::Group root = f.root();
-    return h5::has_attr(root, "event") && h5::exists(root, "rare");
-  } catch (...) {
-    return false;
-  }
-}
+bool is_rare_file(const std::string& path) { return is_search_file(path, "event", "rare"); }
 
 RareSummary read_rare_file(const std::string& path) {
   h5::File f = h5::File::open(path, false);

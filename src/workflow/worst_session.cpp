@@ -2,13 +2,10 @@
 
 #include <omp.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 
 #include "io/h5.hpp"
-#include "io/provenance_attrs.hpp"
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/sim/status.hpp"
@@ -17,7 +14,6 @@
 #include "quadmc/study/study_summary.hpp"
 #include "quadmc/workflow/case_evaluator.hpp"
 #include "quadmc/workflow/errors.hpp"
-#include "quadmc/workflow/output_file.hpp"
 #include "quadmc/workflow/text_table.hpp"
 
 namespace quadmc {
@@ -33,7 +29,8 @@ bool unbounded(const Distribution& d) {
 
 }  // namespace
 
-WorstSession::WorstSession(const WorstRequest& rq) : request_(rq) {
+WorstSession::WorstSession(const WorstRequest& rq)
+    : request_(rq), output_(rq.out, rq.force, rq.config, rq.command_line) {
   if (rq.metric.empty())
     throw ConfigError("--metric M is required ('failure' or a metric such as pos_rms)");
   const long budget = rq.budget.value_or(200);
@@ -86,20 +83,9 @@ WorstSession::WorstSession(const WorstRequest& rq) : request_(rq) {
   if (plan_.sampler_kind != SamplerKind::kRandom)
     warnings_.push_back(std::string("study.sampler = ") + sampler_name(plan_.sampler_kind) +
                         " is not used: the search chooses its own points");
-  out_ = rq.out;
 }
 
-WorstSession::~WorstSession() {
-  if (lock_) std::remove(partial_path(out_).c_str());
-}
-
-void WorstSession::check_output() {
-  if (out_.empty()) out_ = default_output_path(plan_.config.study.name + "_worst");
-  check_output_apart("--out", out_, {{"the config file", request_.config}});
-  if (file_exists(out_) && !request_.force)
-    throw OutputError("'" + out_ + "' exists; use --force to overwrite");
-  lock_ = std::make_unique<OutputLock>(partial_path(out_));
-}
+void WorstSession::check_output() { output_.check(plan_, "worst"); }
 
 double WorstSession::objective_of(const Scenario& sc, const SimulationResult& r) const {
   if (failure_) return failure_score(sc, r);
@@ -199,13 +185,7 @@ std::string worst_report(const WorstSummary& s) {
 }
 
 bool is_worst_file(const std::string& path) {
-  try {
-    h5::File f = h5::File::open(path, false);
-    const H5::Group root = f.root();
-    return h5::has_attr(root, "objective") && h5::exists(root, "worst");
-  } catch (...) {
-    return false;
-  }
+  return is_search_file(path, "objective", "worst");
 }
 
 WorstSummary read_worst_file(const std::string& path) {
@@ -236,63 +216,38 @@ WorstSummary read_worst_file(const std::string& path) {
 }
 
 void WorstSession::write(const std::vector<WorstResult>& results) {
-  try {
-    const std::string tmp = partial_path(out_);
-    {
-      h5::File f = h5::File::create(tmp);
-      H5::Group root = f.root();
-      write_provenance(root, Provenance{request_.command_line, plan_.config.resolved_ini()});
-      h5::set_attr(root, "study_name", plan_.config.study.name);
-      h5::set_attr(root, "objective", objective_);
-      h5::set_attr(root, "metric", failure_ ? std::string("failure") : column_.name);
-      h5::set_attr(root, "budget", params_.budget);
-      h5::set_attr(root, "population", static_cast<std::uint64_t>(params_.population));
-      h5::set_attr(root, "sigma0", params_.sigma0);
-      h5::set_attr(root, "seed", params_.seed);
-      h5::set_attr(root, "simulations", simulations_);
-      std::string vn, dims;
-      for (const auto& v : plan_.variants) vn += (vn.empty() ? "" : ",") + v.name;
-      for (std::size_t j = 0; j < plan_.drawn_dims(); ++j)
-        dims += (dims.empty() ? "" : ",") + plan_.params[j].name;
-      h5::set_attr(root, "variants", vn);
-      h5::set_attr(root, "dimensions", dims);
-      const std::size_t d = plan_.drawn_dims();
-      for (const WorstResult& r : results) {
-        const CmaResult& s = r.search;
-        H5::Group g = h5::ensure_group(root, "worst/" + r.variant);
-        h5::set_attr(g, "objective_value", s.best_value);
-        h5::set_attr(g, "metric_value", r.metric_value);
-        h5::set_attr(g, "status", r.status);
-        h5::set_attr(g, "found_at", s.best_evaluation);
-        h5::set_attr(g, "evaluations", s.evaluations);
-        h5::set_attr(g, "stop", s.stop);
-        h5::set_attr(g, "replay", r.replay);
-        h5::set_attr(g, "settings", r.settings);
-        h5::write_doubles(g, "objective", s.values);
-        h5::write_doubles(g, "best_so_far", s.best_so_far);
-        // Every evaluated point in parameter values (E x d), then the worst case's.
-        std::vector<double> values(s.points.size());
-        std::vector<double> unit(d);
-        for (std::size_t k = 0; k < s.evaluations; ++k) {
-          for (std::size_t j = 0; j < d; ++j)
-            unit[j] = lo_[j] + (hi_[j] - lo_[j]) * s.points[k * d + j];
-          const Scenario sc = scenario_at(plan_, unit.data());
-          for (std::size_t j = 0; j < d; ++j)
-            values[k * d + j] = get_param(sc, plan_.params[j].ref, plan_.params[j].element);
-        }
-        h5::write_doubles(g, "points", values.data(), s.evaluations, d);
+  output_.write(plan_, params_.seed, simulations_, [&](H5::Group& root) {
+    h5::set_attr(root, "objective", objective_);
+    h5::set_attr(root, "metric", failure_ ? std::string("failure") : column_.name);
+    h5::set_attr(root, "budget", params_.budget);
+    h5::set_attr(root, "population", static_cast<std::uint64_t>(params_.population));
+    h5::set_attr(root, "sigma0", params_.sigma0);
+    const std::size_t d = plan_.drawn_dims();
+    for (const WorstResult& r : results) {
+      const CmaResult& s = r.search;
+      H5::Group g = h5::ensure_group(root, "worst/" + r.variant);
+      h5::set_attr(g, "objective_value", s.best_value);
+      h5::set_attr(g, "metric_value", r.metric_value);
+      h5::set_attr(g, "status", r.status);
+      h5::set_attr(g, "found_at", s.best_evaluation);
+      h5::set_attr(g, "evaluations", s.evaluations);
+      h5::set_attr(g, "stop", s.stop);
+      h5::set_attr(g, "replay", r.replay);
+      h5::set_attr(g, "settings", r.settings);
+      h5::write_doubles(g, "objective", s.values);
+      h5::write_doubles(g, "best_so_far", s.best_so_far);
+      // Every evaluated point in parameter values (E x d).
+      std::vector<double> values(s.points.size()), unit(d);
+      for (std::size_t k = 0; k < s.evaluations; ++k) {
+        for (std::size_t j = 0; j < d; ++j)
+          unit[j] = lo_[j] + (hi_[j] - lo_[j]) * s.points[k * d + j];
+        const Scenario sc = scenario_at(plan_, unit.data());
+        for (std::size_t j = 0; j < d; ++j)
+          values[k * d + j] = get_param(sc, plan_.params[j].ref, plan_.params[j].element);
       }
-      f.flush();
+      h5::write_doubles(g, "points", values.data(), s.evaluations, d);
     }
-    if (std::rename(tmp.c_str(), out_.c_str()) != 0)
-      throw OutputError("cannot rename '" + tmp + "' to '" + out_ + "': " +
-                        std::strerror(errno));
-    lock_.reset();
-  } catch (const OutputError&) {
-    throw;
-  } catch (...) {
-    throw OutputError(h5::current_exception_message());
-  }
+  });
 }
 
 }  // namespace quadmc

@@ -156,4 +156,13 @@ grep -q "sensitivity_torque_tv.png skipped" "$T/sens_log.txt" &&
 "$PY" "$ROOT/scripts/plot_study.py" "$T/real.h5" "$T/real_plots" > "$T/real_log.txt"
 test -s "$T/real_plots/sensitivity_pos_rms.png" ||
   { cat "$T/real_log.txt"; echo "missing or empty: sensitivity_pos_rms.png of quadmc sensitivity"; exit 1; }
+# quadmc rare and quadmc worst files: the levels and the best-so-far figures
+"$QUADMC" rare "$ROOT/experiments/rare_failure.ini" --event failure --samples-per-level 50 \
+  --out "$T/rare.h5" -q > /dev/null
+"$QUADMC" worst "$ROOT/experiments/rare_failure.ini" --metric pos_rms --budget 20 \
+  --out "$T/worst.h5" -q > /dev/null
+"$PY" "$ROOT/scripts/plot_study.py" "$T/rare.h5" "$T/rare_plots" > /dev/null
+"$PY" "$ROOT/scripts/plot_study.py" "$T/worst.h5" "$T/worst_plots" > /dev/null
+[ -s "$T/rare_plots/rare_levels.png" ] || fail "missing or empty: rare_levels.png"
+[ -s "$T/worst_plots/worst_best_so_far.png" ] || fail "missing or empty: worst_best_so_far.png"
 echo "plot smoke test: PNGs, SVGs and PDFs written, options checked"

@@ -31,10 +31,9 @@
 #include "quadmc/study/rare_event.hpp"
 #include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/subset_simulation.hpp"
+#include "quadmc/workflow/search_output.hpp"
 
 namespace quadmc {
-
-class OutputLock;
 
 /// The options of `quadmc rare`.
 struct RareRequest {
@@ -95,12 +94,11 @@ class RareSession {
   /// Validates the request (event, N, p0, budget, the plan: a [sample] section with a
   /// drawn dimension, no sweep, no design); throws ConfigError naming what is wrong.
   explicit RareSession(const RareRequest& request);
-  ~RareSession();
 
   const StudyPlan& plan() const { return plan_; }
   const RareEvent& event() const { return event_; }
   const SubsetParams& params() const { return params_; }
-  const std::string& output() const { return out_; }
+  const std::string& output() const { return output_.path(); }
   /// Failure statuses with their limits (margin_session.hpp's failure_definition()).
   const std::string& failure_definition() const { return failure_definition_; }
   /// Warnings of the plan and of the request (e.g. an ignored study.sampler).
@@ -135,10 +133,9 @@ class RareSession {
   RareEvent event_;
   SubsetParams params_;
   int threads_{1};
-  std::string out_;
+  SearchOutput output_;
   std::string failure_definition_;
   std::vector<std::string> warnings_;
-  std::unique_ptr<OutputLock> lock_;
   std::uint64_t simulations_{0};
   std::atomic<bool> stop_{false};
   std::function<void(const std::string&, std::uint64_t)> on_progress_;

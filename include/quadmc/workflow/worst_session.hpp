@@ -31,10 +31,9 @@
 #include "quadmc/study/cma_es.hpp"
 #include "quadmc/study/rare_event.hpp"
 #include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/search_output.hpp"
 
 namespace quadmc {
-
-class OutputLock;
 
 /// The options of `quadmc worst`.
 struct WorstRequest {
@@ -87,12 +86,11 @@ WorstSummary read_worst_file(const std::string& path);
 class WorstSession {
  public:
   explicit WorstSession(const WorstRequest& request);
-  ~WorstSession();
 
   const StudyPlan& plan() const { return plan_; }
   const std::string& objective() const { return objective_; }
   const CmaParams& params() const { return params_; }
-  const std::string& output() const { return out_; }
+  const std::string& output() const { return output_.path(); }
   const std::vector<std::string>& warnings() const { return warnings_; }
   std::uint64_t simulations() const { return simulations_; }
   std::atomic<bool>& stop_flag() { return stop_; }
@@ -119,9 +117,8 @@ class WorstSession {
   std::vector<double> lo_, hi_;      ///< the box in inverse-CDF u per drawn dimension
   CmaParams params_;
   int threads_{1};
-  std::string out_;
+  SearchOutput output_;
   std::vector<std::string> warnings_;
-  std::unique_ptr<OutputLock> lock_;
   std::uint64_t simulations_{0};
   std::atomic<bool> stop_{false};
   std::function<void(const std::string&, std::uint64_t, double)> on_progress_;

@@ -349,8 +349,133 @@ def run(study, samples=None, threads=None, out=None, set=None, progress=True, se
 
 
 def open(path):  # noqa: A001 (the module's verb, as in h5py.File / xarray.open_dataset)
-    """Opens a ``quadmc run`` file (complete, or an interrupted FILE.partial)."""
-    return Study(path)
+    """Opens a ``quadmc run`` file (complete, or an interrupted FILE.partial) as a
+    :class:`Study`, a ``quadmc rare`` file as a :class:`RareEstimate` and a ``quadmc
+    worst`` file as a :class:`WorstCase`. A damaged file raises ConfigError."""
+    kind = _quadmc.file_kind(str(path))
+    if kind == "rare":
+        return RareEstimate(path)
+    if kind == "worst":
+        return WorstCase(path)
+    return Study(path, _probed=True)
+
+
+def _root_attrs(path):
+    import h5py
+
+    with h5py.File(str(path), "r") as f:
+        return {k: _plain(v) for k, v in f.attrs.items()}
+
+
+class RareEstimate:
+    """A ``quadmc rare`` file: ``path``, ``event``, ``reference``, ``variants``,
+    ``samples_per_level``, ``level_probability``, ``seed``, ``simulations``, ``config``,
+    ``provenance``; :meth:`table` (one row per variant: probability, its 95 % interval,
+    cov, cov_max, evaluations, converged, note, the ratio to the reference and its
+    interval) and :meth:`levels` (one row per level of a variant)."""
+
+    FIELDS = ("probability", "ci_lo", "ci_hi", "cov", "cov_max", "evaluations", "converged",
+              "note", "ratio_to_reference", "ratio_ci_lo", "ratio_ci_hi")
+    LEVELS = ("threshold", "conditional_probability", "gamma", "acceptance", "evaluations")
+
+    def __init__(self, path):
+        self.path = str(path)
+        attrs = _root_attrs(self.path)
+        self.config = attrs.pop("config", "")
+        self.provenance = attrs
+        self.event = attrs.get("event", "")
+        self.reference = attrs.get("reference", "")
+        self.variants = [v for v in str(attrs.get("variants", "")).split(",") if v]
+        self.samples_per_level = int(attrs.get("samples_per_level", 0))
+        self.level_probability = float(attrs.get("level_probability", float("nan")))
+        self.seed = int(attrs.get("seed", 0))
+        self.simulations = int(attrs.get("simulations", 0))
+
+    def __repr__(self):
+        return (f"<quadmc.RareEstimate '{self.path}': P({self.event}), "
+                f"{len(self.variants)} variants, {self.simulations} simulations>")
+
+    def table(self):
+        import h5py
+        import pandas as pd
+
+        rows = []
+        with h5py.File(self.path, "r") as f:
+            for v in self.variants:
+                a = f["rare"][v].attrs
+                rows.append({"variant": v, **{k: _plain(a[k]) for k in self.FIELDS}})
+        df = pd.DataFrame(rows)
+        df["converged"] = df["converged"].astype(bool)
+        return df
+
+    def levels(self, variant):
+        import h5py
+        import pandas as pd
+
+        with h5py.File(self.path, "r") as f:
+            g = f["rare"][variant]["levels"]
+            return pd.DataFrame({k: g[k][()] for k in self.LEVELS})
+
+
+class WorstCase:
+    """A ``quadmc worst`` file: ``path``, ``objective``, ``metric``, ``variants``,
+    ``budget``, ``seed``, ``simulations``, ``config``, ``provenance``; :meth:`table` (one
+    row per variant: the worst value, its status, the simulation that found it, how the
+    search stopped, the replay command), :meth:`settings` (the worst case's parameter
+    values) and :meth:`history` (one row per simulation: objective, best so far, the
+    parameter values)."""
+
+    FIELDS = ("metric_value", "objective_value", "status", "found_at", "evaluations", "stop",
+              "replay")
+
+    def __init__(self, path):
+        self.path = str(path)
+        attrs = _root_attrs(self.path)
+        self.config = attrs.pop("config", "")
+        self.provenance = attrs
+        self.objective = attrs.get("objective", "")
+        self.metric = attrs.get("metric", "")
+        self.variants = [v for v in str(attrs.get("variants", "")).split(",") if v]
+        self.dimensions = [d for d in str(attrs.get("dimensions", "")).split(",") if d]
+        self.budget = int(attrs.get("budget", 0))
+        self.seed = int(attrs.get("seed", 0))
+        self.simulations = int(attrs.get("simulations", 0))
+
+    def __repr__(self):
+        return (f"<quadmc.WorstCase '{self.path}': {self.metric}, "
+                f"{len(self.variants)} variants, {self.simulations} simulations>")
+
+    def table(self):
+        import h5py
+        import pandas as pd
+
+        with h5py.File(self.path, "r") as f:
+            return pd.DataFrame([{"variant": v, **{k: _plain(f["worst"][v].attrs[k])
+                                                   for k in self.FIELDS}}
+                                 for v in self.variants])
+
+    def settings(self, variant):
+        """{parameter: value} of the worst case of `variant` (exactly the stored doubles)."""
+        import h5py
+
+        with h5py.File(self.path, "r") as f:
+            pts = f["worst"][variant]["points"][()]
+            k = int(f["worst"][variant].attrs["found_at"]) - 1
+        return {d: float(pts[k, j]) for j, d in enumerate(self.dimensions)}
+
+    def history(self, variant):
+        import h5py
+        import pandas as pd
+
+        with h5py.File(self.path, "r") as f:
+            g = f["worst"][variant]
+            pts = g["points"][()]
+            df = pd.DataFrame({"evaluation": range(1, len(g["objective"]) + 1),
+                               "objective": g["objective"][()],
+                               "best_so_far": g["best_so_far"][()]})
+        for j, d in enumerate(self.dimensions):
+            df[d] = pts[:, j]
+        return df
 
 
 class Study:
@@ -359,11 +484,12 @@ class Study:
     ``n_points``; tables as pandas DataFrames: :meth:`samples`, :meth:`summary`,
     :meth:`comparison`, :meth:`failures`."""
 
-    def __init__(self, path):
+    def __init__(self, path, _probed=False):
         import h5py
 
         self.path = str(path)
-        _quadmc.check_study(self.path)  # exists, not being written, a run file, readable
+        # exists, not being written, a run file, readable (open() has probed it already)
+        _quadmc.check_study(self.path, probe=not _probed)
         self._table = None  # read by samples()
         try:
             with h5py.File(self.path, "r") as f:
