@@ -549,7 +549,7 @@ def generalize(kind, parts):
         return p, show
     top = p[0]
     if top in ("variants", "comparison", "failure_comparison", "sensitivity", "margin",
-               "rare", "worst"):
+               "rare", "worst", "journal"):
         if len(p) > 1:
             p[1] = "<variant>"
         if top in ("comparison", "sensitivity") and len(p) > 2:
@@ -591,6 +591,8 @@ def data_dims(parts):
         return ("E",)
     if len(parts) == 4 and parts[0] == "rare" and parts[2] == "levels":
         return ("L",)
+    if len(parts) == 2 and parts[0] == "journal":
+        return ("E",)
     if len(parts) == 3 and parts[0] == "worst":
         return ("E", "d") if parts[2] == "points" else ("E",)
     if parts == ["sweep", "point"]:
@@ -808,11 +810,15 @@ def output_page(quadmc, work):
         + read_layout(os.path.join(work, "margin.h5"), "margin").table())
     parts.append(
         "## Rare-event file (`quadmc rare`)\n\n`L` is the number of levels of a variant's "
-        "subset simulation (the last one's threshold is the event's).\n\n"
+        "subset simulation (the last one's threshold is the event's), `E` its number of "
+        "simulations; `/journal` holds every severity in evaluation order and "
+        "`@fingerprint` what defines the estimate (`--resume` replays the journal of "
+        "FILE.partial).\n\n"
         + read_layout(os.path.join(work, "rare.h5"), "rare").table())
     parts.append(
         "## Worst-case file (`quadmc worst`)\n\n`E` is the number of simulations of a "
-        "variant's search, `d` the number of drawn dimensions (`@dimensions`).\n\n"
+        "variant's search, `d` the number of drawn dimensions (`@dimensions`); "
+        "`/journal` and `@fingerprint` as in the rare-event file.\n\n"
         + read_layout(os.path.join(work, "worst.h5"), "worst").table())
     parts.append(
         "## Simulation file (`quadmc simulate`)\n\nOne simulation with its full trace; "

@@ -22,7 +22,7 @@ bool parse_rare(int argc, char** argv, RareRequest& rq, bool& quiet) {
   po::options_description desc(
       "usage: quadmc rare STUDY.ini --event EXPR [--samples-per-level N]\n"
       "                   [--level-probability P0] [--budget B] [--threads T] [--out FILE]\n"
-      "                   [--set section.key=value]... [--force] [--quiet]\n"
+      "                   [--set section.key=value]... [--force | --resume] [--quiet]\n"
       "\nFor each study variant, estimates the probability of EXPR under the study's "
       "[sample]\ndistributions by subset simulation (Au & Beck 2001): levels of "
       "conditional probability\nP0 climbed by Markov chains, far below 1/N. Events: "
@@ -43,10 +43,14 @@ bool parse_rare(int argc, char** argv, RareRequest& rq, bool& quiet) {
       "threads,j", po::value(&threads), "OpenMP threads (default: all cores)")(
       "out,o", po::value(&rq.out), "output HDF5 file (default results/<name>_rare.h5)")(
       "set", po::value(&rq.sets)->composing(), "override a config key: section.key=value")(
-      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists")(
+      "force", po::bool_switch(&rq.force), "overwrite FILE (or an interrupted search)")(
+      "resume", po::bool_switch(&rq.resume),
+      "continue the interrupted search in FILE.partial (the same file bit for bit)")(
       "quiet,q", po::bool_switch(&quiet), "no progress lines");
   po::options_description hidden;
-  hidden.add_options()("config", po::value(&rq.config));
+  hidden.add_options()("config", po::value(&rq.config))(
+      "debug-stop-after", po::value(&rq.stop_after),
+      "testing aid: act as if interrupted after this many simulations");
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "rare", vm)) return false;
   if (rq.config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};

@@ -21,7 +21,7 @@ bool parse_worst(int argc, char** argv, WorstRequest& rq, bool& quiet) {
   po::options_description desc(
       "usage: quadmc worst STUDY.ini --metric M [--budget N] [--population L] [--seed S]\n"
       "                    [--threads T] [--out FILE] [--set section.key=value]...\n"
-      "                    [--force] [--quiet]\n"
+      "                    [--force | --resume] [--quiet]\n"
       "\nFor each study variant, searches the box of the [sample] parameters (a bounded\n"
       "distribution's support, +-3 sigma of a normal or lognormal one) for the worst case "
       "by\nCMA-ES: M = failure maximises the margin-to-failure score max(pos_max /\n"
@@ -39,10 +39,14 @@ bool parse_worst(int argc, char** argv, WorstRequest& rq, bool& quiet) {
       "threads,j", po::value(&threads), "OpenMP threads (default: all cores)")(
       "out,o", po::value(&rq.out), "output HDF5 file (default results/<name>_worst.h5)")(
       "set", po::value(&rq.sets)->composing(), "override a config key: section.key=value")(
-      "force", po::bool_switch(&rq.force), "overwrite FILE if it exists")(
+      "force", po::bool_switch(&rq.force), "overwrite FILE (or an interrupted search)")(
+      "resume", po::bool_switch(&rq.resume),
+      "continue the interrupted search in FILE.partial (the same file bit for bit)")(
       "quiet,q", po::bool_switch(&quiet), "no progress lines");
   po::options_description hidden;
-  hidden.add_options()("config", po::value(&rq.config));
+  hidden.add_options()("config", po::value(&rq.config))(
+      "debug-stop-after", po::value(&rq.stop_after),
+      "testing aid: act as if interrupted after this many simulations");
   po::variables_map vm;
   if (!parse_args(argc, argv, desc, hidden, {{"config", 1}}, "worst", vm)) return false;
   if (rq.config.empty()) throw CliError{kExitInvalid, "STUDY.ini is required"};

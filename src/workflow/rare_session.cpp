@@ -8,6 +8,8 @@
 #include "io/h5.hpp"
 #include "quadmc/workflow/case_evaluator.hpp"
 #include "quadmc/workflow/errors.hpp"
+#include "quadmc/workflow/output_file.hpp"
+#include "quadmc/study/parameters.hpp"
 #include "quadmc/workflow/margin_session.hpp"
 #include "quadmc/workflow/text_table.hpp"
 
@@ -26,7 +28,7 @@ std::uint64_t rare_point_seed(std::uint64_t seed, const double* z, std::size_t d
 }
 
 RareSession::RareSession(const RareRequest& rq)
-    : request_(rq), output_(rq.out, rq.force, rq.config, rq.command_line) {
+    : request_(rq), output_(rq.out, rq.force, rq.resume, rq.config, rq.command_line) {
   if (rq.event.empty()) throw ConfigError("--event EXPR is required ('failure', 'pos_rms > 0.5')");
   const long n = rq.samples_per_level.value_or(1000);
   if (n < 10 || n > 10'000'000)
@@ -87,20 +89,38 @@ void RareSession::evaluate(std::size_t v, const double* z, std::size_t n, double
                         return rare_severity(e, sc, r);
                       },
                       severity))
-    throw Interrupted("interrupted");
+    throw Interrupted(interrupted_message(simulations_, output_.path()));
   simulations_ += n;
+}
+
+std::string RareSession::fingerprint() const {
+  return "quadmc rare\nevent = " + event_.text +
+         "\nsamples_per_level = " + std::to_string(params_.samples_per_level) +
+         "\nlevel_probability = " + format_real(params_.level_probability) +
+         "\nmax_levels = " + std::to_string(params_.max_levels) +
+         "\nseed = " + std::to_string(params_.seed) + "\n" + plan_.config.resolved_ini();
 }
 
 std::vector<RareResult> RareSession::run() {
   std::vector<RareResult> results;
   const int d = static_cast<int>(plan_.drawn_dims());
+  std::map<std::string, std::vector<double>> journal = output_.begin(fingerprint());
   for (std::size_t v = 0; v < plan_.variants.size(); ++v) {
     std::uint64_t done = 0;
     RareResult r;
     r.variant = plan_.variants[v].name;
+    JournalReplay replay(output_, r.variant, std::move(journal[r.variant]));
     r.estimate = subset_simulation(d, event_.threshold(), params_,
                                    [&](const double* z, std::size_t n, double* s) {
-                                     evaluate(v, z, n, s);
+                                     if (!replay.replay(n, s)) {
+                                       if (request_.stop_after &&
+                                           simulations_ >= request_.stop_after)
+                                         stop_ = true;
+                                       evaluate(v, z, n, s);
+                                       replay.record(s, n);
+                                     } else {
+                                       simulations_ += n;
+                                     }
                                      done += n;
                                      if (on_progress_) on_progress_(r.variant, done);
                                    });

@@ -30,7 +30,7 @@ bool unbounded(const Distribution& d) {
 }  // namespace
 
 WorstSession::WorstSession(const WorstRequest& rq)
-    : request_(rq), output_(rq.out, rq.force, rq.config, rq.command_line) {
+    : request_(rq), output_(rq.out, rq.force, rq.resume, rq.config, rq.command_line) {
   if (rq.metric.empty())
     throw ConfigError("--metric M is required ('failure' or a metric such as pos_rms)");
   const long budget = rq.budget.value_or(200);
@@ -96,12 +96,22 @@ double WorstSession::objective_of(const Scenario& sc, const SimulationResult& r)
   return rare_severity(e, sc, r);
 }
 
+std::string WorstSession::fingerprint() const {
+  return "quadmc worst\nmetric = " + (failure_ ? std::string("failure") : column_.name) +
+         "\nbudget = " + std::to_string(params_.budget) +
+         "\npopulation = " + std::to_string(params_.population) +
+         "\nsigma0 = " + format_real(params_.sigma0) +
+         "\nseed = " + std::to_string(params_.seed) + "\n" + plan_.config.resolved_ini();
+}
+
 std::vector<WorstResult> WorstSession::run() {
   const std::size_t d = plan_.drawn_dims();
   std::vector<WorstResult> results;
+  std::map<std::string, std::vector<double>> journal = output_.begin(fingerprint());
   for (std::size_t v = 0; v < plan_.variants.size(); ++v) {
     WorstResult res;
     res.variant = plan_.variants[v].name;
+    JournalReplay replay(output_, res.variant, std::move(journal[res.variant]));
     std::vector<double> u;
     std::vector<std::uint64_t> seeds;
     auto to_unit = [&](const double* b, std::size_t n) {
@@ -112,14 +122,18 @@ std::vector<WorstResult> WorstSession::run() {
     };
     res.search = cma_maximize(
         static_cast<int>(d), params_, [&](const double* b, std::size_t n, double* f) {
-          to_unit(b, n);
-          seeds.assign(n, 0);  // the nominal run's realisation (see the header)
-          if (!evaluate_cases(plan_, v, u.data(), seeds.data(), n, threads_, stop_,
-                              [this](const Scenario& sc, const SimulationResult& r) {
-                                return objective_of(sc, r);
-                              },
-                              f))
-            throw Interrupted("interrupted");
+          if (!replay.replay(n, f)) {
+            if (request_.stop_after && simulations_ >= request_.stop_after) stop_ = true;
+            to_unit(b, n);
+            seeds.assign(n, 0);  // the nominal run's realisation (see the header)
+            if (!evaluate_cases(plan_, v, u.data(), seeds.data(), n, threads_, stop_,
+                                [this](const Scenario& sc, const SimulationResult& r) {
+                                  return objective_of(sc, r);
+                                },
+                                f))
+              throw Interrupted(interrupted_message(simulations_, output_.path()));
+            replay.record(f, n);
+          }
           simulations_ += n;
           if (on_progress_) {
             double best = -INFINITY;

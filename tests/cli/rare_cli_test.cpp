@@ -94,6 +94,42 @@ TEST(RareCli, TheFileIsTheSameForAnyThreadCountAndHoldsEveryVariantsLevels) {
   EXPECT_EQ(run_command(exe() + " summarize a.h5 --csv", d.path).code, 2);
 }
 
+// An estimate stopped after 300 simulations keeps its journal in r.h5.partial; the same
+// command with --resume replays it and gives the file of an uninterrupted estimate, bit
+// for bit. Without --resume the interrupted file is refused, a different definition
+// refused with --resume (and the file kept), --force starts over.
+TEST(RareCli, AnInterruptedEstimateResumesBitForBit) {
+  TempDir d;
+  d.write("s.ini", study_text());
+  const std::string args = " rare s.ini --event failure --samples-per-level 100 -q";
+  ASSERT_EQ(run_command(exe() + args + " --out full.h5", d.path).code, 0);
+  const auto stop = run_command(exe() + args + " --out r.h5 --debug-stop-after 150", d.path);
+  EXPECT_EQ(stop.code, 130) << stop.err;
+  EXPECT_TRUE(test::contains(stop.err, "'r.h5.partial' keeps them")) << stop.err;
+  ASSERT_TRUE(std::filesystem::exists(d.file("r.h5.partial")));
+  const auto again = run_command(exe() + args + " --out r.h5", d.path);
+  EXPECT_EQ(again.code, 3) << again.err;
+  EXPECT_TRUE(test::contains(again.err, "holds an interrupted search")) << again.err;
+  const auto other = run_command(
+      exe() + " rare s.ini --event failure --samples-per-level 200 -q --out r.h5 --resume",
+      d.path);
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_TRUE(test::contains(other.err, "another definition")) << other.err;
+  ASSERT_TRUE(std::filesystem::exists(d.file("r.h5.partial")));
+  const auto resumed = run_command(exe() + args + " --out r.h5 --resume", d.path);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_FALSE(std::filesystem::exists(d.file("r.h5.partial")));
+  EXPECT_EQ(test::dataset_digest(d.file("full.h5")), test::dataset_digest(d.file("r.h5")));
+  for (const char* v : {"rteel+sbs", "teel+sbs"})
+    EXPECT_EQ(attr(d.file("full.h5"), std::string("rare/") + v, "probability"),
+              attr(d.file("r.h5"), std::string("rare/") + v, "probability"));
+  EXPECT_EQ(run_command(exe() + args + " --out r.h5 --resume", d.path).code, 2);  // nothing
+  // --force over an interrupted one starts over
+  ASSERT_EQ(run_command(exe() + args + " --out f.h5 --debug-stop-after 150", d.path).code, 130);
+  ASSERT_EQ(run_command(exe() + args + " --out f.h5 --force", d.path).code, 0);
+  EXPECT_EQ(test::dataset_digest(d.file("full.h5")), test::dataset_digest(d.file("f.h5")));
+}
+
 TEST(RareCli, BadInputIsExitTwoBeforeAnySimulationAndLeavesNoFile) {
   TempDir d;
   d.write("s.ini", study_text());

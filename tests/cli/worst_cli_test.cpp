@@ -112,6 +112,19 @@ TEST(WorstCli, TheFileIsTheSameForAnyThreadCount) {
   EXPECT_EQ(test::dataset_digest(d.file("a.h5")), test::dataset_digest(d.file("b.h5")));
 }
 
+TEST(WorstCli, AnInterruptedSearchResumesBitForBit) {
+  TempDir d;
+  d.write("s.ini", study_text());
+  const std::string args = " worst s.ini --metric r33_min --budget 40 -q" + kLimit;
+  ASSERT_EQ(run_command(exe() + args + " --out full.h5", d.path).code, 0);
+  const auto stop = run_command(exe() + args + " --out w.h5 --debug-stop-after 20", d.path);
+  EXPECT_EQ(stop.code, 130) << stop.err;
+  ASSERT_TRUE(std::filesystem::exists(d.file("w.h5.partial")));
+  const auto resumed = run_command(exe() + args + " --out w.h5 --resume", d.path);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(test::dataset_digest(d.file("full.h5")), test::dataset_digest(d.file("w.h5")));
+}
+
 TEST(WorstCli, BadInputIsExitTwoBeforeAnySimulationAndLeavesNoFile) {
   TempDir d;
   d.write("s.ini", study_text());

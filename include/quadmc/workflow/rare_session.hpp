@@ -46,6 +46,8 @@ struct RareRequest {
   int threads{0};              ///< OpenMP threads; 0: all cores
   std::string out;             ///< output; empty: results/<name>_rare.h5
   bool force{false};           ///< overwrite an existing output
+  bool resume{false};          ///< continue the interrupted estimate in FILE.partial
+  std::uint64_t stop_after{0};  ///< testing aid: stop as if interrupted after this many
   std::string command_line;    ///< provenance
 };
 
@@ -126,6 +128,9 @@ class RareSession {
   /// The severities of n points (row-major, plan().drawn_dims() coordinates each) for
   /// variant v, computed in parallel: what run() gives subset simulation.
   void evaluate(std::size_t v, const double* z, std::size_t n, double* severity);
+  /// What defines the estimate (the resolved config, the event, N, p0, the levels, the
+  /// seed): a resumed estimate must have the same.
+  std::string fingerprint() const;
 
  private:
   RareRequest request_;

@@ -46,6 +46,8 @@ struct WorstRequest {
   int threads{0};                 ///< OpenMP threads; 0: all cores
   std::string out;                ///< output; empty: results/<name>_worst.h5
   bool force{false};
+  bool resume{false};             ///< continue the interrupted search in FILE.partial
+  std::uint64_t stop_after{0};    ///< testing aid: stop as if interrupted after this many
   std::string command_line;       ///< provenance
 };
 
@@ -101,6 +103,9 @@ class WorstSession {
 
   void check_output();
   std::vector<WorstResult> run();
+  /// What defines the search (the resolved config, the objective, the budget, the
+  /// population, the seed): a resumed search must have the same.
+  std::string fingerprint() const;
   void write(const std::vector<WorstResult>& results);
   /// The summary of these results (what write() stores; worst_report() prints it).
   WorstSummary summary(const std::vector<WorstResult>& results) const;
