@@ -435,6 +435,59 @@ void broadcast(int& value) {
 #endif
 }
 
+std::pair<std::size_t, std::size_t> Cases::share(std::size_t n) const {
+  const std::size_t r = static_cast<std::size_t>(rank()), k = static_cast<std::size_t>(size());
+  return {n * r / k, n * (r + 1) / k};
+}
+
+bool Cases::gather(double* values, std::size_t n, bool stopped) {
+#ifdef QUADMC_HAVE_MPI
+  if (g_started) {
+    const int k = size();
+    std::vector<int> counts(static_cast<std::size_t>(k)), displs(static_cast<std::size_t>(k));
+    for (int r = 0; r < k; ++r) {
+      const std::size_t lo = n * static_cast<std::size_t>(r) / static_cast<std::size_t>(k);
+      const std::size_t hi = n * static_cast<std::size_t>(r + 1) / static_cast<std::size_t>(k);
+      counts[static_cast<std::size_t>(r)] = static_cast<int>(hi - lo);
+      displs[static_cast<std::size_t>(r)] = static_cast<int>(lo);
+    }
+    MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, counts.data(), displs.data(),
+                   MPI_DOUBLE, MPI_COMM_WORLD);
+    int any = stopped ? 1 : 0, all = 0;
+    MPI_Allreduce(&any, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return all != 0;
+  }
+#endif
+  (void)values;
+  (void)n;
+  return stopped;
+}
+
+bool Cases::agree(bool ok) {
+#ifdef QUADMC_HAVE_MPI
+  if (g_started) {
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    return all != 0;
+  }
+#endif
+  return ok;
+}
+
+void Cases::broadcast(std::vector<double>& values) {
+#ifdef QUADMC_HAVE_MPI
+  if (g_started) {
+    unsigned long long n = values.size();
+    MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    values.resize(static_cast<std::size_t>(n));
+    if (n > 0)
+      MPI_Bcast(values.data(), static_cast<int>(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  }
+#else
+  (void)values;
+#endif
+}
+
 void Agreement::broadcast() {
   mpi::broadcast(code_);
   if (code_ == 0) return;

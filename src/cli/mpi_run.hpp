@@ -12,6 +12,7 @@
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/shard.hpp"
 #include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/case_evaluator.hpp"
 #include "quadmc/workflow/study_session.hpp"
 
 namespace quadmc::cli::mpi {
@@ -66,6 +67,18 @@ class Distributor : public StudyDistributor {
   bool run(const StudyPlan& plan, const SampleGenerator& gen, int threads,
            const Shard& shard, std::uint64_t block_samples, const StudyResults& done,
            const BlockSink& sink, const std::atomic<bool>* stop) override;
+};
+
+/// The ranks of an MPI job sharing each batch of a search (`quadmc rare`, `quadmc
+/// worst`): rank r simulates a contiguous share of every batch, MPI_Allgatherv gives every
+/// rank every value, and a stop on any rank stops all after the batch.
+class Cases : public CaseDistributor {
+ public:
+  bool root() const override { return rank() == 0; }
+  std::pair<std::size_t, std::size_t> share(std::size_t n) const override;
+  bool gather(double* values, std::size_t n, bool stopped) override;
+  bool agree(bool ok) override;
+  void broadcast(std::vector<double>& values) override;
 };
 
 /// Ranks > 0: runs the blocks rank 0 sends until told to stop.

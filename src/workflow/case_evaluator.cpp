@@ -1,6 +1,7 @@
 #include "quadmc/workflow/case_evaluator.hpp"
 
 #include <cmath>
+#include <exception>
 
 #include "quadmc/study/config_file.hpp"
 #include "quadmc/study/parameters.hpp"
@@ -73,6 +74,34 @@ bool evaluate_cases(const StudyPlan& plan, std::size_t v, const double* u,
     }
   }
   return !stop.load();
+}
+
+void on_root(CaseDistributor* dist, const std::function<void()>& f) {
+  std::exception_ptr e;
+  if (!dist || dist->root()) {
+    try {
+      f();
+    } catch (...) {
+      e = std::current_exception();
+    }
+  }
+  if (dist && !dist->agree(!e)) {
+    if (e) std::rethrow_exception(e);
+    throw ConfigError("");
+  }
+  if (e) std::rethrow_exception(e);
+}
+
+bool evaluate_distributed(CaseDistributor* dist, const StudyPlan& plan, std::size_t v,
+                          const double* u, const std::uint64_t* seeds, std::size_t n,
+                          int threads, const std::atomic<bool>& stop, const CaseScore& score,
+                          double* out) {
+  if (!dist) return evaluate_cases(plan, v, u, seeds, n, threads, stop, score, out);
+  const auto [lo, hi] = dist->share(n);
+  const std::size_t d = plan.drawn_dims();
+  const bool ok = evaluate_cases(plan, v, u + lo * d, seeds + lo, hi - lo, threads, stop,
+                                 score, out + lo);
+  return !dist->gather(out, n, !ok);
 }
 
 }  // namespace quadmc

@@ -84,11 +84,11 @@ void RareSession::evaluate(std::size_t v, const double* z, std::size_t n, double
     seeds[k] = rare_point_seed(plan_.seed, z + k * d, d);
   }
   const RareEvent& e = event_;
-  if (!evaluate_cases(plan_, v, u.data(), seeds.data(), n, threads_, stop_,
-                      [&e](const Scenario& sc, const SimulationResult& r) {
-                        return rare_severity(e, sc, r);
-                      },
-                      severity))
+  const CaseScore score = [&e](const Scenario& sc, const SimulationResult& r) {
+    return rare_severity(e, sc, r);
+  };
+  if (!evaluate_distributed(dist_, plan_, v, u.data(), seeds.data(), n, threads_, stop_,
+                            score, severity))
     throw Interrupted(interrupted_message(simulations_, output_.path()));
   simulations_ += n;
 }
@@ -104,7 +104,10 @@ std::string RareSession::fingerprint() const {
 std::vector<RareResult> RareSession::run() {
   std::vector<RareResult> results;
   const int d = static_cast<int>(plan_.drawn_dims());
-  std::map<std::string, std::vector<double>> journal = output_.begin(fingerprint());
+  std::map<std::string, std::vector<double>> journal;
+  on_root(dist_, [&] { journal = output_.begin(fingerprint()); });
+  if (dist_)
+    for (const Variant& v : plan_.variants) dist_->broadcast(journal[v.name]);
   for (std::size_t v = 0; v < plan_.variants.size(); ++v) {
     std::uint64_t done = 0;
     RareResult r;
@@ -117,7 +120,7 @@ std::vector<RareResult> RareSession::run() {
                                            simulations_ >= request_.stop_after)
                                          stop_ = true;
                                        evaluate(v, z, n, s);
-                                       replay.record(s, n);
+                                       on_root(dist_, [&] { replay.record(s, n); });
                                      } else {
                                        simulations_ += n;
                                      }

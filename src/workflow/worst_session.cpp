@@ -107,7 +107,10 @@ std::string WorstSession::fingerprint() const {
 std::vector<WorstResult> WorstSession::run() {
   const std::size_t d = plan_.drawn_dims();
   std::vector<WorstResult> results;
-  std::map<std::string, std::vector<double>> journal = output_.begin(fingerprint());
+  std::map<std::string, std::vector<double>> journal;
+  on_root(dist_, [&] { journal = output_.begin(fingerprint()); });
+  if (dist_)
+    for (const Variant& v : plan_.variants) dist_->broadcast(journal[v.name]);
   for (std::size_t v = 0; v < plan_.variants.size(); ++v) {
     WorstResult res;
     res.variant = plan_.variants[v].name;
@@ -126,13 +129,13 @@ std::vector<WorstResult> WorstSession::run() {
             if (request_.stop_after && simulations_ >= request_.stop_after) stop_ = true;
             to_unit(b, n);
             seeds.assign(n, 0);  // the nominal run's realisation (see the header)
-            if (!evaluate_cases(plan_, v, u.data(), seeds.data(), n, threads_, stop_,
-                                [this](const Scenario& sc, const SimulationResult& r) {
-                                  return objective_of(sc, r);
-                                },
-                                f))
+            const CaseScore score = [this](const Scenario& sc, const SimulationResult& r) {
+              return objective_of(sc, r);
+            };
+            if (!evaluate_distributed(dist_, plan_, v, u.data(), seeds.data(), n, threads_,
+                                      stop_, score, f))
               throw Interrupted(interrupted_message(simulations_, output_.path()));
-            replay.record(f, n);
+            on_root(dist_, [&] { replay.record(f, n); });
           }
           simulations_ += n;
           if (on_progress_) {

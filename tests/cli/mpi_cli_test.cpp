@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "support/h5_digest.hpp"
 #include "support/run_command.hpp"
 
@@ -30,6 +32,12 @@ void expect_same_datasets(const std::string& a, const std::string& b) {
   EXPECT_GT(da.size(), 40u);
 }
 
+// Every dataset of the two files the same (the search files: no minimum count).
+void expect_same_file(const std::string& a, const std::string& b) {
+  const auto diff = test::differing(test::dataset_digest(a), test::dataset_digest(b));
+  EXPECT_TRUE(diff.empty()) << diff.size() << " differ, e.g. " << diff.front();
+}
+
 TEST(MpiCli, TwoRanksWriteTheSingleProcessDatasets) {
 #ifndef QUADMC_MPIEXEC
   GTEST_SKIP() << "quadmc was built without MPI (QUADMC_MPI=OFF or no MPI found)";
@@ -44,6 +52,46 @@ TEST(MpiCli, TwoRanksWriteTheSingleProcessDatasets) {
   EXPECT_NE(r.out.find("36 simulations"), std::string::npos)
       << r.out;  // all ranks counted
   expect_same_datasets(d.file("single.h5"), d.file("mpi.h5"));
+#endif
+}
+
+// quadmc rare and quadmc worst under mpirun: every rank runs the search, each batch is
+// spread over the ranks (a share each, MPI_Allgatherv), rank 0 writes the file: the file
+// of a single process, bit for bit; a stop on the ranks keeps a journal that one process
+// resumes to the same file; an output rank 0 refuses ends every rank.
+TEST(MpiCli, RareAndWorstOnThreeRanksWriteTheSingleProcessFile) {
+#ifndef QUADMC_MPIEXEC
+  GTEST_SKIP() << "quadmc was built without MPI";
+#else
+  TempDir d;
+  const std::string ini =
+      std::string("'") + QUADMC_SOURCE_DIR + "/experiments/rare_failure.ini'";
+  const std::string rare = " rare " + ini + " --event failure --samples-per-level 50 -q";
+  const std::string worst = " worst " + ini + " --metric pos_rms --budget 25 -q";
+  for (const std::string& cmd : {rare, worst}) {
+    std::filesystem::remove(d.file("one.h5"));
+    std::filesystem::remove(d.file("mpi.h5"));
+    std::filesystem::remove(d.file("resumed.h5"));
+    ASSERT_EQ(run_command(exe() + cmd + " --out one.h5", d.path).code, 0);
+    const auto r =
+        run_command(kMpirun + " -np 3 " + exe() + cmd + " --threads 1 --out mpi.h5", d.path);
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    expect_same_file(d.file("one.h5"), d.file("mpi.h5"));
+    // one table, printed by rank 0 only
+    EXPECT_EQ(r.out.find("-> mpi.h5"), r.out.rfind("-> mpi.h5")) << r.out;
+    const auto stop = run_command(kMpirun + " -np 2 " + exe() + cmd +
+                                      " --threads 1 --out resumed.h5 --debug-stop-after 12",
+                                  d.path);
+    EXPECT_NE(stop.code, 0) << stop.out;
+    ASSERT_TRUE(std::filesystem::exists(d.file("resumed.h5.partial"))) << stop.err;
+    ASSERT_EQ(run_command(exe() + cmd + " --out resumed.h5 --resume", d.path).code, 0);
+    expect_same_file(d.file("one.h5"), d.file("resumed.h5"));
+    // rank 0 refuses the output (it exists): every rank ends, with exit 3 from rank 0
+    const auto refused =
+        run_command(kMpirun + " -np 2 " + exe() + cmd + " --out mpi.h5", d.path);
+    EXPECT_NE(refused.code, 0);
+    EXPECT_TRUE(test::contains(refused.err, "'mpi.h5' exists")) << refused.err;
+  }
 #endif
 }
 

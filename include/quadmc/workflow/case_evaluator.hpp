@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadmc/sim/scenario.hpp"
@@ -45,5 +46,37 @@ using CaseScore = std::function<double(const Scenario&, const SimulationResult&)
 bool evaluate_cases(const StudyPlan& plan, std::size_t v, const double* u,
                     const std::uint64_t* seeds, std::size_t n, int threads,
                     const std::atomic<bool>& stop, const CaseScore& score, double* out);
+
+/// Spreads the cases of each batch over processes (MPI ranks; src/cli/mpi_run.hpp): every
+/// process runs the same search (it is a pure function of the values, so they stay in
+/// step), simulates its share of each batch, and then holds every value. Without one, a
+/// process simulates every case itself.
+class CaseDistributor {
+ public:
+  virtual ~CaseDistributor() = default;
+  /// Whether this process writes the output (rank 0).
+  virtual bool root() const = 0;
+  /// The cases [first, second) of a batch of n this process simulates.
+  virtual std::pair<std::size_t, std::size_t> share(std::size_t n) const = 0;
+  /// Fills values[0 .. n) from every process's share (this one's is in place) and
+  /// returns whether any process was stopped; every process calls it for every batch.
+  virtual bool gather(double* values, std::size_t n, bool stopped) = 0;
+  /// Whether `ok` holds on every process (a collective: every process calls it).
+  virtual bool agree(bool ok) = 0;
+  /// Rank 0's values to every process.
+  virtual void broadcast(std::vector<double>& values) = 0;
+};
+
+/// Runs f on the root process only (on this one when `dist` is null) and has every
+/// process agree whether it succeeded: the root rethrows f's exception, the others throw
+/// ConfigError with no message (only rank 0 reports). Every process calls it.
+void on_root(CaseDistributor* dist, const std::function<void()>& f);
+
+/// evaluate_cases over a distributor (every case when `dist` is null): false when any
+/// process was stopped. Every value of out[0..n) is set on every process.
+bool evaluate_distributed(CaseDistributor* dist, const StudyPlan& plan, std::size_t v,
+                          const double* u, const std::uint64_t* seeds, std::size_t n,
+                          int threads, const std::atomic<bool>& stop, const CaseScore& score,
+                          double* out);
 
 }  // namespace quadmc

@@ -31,6 +31,7 @@
 #include "quadmc/study/rare_event.hpp"
 #include "quadmc/study/study_plan.hpp"
 #include "quadmc/study/subset_simulation.hpp"
+#include "quadmc/workflow/case_evaluator.hpp"
 #include "quadmc/workflow/search_output.hpp"
 
 namespace quadmc {
@@ -118,6 +119,9 @@ class RareSession {
   /// Throws OutputError when the output exists without `force`, is being written by
   /// another process or cannot be written; takes the output's lock.
   void check_output();
+  /// Spreads each batch over processes (MPI); every process runs the session, only
+  /// the root calls check_output() and write(). Null: this process alone.
+  void set_distributor(CaseDistributor* d) { dist_ = d; }
   /// The estimates, in variant order.
   std::vector<RareResult> run();
   /// Writes the file (temporary name, then renamed); throws OutputError.
@@ -143,6 +147,7 @@ class RareSession {
   std::vector<std::string> warnings_;
   std::uint64_t simulations_{0};
   std::atomic<bool> stop_{false};
+  CaseDistributor* dist_{nullptr};
   std::function<void(const std::string&, std::uint64_t)> on_progress_;
 };
 

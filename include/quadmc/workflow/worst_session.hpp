@@ -31,6 +31,7 @@
 #include "quadmc/study/cma_es.hpp"
 #include "quadmc/study/rare_event.hpp"
 #include "quadmc/study/study_plan.hpp"
+#include "quadmc/workflow/case_evaluator.hpp"
 #include "quadmc/workflow/search_output.hpp"
 
 namespace quadmc {
@@ -102,6 +103,9 @@ class WorstSession {
   }
 
   void check_output();
+  /// Spreads each batch over processes (MPI); every process runs the session, only
+  /// the root calls check_output() and write(). Null: this process alone.
+  void set_distributor(CaseDistributor* d) { dist_ = d; }
   std::vector<WorstResult> run();
   /// What defines the search (the resolved config, the objective, the budget, the
   /// population, the seed): a resumed search must have the same.
@@ -126,6 +130,7 @@ class WorstSession {
   std::vector<std::string> warnings_;
   std::uint64_t simulations_{0};
   std::atomic<bool> stop_{false};
+  CaseDistributor* dist_{nullptr};
   std::function<void(const std::string&, std::uint64_t, double)> on_progress_;
 };
 
