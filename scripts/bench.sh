@@ -254,3 +254,13 @@ awk -v l="$plug_lee" -v a="$plug_abi" -v p="$plug_pd" 'BEGIN {
   printf "plug-ins, scalar engine (bench64, 10 s, 1 thread; medians of 3): built-in lee %.2fM, lee through the C ABI (examples/plugins/lee) %.2fM = %.0f %% of it (target >= 80 %%: %s), C pd (examples/plugins/pd) %.2fM steps per CPU-second\n",
     l / 1e6, a / 1e6, 100 * a / l, (a >= 0.8 * l ? "met" : "NOT met"), p / 1e6 }'
 echo "$py_line"
+echo
+echo "== quadmc rare: simulations per estimate (subset simulation, N = 1000, p0 = 0.1, seed 1, on P(sum(u)/sqrt(10) >= beta), u standard normal in 10-d; crude: simulations crude Monte Carlo needs for the same coefficient of variation)"
+grep -E '^BM_SubsetSimulation/' "$T/bench.txt" | awk '
+  function c(name,   m) { return match($0, " " name "=[0-9.e+-]+[kMGmunp]?") ? val(substr($0, RSTART + length(name) + 2, RLENGTH - length(name) - 2)) : -1 }
+  function val(s,   u, x) { u = substr(s, length(s)); x = s + 0;
+    if (u == "k") x *= 1e3; else if (u == "M") x *= 1e6; else if (u == "G") x *= 1e9;
+    else if (u == "m") x *= 1e-3; else if (u == "u") x *= 1e-6; else if (u == "n") x *= 1e-9; else if (u == "p") x *= 1e-12;
+    return x }
+  BEGIN { printf "%10s %10s %8s %14s %16s %8s\n", "exact P", "estimate", "sims", "CoV (bound)", "crude for bound", "ratio" }
+  { printf "%10.3g %10.3g %8d %6.3f (%5.3f) %16.3g %7.0fx\n", c("exact"), c("estimate"), c("sims"), c("cov"), c("cov_max"), c("crude_sims"), c("crude_sims") / c("sims") }'

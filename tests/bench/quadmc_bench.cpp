@@ -1,16 +1,19 @@
 // Google Benchmark programs (built by CMake, not run by ctest; scripts/bench.sh runs
 // them): the plant derivative, one closed-loop step of each attitude law with the robust
 // translational law (scalar engine), a batch of rteel+asbs2 (batched engine) and a whole
-// 10 s hover simulation.
+// 10 s hover simulation; and the cost of subset simulation (quadmc rare) per probability
+// level on a linear limit state, with crude Monte Carlo's cost for the same precision.
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
 #include "quadmc/sim/batched.hpp"
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/study/subset_simulation.hpp"
 
 namespace quadmc {
 namespace {
@@ -108,6 +111,39 @@ void BM_Hover10s(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Hover10s)->Unit(benchmark::kMillisecond);
+
+// Subset simulation (N = 1000, p0 = 0.1, seed 1) of P(sum(u) / sqrt(10) >= beta), u
+// standard normal in 10 dimensions: P = Phi(-beta) exactly. Counters: the estimate, the
+// simulations it took, its coefficient of variation (Au & Beck's, and the bound the
+// interval uses), and the simulations crude Monte Carlo needs for the bound's precision,
+// (1 - P) / (P cov_max^2). The argument is 100 beta.
+void BM_SubsetSimulation(benchmark::State& st) {
+  const double beta = static_cast<double>(st.range(0)) / 100.0;
+  SubsetParams p;
+  SubsetResult r;
+  for (auto _ : st) {
+    r = subset_simulation(10, beta, p, [](const double* u, std::size_t n, double* s) {
+      for (std::size_t k = 0; k < n; ++k) {
+        double sum = 0.0;
+        for (int i = 0; i < 10; ++i) sum += u[k * 10 + i];
+        s[k] = sum / std::sqrt(10.0);
+      }
+    });
+    // Not DoNotOptimize(r.probability): with GCC 12 and Debian's benchmark 1.7.1 the
+    // double read back garbage (0, 3e-322, inf) after it.
+    benchmark::DoNotOptimize(r.evaluations);
+  }
+  st.counters["exact"] = 0.5 * std::erfc(beta / std::sqrt(2.0));
+  st.counters["estimate"] = r.probability;
+  st.counters["sims"] = static_cast<double>(r.evaluations);
+  st.counters["cov"] = r.cov;
+  st.counters["cov_max"] = r.cov_max;
+  st.counters["crude_sims"] =
+      (1.0 - r.probability) / (r.probability * r.cov_max * r.cov_max);
+}
+// P = 1e-2, 1e-3, 1e-4, 1e-5, 1e-6
+BENCHMARK(BM_SubsetSimulation)->Arg(233)->Arg(309)->Arg(372)->Arg(426)->Arg(475)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadmc
