@@ -10,7 +10,7 @@
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "mpi_run.hpp"
+#include "search_command.hpp"
 #include "quadmc/workflow/rare_session.hpp"
 #include "quadmc/workflow/text_table.hpp"
 
@@ -72,30 +72,16 @@ int cmd_rare(int argc, char** argv, int argc0, char** argv0) {
   bool quiet = false;
   if (!parse_rare(argc, argv, rq, quiet)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
-  std::atomic<bool> early_stop{false};
-  StopOnSignal signals(early_stop);  // from the start: a stop leaves no file behind
-  RareSession s(rq);
-  signals.retarget(s.stop_flag());
-  for (const auto& w : mpi::rank() == 0 ? s.warnings() : std::vector<std::string>{})
-    std::fprintf(stderr, "quadmc rare: warning: %s\n", w.c_str());
-  mpi::Cases cases;  // under mpirun: each batch spread over the ranks
-  if (mpi::distributed()) s.set_distributor(&cases);
-  CaseDistributor* dist = mpi::distributed() ? &cases : nullptr;
-  on_root(dist, [&] { s.check_output(); });
-  ProgressThrottle throttle;
-  if (!quiet && mpi::rank() == 0)
-    s.set_on_progress([&throttle](const std::string& v, std::uint64_t done) {
-      if (throttle.due(v))
-        std::fprintf(stderr, "  %s: %llu simulations\n", v.c_str(),
-                     static_cast<unsigned long long>(done));
-    });
-  const std::vector<RareResult> results = s.run();
-  on_root(dist, [&] {
-    std::printf("%s", rare_report(s.summary(results)).c_str());
-    s.write(results);
-    std::printf("-> %s\n", s.output().c_str());
-  });
-  return kExitOk;
+  return run_search<RareSession>(
+      rq, quiet, "rare",
+      [](RareSession& s, ProgressThrottle& throttle) {
+        s.set_on_progress([&throttle](const std::string& v, std::uint64_t done) {
+          if (throttle.due(v))
+            std::fprintf(stderr, "  %s: %llu simulations\n", v.c_str(),
+                         static_cast<unsigned long long>(done));
+        });
+      },
+      [](const RareSummary& r) { return rare_report(r); });
 }
 
 }  // namespace quadmc::cli

@@ -9,7 +9,7 @@
 #include "cli_args.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "mpi_run.hpp"
+#include "search_command.hpp"
 #include "quadmc/workflow/text_table.hpp"
 #include "quadmc/workflow/worst_session.hpp"
 
@@ -68,31 +68,17 @@ int cmd_worst(int argc, char** argv, int argc0, char** argv0) {
   bool quiet = false;
   if (!parse_worst(argc, argv, rq, quiet)) return kExitOk;
   rq.command_line = joined_command_line(argc0, argv0);
-  std::atomic<bool> early_stop{false};
-  StopOnSignal signals(early_stop);  // from the start: a stop leaves no file behind
-  WorstSession s(rq);
-  signals.retarget(s.stop_flag());
-  for (const auto& w : mpi::rank() == 0 ? s.warnings() : std::vector<std::string>{})
-    std::fprintf(stderr, "quadmc worst: warning: %s\n", w.c_str());
-  mpi::Cases cases;  // under mpirun: each batch spread over the ranks
-  if (mpi::distributed()) s.set_distributor(&cases);
-  CaseDistributor* dist = mpi::distributed() ? &cases : nullptr;
-  on_root(dist, [&] { s.check_output(); });
-  ProgressThrottle throttle;
-  if (!quiet && mpi::rank() == 0)
-    s.set_on_progress([&throttle](const std::string& v, std::uint64_t done, double best) {
-      if (throttle.due(v))
-        std::fprintf(stderr, "  %s: %llu simulations, best of the last generation %s\n",
-                     v.c_str(), static_cast<unsigned long long>(done),
-                     format_g4(best).c_str());
-    });
-  const std::vector<WorstResult> results = s.run();
-  on_root(dist, [&] {
-    std::printf("%s", worst_report(s.summary(results)).c_str());
-    s.write(results);
-    std::printf("-> %s\n", s.output().c_str());
-  });
-  return kExitOk;
+  return run_search<WorstSession>(
+      rq, quiet, "worst",
+      [](WorstSession& s, ProgressThrottle& throttle) {
+        s.set_on_progress([&throttle](const std::string& v, std::uint64_t done, double best) {
+          if (throttle.due(v))
+            std::fprintf(stderr, "  %s: %llu simulations, best of the last generation %s\n",
+                         v.c_str(), static_cast<unsigned long long>(done),
+                         format_g4(best).c_str());
+        });
+      },
+      [](const WorstSummary& w) { return worst_report(w); });
 }
 
 }  // namespace quadmc::cli

@@ -9,6 +9,7 @@
 
 #include "io/h5.hpp"
 #include "support/h5_digest.hpp"
+#include "support/refusals.hpp"
 #include "support/run_command.hpp"
 #include "support/test_paths.hpp"
 
@@ -135,9 +136,7 @@ TEST(RareCli, BadInputIsExitTwoBeforeAnySimulationAndLeavesNoFile) {
   d.write("s.ini", study_text());
   d.write("nosample.ini", "[study]\nname = x\nvariants = rteel+sbs\n");
   d.write("sweep.ini", study_text() + "[sweep]\nvehicle.mass = 0.5, 0.6\n");
-  const struct {
-    std::string args, message;
-  } cases[] = {
+  test::expect_refused_before_any_work("rare", {
       {"s.ini --event 'pos_rmss > 1'", "'pos_rmss' is not a metric of plant quadrotor"},
       {"s.ini --event 'pos_rms > inf'", "'inf' is not a finite number"},
       {"s.ini --event 'pos_rms > nan'", "'nan' is not a finite number"},
@@ -148,17 +147,7 @@ TEST(RareCli, BadInputIsExitTwoBeforeAnySimulationAndLeavesNoFile) {
       {"s.ini --event failure --samples-per-level 100 --budget 99", "--budget 99 is below one level"},
       {"s.ini --event failure --samples-per-level 105", "must be a whole number of chains"},
       {"s.ini --event failure --level-probability 0.7", "--level-probability 0.7 must be in (0, 0.5]"},
-  };
-  for (const auto& c : cases) {
-    const auto r = run_command(exe() + " rare " + c.args + " --out o.h5", d.path);
-    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
-    EXPECT_TRUE(test::contains(r.err, c.message)) << c.args << "\n" << r.err;
-    // no progress line ("  rteel+sbs: N simulations") and no table
-    EXPECT_FALSE(test::contains(r.err, "rteel+sbs:")) << c.args << "\n" << r.err;
-    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
-    EXPECT_FALSE(std::filesystem::exists(d.file("o.h5"))) << c.args;
-    EXPECT_FALSE(std::filesystem::exists(d.file("o.h5.partial"))) << c.args;
-  }
+  }, d);
 }
 
 }  // namespace

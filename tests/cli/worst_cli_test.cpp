@@ -14,6 +14,7 @@
 #include "io/h5.hpp"
 #include "quadmc/sim/status.hpp"
 #include "support/h5_digest.hpp"
+#include "support/refusals.hpp"
 #include "support/run_command.hpp"
 #include "support/test_paths.hpp"
 
@@ -129,24 +130,13 @@ TEST(WorstCli, BadInputIsExitTwoBeforeAnySimulationAndLeavesNoFile) {
   TempDir d;
   d.write("s.ini", study_text());
   d.write("nosample.ini", "[study]\nname = x\nvariants = rteel+sbs\n");
-  const struct {
-    std::string args, message;
-  } cases[] = {
+  test::expect_refused_before_any_work("worst", {
       {"s.ini --metric pos_rmss", "'pos_rmss' is neither 'failure' nor a metric"},
       {"s.ini", "--metric M is required"},
       {"nosample.ini --metric failure", "quadmc worst needs a [sample] section"},
       {"s.ini --metric failure --budget 1", "--budget 1 must be in [2, 100000000]"},
       {"s.ini --metric failure --budget 10 --population 20", "--population 20 must be in"},
-  };
-  for (const auto& c : cases) {
-    const auto r = run_command(exe() + " worst " + c.args + " --out o.h5", d.path);
-    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
-    EXPECT_TRUE(test::contains(r.err, c.message)) << c.args << "\n" << r.err;
-    EXPECT_FALSE(test::contains(r.err, "simulations")) << c.args << "\n" << r.err;
-    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
-    EXPECT_FALSE(std::filesystem::exists(d.file("o.h5"))) << c.args;
-    EXPECT_FALSE(std::filesystem::exists(d.file("o.h5.partial"))) << c.args;
-  }
+  }, d);
 }
 
 }  // namespace
