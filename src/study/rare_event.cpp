@@ -27,7 +27,10 @@ bool failed(Status s) {
 
 double RareEvent::threshold() const {
   if (failure) return 1.0;
-  return op[0] == '>' ? value : -value;
+  // The severity is compared as s >= b: a strict comparison takes the next double, so
+  // that an atom at x (a metric exactly 0 in most runs) is outside `METRIC > x`.
+  const double b = op[0] == '>' ? value : -value;
+  return op.size() == 1 ? std::nextafter(b, INFINITY) : b;
 }
 
 std::string RareEvent::severity_name() const {

@@ -5,6 +5,7 @@
 
 #include "quadmc/study/config_file.hpp"
 #include "quadmc/study/parameters.hpp"
+#include "quadmc/sim/status.hpp"
 #include "quadmc/study/runner.hpp"
 
 namespace quadmc {
@@ -70,7 +71,12 @@ bool evaluate_cases(const StudyPlan& plan, std::size_t v, const double* u,
       const SimulationResult r = simulate_sampled(sc, variant, nullptr);
       out[k] = score(sc, r);
     } catch (...) {
-      out[k] = INFINITY;  // an error inside the simulation counts as a failure
+      // An error inside the case is a run with status error, scored as any other (a
+      // failure: the worst value of a metric, +infinity of the failure score).
+      SimulationResult r;
+      r.status = Status::kError;
+      r.metrics.fill(NAN);
+      out[k] = score(plan.config.scenario, r);
     }
   }
   return !stop.load();

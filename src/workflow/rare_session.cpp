@@ -71,6 +71,17 @@ RareSession::RareSession(const RareRequest& rq)
     warnings_.push_back(std::string("study.sampler = ") + sampler_name(plan_.sampler_kind) +
                         " is not used: subset simulation draws its own points");
   failure_definition_ = quadmc::failure_definition(plan_.config.scenario);
+  if (event_.failure) {
+    const FailureLimits& f = plan_.config.scenario.fail;
+    warnings_.push_back(
+        "the levels climb the failure score of the position" +
+        std::string(f.overturn ? " and overturn checks" : " check") +
+        "; a failure of the body-rate check (|w|_inf > " + format_g4(f.rate_rad_s) +
+        " rad/s)" + (f.oscillation ? " or of the oscillation check" : "") +
+        " counts when a level meets it but does not guide the levels, so where such "
+        "failures come first P may be underestimated (a metric event on them, e.g. "
+        "'r33_min < 0.2', is the alternative)");
+  }
 }
 
 void RareSession::check_output() { output_.check(plan_, "rare"); }
@@ -137,7 +148,11 @@ std::vector<RareResult> RareSession::run() {
     const double s = std::sqrt(std::log1p(e.cov_max * e.cov_max) +
                                std::log1p(ref.cov_max * ref.cov_max));
     r.ratio_lo = r.ratio * std::exp(-1.96 * s);
-    r.ratio_hi = r.ratio * std::exp(1.96 * s);
+    r.ratio_hi = std::isfinite(s) ? r.ratio * std::exp(1.96 * s) : INFINITY;
+    if (!(e.probability > 0.0)) r.ratio_lo = 0.0;  // no hit: at most its upper bound
+    if (!(e.probability > 0.0))
+      r.ratio_hi = e.ci_hi / ref.probability * std::exp(1.96 * std::sqrt(std::log1p(
+                                                         ref.cov_max * ref.cov_max)));
     if (&r == &results[plan_.reference]) r.ratio_lo = r.ratio_hi = 1.0;
   }
   return results;

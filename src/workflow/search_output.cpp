@@ -69,6 +69,12 @@ std::map<std::string, std::vector<double>> SearchOutput::begin(const std::string
         const H5::Group j = root.openGroup("journal");
         for (const std::string& v : h5::members(j)) {
           done[v] = h5::read_doubles(j, v);
+          // Only the values of flushed batches count (rows a failed append extended the
+          // dataset by are not values).
+          const H5::DataSet ds = j.openDataSet(v);
+          const std::uint64_t committed =
+              h5::has_attr(ds, "committed") ? h5::get_attr_uint64(ds, "committed") : 0;
+          if (committed < done[v].size()) done[v].resize(committed);
           journaled_ += done[v].size();
           journal_->sets[v] = h5::ExtendibleDataset::open(j, v, H5::PredType::NATIVE_DOUBLE);
         }
@@ -100,7 +106,11 @@ void SearchOutput::journal(const std::string& variant, const double* values, std
                                      journal_->file.root().openGroup("journal"), variant,
                                      H5::PredType::NATIVE_DOUBLE, 0, 1024))
                .first;
-    it->second.write(it->second.rows(), n, values);
+    std::uint64_t row = 0;
+    if (h5::has_attr(it->second.dataset(), "committed"))
+      row = h5::get_attr_uint64(it->second.dataset(), "committed");
+    it->second.write(row, n, values);
+    h5::set_attr(it->second.dataset(), "committed", row + n);
     journal_->file.flush();
     journaled_ += n;
   } catch (...) {
@@ -115,6 +125,9 @@ void SearchOutput::write(const StudyPlan& plan, std::uint64_t seed, std::uint64_
     {
       h5::File& f = journal_->file;
       H5::Group root = f.root();
+      // A resumed search whose earlier write failed part-way: its results go again.
+      for (const std::string& m : h5::members(root))
+        if (m != "journal") h5::remove_if_exists(root, m);
       write_provenance(root, Provenance{command_line_, plan.config.resolved_ini()});
       h5::set_attr(root, "study_name", plan.config.study.name);
       h5::set_attr(root, "seed", seed);

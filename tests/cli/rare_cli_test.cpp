@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -80,7 +81,7 @@ TEST(RareCli, TheFileIsTheSameForAnyThreadCountAndHoldsEveryVariantsLevels) {
     const auto th = h5::read_doubles(lv, "threshold");
     const auto cp = h5::read_doubles(lv, "conditional_probability");
     ASSERT_FALSE(th.empty());
-    EXPECT_EQ(th.back(), 0.3);  // the last level is the event's threshold
+    EXPECT_EQ(th.back(), std::nextafter(0.3, 1.0));  // the event's threshold (strict >)
     // P is the product of the levels' conditional probabilities
     double prod = 1.0;
     for (double c : cp) prod *= c;

@@ -28,7 +28,7 @@ def test_a_rare_file_opens_as_a_rare_estimate(tmp_path):
             lv = r.levels(row.variant)
             assert np.prod(lv.conditional_probability) == pytest.approx(row.probability,
                                                                         rel=1e-15)
-            assert lv.threshold.iloc[-1] == 0.3
+            assert lv.threshold.iloc[-1] == np.nextafter(0.3, 1.0)  # strict ">"
             # the printed table shows the same P
             line = [l for l in p.stdout.splitlines() if l.startswith(row.variant + " ")][0]
             assert float(line.split()[1]) == pytest.approx(row.probability, rel=1e-3)

@@ -38,10 +38,21 @@ TEST(RareEvent, ParsesFailureAndMetricEvents) {
   const RareEvent a = parse_rare_event("pos_rms>0.5", PlantKind::kQuadrotor);
   EXPECT_FALSE(a.failure);
   EXPECT_EQ(a.column.name, "pos_rms");
-  EXPECT_EQ(a.threshold(), 0.5);
+  EXPECT_EQ(a.threshold(), std::nextafter(0.5, 1.0));  // strict: 0.5 itself is outside
   EXPECT_EQ(a.text, "pos_rms > 0.5");
   const RareEvent b = parse_rare_event("r33_min <= 0.25", PlantKind::kQuadrotor);
   EXPECT_EQ(b.threshold(), -0.25);  // severity -r33_min >= -0.25
+  // An atom at the threshold: `sat_fraction > 0` leaves the runs at exactly 0 out,
+  // `>= 0` takes them in.
+  const Scenario sc;
+  const RareEvent gt = parse_rare_event("sat_fraction > 0", PlantKind::kQuadrotor);
+  const RareEvent ge = parse_rare_event("sat_fraction >= 0", PlantKind::kQuadrotor);
+  SimulationResult zero = run_with(Status::kOk, 0.1, 0.9);
+  zero.metrics[slot(PlantKind::kQuadrotor, Metric::kSatFraction)] = 0.0;
+  EXPECT_LT(rare_severity(gt, sc, zero), gt.threshold());
+  EXPECT_GE(rare_severity(ge, sc, zero), ge.threshold());
+  const RareEvent lt = parse_rare_event("r33_min < 0.5", PlantKind::kQuadrotor);
+  EXPECT_LT(rare_severity(lt, sc, run_with(Status::kOk, 0.1, 0.5)), lt.threshold());
   EXPECT_EQ(b.severity_name(), "-r33_min");
 }
 

@@ -118,6 +118,21 @@ TEST(SubsetSimulation, NonLinearLimitStates) {
   expect_calibrated(s, sphere, "hypersphere, 10-d");
 }
 
+// A severity with an atom at its lowest value holding more than 1 - p0 of the mass (a
+// metric exactly 0 in most runs, or runs that never reach the event's side, NaN): the
+// quantile falls inside the tie, so the first level is the smallest value above it.
+// s = max(0, u0 - 1.5) is 0 with probability Phi(1.5) = 0.933; P(s >= 2) = Phi(-3.5).
+// Before, such a tie ended the estimate with P = 0 and a tight interval.
+TEST(SubsetSimulation, ASeverityWithAnAtomAtItsLowestValueIsEstimatedNotZeroed) {
+  const double exact = phi_upper(3.5);
+  for (const bool nan_atom : {false, true}) {
+    const Coverage c = over_seeds(3, 2.0, exact, [nan_atom](const double* u) {
+      return u[0] > 1.5 ? u[0] - 1.5 : (nan_atom ? NAN : 0.0);
+    });
+    expect_calibrated(c, exact, nan_atom ? "atom at NaN, 3-d" : "atom at 0, 3-d");
+  }
+}
+
 TEST(SubsetSimulation, TheResultIsAPureFunctionOfTheSeedNotOfTheBatching) {
   const Severity s = linear(4);
   const SubsetResult a = estimate(4, 3.0, 7, s), b = estimate(4, 3.0, 7, s),
@@ -164,11 +179,13 @@ TEST(SubsetSimulation, LevelsRiseToTheThresholdAndCountTheirEvaluations) {
 }
 
 TEST(SubsetSimulation, ASeverityThatCannotSeparateIsReportedNotGuessed) {
-  // A constant severity below the threshold: no intermediate level exists.
+  // A constant severity below the threshold: no intermediate level exists; the level
+  // is crude Monte Carlo with no hit in N, its interval the one-sided bound of 0 in N.
   const SubsetResult r = estimate(3, 1.0, 1, [](const double*) { return 0.0; });
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.note.find("do not separate"), std::string::npos) << r.note;
   EXPECT_EQ(r.probability, 0.0);
+  EXPECT_NEAR(r.ci_hi, 1.0 - std::pow(0.05, 1.0 / 1000), 1e-15);
   // And an event on the first level is crude Monte Carlo: P(U_1 >= 0) = 1/2.
   const SubsetResult h = estimate(1, 0.0, 1, [](const double* u) { return u[0]; });
   EXPECT_TRUE(h.converged);

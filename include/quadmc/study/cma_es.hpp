@@ -83,7 +83,7 @@ CmaResult cma_maximize(int d, const CmaParams& prm, Evaluate&& evaluate) {
                                         : 4 + static_cast<int>(std::floor(3.0 * std::log(nd)));
   const int mu = lambda / 2;
   Vec w(mu);
-  for (int i = 0; i < mu; ++i) w[i] = std::log(mu + 0.5) - std::log(i + 1.0);
+  for (int i = 0; i < mu; ++i) w[i] = std::log((lambda + 1.0) / 2.0) - std::log(i + 1.0);
   w /= w.sum();
   const double mueff = 1.0 / w.squaredNorm();
   const double cs = (mueff + 2.0) / (nd + mueff + 5.0);

@@ -7,7 +7,9 @@
 /// - `failure`: the run fails (any status that counts in the study's failure rate). Its
 ///   severity is the *margin-to-failure score* (failure_score()), which is continuous
 ///   in the parameters before the first failure so that intermediate levels exist, and
-///   reaches 1 exactly where a failure check trips: the event is score >= 1.
+///   reaches 1 exactly where the position or overturn check trips: the event is score
+///   >= 1. The body-rate and oscillation checks have no continuous term: a run they fail
+///   jumps to 1 (counted, but not guiding the levels; quadmc rare warns).
 /// - `METRIC OP x` with OP one of `>`, `>=`, `<`, `<=` (e.g. `pos_rms > 0.5`,
 ///   `r33_min < 0.3`): the severity is the metric (`>`/`>=`) or its negative (`<`/`<=`),
 ///   the threshold x (or -x). A failed run (and a metric the run leaves undefined) takes
@@ -35,7 +37,8 @@ struct RareEvent {
   std::string op;        ///< ">", ">=", "<", "<="
   double value{0.0};     ///< the metric form's x
   std::string text;      ///< canonical text ("failure", "pos_rms > 0.5")
-  /// Threshold b of the severity: 1 for `failure`, x for `>`/`>=`, -x for `<`/`<=`.
+  /// Threshold b of the event severity >= b: 1 for `failure`, x for `>=`, -x for `<=`,
+  /// and the next double above those for the strict `>` and `<`.
   double threshold() const;
   /// What the severity is, for tables and attributes.
   std::string severity_name() const;

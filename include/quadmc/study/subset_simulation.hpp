@@ -118,7 +118,20 @@ SubsetResult subset_simulation(int dim, double b, const SubsetParams& prm, Evalu
     });
     // F_j = {s >= b_j}: exactly the Nc largest, or more when a value repeated by a chain
     // that did not move straddles the quantile.
-    const double bj = 0.5 * (y[order[Nc - 1]] + y[order[Nc]]);
+    double bj = 0.5 * (y[order[Nc - 1]] + y[order[Nc]]);
+    const double ymin = y[order[N - 1]];
+    bool tied = false;  // every point at one value below b: the last level is crude
+    if (bj < b && !(bj > ymin)) {
+      // More than N (1 - p0) points tie at the lowest value (an atom of the severity: a
+      // metric at exactly 0, runs that never reach the event's side): the level is the
+      // smallest value above the tie, so that fewer than N p0 points seed it, or the
+      // threshold itself when nothing lies above (+infinity: the last level).
+      double above = INFINITY;
+      for (std::uint64_t k = 0; k < N; ++k)
+        if (y[k] > ymin && y[k] < above) above = y[k];
+      bj = above;
+      tied = above == INFINITY;
+    }
     const bool last = !(bj < b) || j + 1 >= prm.max_levels;
     const double th = last ? b : bj;
     std::uint64_t hits = 0;
@@ -142,8 +155,12 @@ SubsetResult subset_simulation(int dim, double b, const SubsetParams& prm, Evalu
     lv.gamma = level_gamma;
     r.levels.push_back(lv);
     if (last) {
-      r.converged = !(bj < b);
-      if (!r.converged)
+      r.converged = !(bj < b) && !tied;
+      if (tied)
+        r.note = "the severities do not separate the samples at level " + std::to_string(j) +
+                 ": all " + std::to_string(N) + " at one value below the threshold (" +
+                 std::to_string(hits) + " at or above it)";
+      else if (!r.converged)
         r.note = "stopped at max_levels = " + std::to_string(prm.max_levels) +
                  " before reaching the threshold";
       break;

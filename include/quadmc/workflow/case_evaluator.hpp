@@ -40,7 +40,8 @@ using CaseScore = std::function<double(const Scenario&, const SimulationResult&)
 
 /// Simulates n cases of variant `v` in parallel (OpenMP over `threads`, dynamic): case k
 /// at the unit point u[k d .. k d + d) with noise seed seeds[k], out[k] = score(its
-/// scenario, its result); an exception inside a case scores +infinity (a failure). Each
+/// scenario, its result); an exception inside a case is scored as a run with status
+/// error (the nominal scenario, metrics NaN). Each
 /// case is a pure function of its point and seed, so out does not depend on `threads`.
 /// When `stop` is set, the remaining cases score NaN and this returns false.
 bool evaluate_cases(const StudyPlan& plan, std::size_t v, const double* u,
