@@ -21,6 +21,29 @@ bool Criterion::holds(double v) const {
   return v > threshold;
 }
 
+bool split_comparison(const std::string& text, Comparison& out, std::string& why) {
+  const std::string t = trim(text);
+  std::size_t pos = std::string::npos;
+  for (const char* o : {"<=", ">=", "<", ">"}) {
+    pos = t.find(o);
+    if (pos != std::string::npos) {
+      out.op = o;
+      break;
+    }
+  }
+  if (pos == std::string::npos) {
+    why = "no comparison operator (<=, <, >=, >)";
+    return false;
+  }
+  out.lhs = trim(t.substr(0, pos));
+  out.rhs = trim(t.substr(pos + out.op.size()));
+  if (out.rhs.find_first_of("<>=") != std::string::npos) {
+    why = "more than one comparison";
+    return false;
+  }
+  return true;
+}
+
 Criterion parse_criterion(const std::string& text, PlantKind p,
                           const std::string& where) {
   Criterion c;
@@ -29,18 +52,12 @@ Criterion parse_criterion(const std::string& text, PlantKind p,
     throw ConfigError(where + " '" + t + "': " + why +
                       " (examples: 'failure_rate <= 0.05', 'p95(pos_tail_max) <= 0.2')");
   };
-  std::size_t pos = std::string::npos;
-  for (const char* o : {"<=", ">=", "<", ">"}) {
-    pos = t.find(o);
-    if (pos != std::string::npos) {
-      c.op = o;
-      break;
-    }
-  }
-  if (pos == std::string::npos) fail("no comparison operator (<=, <, >=, >)");
-  const std::string lhs = trim(t.substr(0, pos));
-  const std::string rhs = trim(t.substr(pos + c.op.size()));
-  if (rhs.find_first_of("<>=") != std::string::npos) fail("more than one comparison");
+  Comparison cmp;
+  std::string why;
+  if (!split_comparison(t, cmp, why)) fail(why);
+  c.op = cmp.op;
+  const std::string& lhs = cmp.lhs;
+  const std::string& rhs = cmp.rhs;
   try {
     c.threshold = parse_real(where, rhs);
   } catch (const ConfigError&) {
@@ -75,17 +92,9 @@ Criterion parse_criterion(const std::string& text, PlantKind p,
     } else {
       fail("unknown statistic '" + stat + "' (pNN, median, mean, min, max)");
     }
-    bool known = false;
-    std::string names;
-    std::vector<std::string> columns;
-    for (const auto& col : summary_columns(p)) {
-      known = known || col.name == c.metric;
-      names += (names.empty() ? "" : ", ") + col.name;
-      columns.push_back(col.name);
-    }
-    if (!known)
-      fail("'" + c.metric + "' is not a metric of plant " + plant_name(p) +
-           did_you_mean(nearest_all(c.metric, columns)) + " (" + names + ")");
+    MetricColumn col;
+    std::string unknown;
+    if (!find_summary_column(p, c.metric, col, &unknown)) fail(unknown);
   }
   std::ostringstream os;
   os << lhs << " " << c.op << " " << format_real(c.threshold);

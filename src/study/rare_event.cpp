@@ -5,7 +5,7 @@
 
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/sim/status.hpp"
-#include "quadmc/sim/suggestion.hpp"
+#include "quadmc/study/margin.hpp"
 #include "quadmc/study/parameters.hpp"
 
 namespace quadmc {
@@ -45,7 +45,6 @@ RareEvent parse_rare_event(const std::string& text, PlantKind p) {
     throw ConfigError("--event '" + t + "': " + why +
                       " (examples: 'failure', 'pos_rms > 0.5', 'r33_min < 0.3')");
   };
-  const auto cols = summary_columns(p);
   if (t == "failure") {
     const auto all = metric_columns(p);
     if (!find_column(all, Metric::kPosMax) && !find_column(all, Metric::kR33Min))
@@ -56,18 +55,13 @@ RareEvent parse_rare_event(const std::string& text, PlantKind p) {
     return e;
   }
   e.failure = false;
-  std::size_t pos = std::string::npos;
-  for (const char* o : {"<=", ">=", "<", ">"}) {
-    pos = t.find(o);
-    if (pos != std::string::npos) {
-      e.op = o;
-      break;
-    }
-  }
-  if (pos == std::string::npos) fail("not 'failure' and no comparison operator (>, >=, <, <=)");
-  const std::string lhs = trim(t.substr(0, pos));
-  const std::string rhs = trim(t.substr(pos + e.op.size()));
-  if (rhs.find_first_of("<>=") != std::string::npos) fail("more than one comparison");
+  Comparison cmp;
+  std::string why;
+  if (!split_comparison(t, cmp, why))
+    fail(why == "more than one comparison" ? why : "not 'failure' and " + why);
+  e.op = cmp.op;
+  const std::string& lhs = cmp.lhs;
+  const std::string& rhs = cmp.rhs;
   if (rhs.empty()) fail("no threshold after '" + e.op + "'");
   try {
     e.value = parse_real("--event", rhs);
@@ -75,20 +69,8 @@ RareEvent parse_rare_event(const std::string& text, PlantKind p) {
     fail("'" + rhs + "' is not a finite number");
   }
   if (!std::isfinite(e.value)) fail("'" + rhs + "' is not a finite number");
-  std::vector<std::string> names;
-  std::string list;
-  bool known = false;
-  for (const auto& c : cols) {
-    if (c.name == lhs) {
-      e.column = c;
-      known = true;
-    }
-    names.push_back(c.name);
-    list += (list.empty() ? "" : ", ") + c.name;
-  }
-  if (!known)
-    fail("'" + lhs + "' is not a metric of plant " + plant_name(p) +
-         did_you_mean(nearest_all(lhs, names)) + " (" + list + ")");
+  std::string unknown;
+  if (!find_summary_column(p, lhs, e.column, &unknown)) fail(unknown);
   e.text = lhs + " " + e.op + " " + format_real(e.value);
   return e;
 }

@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "quadmc/sim/simulate.hpp"
+#include "quadmc/sim/suggestion.hpp"
+#include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/study/sampler.hpp"
 
@@ -39,6 +41,24 @@ std::vector<MetricColumn> summary_columns(PlantKind p) {
   for (const auto& c : metric_columns(p))
     if (c.metric != Metric::kFailTime) cols.push_back(c);
   return cols;
+}
+
+bool find_summary_column(PlantKind p, const std::string& name, MetricColumn& out,
+                         std::string* unknown) {
+  std::vector<std::string> names;
+  std::string list;
+  for (const auto& c : summary_columns(p)) {
+    if (c.name == name) {
+      out = c;
+      return true;
+    }
+    names.push_back(c.name);
+    list += (list.empty() ? "" : ", ") + c.name;
+  }
+  if (unknown)
+    *unknown = "'" + name + "' is not a metric of plant " + plant_name(p) +
+               did_you_mean(nearest_all(name, names)) + " (" + list + ")";
+  return false;
 }
 
 std::vector<MetricColumn> resolve_metric_columns(PlantKind p,

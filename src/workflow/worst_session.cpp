@@ -9,7 +9,6 @@
 #include "quadmc/sim/plant_info.hpp"
 #include "quadmc/study/parameters.hpp"
 #include "quadmc/sim/status.hpp"
-#include "quadmc/sim/suggestion.hpp"
 #include "quadmc/study/runner.hpp"
 #include "quadmc/study/study_summary.hpp"
 #include "quadmc/workflow/case_evaluator.hpp"
@@ -50,21 +49,10 @@ WorstSession::WorstSession(const WorstRequest& rq)
     objective_ = "the failure score max(pos_max / fail.position_m, 1 - r33_min), to the "
                  "first failure (score >= 1)";
   } else {
-    bool known = false;
-    std::vector<std::string> names;
-    std::string list;
-    for (const auto& c : summary_columns(plant)) {
-      if (c.name == rq.metric) {
-        column_ = c;
-        known = true;
-      }
-      names.push_back(c.name);
-      list += (list.empty() ? "" : ", ") + c.name;
-    }
-    if (!known)
-      throw ConfigError("--metric '" + rq.metric + "' is neither 'failure' nor a metric of " +
-                        "plant " + plant_name(plant) +
-                        did_you_mean(nearest_all(rq.metric, names)) + " (" + list + ")");
+    std::string unknown;
+    if (!find_summary_column(plant, rq.metric, column_, &unknown))
+      throw ConfigError("--metric " + unknown.replace(unknown.find(" is not a metric"), 16,
+                                                      " is neither 'failure' nor a metric"));
     higher_better_ = metric_info(column_.metric).direction == MetricDirection::kHigher;
     objective_ = std::string(higher_better_ ? "-" : "") + column_.name + " (" +
                  (higher_better_ ? "higher" : "lower") +

@@ -33,6 +33,14 @@ struct Criterion {
   bool holds(double v) const;
 };
 
+/// A comparison `LHS OP RHS` split at its operator (<=, >=, <, >), both sides trimmed.
+struct Comparison {
+  std::string lhs, op, rhs;
+};
+/// Splits `text` (trimmed) into one comparison; false with `why` ("no comparison operator
+/// (<=, <, >=, >)", "more than one comparison") when it is not one.
+bool split_comparison(const std::string& text, Comparison& out, std::string& why);
+
 /// Parses a criterion for plant p (the metric must be a summary column of p); throws
 /// ConfigError naming `where` (the option or key it came from), the text and what is
 /// wrong.

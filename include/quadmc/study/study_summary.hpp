@@ -28,6 +28,11 @@ struct MetricColumn {
 std::vector<MetricColumn> metric_columns(PlantKind p);
 /// Columns that get summary rows and comparisons (fail_time_s excluded).
 std::vector<MetricColumn> summary_columns(PlantKind p);
+/// The summary column `name` of plant p. When there is none, `unknown` (if given)
+/// receives "'name' is not a metric of plant P; did you mean 'x' (every column)" and
+/// the result is false.
+bool find_summary_column(PlantKind p, const std::string& name, MetricColumn& out,
+                         std::string* unknown = nullptr);
 
 /// The columns of plant p named by `metrics` (a per-axis metric such as gain_final
 /// expands to gain_final_x/_y/_z); default pos_rms and pos_tail_max. Throws ConfigError
