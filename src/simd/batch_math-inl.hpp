@@ -54,6 +54,7 @@ struct BatchMath {
   QUADMC_PATH_FN1(expm1)
   QUADMC_PATH_FN1(acos)
   QUADMC_PATH_FN1(asin)
+  QUADMC_PATH_FN1(log)
 #undef QUADMC_PATH_FN1
   /// Square root, W lanes per instruction (IEEE sqrt: correctly rounded, as std::sqrt;
   /// a lane-by-lane std::sqrt keeps each lane's errno check under -fmath-errno).

@@ -100,6 +100,11 @@ template <class D, class V>
 HWY_INLINE V asin_v(D d, V x) {
   return hn::Asin(d, x);
 }
+/// Highway's natural logarithm (valid for x > 0; the callers pass (0, 1)).
+template <class D, class V>
+HWY_INLINE V log_v(D d, V x) {
+  return hn::Log(d, x);
+}
 /// atan2 as std::atan2 on finite arguments: atan(y/x), plus copysign(pi, y) for x < 0
 /// (or x = -0), copysign(pi/2, y) for x = 0 and y != 0, y itself (signed zero) for
 /// x = +0 and y = 0.
@@ -131,6 +136,7 @@ QUADMC_SCALAR1(exp)
 QUADMC_SCALAR1(expm1)
 QUADMC_SCALAR1(acos)
 QUADMC_SCALAR1(asin)
+QUADMC_SCALAR1(log)
 #undef QUADMC_SCALAR1
 inline double atan2_1(double y, double x) {
   const D1 d;
@@ -138,8 +144,8 @@ inline double atan2_1(double y, double x) {
 }
 
 /// The table of this path (qm's double functions call through it).
-inline constexpr MathTable kMathTable{&sin_1,   &cos_1,   &tanh_1, &exp_1,
-                                      &expm1_1, &atan2_1, &acos_1, &asin_1};
+inline constexpr MathTable kMathTable{&sin_1,   &cos_1,   &tanh_1, &exp_1, &expm1_1,
+                                      &atan2_1, &acos_1,  &asin_1, &log_1};
 
 /// Applies function f to n values (W lanes at a time, the tail one lane at a time): the
 /// batch form, for tests and benchmarks of lane identity.
@@ -171,6 +177,8 @@ inline void apply_function(Function f, const double* x, const double* x2, double
       return each(acos_1, [](auto d, auto v) { return acos_v(d, v); });
     case Function::kAsin:
       return each(asin_1, [](auto d, auto v) { return asin_v(d, v); });
+    case Function::kLog:
+      return each(log_1, [](auto d, auto v) { return log_v(d, v); });
     case Function::kAtan2: {
       const hn::FixedTag<double, kLanes> d;
       std::size_t i = 0;

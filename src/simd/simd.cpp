@@ -126,8 +126,10 @@ double r_expm1(double x) { return resolve(), math().expm1(x); }
 double r_atan2(double y, double x) { return resolve(), math().atan2(y, x); }
 double r_acos(double x) { return resolve(), math().acos(x); }
 double r_asin(double x) { return resolve(), math().asin(x); }
+double r_log(double x) { return resolve(), math().log(x); }
 constexpr MathTable kResolver{&r_sin,   &r_cos,   &r_tanh, &r_exp,
-                              &r_expm1, &r_atan2, &r_acos, &r_asin};
+                              &r_expm1, &r_atan2, &r_acos, &r_asin,
+                              &r_log};
 
 }  // namespace
 

@@ -21,8 +21,8 @@ namespace quadmc::simd {
 namespace {
 
 using Fn = Function;
-const Fn kAll[] = {Fn::kSin,   Fn::kCos,   Fn::kTanh, Fn::kExp,
-                   Fn::kExpm1, Fn::kAtan2, Fn::kAcos, Fn::kAsin};
+const Fn kAll[] = {Fn::kSin,  Fn::kCos,  Fn::kTanh, Fn::kExp, Fn::kExpm1,
+                   Fn::kAtan2, Fn::kAcos, Fn::kAsin, Fn::kLog};
 
 std::vector<Path> supported_paths() {
   std::vector<Path> ps;
@@ -47,6 +47,8 @@ double one_lane(const MathTable& t, Fn f, double x, double x2) {
       return t.acos(x);
     case Fn::kAsin:
       return t.asin(x);
+    case Fn::kLog:
+      return t.log(x);
     case Fn::kAtan2:
     default:
       return t.atan2(x, x2);
@@ -68,7 +70,9 @@ std::vector<double> arguments(Fn f, std::size_t n, std::uint64_t seed) {
                             -0.5,   0.4999999, 0.9999999};
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
-    x[i] = rng() % 16 == 0 ? special[rng() % std::size(special)] : u(rng);
+    x[i] = rng() % 16 == 0 ? special[rng() % std::size(special)]
+           : f == Fn::kLog ? std::fabs(u(rng))  // its domain (the specials: the rest)
+                           : u(rng);
   return x;
 }
 
@@ -118,7 +122,7 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
   std::mt19937_64 rng(3);
   for (Path p : supported_paths()) {
     const MathTable& t = math_table(p);
-    double worst[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    double worst[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (int i = 0; i < 100000; ++i) {
       const double a = std::uniform_real_distribution<double>(-50.0, 50.0)(rng);
       const double e = std::uniform_real_distribution<double>(-30.0, 5.0)(rng);
@@ -132,6 +136,9 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
       const double c = a / 50;  // [-1, 1]
       worst[6] = std::max(worst[6], ulps(t.acos(c), std::acos(c)));
       worst[7] = std::max(worst[7], ulps(t.asin(c), std::asin(c)));
+      // The sensor noise's arguments: uniform deviates in (0, 1), down to 2^-53.
+      const double u = std::ldexp(0.5 + 0.5 * (c * c), -static_cast<int>(rng() % 54));
+      worst[8] = std::max(worst[8], ulps(t.log(u), std::log(u)));
     }
     // Highway's stated bounds (3, 3, 4, 1, 4 ULP; atan 3 ULP plus the rounding of y/x and
     // the added pi), plus glibc's own error (< 1 ULP).
@@ -143,6 +150,7 @@ TEST(SimdPaths, AccurateAgainstGlibc) {
     EXPECT_LE(worst[5], 6.0) << path_name(p);
     EXPECT_LE(worst[6], 3.0) << path_name(p);  // Highway: 2 ULP
     EXPECT_LE(worst[7], 3.0) << path_name(p);
+    EXPECT_LE(worst[8], 2.0) << path_name(p);  // Highway: 1 ULP
   }
 }
 
@@ -232,6 +240,7 @@ TEST(SimdPaths, TheScalarFunctionsUseTheActivePath) {
   EXPECT_EQ(qm::atan2(0.2, -0.9), t.atan2(0.2, -0.9));
   EXPECT_EQ(qm::acos(0.3), t.acos(0.3));
   EXPECT_EQ(qm::asin(-0.6), t.asin(-0.6));
+  EXPECT_EQ(qm::log(0.37), t.log(0.37));
   EXPECT_GE(lanes(path()), 2);
   EXPECT_NE(std::string(describe()).find(path_name(path())), std::string::npos);
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "quadmc/math/lane_normal.hpp"
 #include "quadmc/sim/scenario.hpp"
 #include "quadmc/sim/simulate.hpp"
 #include "sim/plants/quadrotor.hpp"
@@ -53,6 +54,17 @@ TEST(Sensors, NoiseStdAndBiasAreTheConfiguredOnes) {
     sum += e;
     sq += e * e;
     ASSERT_NEAR(z.error, (z.p - y.ref.p).norm(), 1e-15);  // errors of the measurement
+    // The attitude noise is the rotation exp([theta]x) of its own deviates: orthonormal,
+    // and its rotation vector is theta (deviates 12 k + 6 .. 8 of the lane's stream).
+    const Eigen::Matrix3d rn = y.R.transpose() * z.R;
+    ASSERT_LT((rn.transpose() * rn - Eigen::Matrix3d::Identity()).norm(), 1e-14) << k;
+    ASSERT_GT(rn.determinant(), 0.0);
+    Eigen::Vector3d theta;
+    for (int i = 0; i < 3; ++i)
+      theta[i] = sc.sensor.attitude_std_rad[i] *
+                 qm::lane_normal<double>(m.sensor_seed.data(),
+                                         12 * static_cast<std::uint64_t>(k) + 6 + i);
+    ASSERT_LT((aa.angle() * aa.axis() - theta).norm(), 1e-13) << k;
   }
   const Eigen::Array<double, 12, 1> mean = sum / n;
   const Eigen::Array<double, 12, 1> sd = (sq / n - mean * mean).sqrt();

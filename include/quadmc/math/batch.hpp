@@ -7,7 +7,7 @@
 /// end, so every kernel sees these overloads; include that header, not this one.
 ///
 /// M is the batch's math: a type with static functions sqrt, sin, cos, tanh, exp, expm1,
-/// acos, asin and atan2 on Batch<W, M>. `LaneMath` (below) computes them lane by lane
+/// acos, asin, log and atan2 on Batch<W, M>. `LaneMath` (below) computes them lane by lane
 /// through the double functions; an instruction-set path's math
 /// (src/simd/batch_math-inl.hpp, `simd::<target>::BatchMath`) computes W lanes per
 /// instruction with the same bits. M also makes every instruction-set path's batch type
@@ -21,6 +21,7 @@
 /// fixed-size expression is unrolled and ordered as for double.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <type_traits>
@@ -82,6 +83,25 @@ struct LaneTypes {
   template <class MV, class V>                                   \
   static V blend(MV m, V a, V b) {                               \
     return m ? a : b;                                            \
+  }                                                              \
+  /* Lane l of batch type B: counter_unit(splitmix_mix(seed[l]   \
+     ^ h)) (math/counter_normal.hpp) in 64-bit integer lanes:    \
+     exact, so the bits of the scalar function. */               \
+  template <class B>                                             \
+  static B counter_units(const std::uint64_t* seed,              \
+                         std::uint64_t h) {                      \
+    typedef unsigned long long U                                 \
+        __attribute__((vector_size(8 * B::kWidth)));             \
+    typedef long long I __attribute__((vector_size(8 * B::kWidth))); \
+    U z;                                                         \
+    __builtin_memcpy(&z, seed, sizeof z);                        \
+    z = (z ^ h) + 0x9e3779b97f4a7c15ULL;                         \
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;                 \
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;                 \
+    z = (z ^ (z >> 31)) >> 11; /* < 2^53: converts exactly */    \
+    B r;                                                         \
+    r.v = (__builtin_convertvector((I)z, typename B::D) + 0.5) * 0x1.0p-53; \
+    return r;                                                    \
   }
 
 struct LaneMath;
@@ -119,6 +139,7 @@ struct BatchMask {
 template <int W, class Math = LaneMath>
 struct Batch {
   static constexpr int kWidth = W;
+  using MathType = Math;  ///< the batch's math (its functions)
   using D = typename LaneTypes<W>::D;
   D v;
   Batch() = default;
@@ -348,6 +369,7 @@ QUADMC_BATCH_MATH1(exp)
 QUADMC_BATCH_MATH1(expm1)
 QUADMC_BATCH_MATH1(acos)
 QUADMC_BATCH_MATH1(asin)
+QUADMC_BATCH_MATH1(log)
 #undef QUADMC_BATCH_MATH1
 /// Four-quadrant arctangent of y/x [rad].
 template <int W, class M>
@@ -375,6 +397,7 @@ struct LaneMath {
   QUADMC_LANE_MATH1(expm1, qm::expm1)
   QUADMC_LANE_MATH1(acos, qm::acos)
   QUADMC_LANE_MATH1(asin, qm::asin)
+  QUADMC_LANE_MATH1(log, qm::log)
 #undef QUADMC_LANE_MATH1
   template <int W>
   static Batch<W, LaneMath> atan2(Batch<W, LaneMath> y, Batch<W, LaneMath> x) {

@@ -9,9 +9,8 @@
 /// provides the same functions, so that every kernel sees both and needs no change to run
 /// several samples per instruction (docs/design.md, "Scalar-templated kernels").
 ///
-/// The transcendental functions (sin, cos, tanh, exp, expm1, atan2, acos,
-/// asin) are one lane of the
-/// vector math the batch type uses (Highway's contrib math on the instruction-set path
+/// The transcendental functions (sin, cos, tanh, exp, expm1, atan2, acos, asin, log) are
+/// one lane of the vector math the batch type uses (Highway's contrib math on the instruction-set path
 /// chosen at start, math/simd.hpp): a sample gives the same bits in the scalar and the
 /// batched engine. The rest is IEEE arithmetic (+ - * /, sqrt) and the C++ conditional
 /// operator.
@@ -103,6 +102,8 @@ inline double atan2(double y, double x) { return simd::math().atan2(y, x); }
 inline double acos(double x) { return simd::math().acos(x); }
 /// Arc sine [rad] on [-1, 1] (2 ULP).
 inline double asin(double x) { return simd::math().asin(x); }
+/// Natural logarithm for x > 0 (1 ULP).
+inline double log(double x) { return simd::math().log(x); }
 /// Not NaN and not infinite.
 inline bool isfinite(double x) { return std::isfinite(x); }
 /// NaN test.

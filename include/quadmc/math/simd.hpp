@@ -30,6 +30,7 @@ struct MathTable {
   double (*atan2)(double, double);
   double (*acos)(double);
   double (*asin)(double);
+  double (*log)(double);
 };
 
 /// The path in use (resolved on first use; thread safe).
@@ -62,7 +63,7 @@ inline const MathTable& math() {
 }
 
 /// Which function apply_lanes evaluates.
-enum class Function { kSin, kCos, kTanh, kExp, kExpm1, kAtan2, kAcos, kAsin };
+enum class Function { kSin, kCos, kTanh, kExp, kExpm1, kAtan2, kAcos, kAsin, kLog };
 /// Evaluates f on path p, W lanes at a time (the batch form; the last n mod W values one
 /// lane at a time). atan2 takes y from x and x from x2. For the lane-identity tests.
 void apply_lanes(Path p, Function f, const double* x, const double* x2, double* out,

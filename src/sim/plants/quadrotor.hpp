@@ -28,8 +28,10 @@
 #include "../trace_sink.hpp"
 #include "quadmc/control/attitude_backstepping.hpp"
 #include "quadmc/math/counter_normal.hpp"
+#include "quadmc/math/lane_normal.hpp"
 #include "quadmc/math/rotation.hpp"
 #include "quadmc/model/disturbance.hpp"
+#include "quadmc/model/gust_cache.hpp"
 #include "quadmc/model/quadrotor_dynamics.hpp"
 #include "quadmc/model/rotor_mixer.hpp"
 #include "quadmc/sim/metric.hpp"
@@ -141,7 +143,8 @@ struct QuadrotorPlant::On {
     double gust_h;  ///< spacing of `gust` [s] (the plant step)
     /// Dryden gust velocity (NED) at t = j gust_h, j = 0 .. steps substeps + 1, per lane:
     /// one realisation per case, from the case's noise_seed (empty without turbulence).
-    std::array<std::vector<Eigen::Vector3d>, kWidth> gust;
+    /// Shared with the other variants of the case (model/gust_cache.hpp).
+    std::array<GustSeries, kWidth> gust;
     bool turbulence;
     bool sensed;  ///< the controller sees measure(), not the true state
     Vec3<S> position_std, velocity_std, attitude_std, rate_std, gyro_bias;
@@ -202,10 +205,10 @@ struct QuadrotorPlant::On {
         if (i > 0 && in.sc[static_cast<std::size_t>(i)] == in.sc[0])
           g = gust[0];  // a padding lane: lane 0's realisation
         else
-          g = wind_gusts(s.wind, h, n, s.noise_seed ^ 0x647279'64656eULL);
-        if (i > 0 && g.empty() != gust[0].empty())
+          g = shared_wind_gusts(s.wind, h, n, s.noise_seed ^ 0x647279'64656eULL);
+        if (i > 0 && g->empty() != gust[0]->empty())
           throw NotUniform("lanes of one batch differ in wind turbulence (on or off)");
-        any_gust = any_gust || !g.empty();
+        any_gust = any_gust || !g->empty();
         sensor_seed[static_cast<std::size_t>(i)] =
             splitmix_mix(s.noise_seed ^ 0x73656e736f72ULL);
       }
@@ -215,7 +218,7 @@ struct QuadrotorPlant::On {
     /// interpolated between its samples.
     Vec3<S> air(double t) const {
       if (!turbulence) return wind_mean;
-      const std::size_t len = gust[0].size();
+      const std::size_t len = gust[0]->size();
       const double pos = std::max(0.0, t / gust_h);
       const std::size_t i = std::min(static_cast<std::size_t>(pos + 1e-9), len - 2);
       const double f = std::clamp(pos - static_cast<double>(i), 0.0, 1.0);
@@ -223,7 +226,7 @@ struct QuadrotorPlant::On {
       for (int k = 0; k < 3; ++k) {
         S a(0.0), b(0.0);
         for (int l = 0; l < kWidth; ++l) {
-          const auto& g = gust[static_cast<std::size_t>(l)];
+          const std::vector<Eigen::Vector3d>& g = *gust[static_cast<std::size_t>(l)];
           qm::set_lane(a, l, g[i][k]);
           qm::set_lane(b, l, g[i + 1][k]);
         }
@@ -291,35 +294,34 @@ struct QuadrotorPlant::On {
   static Output measure(const Model& m, const Output& y, long k) {
     Output z = y;
     const std::uint64_t base = static_cast<std::uint64_t>(k) * 12;
-    Vec3<S> np, nv, nth, nw;
-    for (int l = 0; l < kWidth; ++l) {
-      const std::uint64_t seed = m.sensor_seed[static_cast<std::size_t>(l)];
-      for (int i = 0; i < 3; ++i) {
-        qm::set_lane(np[i], l, counter_normal(seed, base + i));
-        qm::set_lane(nv[i], l, counter_normal(seed, base + 3 + i));
-        qm::set_lane(nth[i], l, counter_normal(seed, base + 6 + i));
-        qm::set_lane(nw[i], l, counter_normal(seed, base + 9 + i));
-      }
-    }
+    const std::uint64_t* seed = m.sensor_seed.data();
     Vec3<S> th;
     for (int i = 0; i < 3; ++i) {
-      z.p[i] += m.position_std[i] * np[i];
-      z.v[i] += m.velocity_std[i] * nv[i];
-      th[i] = m.attitude_std[i] * nth[i];
-      z.w[i] += m.gyro_bias[i] + m.rate_std[i] * nw[i];
+      z.p[i] += m.position_std[i] * qm::lane_normal<S>(seed, base + i);
+      z.v[i] += m.velocity_std[i] * qm::lane_normal<S>(seed, base + 3 + i);
+      th[i] = m.attitude_std[i] * qm::lane_normal<S>(seed, base + 6 + i);
+      z.w[i] += m.gyro_bias[i] + m.rate_std[i] * qm::lane_normal<S>(seed, base + 9 + i);
     }
     const S angle = th.norm();
     const Mask turned = angle > 0.0;
     if (qm::any(turned)) {
-      // exp([theta]x) lane by lane in double (Eigen's AngleAxis, as the scalar engine).
+      // exp([theta]x) by Eigen's AngleAxis formula, on S: axis = theta / angle (lanes at
+      // angle 0 keep the true attitude below).
+      const Vec3<S> axis = th / qm::select(turned, angle, S(1.0));
+      const Vec3<S> sin_axis = qm::sin(angle) * axis;
+      const S c = qm::cos(angle);
+      const Vec3<S> cos1_axis = (1.0 - c) * axis;
       Mat3<S> Rn;
-      for (int l = 0; l < kWidth; ++l) {
-        const double a = qm::lane(angle, l);
-        const Eigen::Matrix3d r =
-            a > 0.0 ? Eigen::AngleAxisd(a, qm::lane_of(th, l) / a).toRotationMatrix()
-                    : Eigen::Matrix3d::Identity();
-        for (int c = 0; c < 9; ++c) qm::set_lane(Rn.coeffRef(c), l, r.coeff(c));
-      }
+      S t = cos1_axis.x() * axis.y();
+      Rn(0, 1) = t - sin_axis.z();
+      Rn(1, 0) = t + sin_axis.z();
+      t = cos1_axis.x() * axis.z();
+      Rn(0, 2) = t + sin_axis.y();
+      Rn(2, 0) = t - sin_axis.y();
+      t = cos1_axis.y() * axis.z();
+      Rn(1, 2) = t - sin_axis.x();
+      Rn(2, 1) = t + sin_axis.x();
+      for (int i = 0; i < 3; ++i) Rn(i, i) = cos1_axis[i] * axis[i] + c;
       z.R = qm::select(turned, Mat3<S>(y.R * Rn), y.R);
     }
     z.e_p = z.p - z.ref.p.template cast<S>();
