@@ -148,6 +148,19 @@ print("python controllers (quadmc.run, bench64, 1 thread; best of 3): C pd %.2fM
 PY
 )
 
+# The turbulence-like case (scripts/turbulence_like.sh: mixer, motor lag, delay, sensor
+# noise, Dryden, drag) on the default (batched) engine, rteel+asbs2, lee and pid, one
+# thread: steps per CPU-second, the median of three runs.
+scripts/turbulence_like.sh "$T/turbulence_like.ini"
+turb_runs=()
+for r in 1 2 3; do
+  turb_runs+=("$("$Q" run "$T/turbulence_like.ini" --threads 1 \
+    --set study.variants=rteel+asbs2,lee,pid --set study.reference=rteel+asbs2 \
+    --out "$T/turb.h5" --force --quiet |
+    sed -E 's/.* ([0-9.e+]+) closed-loop steps per CPU-second.*/\1/')")
+done
+turb=$(printf '%s\n' "${turb_runs[@]}" | sort -g | sed -n 2p)
+
 # Short simulations: 20 000 runs of 10 control steps, one thread; the throughput line's
 # wall and CPU seconds cover the simulations (and their file writing), not the set-up.
 short() {  # config variant label
@@ -254,6 +267,9 @@ awk -v l="$plug_lee" -v a="$plug_abi" -v p="$plug_pd" 'BEGIN {
   printf "plug-ins, scalar engine (bench64, 10 s, 1 thread; medians of 3): built-in lee %.2fM, lee through the C ABI (examples/plugins/lee) %.2fM = %.0f %% of it (target >= 80 %%: %s), C pd (examples/plugins/pd) %.2fM steps per CPU-second\n",
     l / 1e6, a / 1e6, 100 * a / l, (a >= 0.8 * l ? "met" : "NOT met"), p / 1e6 }'
 echo "$py_line"
+awk -v t="$turb" -v p="$("$Q" --version | sed -n 's/^vector math: \([a-z0-9]*\).*/\1/p')" 'BEGIN {
+  printf "turbulence-like case (mixer, lag 20 ms, delay 2.4 ms, sensor noise, Dryden, drag; rteel+asbs2, lee, pid; default engine, 1 thread; median of 3): %.2fM steps per CPU-second on %s (target >= 4M on AVX2: %s)\n",
+    t / 1e6, p, (p == "avx2" ? (t >= 4e6 ? "met" : "NOT met") : "run with QUADMC_SIMD=avx2") }'
 echo
 echo "== quadmc rare: simulations per estimate (subset simulation, N = 1000, p0 = 0.1, seed 1, on P(sum(u)/sqrt(10) >= beta), u standard normal in 10-d; crude: simulations crude Monte Carlo needs for the same coefficient of variation)"
 grep -E '^BM_SubsetSimulation/' "$T/bench.txt" | awk '

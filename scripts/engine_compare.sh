@@ -41,19 +41,8 @@ for engine in batched scalar; do
       "$(awk -v n="$n" -v o="$o" 'BEGIN { printf "%.3f", n / o }')"
   done
 done
-# The turbulence-like case: experiments/turbulence.ini at one sweep point with the rest of
-# the realistic features on.
-sed -e '/^\[sweep\]/,/^$/d' -e 's/^\[wind\]/[wind]\nw20_m_s = 8/' \
-    -e 's/^\[actuator\]/[vehicle]\nmixer = true\n[actuator]\ndelay_s = 0.0024/' \
-    experiments/turbulence.ini > "$T/turbulence_like.ini"
-cat >> "$T/turbulence_like.ini" <<'INI'
-[sensor]
-position_std_m = 0.01, 0.01, 0.01
-velocity_std_m_s = 0.02, 0.02, 0.02
-attitude_std_rad = 0.002, 0.002, 0.002
-rate_std_rad_s = 0.005, 0.005, 0.005
-gyro_bias_rad_s = 0.001, -0.001, 0.0005
-INI
+# The turbulence-like case (scripts/turbulence_like.sh).
+scripts/turbulence_like.sh "$T/turbulence_like.ini"
 a=() b=()
 for r in 1 2 3; do
   a+=("$(rate "$OLD" "$T/turbulence_like.ini" rteel+asbs2,lee,pid)")
