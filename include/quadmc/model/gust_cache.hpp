@@ -25,8 +25,8 @@ using GustSeries = std::shared_ptr<const std::vector<Eigen::Vector3d>>;
 GustSeries shared_wind_gusts(const WindParams& wind, double h, std::size_t n,
                              std::uint64_t seed);
 
-/// Series the cache generated and calls it answered from them since the start (for its
-/// tests and the benchmark).
+/// How many series the cache generated, and how many calls it answered with one it
+/// already had, since the process started (for its tests).
 struct GustCacheCounts {
   std::uint64_t generated{0}, shared{0};
 };
